@@ -1,0 +1,38 @@
+cmake_minimum_required(VERSION 3.22)
+# C is enabled only because PCL's VTK config needs MPI::MPI_C (see shared/DEPENDENCIES.md).
+project(sketchnav VERSION 0.1.0 LANGUAGES C CXX)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+# No GNU extensions: keeps floating point contraction off, which determinism relies on.
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(SKETCHNAV_WERROR "Treat compiler warnings as errors" OFF)
+option(SKETCHNAV_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(SKETCHNAV_BUILD_TESTS "Build the unit and CLI tests" ON)
+option(SKETCHNAV_BUILD_BENCHMARKS "Build the benchmark programs" OFF)
+
+list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
+include(CompilerOptions)
+include(dependencies)
+
+add_subdirectory(lib/core)
+add_subdirectory(lib/graph)
+# add_subdirectory(lib/sketch)  # enabled once it has sources
+add_subdirectory(tools/sketchnav)
+
+if(SKETCHNAV_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(SKETCHNAV_BUILD_BENCHMARKS)
+  add_subdirectory(tests/bench)
+endif()
+
+include(GNUInstallDirs)
+install(TARGETS sketchnav RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

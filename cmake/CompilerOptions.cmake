@@ -1,0 +1,25 @@
+# Warnings and sanitizers, set per target in one place.
+function(sketchnav_set_warnings target)
+  target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic -Wshadow=local
+                                           -Wnon-virtual-dtor -Wcast-align -Woverloaded-virtual)
+  if(SKETCHNAV_WERROR)
+    target_compile_options(${target} PRIVATE -Werror)
+  endif()
+  if(SKETCHNAV_SANITIZE)
+    target_compile_options(${target} PRIVATE -fsanitize=address,undefined -fno-omit-frame-pointer
+                                             -fno-sanitize-recover=undefined)
+    target_link_options(${target} PRIVATE -fsanitize=address,undefined)
+  endif()
+endfunction()
+
+# Declares a library module: lib/<name>/ becomes target sketchnav_<name>, alias sketchnav::<name>.
+function(sketchnav_add_module name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;PUBLIC_DEPS;PRIVATE_DEPS" ${ARGN})
+  add_library(sketchnav_${name} ${ARG_SOURCES})
+  add_library(sketchnav::${name} ALIAS sketchnav_${name})
+  target_include_directories(sketchnav_${name} PUBLIC
+    $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
+  target_link_libraries(sketchnav_${name} PUBLIC ${ARG_PUBLIC_DEPS} PRIVATE ${ARG_PRIVATE_DEPS})
+  target_compile_features(sketchnav_${name} PUBLIC cxx_std_17)
+  sketchnav_set_warnings(sketchnav_${name})
+endfunction()

@@ -1,0 +1,21 @@
+# Every find_package of the project. Versions are Debian 12's (shared/DEPENDENCIES.md).
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(nlohmann_json 3.11 REQUIRED)
+find_package(yaml-cpp REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
+find_package(CGAL REQUIRED)
+
+# dxflib ships no CMake config.
+find_path(DXFLIB_INCLUDE_DIR dxflib/dl_dxf.h REQUIRED)
+find_library(DXFLIB_LIBRARY NAMES dxflib REQUIRED)
+add_library(sketchnav_dxflib INTERFACE)
+target_include_directories(sketchnav_dxflib SYSTEM INTERFACE ${DXFLIB_INCLUDE_DIR})
+target_link_libraries(sketchnav_dxflib INTERFACE ${DXFLIB_LIBRARY})
+
+if(SKETCHNAV_BUILD_TESTS)
+  find_package(GTest REQUIRED)
+endif()
+if(SKETCHNAV_BUILD_BENCHMARKS)
+  find_package(benchmark REQUIRED)
+endif()

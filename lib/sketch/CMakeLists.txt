@@ -1,0 +1,9 @@
+# OpenCV (raster plans), dxflib + CGAL (CAD plans) stay private to this module.
+sketchnav_add_module(sketch
+  SOURCES
+    # raster pipeline
+    # dxf pipeline
+    # rendering
+    # synthetic plans and scoring
+  PUBLIC_DEPS sketchnav::graph
+  PRIVATE_DEPS opencv_core opencv_imgproc opencv_imgcodecs sketchnav_dxflib CGAL::CGAL)

@@ -1,0 +1,5 @@
+add_executable(sketchnav
+  main.cpp)
+target_link_libraries(sketchnav PRIVATE sketchnav::graph CLI11::CLI11)
+target_compile_definitions(sketchnav PRIVATE SKETCHNAV_VERSION="${PROJECT_VERSION}")
+sketchnav_set_warnings(sketchnav)
