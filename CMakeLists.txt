@@ -23,7 +23,7 @@ include(dependencies)
 
 add_subdirectory(lib/core)
 add_subdirectory(lib/graph)
-# add_subdirectory(lib/sketch)  # enabled once it has sources
+add_subdirectory(lib/sketch)
 add_subdirectory(tools/sketchnav)
 
 if(SKETCHNAV_BUILD_TESTS)

@@ -1,3 +1,3 @@
 sketchnav_add_module(graph
-  SOURCES src/region_graph.cpp
+  SOURCES src/region_graph.cpp src/naming.cpp
   PUBLIC_DEPS sketchnav::core)

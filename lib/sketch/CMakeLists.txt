@@ -1,6 +1,8 @@
 # OpenCV (raster plans), dxflib + CGAL (CAD plans) stay private to this module.
 sketchnav_add_module(sketch
   SOURCES
+    # shared by both pipelines
+    src/classify.cpp
     # raster pipeline
     # dxf pipeline
     # rendering

@@ -1,0 +1,24 @@
+#pragma once
+/// @file
+/// Region kind from shape, shared by the raster and DXF pipelines.
+
+#include "sketchnav/graph/region_graph.hpp"
+
+namespace sketchnav::sketch {
+
+/// Thresholds of `ClassifyByShape` (defaults as in RasterOptions / DxfOptions).
+struct ShapeClassOptions {
+  double min_corridor_elongation = 3.0;  ///< length / width at least this -> corridor candidate.
+  double max_corridor_width_m = 3.5;     ///< ... and width at most this.
+  double min_hall_area_m2 = 80.0;        ///< area at least this (and not a corridor) -> hall.
+};
+
+/// Length and mean width of a band-like region from its area A and perimeter P, modelling it as a
+/// strip of width w and length L (P = 2 (L + w), A = w L); works for L- and U-shaped corridors.
+/// Returns {length_m, width_m}; for a square both equal its side.
+std::pair<double, double> StripDimensions(double area_m2, double perimeter_m);
+
+/// room / corridor / hall from the outer ring of `polygon` (holes ignored for the perimeter).
+graph::RegionKind ClassifyByShape(const graph::Polygon& polygon, const ShapeClassOptions& options);
+
+}  // namespace sketchnav::sketch

@@ -1,0 +1,124 @@
+#pragma once
+/// @file
+/// Floor plan -> RegionGraph: the entry points of `sketchnav sketch2graph`.
+///
+/// Raster plans (PNG, JPEG, BMP, TIFF, PGM, or a ROS map_server YAML) go through
+/// `RasterToGraph`; DXF CAD sketches through `DxfToGraph`; `SketchToGraph` picks by extension.
+/// All are deterministic: the same file and options give the same graph, byte for byte.
+/// No OpenCV, dxflib or CGAL type appears in this header.
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "sketchnav/core/status.hpp"
+#include "sketchnav/graph/region_graph.hpp"
+
+namespace sketchnav::sketch {
+
+/// A 16-bit label image, row-major, row 0 at the top (the source image's orientation). Each pixel
+/// is the 1-based index of its region in `RegionGraph::regions`, 0 where no region.
+struct LabelImage {
+  int width = 0;
+  int height = 0;
+  std::vector<uint16_t> pixels;
+
+  uint16_t at(int col, int row) const { return pixels[static_cast<size_t>(row) * width + col]; }
+};
+
+/// Options of the raster pipeline. Defaults suit architectural plans and SLAM maps at 1-10 cm/px.
+struct RasterOptions {
+  /// Metres per pixel for plain images (> 0). Required unless the input is a map_server YAML,
+  /// whose `resolution` is used (a value given here then overrides it). 0 = not given.
+  double resolution_m = 0.0;
+  /// Refuse images larger than this many pixels, before decoding (default 50 megapixels).
+  int64_t max_pixels = 50'000'000;
+  /// Plain images: grey level (0-255) at or above which a pixel is free (near-white).
+  int free_min = 200;
+  /// Plain images: grey levels in [unknown_min, unknown_max] are unknown (SLAM maps draw unknown
+  /// space mid grey, typically 205). Unknown is never free. Set unknown_min > unknown_max to disable.
+  int unknown_min = 180;
+  int unknown_max = 230;
+  /// Plain images: grey level below which a pixel is occupied (wall ink).
+  int occupied_max = 100;
+  /// Door / narrow-passage widths the segmentation separates rooms at, metres. Openings narrower
+  /// than `min_door_width_m` are treated as wall gaps to close; wider than `max_door_width_m` are
+  /// not doors (the spaces are one region unless other cues split them).
+  double min_door_width_m = 0.5;
+  double max_door_width_m = 2.0;
+  /// Occupied components smaller than this (m^2) are specks or text and are dropped.
+  double max_speck_area_m2 = 0.05;
+  /// Free regions smaller than this (m^2) are not regions (closets below it merge or vanish).
+  double min_region_area_m2 = 1.0;
+  /// Douglas-Peucker tolerance for region polygons, metres.
+  double simplify_tolerance_m = 0.05;
+  /// Corridor: elongation (length / mean width) at least this, and mean width at most
+  /// `max_corridor_width_m`. Hall: area at least `min_hall_area_m2`.
+  double min_corridor_elongation = 3.0;
+  double max_corridor_width_m = 3.5;
+  double min_hall_area_m2 = 80.0;
+
+  /// Error naming the field, value and rule, or ok.
+  core::Status Validate() const;
+};
+
+/// Options of the DXF pipeline.
+struct DxfOptions {
+  /// Metres per drawing unit; 0 = take it from $INSUNITS (and metres if that is absent).
+  double unit_scale_m = 0.0;
+  /// Layer roles: glob patterns (case-insensitive, `*` and `?`) per role. A layer matching no
+  /// pattern is ignored. Defaults cover common CAD names.
+  std::vector<std::string> wall_layers = {"A-WALL*", "WALL*", "*WALLS*", "MAUER*", "0-WALL*"};
+  std::vector<std::string> door_layers = {"A-DOOR*", "DOOR*", "*DOORS*"};
+  std::vector<std::string> window_layers = {"A-GLAZ*", "WINDOW*", "*WINDOWS*"};
+  std::vector<std::string> stair_layers = {"STAIR*", "A-FLOR-STRS*", "*STAIRS*"};
+  std::vector<std::string> elevator_layers = {"ELEV*", "A-FLOR-EVTR*", "*LIFT*"};
+  std::vector<std::string> text_layers = {"*"};  ///< TEXT/MTEXT on these layers name rooms.
+  /// Gaps between wall ends up to this width (m) are closed as walls when no door marks them.
+  double max_wall_gap_m = 0.05;
+  /// Door widths recognised (m).
+  double min_door_width_m = 0.5;
+  double max_door_width_m = 2.5;
+  /// Faces smaller than this (m^2) are not regions (wall solids, shafts).
+  double min_region_area_m2 = 1.0;
+  /// Refuse drawings with more entities than this (after block expansion).
+  int64_t max_entities = 2'000'000;
+  /// Same classification thresholds as RasterOptions.
+  double min_corridor_elongation = 3.0;
+  double max_corridor_width_m = 3.5;
+  double min_hall_area_m2 = 80.0;
+
+  core::Status Validate() const;
+};
+
+/// Counters of one conversion (the library keeps no clock: tools time the call).
+struct SketchStats {
+  int width_px = 0;      ///< Raster input size.
+  int height_px = 0;
+  int64_t entities = 0;  ///< DXF entities read (after block expansion).
+};
+
+/// The result of converting one floor plan.
+struct SketchResult {
+  /// One floor (id "f0" unless set by the caller), its regions and portals.
+  graph::RegionGraph graph;
+  /// Raster inputs only: the label image, same size as the input image.
+  LabelImage labels;
+  /// Things the user should know but that did not stop the conversion (implausible areas, ...).
+  std::vector<std::string> warnings;
+  SketchStats stats;
+};
+
+/// Converts a raster plan (image or map_server YAML). Errors: unreadable / not an image /
+/// truncated / empty / too large (checked before decoding) / no resolution / all one colour /
+/// no enclosed region.
+core::Result<SketchResult> RasterToGraph(const std::string& path, const RasterOptions& options);
+
+/// Converts a DXF sketch. Errors: not DXF, no wall layer, non-finite coordinates, no enclosed
+/// region, too many entities.
+core::Result<SketchResult> DxfToGraph(const std::string& path, const DxfOptions& options);
+
+/// True if `path`'s extension is .dxf (case-insensitive).
+bool IsDxfPath(const std::string& path);
+
+}  // namespace sketchnav::sketch
