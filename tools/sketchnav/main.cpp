@@ -23,6 +23,8 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", std::string("sketchnav ") + SKETCHNAV_VERSION);
   app.require_subcommand(1);
   app.get_formatter()->column_width(34);
+  // Every flag's help shows its default (subcommands copy this setting when registered).
+  app.option_defaults()->always_capture_default();
 
   Outcome outcome;
   sketchnav::tools::RegisterSketch2Graph(app, outcome);
