@@ -3,6 +3,7 @@ sketchnav_add_module(sketch
   SOURCES
     # shared by both pipelines
     src/classify.cpp
+    src/labels.cpp
     # raster pipeline
     # dxf pipeline
     # rendering
