@@ -1,0 +1,97 @@
+// End-to-end runs of `sketchnav sketch2graph` and `sketchnav graph` on small plans: outputs,
+// summary, determinism, schema conformance.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <string>
+
+#include "cli_util.hpp"
+#include "sketchnav/graph/io.hpp"
+
+namespace sketchnav::testing {
+namespace {
+
+using ::testing::HasSubstr;
+
+// 10 m x 6 m, 5 cm/px: two 5 m rooms split by a wall with a 1 m door.
+std::string TwoRoomPgm() {
+  std::string s = "P5\n220 140\n255\n";
+  for (int r = 0; r < 140; ++r) {
+    for (int c = 0; c < 220; ++c) {
+      const bool outer = (c >= 10 && c < 14) || (c >= 206 && c < 210) || (r >= 10 && r < 14) ||
+                         (r >= 126 && r < 130);
+      const bool inside_box = c >= 10 && c < 210 && r >= 10 && r < 130;
+      const bool divider = c >= 108 && c < 112 && !(r >= 60 && r < 80);
+      s.push_back(static_cast<char>((inside_box && (outer || divider)) ? 0 : 255));
+    }
+  }
+  return s;
+}
+
+class Sketch2GraphRun : public CliTest {};
+
+TEST_F(Sketch2GraphRun, TwoRoomsAllOutputs) {
+  Write("plan.pgm", TwoRoomPgm());
+  const RunResult r = Run({"sketch2graph", "plan.pgm", "--resolution", "0.05", "-o", "g.graph.json",
+                           "--labels", "l.png", "--preview", "p.png", "--geojson", "g.geojson",
+                           "--dot", "g.dot"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(r.err, "");
+  EXPECT_THAT(r.out, HasSubstr("floor f0: 2 regions (2 room)"));
+  EXPECT_THAT(r.out, HasSubstr("portals: 1 (1 door)"));
+  EXPECT_THAT(r.out, HasSubstr("narrowest door: d1 (r1-r2) 1.00 m"));
+  EXPECT_THAT(r.out, HasSubstr("wrote g.graph.json"));
+  EXPECT_THAT(NewFiles({"plan.pgm"}),
+              ::testing::ElementsAre("g.dot", "g.geojson", "g.graph.json", "l.png", "p.png"));
+
+  const core::Result<graph::RegionGraph> g = graph::ReadGraphFile(Path("g.graph.json"));
+  ASSERT_TRUE(g.ok()) << g.status().ToString();
+  ASSERT_EQ(g->regions.size(), 2u);
+  ASSERT_EQ(g->portals.size(), 1u);
+  // The door spans rows 60..80 of a 140-row image: y = (140 - 80) * 0.05 .. (140 - 60) * 0.05.
+  const graph::Portal& d = g->portals[0];
+  EXPECT_NEAR(d.width_m, 1.0, 0.05 + 1e-9);
+  EXPECT_NEAR(d.Midpoint().x(), 5.5, 0.15);
+  EXPECT_NEAR(d.Midpoint().y(), 3.5, 0.05 + 1e-9);
+  // r1 is the left room (reading order), about 4.7 m x 5.6 m of free space.
+  EXPECT_LT(g->regions[0].task_point.x(), g->regions[1].task_point.x());
+  EXPECT_NEAR(g->regions[0].area_m2, 4.7 * 5.8, 2.0);
+
+  const RunResult v = Run({"graph", "validate", "g.graph.json"});
+  EXPECT_EQ(v.exit_code, 0) << v.out << v.err;
+
+  const std::string schema = std::string(SKETCHNAV_SOURCE_DIR) + "/formats/region_graph.schema.json";
+  const std::string script = std::string(SKETCHNAV_SOURCE_DIR) + "/tests/tools/validate_json.py";
+  const std::string cmd = "/usr/bin/python3 " + ShellQuote(script) + " " + ShellQuote(schema) +
+                          " " + ShellQuote(Path("g.graph.json"));
+  EXPECT_EQ(std::system(cmd.c_str()), 0) << cmd;
+}
+
+TEST_F(Sketch2GraphRun, SameInputSameBytes) {
+  Write("plan.pgm", TwoRoomPgm());
+  for (const char* n : {"1", "2"}) {
+    const RunResult r = Run({"sketch2graph", "plan.pgm", "--resolution", "0.05", "-o",
+                             std::string("g") + n + ".json", "--labels", std::string("l") + n + ".png",
+                             "--geojson", std::string("g") + n + ".geojson"});
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+  }
+  EXPECT_EQ(Slurp(Path("g1.json")), Slurp(Path("g2.json")));
+  EXPECT_EQ(Slurp(Path("l1.png")), Slurp(Path("l2.png")));
+  EXPECT_EQ(Slurp(Path("g1.geojson")), Slurp(Path("g2.geojson")));
+}
+
+TEST_F(Sketch2GraphRun, HelpExplainsEveryFlagWithDefaults) {
+  const RunResult r = Run({"sketch2graph", "--help"});
+  EXPECT_EQ(r.exit_code, 0);
+  for (const char* flag : {"--resolution", "--max-pixels", "--labels", "--preview", "--geojson",
+                           "--dot", "--floors", "--units", "--layers", "--min-door", "--max-door"}) {
+    EXPECT_THAT(r.out, HasSubstr(flag));
+  }
+  EXPECT_THAT(r.out, HasSubstr("50000000"));  // --max-pixels default
+  const RunResult v = Run({"--version"});
+  EXPECT_EQ(v.exit_code, 0);
+  EXPECT_THAT(v.out, HasSubstr("sketchnav 0.1.0"));
+}
+
+}  // namespace
+}  // namespace sketchnav::testing
