@@ -12,6 +12,12 @@ set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
+# ccache, when installed, makes rebuilds on the same machine (CI after a session) much faster.
+find_program(SKETCHNAV_CCACHE ccache)
+if(SKETCHNAV_CCACHE AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
+  set(CMAKE_CXX_COMPILER_LAUNCHER ${SKETCHNAV_CCACHE})
+endif()
+
 option(SKETCHNAV_WERROR "Treat compiler warnings as errors" OFF)
 option(SKETCHNAV_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(SKETCHNAV_BUILD_TESTS "Build the unit and CLI tests" ON)
