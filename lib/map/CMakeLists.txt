@@ -1,0 +1,3 @@
+sketchnav_add_module(map
+  SOURCES src/grid2d.cpp src/inflation.cpp src/plan_cost.cpp
+  PUBLIC_DEPS sketchnav::core)

@@ -1,0 +1,115 @@
+#pragma once
+/// @file
+/// The dynamic traversability layer of METHOD.md sec. 2: exact Euclidean distance transform of an
+/// occupancy grid, exponential inflation C_inf, base cost C_base, the temporal trend term over a
+/// sliding window of W updates per cell, and C_dyn. Updates touch only a given window of cells
+/// (nav2's contract: bounds first, then costs inside them). All functions are deterministic.
+
+#include <cstdint>
+#include <limits>
+#include <vector>
+
+#include "sketchnav/core/status.hpp"
+#include "sketchnav/map/grid2d.hpp"
+
+namespace sketchnav::map {
+
+/// Parameters of the dynamic layer (METHOD.md sec. 2). Costs are in the grid's cost units.
+struct DynamicLayerOptions {
+  /// Inflation cost at d = r_ins (cost units); >= 0. Default 200 (below lethal 254, so the ring
+  /// just outside the inscribed radius is expensive but not forbidden).
+  double beta = 200.0;
+  /// Inflation decay rate, 1/m; >= 0. Default 5: the cost halves every ~0.14 m.
+  double alpha = 5.0;
+  /// UAV inscribed radius r_ins, metres; >= 0. Default 0.25 m.
+  double r_ins_m = 0.25;
+  /// Inflation radius r_inf, metres; >= r_ins_m. Beyond it C_inf = 0. Default 1.0 m.
+  double r_inf_m = 1.0;
+  /// Lethal cost C_lethal (also C_obs of an occupied cell); > 0. Default 254.
+  double c_lethal = kDefaultLethalCost;
+  /// Score gain k_d applied to each cost change dC; finite. Default 1.
+  double k_d = 1.0;
+  /// Trend gain k_t applied to the mean score; >= 0. Default 1. 0 disables the trend term.
+  double k_t = 1.0;
+  /// Sliding window length W, in updates of a cell; in [1, 32]. Default 5.
+  int window = 5;
+
+  /// Ok, or the first violated rule: "<field> = <value>: <rule>".
+  core::Status Validate() const;
+};
+
+/// METHOD.md sec. 2, d(x): exact Euclidean distance (metres) from every cell centre to the centre
+/// of the nearest occupied cell (occupied: value != 0); 0 on occupied cells; +infinity when the
+/// grid has no occupied cell. Felzenszwalb-Huttenlocher (2012): two 1D lower-envelope passes,
+/// O(width * height).
+Grid2D<float> DistanceTransform(const OccupancyGrid& occupancy);
+
+/// As DistanceTransform, but computed only over `window` (clipped to the grid); cells outside it
+/// are +infinity and only obstacles inside `window` count. Used for local updates: pass the update
+/// window inflated by ceil(r_inf / resolution) + 1 cells and the distances inside the update
+/// window are exact up to r_inf.
+Grid2D<float> DistanceTransform(const OccupancyGrid& occupancy, const CellWindow& window);
+
+/// METHOD.md sec. 2, C_inf(d) = beta * exp(-alpha * (d - r_ins)) for d <= r_inf, else 0.
+/// `d_m` in metres (may be +infinity). Precondition: options valid (not re-checked).
+double InflationCost(double d_m, const DynamicLayerOptions& options);
+
+/// METHOD.md sec. 2, C_base = min(C_lethal, C_obs + C_inf(d)), with C_obs = C_lethal on an
+/// occupied cell and 0 elsewhere.
+double BaseCost(bool occupied, double d_m, const DynamicLayerOptions& options);
+
+/// C_base of every cell of `window` (clipped) of `occupancy`; cells outside the window are 0.
+/// Distances come from the window inflated by the inflation radius, so values inside `window` are
+/// exact. Precondition: options valid (checked).
+CostGrid ComputeBaseCost(const OccupancyGrid& occupancy, const CellWindow& window,
+                         const DynamicLayerOptions& options);
+
+/// The layer's state over a grid: per cell the last C_base, a ring of the last W scores
+/// k_d * dC with validity bits, and the outputs C_trend and C_dyn (METHOD.md sec. 2).
+///
+/// One call to Update is one time step for every cell of its window; cells outside the window are
+/// not touched (their history and outputs stay). A cell's first update has no previous C_base, so
+/// its score is invalid; Sbar is the mean of the valid scores among the last W (0 if none).
+class DynamicLayer {
+ public:
+  /// Validates geometry and options; all cells start unobserved with C_dyn = 0.
+  static core::Result<DynamicLayer> Create(const GridGeometry& geometry,
+                                           const DynamicLayerOptions& options);
+
+  /// One time step over `window` (clipped): C_base from `occupancy` (same geometry, checked),
+  /// then the trend. Returns BadInput if the occupancy grid's geometry differs.
+  core::Status Update(const OccupancyGrid& occupancy, const CellWindow& window);
+
+  /// One time step over `window` (clipped) from given C_base values (same geometry, checked):
+  ///   dC = C_base(t) - C_base(t-1);  score = k_d * dC;  S = sum of the valid scores of the last W;
+  ///   Sbar = S / (number of valid scores);  C_trend = max(0, k_t * Sbar);
+  ///   C_dyn = min(C_lethal, C_base + C_trend).
+  core::Status UpdateFromBase(const CostGrid& base, const CellWindow& window);
+
+  const GridGeometry& geometry() const { return base_.geometry(); }
+  const DynamicLayerOptions& options() const { return options_; }
+  /// Last C_base per cell (0 where never observed).
+  const CostGrid& base() const { return base_; }
+  /// Last C_trend per cell.
+  const CostGrid& trend() const { return trend_; }
+  /// Last C_dyn per cell: the layer's output.
+  const CostGrid& dyn() const { return dyn_; }
+  /// S(x, t) of the last update of `c`: the sum of its valid scores (0 if none).
+  double Score(const Cell& c) const;
+  /// Number of valid scores in `c`'s window (0..W).
+  int ValidScores(const Cell& c) const;
+
+ private:
+  DynamicLayer(const GridGeometry& geometry, const DynamicLayerOptions& options);
+
+  DynamicLayerOptions options_;
+  CostGrid base_;
+  CostGrid trend_;
+  CostGrid dyn_;
+  std::vector<std::uint8_t> observed_;  // 1 once a cell has a C_base
+  std::vector<float> scores_;           // W per cell, ring
+  std::vector<std::uint32_t> valid_;    // bit k: ring slot k holds a valid score
+  std::vector<std::uint8_t> head_;      // next ring slot per cell
+};
+
+}  // namespace sketchnav::map

@@ -1,0 +1,237 @@
+#include "sketchnav/map/inflation.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+
+#include "sketchnav/core/rng.hpp"
+
+namespace sketchnav::map {
+namespace {
+
+// Costs are stored as float: 24-bit mantissa, so values up to 254 carry ~2e-5 absolute error.
+constexpr double kFloatCostTol = 1e-4;
+
+GridGeometry Geometry(int w, int h, double res) {
+  GridGeometry g;
+  g.resolution_m = res;
+  g.width = w;
+  g.height = h;
+  return g;
+}
+
+DynamicLayerOptions HandOptions() {
+  DynamicLayerOptions o;
+  o.beta = 100.0;
+  o.alpha = 2.0;
+  o.r_ins_m = 0.5;
+  o.r_inf_m = 1.5;
+  return o;
+}
+
+TEST(DynamicLayerOptionsTest, DefaultOptionsAreValid) {
+  EXPECT_TRUE(DynamicLayerOptions{}.Validate().ok());
+}
+
+TEST(DynamicLayerOptionsTest, ValidateNamesFieldValueAndRule) {
+  DynamicLayerOptions o;
+  o.r_ins_m = -0.1;
+  EXPECT_EQ(o.Validate().message(), "r_ins_m = -0.1: must be >= 0 and finite");
+  o = DynamicLayerOptions{};
+  o.r_inf_m = 0.2;
+  EXPECT_EQ(o.Validate().message(), "r_inf_m = 0.2: must be >= r_ins_m (0.25)");
+  o = DynamicLayerOptions{};
+  o.window = 0;
+  EXPECT_EQ(o.Validate().message(), "window = 0: must be in [1, 32]");
+  o = DynamicLayerOptions{};
+  o.beta = -1.0;
+  EXPECT_EQ(o.Validate().message(), "beta = -1: must be >= 0 and finite");
+  o = DynamicLayerOptions{};
+  o.k_t = -2.0;
+  EXPECT_EQ(o.Validate().message(), "k_t = -2: must be >= 0 and finite");
+  o = DynamicLayerOptions{};
+  o.c_lethal = std::numeric_limits<double>::infinity();
+  EXPECT_EQ(o.Validate().message(), "c_lethal = inf: must be > 0 and finite");
+}
+
+TEST(DistanceTransformTest, SingleObstacleKnownDistances) {
+  OccupancyGrid occ(Geometry(5, 5, 1.0), 0);
+  occ.at(0, 0) = 1;
+  const Grid2D<float> d = DistanceTransform(occ);
+  EXPECT_FLOAT_EQ(d.at(0, 0), 0.0f);
+  EXPECT_FLOAT_EQ(d.at(3, 4), 5.0f);
+  EXPECT_FLOAT_EQ(d.at(1, 1), static_cast<float>(std::sqrt(2.0)));
+  EXPECT_FLOAT_EQ(d.at(4, 0), 4.0f);
+}
+
+TEST(DistanceTransformTest, ScalesWithResolutionAndPicksNearest) {
+  OccupancyGrid occ(Geometry(6, 1, 0.5), 0);
+  occ.at(0, 0) = 1;
+  occ.at(5, 0) = 1;
+  const Grid2D<float> d = DistanceTransform(occ);
+  const float expected[] = {0.0f, 0.5f, 1.0f, 1.0f, 0.5f, 0.0f};
+  for (int x = 0; x < 6; ++x) EXPECT_FLOAT_EQ(d.at(x, 0), expected[x]) << "x = " << x;
+}
+
+TEST(DistanceTransformTest, EmptyGridIsInfinite) {
+  OccupancyGrid occ(Geometry(3, 2, 1.0), 0);
+  const Grid2D<float> d = DistanceTransform(occ);
+  for (std::size_t i = 0; i < d.size(); ++i) EXPECT_TRUE(std::isinf(d[i]));
+}
+
+TEST(DistanceTransformTest, MatchesBruteForceOnRandomGrids) {
+  core::Rng rng(42, 1);
+  for (int trial = 0; trial < 10; ++trial) {
+    const int w = static_cast<int>(rng.UniformInt(1, 23));
+    const int h = static_cast<int>(rng.UniformInt(1, 17));
+    OccupancyGrid occ(Geometry(w, h, 0.1), 0);
+    for (std::size_t i = 0; i < occ.size(); ++i) occ[i] = rng.Bernoulli(0.1) ? 1 : 0;
+    const Grid2D<float> d = DistanceTransform(occ);
+    for (int y = 0; y < h; ++y) {
+      for (int x = 0; x < w; ++x) {
+        double best = std::numeric_limits<double>::infinity();
+        for (int oy = 0; oy < h; ++oy) {
+          for (int ox = 0; ox < w; ++ox) {
+            if (occ.at(ox, oy) == 0) continue;
+            best = std::min(best, std::hypot(ox - x, oy - y) * 0.1);
+          }
+        }
+        if (std::isinf(best)) {
+          EXPECT_TRUE(std::isinf(d.at(x, y)));
+        } else {
+          EXPECT_NEAR(d.at(x, y), best, 1e-6) << "trial " << trial << " cell " << x << "," << y;
+        }
+      }
+    }
+  }
+}
+
+TEST(DistanceTransformTest, WindowIgnoresObstaclesOutside) {
+  OccupancyGrid occ(Geometry(8, 1, 1.0), 0);
+  occ.at(0, 0) = 1;
+  occ.at(7, 0) = 1;
+  const Grid2D<float> d = DistanceTransform(occ, {2, 0, 8, 1});
+  EXPECT_TRUE(std::isinf(d.at(0, 0)));  // outside the window
+  EXPECT_FLOAT_EQ(d.at(2, 0), 5.0f);    // the obstacle at x = 0 is not seen
+  EXPECT_FLOAT_EQ(d.at(6, 0), 1.0f);
+}
+
+TEST(InflationTest, ExponentialInsideRadiusZeroBeyond) {
+  const DynamicLayerOptions o = HandOptions();
+  EXPECT_DOUBLE_EQ(InflationCost(0.5, o), 100.0);  // d = r_ins: beta
+  EXPECT_NEAR(InflationCost(1.0, o), 36.787944117144235, 1e-12);   // 100 e^-1
+  EXPECT_NEAR(InflationCost(1.5, o), 13.533528323661270, 1e-12);   // 100 e^-2, d = r_inf kept
+  EXPECT_DOUBLE_EQ(InflationCost(1.5000001, o), 0.0);
+  EXPECT_NEAR(InflationCost(0.25, o), 164.87212707001282, 1e-11);  // 100 e^0.5 inside r_ins
+  EXPECT_DOUBLE_EQ(InflationCost(std::numeric_limits<double>::infinity(), o), 0.0);
+}
+
+TEST(InflationTest, BaseCostSaturatesAtLethal) {
+  DynamicLayerOptions o = HandOptions();
+  EXPECT_DOUBLE_EQ(BaseCost(true, 0.0, o), 254.0);  // C_obs + C_inf > C_lethal
+  EXPECT_NEAR(BaseCost(false, 1.0, o), 36.787944117144235, 1e-12);
+  o.beta = 200.0;
+  EXPECT_DOUBLE_EQ(BaseCost(false, 0.1, o), 254.0);  // 200 e^0.8 = 445 saturated
+}
+
+TEST(InflationTest, ComputeBaseCostKnownRow) {
+  OccupancyGrid occ(Geometry(5, 1, 0.5), 0);
+  occ.at(0, 0) = 1;
+  const CostGrid base = ComputeBaseCost(occ, occ.geometry().Full(), HandOptions());
+  const double expected[] = {254.0, 100.0, 36.787944117144235, 13.533528323661270, 0.0};
+  for (int x = 0; x < 5; ++x) EXPECT_NEAR(base.at(x, 0), expected[x], kFloatCostTol) << x;
+}
+
+TEST(InflationTest, ComputeBaseCostWindowSeesObstaclesWithinInflationRadius) {
+  OccupancyGrid occ(Geometry(10, 1, 0.5), 0);
+  occ.at(0, 0) = 1;
+  // Window [2, 4): the obstacle is outside it but within r_inf of x = 2 (1.0 m).
+  const CostGrid base = ComputeBaseCost(occ, {2, 0, 4, 1}, HandOptions());
+  EXPECT_NEAR(base.at(2, 0), 36.787944117144235, kFloatCostTol);
+  EXPECT_NEAR(base.at(3, 0), 13.533528323661270, kFloatCostTol);
+  EXPECT_FLOAT_EQ(base.at(1, 0), 0.0f);  // outside the window: untouched
+}
+
+// One cell, W = 3, k_d = 2, k_t = 0.5; C_base over time 10, 20, 50, 50, 20, 20.
+TEST(DynamicLayerTest, TrendTermHandSequence) {
+  DynamicLayerOptions o;
+  o.window = 3;
+  o.k_d = 2.0;
+  o.k_t = 0.5;
+  auto layer = DynamicLayer::Create(Geometry(1, 1, 1.0), o);
+  ASSERT_TRUE(layer.ok());
+  CostGrid base(layer->geometry(), 0.0f);
+  struct Step {
+    float base;
+    double s, trend, dyn;
+    int valid;
+  };
+  const Step steps[] = {
+      {10.0f, 0.0, 0.0, 10.0, 0},                  // first observation: no valid score
+      {20.0f, 20.0, 10.0, 30.0, 1},                // score 2*10; Sbar 20; trend 10
+      {50.0f, 80.0, 20.0, 70.0, 2},                // scores 20, 60; Sbar 40
+      {50.0f, 80.0, 40.0 / 3.0, 50.0 + 40.0 / 3.0, 3},  // 20, 60, 0; Sbar 80/3
+      {20.0f, 0.0, 0.0, 20.0, 3},                  // 60, 0, -60 (the 20 left the window)
+      {20.0f, -60.0, 0.0, 20.0, 3},                // 0, -60, 0: Sbar -20, clamped at 0
+  };
+  int t = 0;
+  for (const Step& s : steps) {
+    base[0] = s.base;
+    ASSERT_TRUE(layer->UpdateFromBase(base, layer->geometry().Full()).ok());
+    EXPECT_NEAR(layer->Score({0, 0}), s.s, kFloatCostTol) << "t = " << t;
+    EXPECT_EQ(layer->ValidScores({0, 0}), s.valid) << "t = " << t;
+    EXPECT_NEAR(layer->trend().at(0, 0), s.trend, kFloatCostTol) << "t = " << t;
+    EXPECT_NEAR(layer->dyn().at(0, 0), s.dyn, kFloatCostTol) << "t = " << t;
+    ++t;
+  }
+}
+
+TEST(DynamicLayerTest, DynSaturatesAtLethal) {
+  auto layer = DynamicLayer::Create(Geometry(1, 1, 1.0), DynamicLayerOptions{});
+  ASSERT_TRUE(layer.ok());
+  CostGrid base(layer->geometry(), 100.0f);
+  ASSERT_TRUE(layer->UpdateFromBase(base, base.geometry().Full()).ok());
+  base[0] = 250.0f;  // score 150, trend 150: 400 -> 254
+  ASSERT_TRUE(layer->UpdateFromBase(base, base.geometry().Full()).ok());
+  EXPECT_FLOAT_EQ(layer->trend()[0], 150.0f);
+  EXPECT_FLOAT_EQ(layer->dyn()[0], 254.0f);
+}
+
+TEST(DynamicLayerTest, UpdateTouchesOnlyTheWindow) {
+  auto layer = DynamicLayer::Create(Geometry(4, 1, 0.5), HandOptions());
+  ASSERT_TRUE(layer.ok());
+  OccupancyGrid occ(layer->geometry(), 0);
+  occ.at(0, 0) = 1;
+  ASSERT_TRUE(layer->Update(occ, {0, 0, 2, 1}).ok());
+  EXPECT_FLOAT_EQ(layer->dyn().at(0, 0), 254.0f);
+  EXPECT_NEAR(layer->dyn().at(1, 0), 100.0, kFloatCostTol);
+  EXPECT_FLOAT_EQ(layer->dyn().at(2, 0), 0.0f);  // in reach of the inflation, outside the window
+  // The obstacle moves to x = 1; only cells [1, 3) update. Cell 2 is observed for the first
+  // time, cell 1 rises from 100 to 254 (score 154, trend 154 -> C_dyn saturated).
+  occ.at(0, 0) = 0;
+  occ.at(1, 0) = 1;
+  ASSERT_TRUE(layer->Update(occ, {1, 0, 3, 1}).ok());
+  EXPECT_FLOAT_EQ(layer->dyn().at(0, 0), 254.0f);  // stale, untouched
+  EXPECT_EQ(layer->ValidScores({0, 0}), 0);
+  EXPECT_EQ(layer->ValidScores({1, 0}), 1);
+  EXPECT_NEAR(layer->Score({1, 0}), 154.0, kFloatCostTol);
+  EXPECT_FLOAT_EQ(layer->dyn().at(1, 0), 254.0f);
+  EXPECT_EQ(layer->ValidScores({2, 0}), 0);
+  EXPECT_NEAR(layer->dyn().at(2, 0), 100.0, kFloatCostTol);
+}
+
+TEST(DynamicLayerTest, RefusesBadOptionsAndMismatchedGrids) {
+  DynamicLayerOptions o;
+  o.alpha = -1.0;
+  auto bad = DynamicLayer::Create(Geometry(2, 2, 1.0), o);
+  EXPECT_EQ(bad.status().message(), "alpha = -1: must be >= 0 and finite");
+  auto layer = DynamicLayer::Create(Geometry(2, 2, 1.0), DynamicLayerOptions{});
+  ASSERT_TRUE(layer.ok());
+  OccupancyGrid other(Geometry(3, 2, 1.0), 0);
+  EXPECT_EQ(layer->Update(other, other.geometry().Full()).message(),
+            "occupancy grid: geometry differs from the dynamic layer's");
+}
+
+}  // namespace
+}  // namespace sketchnav::map
