@@ -30,6 +30,7 @@ include(dependencies)
 add_subdirectory(lib/core)
 add_subdirectory(lib/graph)
 add_subdirectory(lib/map)
+add_subdirectory(lib/plan)
 add_subdirectory(lib/sketch)
 add_subdirectory(tools/sketchnav)
 

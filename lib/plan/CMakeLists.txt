@@ -1,0 +1,3 @@
+sketchnav_add_module(plan
+  SOURCES src/astar.cpp src/guide.cpp
+  PUBLIC_DEPS sketchnav::core sketchnav::map)

@@ -1,0 +1,76 @@
+#pragma once
+/// @file
+/// Weighted A* on the 8-connected grid of planning costs (METHOD.md sec. 4): f = c_acc + eps * h.
+///
+/// Cost model: entering cell v along a step of length l (resolution, or sqrt(2) * resolution on a
+/// diagonal) adds l * Cbar(v) to c_acc, so path costs are in cost units x metres and a free cell of
+/// cost c_n costs c_n per metre. Lethal cells (cost >= c_lethal) are never expanded or entered,
+/// and a diagonal step is allowed only when both cells it squeezes between are non-lethal (no
+/// corner cutting). The heuristic is the octile distance to the goal (metres) times the smallest
+/// non-lethal cell cost of the grid, so it is consistent and, with eps = 1, the returned cost is
+/// optimal. Ties in f are broken by smaller h, then smaller cell index: the result is a pure
+/// function of the inputs.
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "sketchnav/core/geometry.hpp"
+#include "sketchnav/core/status.hpp"
+#include "sketchnav/map/grid2d.hpp"
+
+namespace sketchnav::plan {
+
+/// Options of PlanAStar.
+struct AStarOptions {
+  /// Heuristic weight eps; >= 1. 1 gives optimal paths; larger values expand fewer cells and
+  /// return paths at most eps times the optimal cost. Default 1.
+  double eps = 1.0;
+  /// Cells with cost >= c_lethal are obstacles; > 0. Default 254 (map::kDefaultLethalCost).
+  double c_lethal = map::kDefaultLethalCost;
+  /// Stop after this many expansions (0: no limit). Default 0.
+  std::int64_t max_expansions = 0;
+
+  /// Ok, or "<field> = <value>: <rule>" (e.g. "eps = 0.5: must be >= 1").
+  core::Status Validate() const;
+};
+
+/// How a search ended.
+enum class AStarTermination {
+  kFound,            ///< A path was found.
+  kNoPath,           ///< The goal is not reachable from the start.
+  kStartBlocked,     ///< The start cell is lethal or outside the grid.
+  kGoalBlocked,      ///< The goal cell is lethal or outside the grid.
+  kExpansionLimit,   ///< max_expansions was reached first.
+};
+
+/// "found", "no_path", "start_blocked", "goal_blocked", "expansion_limit".
+const char* ToString(AStarTermination termination);
+
+/// What PlanAStar returns. The path is empty unless termination == kFound.
+struct AStarResult {
+  AStarTermination termination = AStarTermination::kNoPath;
+  /// One sentence saying why (names the cells).
+  std::string message;
+  /// Cells from start to goal inclusive, 8-connected.
+  std::vector<map::Cell> path_cells;
+  /// The cell centres of path_cells, world frame, metres.
+  std::vector<core::Vec2> path_m;
+  /// c_acc of the goal: sum of step length (m) x cost of the entered cell.
+  double cost = 0.0;
+  /// Cells taken off the open list and closed.
+  std::int64_t expansions = 0;
+
+  bool found() const { return termination == AStarTermination::kFound; }
+};
+
+/// Searches from `start` to `goal` on `costs`. Returns BadInput only for invalid options; blocked
+/// or unreachable endpoints are terminations with a message. Memory O(cells). Deterministic.
+core::Result<AStarResult> PlanAStar(const map::CostGrid& costs, const map::Cell& start,
+                                    const map::Cell& goal, const AStarOptions& options = {});
+
+/// Cost of a cell path under PlanAStar's cost model (the start cell is free). Precondition: the
+/// cells are in bounds and consecutive cells are 8-neighbours (checked).
+double CellPathCost(const map::CostGrid& costs, const std::vector<map::Cell>& path);
+
+}  // namespace sketchnav::plan

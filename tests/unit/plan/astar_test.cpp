@@ -1,0 +1,231 @@
+#include "sketchnav/plan/astar.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <functional>
+#include <limits>
+#include <queue>
+#include <utility>
+
+#include "sketchnav/core/rng.hpp"
+
+namespace sketchnav::plan {
+namespace {
+
+using map::Cell;
+using map::CostGrid;
+
+CostGrid Uniform(int w, int h, float cost, double res = 1.0) {
+  map::GridGeometry g;
+  g.resolution_m = res;
+  g.width = w;
+  g.height = h;
+  return CostGrid(g, cost);
+}
+
+// Reference: Dijkstra with PlanAStar's rules (entered-cell cost x step length, no corner cutting).
+double Dijkstra(const CostGrid& c, const Cell& s, const Cell& t, double lethal) {
+  const int w = c.width(), h = c.height();
+  std::vector<double> dist(c.size(), std::numeric_limits<double>::infinity());
+  using Item = std::pair<double, int>;
+  std::priority_queue<Item, std::vector<Item>, std::greater<Item>> q;
+  const int si = s.y * w + s.x;
+  dist[si] = 0.0;
+  q.push({0.0, si});
+  while (!q.empty()) {
+    auto [d, u] = q.top();
+    q.pop();
+    if (d > dist[u]) continue;
+    const int ux = u % w, uy = u / w;
+    for (int dy = -1; dy <= 1; ++dy) {
+      for (int dx = -1; dx <= 1; ++dx) {
+        if (dx == 0 && dy == 0) continue;
+        const int vx = ux + dx, vy = uy + dy;
+        if (vx < 0 || vy < 0 || vx >= w || vy >= h) continue;
+        if (c.at(vx, vy) >= lethal) continue;
+        double len = c.resolution_m();
+        if (dx != 0 && dy != 0) {
+          if (c.at(vx, uy) >= lethal || c.at(ux, vy) >= lethal) continue;
+          len *= std::sqrt(2.0);
+        }
+        const double nd = d + len * c.at(vx, vy);
+        const int v = vy * w + vx;
+        if (nd < dist[v]) {
+          dist[v] = nd;
+          q.push({nd, v});
+        }
+      }
+    }
+  }
+  return dist[t.y * w + t.x];
+}
+
+void ExpectValidPath(const CostGrid& c, const AStarResult& r, const Cell& s, const Cell& t) {
+  ASSERT_FALSE(r.path_cells.empty());
+  EXPECT_EQ(r.path_cells.front(), s);
+  EXPECT_EQ(r.path_cells.back(), t);
+  ASSERT_EQ(r.path_m.size(), r.path_cells.size());
+  for (std::size_t i = 0; i < r.path_cells.size(); ++i) {
+    EXPECT_LT(c.at(r.path_cells[i]), 254.0f);
+    EXPECT_EQ(c.geometry().WorldToCell(r.path_m[i]), r.path_cells[i]);
+  }
+  EXPECT_NEAR(CellPathCost(c, r.path_cells), r.cost, 1e-9 * (1.0 + r.cost));
+}
+
+TEST(AStarTest, DefaultOptionsAreValid) { EXPECT_TRUE(AStarOptions{}.Validate().ok()); }
+
+TEST(AStarTest, ValidateNamesFieldValueAndRule) {
+  AStarOptions o;
+  o.eps = 0.5;
+  EXPECT_EQ(o.Validate().message(), "eps = 0.5: must be >= 1");
+  o = AStarOptions{};
+  o.c_lethal = -3.0;
+  EXPECT_EQ(o.Validate().message(), "c_lethal = -3: must be > 0 and finite");
+  o = AStarOptions{};
+  o.max_expansions = -1;
+  EXPECT_EQ(o.Validate().message(), "max_expansions = -1: must be >= 0");
+  AStarOptions bad;
+  bad.eps = 0.5;
+  auto r = PlanAStar(Uniform(3, 3, 1.0f), {0, 0}, {2, 2}, bad);
+  EXPECT_EQ(r.status().message(), "eps = 0.5: must be >= 1");
+}
+
+TEST(AStarTest, HandComputedCosts) {
+  CostGrid c = Uniform(3, 3, 1.0f, 0.5);
+  auto r = PlanAStar(c, {0, 0}, {2, 2});
+  ASSERT_TRUE(r.ok());
+  ASSERT_TRUE(r->found()) << r->message;
+  EXPECT_NEAR(r->cost, 2.0 * std::sqrt(2.0) * 0.5, 1e-12);  // two diagonal steps of 0.5 m
+  EXPECT_EQ(r->path_cells.size(), 3u);
+  // A lethal centre forbids both diagonals around it (no corner cutting): 4 straight steps.
+  c.at(1, 1) = 254.0f;
+  r = PlanAStar(c, {0, 0}, {2, 2});
+  ASSERT_TRUE(r->found());
+  EXPECT_NEAR(r->cost, 4 * 0.5, 1e-12);
+  EXPECT_EQ(r->path_cells.size(), 5u);
+  ExpectValidPath(c, *r, {0, 0}, {2, 2});
+  // Entered-cell costs: start (0,0) is free, then 3 + 5 along a 3 x 1 row.
+  CostGrid row = Uniform(3, 1, 1.0f);
+  row.at(1, 0) = 3.0f;
+  row.at(2, 0) = 5.0f;
+  r = PlanAStar(row, {0, 0}, {2, 0});
+  EXPECT_DOUBLE_EQ(r->cost, 8.0);
+  // Start == goal: found, one cell, zero cost, one expansion.
+  r = PlanAStar(row, {1, 0}, {1, 0});
+  ASSERT_TRUE(r->found());
+  EXPECT_EQ(r->path_cells.size(), 1u);
+  EXPECT_EQ(r->cost, 0.0);
+  EXPECT_EQ(r->expansions, 1);
+}
+
+TEST(AStarTest, BlockedEndpointsAreOutcomesWithReasons) {
+  CostGrid c = Uniform(4, 4, 1.0f);
+  c.at(0, 0) = 254.0f;
+  c.at(3, 3) = 300.0f;
+  auto r = PlanAStar(c, {0, 0}, {2, 2});
+  ASSERT_TRUE(r.ok());
+  EXPECT_EQ(r->termination, AStarTermination::kStartBlocked);
+  EXPECT_EQ(r->message, "start cell (0, 0) is lethal (cost 254)");
+  r = PlanAStar(c, {1, 1}, {3, 3});
+  EXPECT_EQ(r->termination, AStarTermination::kGoalBlocked);
+  EXPECT_EQ(r->message, "goal cell (3, 3) is lethal (cost 300)");
+  r = PlanAStar(c, {-1, 2}, {2, 2});
+  EXPECT_EQ(r->termination, AStarTermination::kStartBlocked);
+  EXPECT_EQ(r->message, "start cell (-1, 2) is outside the 4 x 4 grid");
+  r = PlanAStar(c, {1, 1}, {1, 4});
+  EXPECT_EQ(r->termination, AStarTermination::kGoalBlocked);
+  EXPECT_EQ(r->message, "goal cell (1, 4) is outside the 4 x 4 grid");
+  EXPECT_TRUE(r->path_cells.empty());
+  EXPECT_STREQ(ToString(AStarTermination::kGoalBlocked), "goal_blocked");
+}
+
+TEST(AStarTest, NoPathThroughAWall) {
+  CostGrid c = Uniform(5, 5, 1.0f);
+  for (int y = 0; y < 5; ++y) c.at(2, y) = 254.0f;
+  auto r = PlanAStar(c, {0, 2}, {4, 2});
+  ASSERT_TRUE(r.ok());
+  EXPECT_EQ(r->termination, AStarTermination::kNoPath);
+  EXPECT_EQ(r->message, "goal cell (4, 2) is not reachable from start cell (0, 2) (10 cells expanded)");
+  EXPECT_EQ(r->expansions, 10);  // the whole left side
+  EXPECT_TRUE(r->path_cells.empty());
+  // A diagonal gap between two lethal cells is no passage either.
+  CostGrid d = Uniform(2, 2, 1.0f);
+  d.at(1, 0) = 254.0f;
+  d.at(0, 1) = 254.0f;
+  EXPECT_EQ(PlanAStar(d, {0, 0}, {1, 1})->termination, AStarTermination::kNoPath);
+}
+
+TEST(AStarTest, ExpansionLimit) {
+  AStarOptions o;
+  o.max_expansions = 3;
+  auto r = PlanAStar(Uniform(10, 1, 1.0f), {0, 0}, {9, 0}, o);
+  EXPECT_EQ(r->termination, AStarTermination::kExpansionLimit);
+  EXPECT_EQ(r->expansions, 3);
+}
+
+// With eps = 1 the cost equals Dijkstra's; with eps = 2 it is within twice the optimum.
+TEST(AStarTest, OptimalOnRandomGridsAgainstDijkstra) {
+  core::Rng rng(2024, 7);
+  int found = 0;
+  for (int trial = 0; trial < 50; ++trial) {
+    const int w = static_cast<int>(rng.UniformInt(2, 40));
+    const int h = static_cast<int>(rng.UniformInt(2, 40));
+    CostGrid c = Uniform(w, h, 1.0f, rng.Uniform(0.05, 1.0));
+    const double p_lethal = rng.Uniform(0.0, 0.35);
+    for (std::size_t i = 0; i < c.size(); ++i) {
+      c[i] = rng.Bernoulli(p_lethal) ? 254.0f : static_cast<float>(rng.Uniform(1.0, 20.0));
+    }
+    const Cell s{static_cast<int>(rng.UniformInt(0, w - 1)), static_cast<int>(rng.UniformInt(0, h - 1))};
+    const Cell t{static_cast<int>(rng.UniformInt(0, w - 1)), static_cast<int>(rng.UniformInt(0, h - 1))};
+    c.at(s) = 1.0f;
+    c.at(t) = 1.0f;
+    const double ref = Dijkstra(c, s, t, 254.0);
+    auto r = PlanAStar(c, s, t);
+    ASSERT_TRUE(r.ok());
+    if (std::isinf(ref)) {
+      EXPECT_EQ(r->termination, AStarTermination::kNoPath) << "trial " << trial;
+      continue;
+    }
+    ++found;
+    ASSERT_TRUE(r->found()) << "trial " << trial << ": " << r->message;
+    // Both sum the same doubles along (possibly different) optimal paths: rounding only.
+    EXPECT_NEAR(r->cost, ref, 1e-9 * ref) << "trial " << trial;
+    ExpectValidPath(c, *r, s, t);
+    AStarOptions o;
+    o.eps = 2.0;
+    auto rw = PlanAStar(c, s, t, o);
+    ASSERT_TRUE(rw->found());
+    EXPECT_LE(rw->cost, 2.0 * ref + 1e-9) << "trial " << trial;
+    EXPECT_GE(rw->cost, ref - 1e-9 * ref) << "trial " << trial;
+    ExpectValidPath(c, *rw, s, t);
+  }
+  EXPECT_GE(found, 30);  // the test exercises found paths, not only no-path cases
+}
+
+TEST(AStarTest, DeterministicAcrossRuns) {
+  core::Rng rng(5, 0);
+  CostGrid c = Uniform(60, 40, 1.0f);
+  for (std::size_t i = 0; i < c.size(); ++i) c[i] = rng.Bernoulli(0.2) ? 254.0f : 1.0f;
+  c.at(0, 0) = 1.0f;
+  c.at(59, 39) = 1.0f;
+  auto a = PlanAStar(c, {0, 0}, {59, 39});
+  auto b = PlanAStar(c, {0, 0}, {59, 39});
+  ASSERT_EQ(a->termination, b->termination);
+  EXPECT_EQ(a->path_cells, b->path_cells);
+  EXPECT_EQ(a->cost, b->cost);
+  EXPECT_EQ(a->expansions, b->expansions);
+}
+
+TEST(AStarTest, HeuristicReducesExpansionsOnOpenGrid) {
+  CostGrid c = Uniform(50, 50, 1.0f);
+  auto r = PlanAStar(c, {0, 25}, {49, 25});
+  ASSERT_TRUE(r->found());
+  EXPECT_NEAR(r->cost, 49.0, 1e-9);
+  // Ties in f go to the smaller h, so the search runs straight to the goal.
+  EXPECT_EQ(r->expansions, 50);
+}
+
+}  // namespace
+}  // namespace sketchnav::plan
