@@ -1,0 +1,60 @@
+#pragma once
+/// @file
+/// The rules a region graph must satisfy (formats/region_graph.md, "Rules"), checked all at once so
+/// that a user sees every problem of a file in one run.
+
+#include <string>
+#include <vector>
+
+#include "sketchnav/core/status.hpp"
+#include "sketchnav/graph/region_graph.hpp"
+
+namespace sketchnav::graph {
+
+/// Tolerances of ValidateGraph.
+struct ValidationOptions {
+  /// Regions of one floor may overlap by at most this much (m, > 0, finite): a boundary point of
+  /// one region may lie inside another region at most this far from that region's boundary.
+  /// Raise it for plans whose walls are drawn as thick lines shared by both rooms. Default 0.10.
+  double overlap_tolerance_m = 0.10;
+  /// Every sample of a horizontal portal's segment must lie within this distance (m, > 0, finite)
+  /// of the boundaries of both regions it joins. Default 0.15 (about half a wall thickness).
+  double portal_tolerance_m = 0.15;
+
+  /// Error naming the field, value and rule, or ok.
+  core::Status Validate() const;
+};
+
+/// What ValidateGraph found. Messages name the item by index and id and give the offending value,
+/// e.g. `regions[2] (r3): polygon is not simple (edges 3 and 7 cross)`.
+struct ValidationReport {
+  /// Rule violations: the graph must not be used.
+  std::vector<std::string> errors;
+  /// Things worth knowing that do not make the graph unusable (isolated regions).
+  std::vector<std::string> warnings;
+  /// Ids of regions not connected (through portals) to the largest connected component, in
+  /// region order. Ties for the largest component go to the one holding the lowest region index.
+  std::vector<std::string> isolated_regions;
+
+  bool ok() const { return errors.empty(); }
+};
+
+/// Checks, in this order (messages appear in the same order):
+/// - floors: ids non-empty and unique; elevation finite; ceiling_m > 0; 0 < flight_height_m <
+///   ceiling_m;
+/// - regions: ids non-empty and unique; the floor exists; coordinates finite; outer ring and holes
+///   simple; outer ring counter-clockwise, holes clockwise and inside the outer ring; area_m2
+///   within 1 % (and 1e-4 m^2) of the polygon's area; task_point inside the polygon;
+/// - overlaps: regions of one floor do not overlap by more than overlap_tolerance_m (boundary
+///   samples every tolerance / 2, and each task point, tested against the other region);
+/// - portals: ids non-empty and unique; a and b exist and differ; width_m finite and > 0;
+///   horizontal portals (door, opening) join two regions of one floor, list exactly that floor,
+///   and lie on the boundaries of both regions (samples of the segment every tolerance / 2 within
+///   portal_tolerance_m); vertical portals (stair, elevator, shaft) join regions of two different
+///   floors and list both floors;
+/// - reachability: regions outside the largest connected component are listed in
+///   `isolated_regions`, each with a warning.
+/// Precondition: `options.Validate()` is ok (checked). Deterministic.
+ValidationReport ValidateGraph(const RegionGraph& graph, const ValidationOptions& options = {});
+
+}  // namespace sketchnav::graph

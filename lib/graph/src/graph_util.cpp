@@ -1,0 +1,87 @@
+#include "graph_util.hpp"
+
+#include <cmath>
+#include <cstdio>
+
+namespace sketchnav::graph::internal {
+
+std::string Num(double v) {
+  if (v == 0.0) v = 0.0;  // no "-0"
+  char buf[64];
+  std::snprintf(buf, sizeof(buf), "%.6g", v);
+  return buf;
+}
+
+std::string Pt(const Vec2& p) { return "(" + Num(p.x()) + ", " + Num(p.y()) + ")"; }
+
+std::string Fixed(double v, int decimals) {
+  char buf[64];
+  std::snprintf(buf, sizeof(buf), "%.*f", decimals, v);
+  std::string s = buf;
+  if (s.size() > 1 && s[0] == '-' && s.find_first_not_of("-0.") == std::string::npos) {
+    s.erase(0, 1);  // "-0.00" -> "0.00"
+  }
+  return s;
+}
+
+std::string ItemLabel(const char* array, size_t i, const std::string& id) {
+  std::string s = std::string(array) + "[" + std::to_string(i) + "]";
+  if (!id.empty()) s += " (" + id + ")";
+  return s;
+}
+
+std::vector<Vec2> SampleSegment(const Vec2& a, const Vec2& b, double step_m) {
+  std::vector<Vec2> out;
+  const double len = (b - a).norm();
+  const int n = std::isfinite(len) ? std::max(1, static_cast<int>(std::ceil(len / step_m))) : 1;
+  out.reserve(static_cast<size_t>(n) + 1);
+  for (int k = 0; k <= n; ++k) out.push_back(a + (b - a) * (static_cast<double>(k) / n));
+  return out;
+}
+
+std::vector<Vec2> SampleRing(const core::Ring& ring, double step_m) {
+  std::vector<Vec2> out;
+  const size_t n = ring.size();
+  for (size_t i = 0; i < n; ++i) {
+    std::vector<Vec2> s = SampleSegment(ring[i], ring[(i + 1) % n], step_m);
+    out.insert(out.end(), s.begin(), s.end() - 1);  // the end is the next edge's start
+  }
+  return out;
+}
+
+bool InsideOrOn(const core::Polygon& polygon, const Vec2& p, double eps_m) {
+  return core::PolygonContains(polygon, p) || core::PolygonBoundaryDistance(polygon, p) <= eps_m;
+}
+
+core::Box2 PolygonBox(const core::Polygon& polygon) { return core::BoundingBox(polygon.outer); }
+
+std::string JoinIds(const std::vector<std::string>& ids) {
+  std::string s;
+  const size_t kShown = 8;
+  for (size_t i = 0; i < ids.size(); ++i) {
+    if (ids.size() > kShown + 1 && i == kShown - 1) {
+      s += ", ..., " + ids.back() + " (" + std::to_string(ids.size()) + " in all)";
+      break;
+    }
+    if (i > 0) s += ", ";
+    s += ids[i];
+  }
+  return s;
+}
+
+std::string RegionRange(const RegionGraph& graph) {
+  if (graph.regions.empty()) return "the graph has no regions";
+  bool numbered = true;
+  for (size_t i = 0; i < graph.regions.size(); ++i) {
+    if (graph.regions[i].id != "r" + std::to_string(i + 1)) numbered = false;
+  }
+  if (numbered) {
+    if (graph.regions.size() == 1) return "the only region is r1";
+    return "regions are r1..r" + std::to_string(graph.regions.size());
+  }
+  std::vector<std::string> ids;
+  for (const Region& r : graph.regions) ids.push_back(r.id);
+  return "regions are " + JoinIds(ids);
+}
+
+}  // namespace sketchnav::graph::internal
