@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
+#include <cstring>
 #include <limits>
 
 #include "format.hpp"
@@ -14,19 +15,80 @@ using internal::FieldMessage;
 
 constexpr double kSqrt2 = 1.4142135623730951;
 
-struct OpenEntry {
-  double f;
-  double h;
-  std::int32_t index;
-};
+// An open-list entry with its priority packed into two integers compared lexicographically:
+// the bits of f (a non-negative double, so its bit pattern orders like its value), then the bits
+// of h rounded to float (also non-negative) above the cell index. Same order as (f, h, index),
+// except that h values equal after rounding to float fall through to the index.
+using internal::OpenEntry;
 
-// std heap functions keep the "largest" on top: "a after b" means a has lower priority.
-struct LowerPriority {
-  bool operator()(const OpenEntry& a, const OpenEntry& b) const {
-    if (a.f != b.f) return a.f > b.f;
-    if (a.h != b.h) return a.h > b.h;
-    return a.index > b.index;
+std::uint64_t DoubleBits(double v) {
+  std::uint64_t b;
+  std::memcpy(&b, &v, sizeof b);
+  return b;
+}
+
+std::uint64_t TieKey(double h, std::int32_t index) {
+  const float hf = static_cast<float>(h);
+  std::uint32_t b;
+  std::memcpy(&b, &hf, sizeof b);
+  return (static_cast<std::uint64_t>(b) << 32) | static_cast<std::uint32_t>(index);
+}
+
+// True when a should be popped before b.
+// Bitwise rather than short-circuit operators: the comparison compiles without branches, which
+// matters because heap comparisons are unpredictable.
+inline bool Before(const OpenEntry& a, const OpenEntry& b) {
+  return (a.f_bits < b.f_bits) | ((a.f_bits == b.f_bits) & (a.tie < b.tie));
+}
+
+// A 4-ary min-heap on Before: the four children of a node share one 64-byte cache line, and the
+// tree is half as deep as a binary heap's (std::push_heap/pop_heap were the search's bottleneck).
+class OpenList {
+ public:
+  explicit OpenList(std::vector<OpenEntry>& storage) : heap_(storage) { heap_.clear(); }
+  bool empty() const { return heap_.empty(); }
+  void push(const OpenEntry& e) {
+    std::size_t i = heap_.size();
+    heap_.push_back(e);
+    while (i > 0) {
+      const std::size_t p = (i - 1) / 4;
+      if (!Before(e, heap_[p])) break;
+      heap_[i] = heap_[p];
+      i = p;
+    }
+    heap_[i] = e;
   }
+  OpenEntry pop() {
+    const OpenEntry top = heap_.front();
+    const OpenEntry last = heap_.back();
+    heap_.pop_back();
+    const std::size_t n = heap_.size();
+    if (n == 0) return top;
+    std::size_t i = 0;
+    while (true) {
+      const std::size_t first = 4 * i + 1;
+      if (first >= n) break;
+      std::size_t c = first;
+      if (first + 4 <= n) {
+        // Full node: a branch-free tournament over the four children.
+        const std::size_t a = Before(heap_[first + 1], heap_[first]) ? first + 1 : first;
+        const std::size_t b = Before(heap_[first + 3], heap_[first + 2]) ? first + 3 : first + 2;
+        c = Before(heap_[b], heap_[a]) ? b : a;
+      } else {
+        for (std::size_t k = first + 1; k < n; ++k) {
+          if (Before(heap_[k], heap_[c])) c = k;
+        }
+      }
+      if (!Before(heap_[c], last)) break;
+      heap_[i] = heap_[c];
+      i = c;
+    }
+    heap_[i] = last;
+    return top;
+  }
+
+ private:
+  std::vector<OpenEntry>& heap_;
 };
 
 std::string CellText(const map::Cell& c) {
@@ -62,6 +124,12 @@ const char* ToString(AStarTermination termination) {
 
 core::Result<AStarResult> PlanAStar(const map::CostGrid& costs, const map::Cell& start,
                                     const map::Cell& goal, const AStarOptions& options) {
+  AStarPlanner planner;
+  return planner.Plan(costs, start, goal, options);
+}
+
+core::Result<AStarResult> AStarPlanner::Plan(const map::CostGrid& costs, const map::Cell& start,
+                                             const map::Cell& goal, const AStarOptions& options) {
   SKETCHNAV_RETURN_IF_ERROR(options.Validate());
   const map::GridGeometry& geo = costs.geometry();
   const float lethal = static_cast<float>(options.c_lethal);
@@ -93,12 +161,26 @@ core::Result<AStarResult> PlanAStar(const map::CostGrid& costs, const map::Cell&
 
   const int w = geo.width;
   const int h = geo.height;
-  const std::size_t n = geo.Size();
   const double res = geo.resolution_m;
+  // The search runs on a copy padded by one blocked cell on every side, so neighbour steps are
+  // constant index offsets without bounds checks. Padded index p = (y + 1) * pw + (x + 1).
+  const std::int32_t pw = w + 2;
+  const std::size_t np = static_cast<std::size_t>(pw) * static_cast<std::size_t>(h + 2);
+  constexpr std::uint8_t kClosed = 1;
+  constexpr std::uint8_t kBlocked = 2;
+  std::vector<std::uint8_t>& state = state_;  // 1 byte per cell: the hot array stays in cache
+  state.assign(np, kBlocked);
   // The smallest step cost per metre keeps the octile heuristic admissible and consistent.
   float min_cost = std::numeric_limits<float>::infinity();
-  for (std::size_t i = 0; i < n; ++i) {
-    if (costs[i] < lethal) min_cost = std::min(min_cost, costs[i]);
+  for (int y = 0; y < h; ++y) {
+    const float* row = &costs[static_cast<std::size_t>(y) * static_cast<std::size_t>(w)];
+    std::uint8_t* srow = &state[static_cast<std::size_t>(y + 1) * static_cast<std::size_t>(pw) + 1];
+    for (int x = 0; x < w; ++x) {
+      if (row[x] < lethal) {
+        srow[x] = 0;
+        min_cost = std::min(min_cost, row[x]);
+      }
+    }
   }
   const double h_scale = res * std::max(0.0, static_cast<double>(min_cost));
   const double eps = options.eps;
@@ -110,33 +192,36 @@ core::Result<AStarResult> PlanAStar(const map::CostGrid& costs, const map::Cell&
     return h_scale * ((hi - lo) + kSqrt2 * lo);
   };
 
-  std::vector<double> g(n, std::numeric_limits<double>::infinity());
-  std::vector<std::int32_t> parent(n, -1);
-  std::vector<std::uint8_t> closed(n, 0);
-  std::vector<OpenEntry> open;
-  open.reserve(1024);
-  const LowerPriority lower;
+  // g is initialised; parent is written before it is read (whenever g is lowered).
+  std::vector<double>& g = g_;
+  g.assign(np, std::numeric_limits<double>::infinity());
+  std::vector<std::int32_t>& parent = parent_;
+  if (parent.size() < np) parent.resize(np);
+  OpenList open(open_);
+  const float* cost = costs.data().data();
 
-  const std::int32_t start_i = static_cast<std::int32_t>(geo.Index(start));
-  const std::int32_t goal_i = static_cast<std::int32_t>(geo.Index(goal));
-  g[start_i] = 0.0;
+  const std::int32_t start_p = (start.y + 1) * pw + start.x + 1;
+  const std::int32_t goal_p = (goal.y + 1) * pw + goal.x + 1;
+  g[start_p] = 0.0;
+  parent[start_p] = -1;
   {
     const double h0 = heuristic(start.x, start.y);
-    open.push_back({eps * h0, h0, start_i});
+    open.push({DoubleBits(eps * h0), TieKey(h0, start_p)});
   }
+  // Orthogonal steps first, then diagonals; (dx, dy) and the padded offset of each.
   static constexpr int kDx[8] = {1, -1, 0, 0, 1, 1, -1, -1};
   static constexpr int kDy[8] = {0, 0, 1, -1, 1, -1, 1, -1};
-  const float* cost = costs.data().data();
+  std::int32_t offset[8];
+  for (int k = 0; k < 8; ++k) offset[k] = kDy[k] * pw + kDx[k];
+  SKETCHNAV_CHECK(np < static_cast<std::size_t>(std::numeric_limits<std::int32_t>::max()));
+  const double diagonal_m = kSqrt2 * res;
   bool found = false;
   while (!open.empty()) {
-    std::pop_heap(open.begin(), open.end(), lower);
-    const OpenEntry top = open.back();
-    open.pop_back();
-    const std::int32_t u = top.index;
-    if (closed[u]) continue;  // a stale entry: the cell was closed with a smaller f
-    closed[u] = 1;
+    const std::int32_t u = static_cast<std::int32_t>(open.pop().tie & 0xffffffffu);
+    if (state[u] == kClosed) continue;  // a stale entry: the cell was closed with a smaller f
+    state[u] = kClosed;
     ++result.expansions;
-    if (u == goal_i) {
+    if (u == goal_p) {
       found = true;
       break;
     }
@@ -145,28 +230,27 @@ core::Result<AStarResult> PlanAStar(const map::CostGrid& costs, const map::Cell&
       result.message = "stopped after " + std::to_string(result.expansions) + " expansions";
       return result;
     }
-    const int ux = u % w;
-    const int uy = u / w;
+    const int ux = u % pw - 1;
+    const int uy = u / pw - 1;
+    const std::int32_t u_orig = uy * w + ux;  // index into `costs`
     const double gu = g[u];
     for (int k = 0; k < 8; ++k) {
-      const int vx = ux + kDx[k];
-      const int vy = uy + kDy[k];
-      if (vx < 0 || vy < 0 || vx >= w || vy >= h) continue;
-      const std::int32_t v = vy * w + vx;
-      if (closed[v] || cost[v] >= lethal) continue;
+      const std::int32_t v = u + offset[k];
+      if (state[v] != 0) continue;  // closed, lethal or padding
       double step = res;
       if (k >= 4) {
-        // No corner cutting: both orthogonal neighbours of a diagonal step must be free.
-        if (cost[uy * w + vx] >= lethal || cost[vy * w + ux] >= lethal) continue;
-        step = kSqrt2 * res;
+        // No corner cutting: both orthogonal neighbours of a diagonal step must be non-lethal.
+        if (state[u + kDx[k]] == kBlocked || state[u + kDy[k] * pw] == kBlocked) continue;
+        step = diagonal_m;
       }
-      const double gv = gu + step * cost[v];  // METHOD.md sec. 4, c_acc: summed Cbar
+      // METHOD.md sec. 4, c_acc: summed Cbar
+      const double gv = gu + step * cost[u_orig + kDy[k] * w + kDx[k]];
       if (gv < g[v]) {
         g[v] = gv;
         parent[v] = u;
-        const double hv = heuristic(vx, vy);
-        open.push_back({gv + eps * hv, hv, v});  // METHOD.md sec. 4, f = c_acc + eps h
-        std::push_heap(open.begin(), open.end(), lower);
+        const double hv = heuristic(ux + kDx[k], uy + kDy[k]);
+        // METHOD.md sec. 4, f = c_acc + eps h
+        open.push({DoubleBits(gv + eps * hv), TieKey(hv, v)});
       }
     }
   }
@@ -177,13 +261,13 @@ core::Result<AStarResult> PlanAStar(const map::CostGrid& costs, const map::Cell&
                      " cells expanded)";
     return result;
   }
-  for (std::int32_t i = goal_i; i >= 0; i = parent[i]) {
-    result.path_cells.push_back(geo.CellOf(static_cast<std::size_t>(i)));
+  for (std::int32_t i = goal_p; i >= 0; i = parent[i]) {
+    result.path_cells.push_back({i % pw - 1, i / pw - 1});
   }
   std::reverse(result.path_cells.begin(), result.path_cells.end());
   result.path_m.reserve(result.path_cells.size());
   for (const map::Cell& c : result.path_cells) result.path_m.push_back(geo.CellCenter(c));
-  result.cost = g[goal_i];
+  result.cost = g[goal_p];
   result.termination = AStarTermination::kFound;
   result.message = "path of " + std::to_string(result.path_cells.size()) + " cells, cost " +
                    internal::Num(result.cost);

@@ -218,6 +218,27 @@ TEST(AStarTest, DeterministicAcrossRuns) {
   EXPECT_EQ(a->expansions, b->expansions);
 }
 
+TEST(AStarTest, ReusedPlannerMatchesFreshSearches) {
+  core::Rng rng(9, 3);
+  AStarPlanner planner;
+  for (int trial = 0; trial < 5; ++trial) {
+    const int w = static_cast<int>(rng.UniformInt(5, 30));
+    const int h = static_cast<int>(rng.UniformInt(5, 30));
+    CostGrid c = Uniform(w, h, 1.0f);
+    for (std::size_t i = 0; i < c.size(); ++i) {
+      c[i] = rng.Bernoulli(0.2) ? 254.0f : static_cast<float>(rng.Uniform(1.0, 5.0));
+    }
+    c.at(0, 0) = 1.0f;
+    c.at(w - 1, h - 1) = 1.0f;
+    auto fresh = PlanAStar(c, {0, 0}, {w - 1, h - 1});
+    auto reused = planner.Plan(c, {0, 0}, {w - 1, h - 1});
+    ASSERT_EQ(fresh->termination, reused->termination) << "trial " << trial;
+    EXPECT_EQ(fresh->path_cells, reused->path_cells) << "trial " << trial;
+    EXPECT_EQ(fresh->cost, reused->cost) << "trial " << trial;
+    EXPECT_EQ(fresh->expansions, reused->expansions) << "trial " << trial;
+  }
+}
+
 TEST(AStarTest, HeuristicReducesExpansionsOnOpenGrid) {
   CostGrid c = Uniform(50, 50, 1.0f);
   auto r = PlanAStar(c, {0, 25}, {49, 25});

@@ -64,6 +64,30 @@ struct AStarResult {
   bool found() const { return termination == AStarTermination::kFound; }
 };
 
+namespace internal {
+/// An open-list entry of AStarPlanner (priority packed into two integers; see astar.cpp).
+struct OpenEntry {
+  std::uint64_t f_bits;
+  std::uint64_t tie;
+};
+}  // namespace internal
+
+/// The search of PlanAStar with buffers kept between calls: repeated searches (a replanning loop)
+/// skip the O(cells) allocations and the page faults of fresh memory. Results are identical to
+/// PlanAStar's. Not thread-safe: use one planner per thread.
+class AStarPlanner {
+ public:
+  /// As PlanAStar.
+  core::Result<AStarResult> Plan(const map::CostGrid& costs, const map::Cell& start,
+                                 const map::Cell& goal, const AStarOptions& options = {});
+
+ private:
+  std::vector<std::uint8_t> state_;
+  std::vector<double> g_;
+  std::vector<std::int32_t> parent_;
+  std::vector<internal::OpenEntry> open_;
+};
+
 /// Searches from `start` to `goal` on `costs`. Returns BadInput only for invalid options; blocked
 /// or unreachable endpoints are terminations with a message. Memory O(cells). Deterministic.
 core::Result<AStarResult> PlanAStar(const map::CostGrid& costs, const map::Cell& start,

@@ -1,0 +1,61 @@
+// Google Benchmark programs for lib/plan (issue 4, "Speed"). Not run by `make test`.
+//   BM_AStar1000/<kind>: A* corner to corner on a 1000 x 1000 grid (5 cm cells, 50 m x 50 m);
+//   the counter expansions_per_s is the figure of merit (target >= 10 M/s).
+
+#include <benchmark/benchmark.h>
+
+#include <cstdint>
+
+#include "sketchnav/core/rng.hpp"
+#include "sketchnav/map/grid2d.hpp"
+#include "sketchnav/plan/astar.hpp"
+
+namespace {
+
+using sketchnav::map::CostGrid;
+
+// kind 0: random costs in [1, 10] with 15 % lethal cells (the heuristic is weak: most of the grid
+// is expanded); kind 1: uniform cost with 15 % lethal cells; kind 2: open uniform grid (the
+// search runs straight to the goal: the time is the O(cells) set-up).
+CostGrid MakeGrid(int kind) {
+  sketchnav::map::GridGeometry g;
+  g.resolution_m = 0.05;
+  g.width = 1000;
+  g.height = 1000;
+  CostGrid c(g, 1.0f);
+  sketchnav::core::Rng rng(1000, static_cast<std::uint64_t>(kind));
+  for (std::size_t i = 0; i < c.size(); ++i) {
+    if (kind < 2 && rng.Bernoulli(0.15)) {
+      c[i] = 254.0f;
+    } else if (kind == 0) {
+      c[i] = static_cast<float>(rng.Uniform(1.0, 10.0));
+    }
+  }
+  c.at(0, 0) = 1.0f;
+  c.at(999, 999) = 1.0f;
+  return c;
+}
+
+void BM_AStar1000(benchmark::State& state) {
+  const CostGrid grid = MakeGrid(static_cast<int>(state.range(0)));
+  std::int64_t expansions = 0;
+  sketchnav::plan::AStarPlanner planner;  // buffers reused, as in a replanning loop
+  for (auto _ : state) {
+    auto r = planner.Plan(grid, {0, 0}, {999, 999});
+    if (!r.ok() || !r->found()) {
+      state.SkipWithError("no path");
+      return;
+    }
+    expansions += r->expansions;
+    benchmark::DoNotOptimize(r->cost);
+  }
+  state.counters["expansions"] =
+      benchmark::Counter(static_cast<double>(expansions), benchmark::Counter::kAvgIterations);
+  state.counters["expansions_per_s"] =
+      benchmark::Counter(static_cast<double>(expansions), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_AStar1000)->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
+
+}  // namespace
+
+BENCHMARK_MAIN();
