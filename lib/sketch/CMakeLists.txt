@@ -8,5 +8,9 @@ sketchnav_add_module(sketch
     # dxf pipeline
     # rendering
     # synthetic plans and scoring
+    src/dxf_writer.cpp
+    src/score.cpp
+    src/synth.cpp
+    src/synth_render.cpp
   PUBLIC_DEPS sketchnav::graph
   PRIVATE_DEPS opencv_core opencv_imgproc opencv_imgcodecs sketchnav_dxflib CGAL::CGAL)
