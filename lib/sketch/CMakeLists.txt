@@ -7,6 +7,7 @@ sketchnav_add_module(sketch
     # raster pipeline
     # dxf pipeline
     # rendering
+    src/render.cpp
     # synthetic plans and scoring
     src/dxf_writer.cpp
     src/score.cpp

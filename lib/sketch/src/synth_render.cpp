@@ -10,6 +10,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "sketchnav/core/check.hpp"
+#include "sketchnav/core/file_io.hpp"
 #include "sketchnav/core/rng.hpp"
 #include "sketchnav/sketch/synth.hpp"
 #include "synth_internal.hpp"
@@ -526,6 +527,21 @@ std::string MapServerYaml(const std::string& image_file, double resolution_m,
                 "occupied_thresh: 0.65\nfree_thresh: 0.196\n",
                 image_file.c_str(), resolution_m, origin_m.x(), origin_m.y());
   return buf;
+}
+
+core::Result<std::string> WriteCasePlan(const SynthCase& test_case, const SynthRender& render,
+                                        const std::string& dir) {
+  const std::string stem = dir + "/" + test_case.name;
+  if (!test_case.slam) {
+    SKETCHNAV_ASSIGN_OR_RETURN(std::string png, EncodeGreyImage(render.image, "png"));
+    SKETCHNAV_RETURN_IF_ERROR(core::WriteFileAtomic(stem + ".png", png));
+    return stem + ".png";
+  }
+  SKETCHNAV_ASSIGN_OR_RETURN(std::string pgm, EncodeGreyImage(render.image, "pgm"));
+  SKETCHNAV_RETURN_IF_ERROR(core::WriteFileAtomic(stem + ".pgm", pgm));
+  SKETCHNAV_RETURN_IF_ERROR(core::WriteFileAtomic(
+      stem + ".yaml", MapServerYaml(test_case.name + ".pgm", render.resolution_m, render.origin_m)));
+  return stem + ".yaml";
 }
 
 }  // namespace sketchnav::sketch

@@ -62,32 +62,56 @@ struct RasterOptions {
   core::Status Validate() const;
 };
 
-/// Options of the DXF pipeline.
+/// Options of the DXF pipeline (`DxfToGraph`). Lengths are metres in the graph frame (after the
+/// unit conversion), areas m^2. Defaults suit architectural plans of buildings.
 struct DxfOptions {
-  /// Metres per drawing unit; 0 = take it from $INSUNITS (and metres if that is absent).
+  /// Metres per drawing unit (>= 0); 0 = take it from the header's `$INSUNITS` (1 in, 2 ft, 4 mm,
+  /// 5 cm, 6 m, ...; metres if absent or 0 = unitless). Set it when the header is wrong.
   double unit_scale_m = 0.0;
   /// Layer roles: glob patterns (case-insensitive, `*` and `?`) per role. A layer matching no
-  /// pattern is ignored. Defaults cover common CAD names.
+  /// pattern is ignored. Defaults cover common CAD names. Entities on layer "0" inside a block take
+  /// the layer of the INSERT that places them (the DXF rule), so door blocks drawn on layer 0 and
+  /// inserted on A-DOOR are doors. Window layers close their openings like walls.
   std::vector<std::string> wall_layers = {"A-WALL*", "WALL*", "*WALLS*", "MAUER*", "0-WALL*"};
   std::vector<std::string> door_layers = {"A-DOOR*", "DOOR*", "*DOORS*"};
   std::vector<std::string> window_layers = {"A-GLAZ*", "WINDOW*", "*WINDOWS*"};
   std::vector<std::string> stair_layers = {"STAIR*", "A-FLOR-STRS*", "*STAIRS*"};
   std::vector<std::string> elevator_layers = {"ELEV*", "A-FLOR-EVTR*", "*LIFT*"};
   std::vector<std::string> text_layers = {"*"};  ///< TEXT/MTEXT on these layers name rooms.
-  /// Gaps between wall ends up to this width (m) are closed as walls when no door marks them.
+  /// Wall endpoints closer than this (m, > 0, < max_wall_gap_m) are merged, so walls that nearly
+  /// touch meet. Default 0.01.
+  double snap_tolerance_m = 0.01;
+  /// A free wall end this close (m, >= 0) to another wall is joined to it, and facing collinear
+  /// wall ends closer than `min_door_width_m` are closed as wall (too narrow for a door).
+  /// Default 0.05.
   double max_wall_gap_m = 0.05;
-  /// Door widths recognised (m).
+  /// Door widths recognised (m, 0 < min < max): gaps between facing collinear wall ends (or wall
+  /// solid end caps) of these widths become door chords, door swing arcs of these radii become
+  /// doors. Portals wider than `max_door_width_m` are of kind "opening".
   double min_door_width_m = 0.5;
   double max_door_width_m = 2.5;
-  /// Faces smaller than this (m^2) are not regions (wall solids, shafts).
+  /// Gaps between facing collinear wall ends wider than max_door_width_m and up to this (m, >=
+  /// max_door_width_m) are closed by an "opening" chord (a passage between two spaces). Set it
+  /// equal to max_door_width_m to leave wide gaps open (the spaces then merge). Default 4.0.
+  double max_opening_width_m = 4.0;
+  /// Walls drawn as closed outlines (two lines per wall) are at most this thick (m, > 0): faces
+  /// whose largest inscribed circle is narrower than this lie inside a wall and are not regions;
+  /// end caps up to this long are door jambs. Default 0.6.
+  double max_wall_thickness_m = 0.6;
+  /// Faces smaller than this (m^2, >= 0) are not regions (wall solids, shafts).
   double min_region_area_m2 = 1.0;
-  /// Refuse drawings with more entities than this (after block expansion).
+  /// Refuse drawings with more entities than this (> 0; after block expansion, each flattened arc
+  /// counted once and each wall segment once more).
   int64_t max_entities = 2'000'000;
+  /// Refuse coordinates (and radii, scale factors) whose magnitude exceeds this, in drawing units
+  /// (> 0). Default 1e7.
+  double max_abs_coordinate = 1e7;
   /// Same classification thresholds as RasterOptions.
   double min_corridor_elongation = 3.0;
   double max_corridor_width_m = 3.5;
   double min_hall_area_m2 = 80.0;
 
+  /// Error naming the field, value and rule, or ok.
   core::Status Validate() const;
 };
 

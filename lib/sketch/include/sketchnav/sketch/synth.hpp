@@ -250,6 +250,12 @@ struct SynthCaseOutput {
 };
 SynthCaseOutput RenderCase(const SynthCase& test_case);
 
+/// Writes a case's plan into the existing folder `dir`: an architectural drawing as
+/// `<name>.png` (a plain image: pass `resolution_m` to RasterToGraph), a SLAM map as `<name>.pgm`
+/// + `<name>.yaml` (map_server). Returns the path to give RasterToGraph (the PNG or the YAML).
+core::Result<std::string> WriteCasePlan(const SynthCase& test_case, const SynthRender& render,
+                                        const std::string& dir);
+
 /// Encodes an image as PNG ("png") or binary PGM ("pgm"). Errors: unknown format, encoder failure.
 core::Result<std::string> EncodeGreyImage(const GreyImage& image, const std::string& format);
 /// (Label images: `EncodeLabelsPng` in labels.hpp.)

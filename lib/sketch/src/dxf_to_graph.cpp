@@ -1,0 +1,950 @@
+// DXF sketch -> RegionGraph: layer roles, wall snapping, gap closing and door chords, the planar
+// arrangement (dxf_arrangement.cpp), faces -> regions, chords -> portals, texts -> names.
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <functional>
+#include <map>
+#include <memory>
+#include <set>
+#include <tuple>
+#include <unordered_map>
+#include <utility>
+
+#include "dxf_arrangement.hpp"
+#include "dxf_read.hpp"
+#include "sketchnav/core/file_io.hpp"
+#include "sketchnav/graph/naming.hpp"
+#include "sketchnav/sketch/classify.hpp"
+#include "sketchnav/sketch/dxf_layers.hpp"
+#include "sketchnav/sketch/sketch.hpp"
+
+namespace sketchnav::sketch {
+namespace {
+
+using core::Vec2;
+
+std::string Num(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof(buf), "%g", v);
+  return buf;
+}
+
+core::Status FieldError(const char* field, double value, const char* rule) {
+  return core::BadInput(std::string(field) + " = " + Num(value) + ": " + rule);
+}
+
+}  // namespace
+
+core::Status DxfOptions::Validate() const {
+  auto finite = [](double v) { return std::isfinite(v); };
+  if (!(unit_scale_m >= 0.0) || !finite(unit_scale_m)) {
+    return FieldError("unit_scale_m", unit_scale_m, "must be >= 0 (0 = from $INSUNITS) and finite");
+  }
+  const std::pair<const char*, const std::vector<std::string>*> roles[] = {
+      {"wall_layers", &wall_layers},         {"door_layers", &door_layers},
+      {"window_layers", &window_layers},     {"stair_layers", &stair_layers},
+      {"elevator_layers", &elevator_layers}, {"text_layers", &text_layers}};
+  for (const auto& [name, list] : roles) {
+    for (size_t i = 0; i < list->size(); ++i) {
+      if ((*list)[i].empty()) {
+        return core::BadInput(std::string(name) + "[" + std::to_string(i) +
+                              "] = \"\": must be a non-empty layer name or pattern");
+      }
+    }
+  }
+  if (wall_layers.empty()) return core::BadInput("wall_layers is empty: must list at least one pattern");
+  if (!(max_wall_gap_m >= 0.0) || !finite(max_wall_gap_m)) {
+    return FieldError("max_wall_gap_m", max_wall_gap_m, "must be >= 0 and finite");
+  }
+  if (!(snap_tolerance_m > 0.0) || !finite(snap_tolerance_m)) {
+    return FieldError("snap_tolerance_m", snap_tolerance_m, "must be > 0 and finite");
+  }
+  if (!(min_door_width_m > 0.0) || !finite(min_door_width_m)) {
+    return FieldError("min_door_width_m", min_door_width_m, "must be > 0 and finite");
+  }
+  if (!(max_door_width_m > min_door_width_m) || !finite(max_door_width_m)) {
+    return FieldError("max_door_width_m", max_door_width_m,
+                      "must be > min_door_width_m and finite");
+  }
+  if (!(max_wall_gap_m < min_door_width_m)) {
+    return FieldError("max_wall_gap_m", max_wall_gap_m, "must be < min_door_width_m");
+  }
+  if (!(snap_tolerance_m < min_door_width_m)) {
+    return FieldError("snap_tolerance_m", snap_tolerance_m, "must be < min_door_width_m");
+  }
+  if (!(max_opening_width_m >= max_door_width_m) || !finite(max_opening_width_m)) {
+    return FieldError("max_opening_width_m", max_opening_width_m,
+                      "must be >= max_door_width_m and finite");
+  }
+  if (!(max_wall_thickness_m > 0.0) || !finite(max_wall_thickness_m)) {
+    return FieldError("max_wall_thickness_m", max_wall_thickness_m, "must be > 0 and finite");
+  }
+  if (!(min_region_area_m2 >= 0.0) || !finite(min_region_area_m2)) {
+    return FieldError("min_region_area_m2", min_region_area_m2, "must be >= 0 and finite");
+  }
+  if (max_entities <= 0) {
+    return core::BadInput("max_entities = " + std::to_string(max_entities) + ": must be > 0");
+  }
+  if (!(max_abs_coordinate > 0.0) || !finite(max_abs_coordinate)) {
+    return FieldError("max_abs_coordinate", max_abs_coordinate, "must be > 0 and finite");
+  }
+  if (!(min_corridor_elongation > 0.0) || !finite(min_corridor_elongation)) {
+    return FieldError("min_corridor_elongation", min_corridor_elongation, "must be > 0 and finite");
+  }
+  if (!(max_corridor_width_m > 0.0) || !finite(max_corridor_width_m)) {
+    return FieldError("max_corridor_width_m", max_corridor_width_m, "must be > 0 and finite");
+  }
+  if (!(min_hall_area_m2 > 0.0) || !finite(min_hall_area_m2)) {
+    return FieldError("min_hall_area_m2", min_hall_area_m2, "must be > 0 and finite");
+  }
+  return core::Status::Ok();
+}
+
+bool IsDxfPath(const std::string& path) { return core::LowerExtension(path) == "dxf"; }
+
+namespace {
+
+constexpr double kParallelCos = 0.9962;  // cos 5 deg
+constexpr double kPerpSin = 0.1736;      // sin 10 deg
+
+enum class Role { kNone, kWall, kDoor, kStair, kElevator };
+
+struct Seg {
+  Vec2 a;
+  Vec2 b;
+};
+
+double Cross(const Vec2& u, const Vec2& v) { return u.x() * v.y() - u.y() * v.x(); }
+
+Vec2 ClosestOnSegment(const Vec2& p, const Vec2& a, const Vec2& b) {
+  const Vec2 d = b - a;
+  const double len2 = d.squaredNorm();
+  if (len2 <= 0.0) return a;
+  const double t = std::clamp((p - a).dot(d) / len2, 0.0, 1.0);
+  return a + t * d;
+}
+
+// A uniform grid over segments for radius queries. Each segment is registered in the cells that
+// samples along it (at half the cell size) fall in; queries look one ring of cells further.
+class SegmentIndex {
+ public:
+  SegmentIndex(const std::vector<Seg>& segs, double cell) : segs_(segs), cell_(cell) {
+    for (size_t i = 0; i < segs.size(); ++i) {
+      const Vec2& a = segs[i].a;
+      const Vec2& b = segs[i].b;
+      const int n = 1 + static_cast<int>(std::ceil((b - a).norm() / (0.5 * cell_)));
+      int64_t last = std::numeric_limits<int64_t>::min();
+      for (int k = 0; k <= n; ++k) {
+        const int64_t key = Key(a + (b - a) * (static_cast<double>(k) / n));
+        if (key == last) continue;
+        last = key;
+        auto& bucket = cells_[key];
+        if (bucket.empty() || bucket.back() != static_cast<int>(i)) {
+          bucket.push_back(static_cast<int>(i));
+        }
+      }
+    }
+  }
+  // Indices of segments that may lie within `r` of the box [lo, hi], sorted and unique.
+  std::vector<int> Query(const Vec2& lo, const Vec2& hi, double r) const {
+    std::vector<int> out;
+    const int64_t x0 = Cell(lo.x() - r) - 1, x1 = Cell(hi.x() + r) + 1;
+    const int64_t y0 = Cell(lo.y() - r) - 1, y1 = Cell(hi.y() + r) + 1;
+    if ((x1 - x0 + 1) * (y1 - y0 + 1) > 4'000'000) {  // huge query: scan everything
+      for (size_t i = 0; i < segs_.size(); ++i) out.push_back(static_cast<int>(i));
+      return out;
+    }
+    for (int64_t y = y0; y <= y1; ++y) {
+      for (int64_t x = x0; x <= x1; ++x) {
+        auto it = cells_.find(Pack(x, y));
+        if (it != cells_.end()) out.insert(out.end(), it->second.begin(), it->second.end());
+      }
+    }
+    std::sort(out.begin(), out.end());
+    out.erase(std::unique(out.begin(), out.end()), out.end());
+    return out;
+  }
+  std::vector<int> Near(const Vec2& p, double r) const { return Query(p, p, r); }
+
+ private:
+  int64_t Cell(double v) const { return static_cast<int64_t>(std::floor(v / cell_)); }
+  static int64_t Pack(int64_t x, int64_t y) { return (x << 32) ^ (y & 0xffffffffLL); }
+  int64_t Key(const Vec2& p) const { return Pack(Cell(p.x()), Cell(p.y())); }
+
+  const std::vector<Seg>& segs_;
+  double cell_;
+  std::unordered_map<int64_t, std::vector<int>> cells_;  // lookups only; never iterated
+};
+
+// A door chord or an opening chord before the arrangement.
+struct Chord {
+  Vec2 a;
+  Vec2 b;
+};
+
+class Builder {
+ public:
+  Builder(const DxfOptions& options, const dxf::Drawing& drawing)
+      : options_(options), drawing_(drawing) {}
+
+  Role RoleOf(const dxf::Shape& s) const {
+    if (LayerMatchesAny(options_.wall_layers, s.layer) ||
+        LayerMatchesAny(options_.window_layers, s.layer)) {
+      return Role::kWall;
+    }
+    if (s.door_insert >= 0 || LayerMatchesAny(options_.door_layers, s.layer)) return Role::kDoor;
+    if (LayerMatchesAny(options_.stair_layers, s.layer)) return Role::kStair;
+    if (LayerMatchesAny(options_.elevator_layers, s.layer)) return Role::kElevator;
+    return Role::kNone;
+  }
+
+  // Wall segments of the drawing, endpoints snapped together.
+  void CollectWalls() {
+    for (const dxf::Shape& s : drawing_.shapes) {
+      if (RoleOf(s) != Role::kWall) continue;
+      wall_shapes_.push_back(&s);
+      const size_t n = s.points.size();
+      if (n < 2) continue;
+      const size_t edges = s.closed ? n : n - 1;
+      for (size_t i = 0; i < edges; ++i) raw_.push_back({s.points[i], s.points[(i + 1) % n]});
+    }
+  }
+  size_t WallSegmentCount() const { return raw_.size(); }
+
+  void Snap() {
+    // Greedy clustering of endpoints in input order: a point joins the first cluster whose
+    // representative lies within the snap tolerance.
+    const double tol = options_.snap_tolerance_m;
+    std::unordered_map<int64_t, std::vector<int>> grid;  // lookups only
+    auto cell = [&](double v) { return static_cast<int64_t>(std::floor(v / tol)); };
+    auto pack = [](int64_t x, int64_t y) { return (x << 32) ^ (y & 0xffffffffLL); };
+    auto cluster_of = [&](const Vec2& p) {
+      const int64_t cx = cell(p.x()), cy = cell(p.y());
+      int best = -1;
+      for (int64_t dy = -1; dy <= 1; ++dy) {
+        for (int64_t dx = -1; dx <= 1; ++dx) {
+          auto it = grid.find(pack(cx + dx, cy + dy));
+          if (it == grid.end()) continue;
+          for (int c : it->second) {
+            if ((points_[static_cast<size_t>(c)] - p).norm() <= tol && (best < 0 || c < best)) {
+              best = c;
+            }
+          }
+        }
+      }
+      if (best >= 0) return best;
+      points_.push_back(p);
+      const int id = static_cast<int>(points_.size()) - 1;
+      grid[pack(cx, cy)].push_back(id);
+      return id;
+    };
+    for (const Seg& s : raw_) {
+      const int a = cluster_of(s.a);
+      const int b = cluster_of(s.b);
+      if (a == b) continue;
+      ends_.push_back({a, b});
+    }
+    degree_.assign(points_.size(), 0);
+    for (const auto& [a, b] : ends_) {
+      ++degree_[static_cast<size_t>(a)];
+      ++degree_[static_cast<size_t>(b)];
+    }
+    incident_.assign(points_.size(), {});
+    for (size_t i = 0; i < ends_.size(); ++i) {
+      incident_[static_cast<size_t>(ends_[i].first)].push_back(static_cast<int>(i));
+      incident_[static_cast<size_t>(ends_[i].second)].push_back(static_cast<int>(i));
+    }
+    for (const auto& [a, b] : ends_) segs_.push_back({P(a), P(b)});
+    splits_.assign(segs_.size(), {});
+    Box2Extent();
+    index_ = std::make_unique<SegmentIndex>(segs_, cell_);
+  }
+
+  // Door chords and gap closures, in this order: facing wall ends (centre-line walls), facing end
+  // caps (wall solids), short gaps to any wall, door swing arcs.
+  void FindGaps() {
+    FacingEnds();
+    FacingCaps();
+    ShortGaps();
+    SwingArcs();
+  }
+
+  std::vector<dxf::ArrSegment> ArrangementInput() const {
+    std::vector<dxf::ArrSegment> out;
+    for (size_t i = 0; i < segs_.size(); ++i) {
+      // A wall with points inserted on it (chord ends) is cut there, so the chord end is exactly
+      // a vertex of the wall.
+      std::vector<std::pair<double, Vec2>> cuts;
+      const Vec2 d = segs_[i].b - segs_[i].a;
+      for (const Vec2& p : splits_[i]) cuts.emplace_back((p - segs_[i].a).dot(d), p);
+      std::sort(cuts.begin(), cuts.end(),
+                [](const auto& x, const auto& y) { return x.first < y.first; });
+      Vec2 prev = segs_[i].a;
+      for (const auto& cut : cuts) {
+        out.push_back({prev, cut.second, -1});
+        prev = cut.second;
+      }
+      out.push_back({prev, segs_[i].b, -1});
+    }
+    for (const Seg& c : closures_) out.push_back({c.a, c.b, -1});
+    for (size_t i = 0; i < chords_.size(); ++i) {
+      out.push_back({chords_[i].a, chords_[i].b, static_cast<int>(i)});
+    }
+    return out;
+  }
+
+  const std::vector<Chord>& chords() const { return chords_; }
+  const std::vector<Seg>& closures() const { return closures_; }
+  const std::vector<const dxf::Shape*>& wall_shapes() const { return wall_shapes_; }
+
+ private:
+  Vec2 P(int i) const { return points_[static_cast<size_t>(i)]; }
+
+  void Box2Extent() {
+    core::Box2 box;
+    for (const Vec2& p : points_) box.Extend(p);
+    const double extent =
+        box.Empty() ? 1.0 : std::max(box.max.x() - box.min.x(), box.max.y() - box.min.y());
+    cell_ = std::max(0.5, extent / 2048.0);
+  }
+
+  // Ends of degree 1 that do not touch another wall.
+  void FindFreeEnds() {
+    for (size_t v = 0; v < points_.size(); ++v) {
+      if (degree_[v] != 1) continue;
+      const int own = incident_[v][0];
+      bool touches = false;
+      for (int s : index_->Near(points_[v], options_.snap_tolerance_m)) {
+        if (s == own) continue;
+        if (core::PointSegmentDistance(points_[v], segs_[static_cast<size_t>(s)].a,
+                                       segs_[static_cast<size_t>(s)].b) <=
+            options_.snap_tolerance_m) {
+          touches = true;
+          break;
+        }
+      }
+      if (touches) continue;
+      const auto& e = ends_[static_cast<size_t>(own)];
+      const int other = e.first == static_cast<int>(v) ? e.second : e.first;
+      free_.push_back(static_cast<int>(v));
+      free_dir_.push_back((points_[v] - P(other)).normalized());
+    }
+    used_.assign(free_.size(), false);
+  }
+
+  // True if segment [a, b] (shrunk by 1 cm at both ends) meets no wall.
+  bool Clear(const Vec2& a, const Vec2& b) const {
+    const double len = (b - a).norm();
+    if (len <= 0.02) return true;
+    const Vec2 u = (b - a) / len;
+    const Vec2 a2 = a + 0.01 * u;
+    const Vec2 b2 = b - 0.01 * u;
+    const Vec2 lo = a2.cwiseMin(b2);
+    const Vec2 hi = a2.cwiseMax(b2);
+    for (int s : index_->Query(lo, hi, 0.0)) {
+      const Seg& w = segs_[static_cast<size_t>(s)];
+      if (core::SegmentsIntersect(a2, b2, w.a, w.b)) return false;
+    }
+    for (const Seg& c : closures_) {
+      if (core::SegmentsIntersect(a2, b2, c.a, c.b)) return false;
+    }
+    return true;
+  }
+
+  // A gap of `width` becomes a wall closure, a door chord or an opening chord.
+  void AddGap(const Vec2& a, const Vec2& b) {
+    const double width = (b - a).norm();
+    if (width < options_.min_door_width_m) {
+      closures_.push_back({a, b});
+    } else {
+      chords_.push_back({a, b});
+    }
+  }
+
+  void FacingEnds() {
+    FindFreeEnds();
+    const double reach = options_.max_opening_width_m;
+    std::vector<Seg> pts;
+    for (int v : free_) pts.push_back({P(v), P(v)});
+    SegmentIndex free_index(pts, std::max(cell_, reach));
+    std::vector<int> best(free_.size(), -1);
+    for (size_t i = 0; i < free_.size(); ++i) {
+      double best_d = std::numeric_limits<double>::infinity();
+      const Vec2 a = P(free_[i]);
+      for (int j : free_index.Near(a, reach)) {
+        if (static_cast<size_t>(j) == i) continue;
+        const Vec2 v = P(free_[static_cast<size_t>(j)]) - a;
+        const double d = v.norm();
+        if (d <= 0.0 || d > reach || d >= best_d) continue;
+        if (free_dir_[i].dot(v / d) < kParallelCos) continue;
+        if (free_dir_[static_cast<size_t>(j)].dot(-v / d) < kParallelCos) continue;
+        best_d = d;
+        best[i] = j;
+      }
+    }
+    for (size_t i = 0; i < free_.size(); ++i) {
+      const int j = best[i];
+      if (j < 0 || static_cast<size_t>(j) < i || best[static_cast<size_t>(j)] != static_cast<int>(i)) {
+        continue;
+      }
+      const Vec2 a = P(free_[i]);
+      const Vec2 b = P(free_[static_cast<size_t>(j)]);
+      if (!Clear(a, b)) continue;
+      used_[i] = used_[static_cast<size_t>(j)] = true;
+      AddGap(a, b);
+    }
+  }
+
+  // Wall-solid end caps: short segments whose two neighbours run parallel, away from the gap.
+  struct Cap {
+    int seg;
+    Vec2 mid;
+    Vec2 facing;  // unit, from the wall towards the gap
+    double length;
+  };
+
+  // The neighbour of vertex v other than segment `seg` that is most perpendicular to `dir`;
+  // returns its unit direction away from v, or zero if none.
+  Vec2 Neighbour(int v, int seg, const Vec2& dir) const {
+    Vec2 best = Vec2::Zero();
+    double best_c = 2.0;
+    for (int s : incident_[static_cast<size_t>(v)]) {
+      if (s == seg) continue;
+      const auto& e = ends_[static_cast<size_t>(s)];
+      const int other = e.first == v ? e.second : e.first;
+      const Vec2 w = (P(other) - P(v)).normalized();
+      const double c = std::fabs(w.dot(dir));
+      if (c < best_c) {
+        best_c = c;
+        best = w;
+      }
+    }
+    return best_c < kPerpSin ? best : Vec2::Zero();
+  }
+
+  void FacingCaps() {
+    std::vector<Cap> caps;
+    for (size_t i = 0; i < ends_.size(); ++i) {
+      const auto [p, q] = ends_[i];
+      const Vec2 d = P(q) - P(p);
+      const double len = d.norm();
+      if (len < 0.02 || len > options_.max_wall_thickness_m) continue;
+      if (degree_[static_cast<size_t>(p)] < 2 || degree_[static_cast<size_t>(q)] < 2) continue;
+      const Vec2 u = d / len;
+      const Vec2 wp = Neighbour(p, static_cast<int>(i), u);
+      const Vec2 wq = Neighbour(q, static_cast<int>(i), u);
+      if (wp.isZero() || wq.isZero() || wp.dot(wq) < kParallelCos) continue;
+      caps.push_back({static_cast<int>(i), 0.5 * (P(p) + P(q)), -(wp + wq).normalized(), len});
+    }
+    std::vector<int> best(caps.size(), -1);
+    for (size_t i = 0; i < caps.size(); ++i) {
+      double best_d = std::numeric_limits<double>::infinity();
+      for (size_t j = 0; j < caps.size(); ++j) {
+        if (i == j) continue;
+        const Vec2 v = caps[j].mid - caps[i].mid;
+        const double d = v.norm();
+        if (d <= 0.0 || d > options_.max_opening_width_m || d >= best_d) continue;
+        if (caps[i].facing.dot(v / d) < kParallelCos) continue;
+        if (caps[j].facing.dot(-v / d) < kParallelCos) continue;
+        const double ratio = caps[i].length / caps[j].length;
+        if (ratio < 0.67 || ratio > 1.5) continue;
+        best_d = d;
+        best[i] = static_cast<int>(j);
+      }
+    }
+    for (size_t i = 0; i < caps.size(); ++i) {
+      const int j = best[i];
+      if (j < 0 || static_cast<size_t>(j) < i || best[static_cast<size_t>(j)] != static_cast<int>(i)) {
+        continue;
+      }
+      const Cap& c1 = caps[i];
+      const Cap& c2 = caps[static_cast<size_t>(j)];
+      // The slot between the caps must be empty: check both faces and the centre line.
+      const Seg& s1 = segs_[static_cast<size_t>(c1.seg)];
+      const Seg& s2 = segs_[static_cast<size_t>(c2.seg)];
+      const Vec2 n1 = (s1.b - s1.a).normalized();
+      const Vec2 q_a = ClosestOnSegment(s1.a, s2.a, s2.b);
+      const Vec2 q_b = ClosestOnSegment(s1.b, s2.a, s2.b);
+      const Vec2 inset = 0.02 * n1;
+      if (!Clear(c1.mid, c2.mid) || !Clear(s1.a + inset, q_a + inset) ||
+          !Clear(s1.b - inset, q_b - inset)) {
+        continue;
+      }
+      splits_[static_cast<size_t>(c1.seg)].push_back(c1.mid);
+      splits_[static_cast<size_t>(c2.seg)].push_back(c2.mid);
+      AddGap(c1.mid, c2.mid);
+    }
+  }
+
+  void ShortGaps() {
+    const double reach = options_.max_wall_gap_m;
+    if (reach <= 0.0) return;
+    for (size_t i = 0; i < free_.size(); ++i) {
+      if (used_[i]) continue;
+      const int v = free_[i];
+      const Vec2 p = P(v);
+      const int own = incident_[static_cast<size_t>(v)][0];
+      double best_d = std::numeric_limits<double>::infinity();
+      int best_s = -1;
+      Vec2 best_q = Vec2::Zero();
+      for (int s : index_->Near(p, reach)) {
+        if (s == own) continue;
+        const Seg& w = segs_[static_cast<size_t>(s)];
+        const Vec2 q = ClosestOnSegment(p, w.a, w.b);
+        const double d = (q - p).norm();
+        if (d < best_d) {
+          best_d = d;
+          best_s = s;
+          best_q = q;
+        }
+      }
+      if (best_s < 0 || best_d > reach) continue;
+      const Seg& w = segs_[static_cast<size_t>(best_s)];
+      // Prefer the wall's endpoint when it is the nearest point (no cut needed).
+      if ((best_q - w.a).norm() > 1e-9 && (best_q - w.b).norm() > 1e-9) {
+        splits_[static_cast<size_t>(best_s)].push_back(best_q);
+      }
+      used_[i] = true;
+      closures_.push_back({p, best_q});
+    }
+  }
+
+  // Snaps `p` onto the walls: to a wall vertex within `tol`, else onto the nearest wall segment
+  // within `tol` (cutting it there). Returns false if no wall is that close.
+  bool SnapToWall(Vec2* p, double tol) {
+    double best_v = std::numeric_limits<double>::infinity();
+    int vertex = -1;
+    double best_s = std::numeric_limits<double>::infinity();
+    int seg = -1;
+    Vec2 on = Vec2::Zero();
+    for (int s : index_->Near(*p, tol)) {
+      const auto& e = ends_[static_cast<size_t>(s)];
+      for (int v : {e.first, e.second}) {
+        const double d = (P(v) - *p).norm();
+        if (d < best_v || (d == best_v && v < vertex)) {
+          best_v = d;
+          vertex = v;
+        }
+      }
+      const Seg& w = segs_[static_cast<size_t>(s)];
+      const Vec2 q = ClosestOnSegment(*p, w.a, w.b);
+      const double d = (q - *p).norm();
+      if (d < best_s) {
+        best_s = d;
+        seg = s;
+        on = q;
+      }
+    }
+    if (vertex >= 0 && best_v <= tol && best_v <= best_s + 0.5 * tol) {
+      *p = P(vertex);
+      return true;
+    }
+    if (seg >= 0 && best_s <= tol) {
+      splits_[static_cast<size_t>(seg)].push_back(on);
+      *p = on;
+      return true;
+    }
+    return false;
+  }
+
+  // Distance from p to the nearest wall segment parallel to u within `reach` (infinity if none).
+  double ParallelWallDistance(const Vec2& p, const Vec2& u, double reach) const {
+    double best = std::numeric_limits<double>::infinity();
+    for (int s : index_->Near(p, reach)) {
+      const Seg& w = segs_[static_cast<size_t>(s)];
+      const double len = (w.b - w.a).norm();
+      if (len <= 0.0 || std::fabs(Cross(u, (w.b - w.a) / len)) > kPerpSin) continue;
+      best = std::min(best, core::PointSegmentDistance(p, w.a, w.b));
+    }
+    return best <= reach ? best : std::numeric_limits<double>::infinity();
+  }
+
+  double NearestWallDistance(const Vec2& p, double reach) const {
+    double best = std::numeric_limits<double>::infinity();
+    for (int s : index_->Near(p, reach)) {
+      const Seg& w = segs_[static_cast<size_t>(s)];
+      best = std::min(best, core::PointSegmentDistance(p, w.a, w.b));
+    }
+    return best;
+  }
+
+  bool CoveredByChord(const Vec2& a, const Vec2& b) const {
+    const Vec2 mid = 0.5 * (a + b);
+    const Vec2 u = (b - a).normalized();
+    const double reach = 0.5 * options_.max_wall_thickness_m + 0.05;
+    for (const Chord& c : chords_) {
+      const Vec2 v = (c.b - c.a).normalized();
+      if (std::fabs(Cross(u, v)) > kPerpSin) continue;
+      if (core::PointSegmentDistance(mid, c.a, c.b) <= reach) return true;
+    }
+    for (const Seg& c : closures_) {
+      if ((c.b - c.a).norm() < 0.1) continue;
+      const Vec2 v = (c.b - c.a).normalized();
+      if (std::fabs(Cross(u, v)) > kPerpSin) continue;
+      if (core::PointSegmentDistance(mid, c.a, c.b) <= reach) return true;
+    }
+    return false;
+  }
+
+  void SwingArcs() {
+    struct Swing {
+      Vec2 hinge;
+      Vec2 tip;
+      double radius;
+    };
+    std::vector<Swing> swings;
+    for (const dxf::Shape& s : drawing_.shapes) {
+      if (!s.is_arc || RoleOf(s) != Role::kDoor) continue;
+      const double r = (s.arc_start - s.arc_center).norm();
+      if (r < 0.9 * options_.min_door_width_m || r > options_.max_door_width_m) continue;
+      const Vec2 h = s.arc_center;
+      const double cos_sweep =
+          (s.arc_start - h).normalized().dot((s.arc_end - h).normalized());
+      if (cos_sweep > 0.94) continue;  // sweep under ~20 deg: not a door swing
+      // The closed leaf runs along the wall the door sits in: that wall, parallel to the leaf,
+      // ends at the hinge; and its tip touches the far jamb, while the open leaf's tip usually
+      // stands in free space.
+      double best_score = std::numeric_limits<double>::infinity();
+      Vec2 tip = Vec2::Zero();
+      for (const Vec2& e : {s.arc_start, s.arc_end}) {
+        const Vec2 u = (e - h) / r;
+        const double reach = std::max(0.5 * r, options_.max_wall_thickness_m);
+        const double score =
+            ParallelWallDistance(h, u, reach) + 0.5 * std::min(r, NearestWallDistance(e, r));
+        if (score < best_score) {
+          best_score = score;
+          tip = e;
+        }
+      }
+      if (!std::isfinite(best_score)) continue;
+      swings.push_back({h, tip, r});
+    }
+    // Double doors: two leaves whose tips meet become one chord from hinge to hinge.
+    std::vector<bool> merged(swings.size(), false);
+    std::vector<std::pair<Vec2, Vec2>> spans;
+    for (size_t i = 0; i < swings.size(); ++i) {
+      if (merged[i]) continue;
+      for (size_t j = i + 1; j < swings.size(); ++j) {
+        if (merged[j]) continue;
+        const double tol = 0.15 * std::min(swings[i].radius, swings[j].radius) + 0.02;
+        if ((swings[i].tip - swings[j].tip).norm() <= tol) {
+          merged[i] = merged[j] = true;
+          spans.emplace_back(swings[i].hinge, swings[j].hinge);
+          break;
+        }
+      }
+      if (!merged[i]) spans.emplace_back(swings[i].hinge, swings[i].tip);
+    }
+    for (auto [a, b] : spans) {
+      if (CoveredByChord(a, b)) continue;
+      const double width = (b - a).norm();
+      const double tol = std::max(0.05, 0.15 * width);
+      const bool a_on = SnapToWall(&a, std::max(0.05, options_.max_wall_thickness_m * 0.5));
+      const bool b_on = SnapToWall(&b, tol);
+      // A chord end that found no wall is pushed 2 cm further, so it crosses a wall it nearly
+      // touches rather than leaving a sliver gap (the overshoot is a dangling edge, dropped).
+      const Vec2 u = (b - a).normalized();
+      if (!a_on) a -= 0.02 * u;
+      if (!b_on) b += 0.02 * u;
+      chords_.push_back({a, b});
+    }
+  }
+
+  const DxfOptions& options_;
+  const dxf::Drawing& drawing_;
+  std::vector<const dxf::Shape*> wall_shapes_;
+  std::vector<Seg> raw_;
+  std::vector<Vec2> points_;                 // snapped vertices
+  std::vector<std::pair<int, int>> ends_;    // wall segments as vertex pairs
+  std::vector<Seg> segs_;                    // same, as coordinates
+  std::vector<int> degree_;
+  std::vector<std::vector<int>> incident_;
+  std::vector<std::vector<Vec2>> splits_;    // points to cut each wall segment at
+  double cell_ = 1.0;
+  std::unique_ptr<SegmentIndex> index_;
+  std::vector<int> free_;
+  std::vector<Vec2> free_dir_;
+  std::vector<bool> used_;
+  std::vector<Seg> closures_;
+  std::vector<Chord> chords_;
+};
+
+// Removes repeated and collinear vertices (cross product below 1e-9 m^2).
+core::Ring CleanRing(const core::Ring& ring) {
+  core::Ring r = ring;
+  bool changed = true;
+  while (changed && r.size() > 3) {
+    changed = false;
+    core::Ring out;
+    const size_t n = r.size();
+    for (size_t i = 0; i < n; ++i) {
+      const Vec2& prev = out.empty() ? r[(i + n - 1) % n] : out.back();
+      const Vec2& cur = r[i];
+      const Vec2& next = r[(i + 1) % n];
+      if ((cur - prev).norm() < 1e-9 || std::fabs(Cross(cur - prev, next - cur)) < 1e-9) {
+        if ((cur - prev).norm() < 1e-9 || (cur - prev).dot(next - cur) > 0.0) {
+          changed = true;
+          continue;
+        }
+      }
+      out.push_back(cur);
+    }
+    if (out.size() < 3) break;
+    r = std::move(out);
+  }
+  return r;
+}
+
+double Median(std::vector<double> v) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  const size_t n = v.size();
+  return n % 2 == 1 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+// The areas that look like rooms: the largest faces that together cover 90 % of the enclosed
+// area (wall bands and slivers drop out of the statistic, whatever the unit).
+double RoomLikeMedianArea(std::vector<double> areas) {
+  std::sort(areas.begin(), areas.end(), std::greater<double>());
+  double total = 0.0;
+  for (double a : areas) total += a;
+  std::vector<double> top;
+  double sum = 0.0;
+  for (double a : areas) {
+    if (sum >= 0.9 * total) break;
+    top.push_back(a);
+    sum += a;
+  }
+  return Median(top);
+}
+
+std::string LayerList(const std::vector<std::string>& layers) {
+  std::string out;
+  const size_t shown = std::min<size_t>(layers.size(), 20);
+  for (size_t i = 0; i < shown; ++i) out += (i ? ", " : "") + layers[i];
+  if (layers.size() > shown) out += ", ... (" + std::to_string(layers.size() - shown) + " more)";
+  return out;
+}
+
+std::string PatternList(const std::vector<std::string>& patterns) {
+  std::string out;
+  for (size_t i = 0; i < patterns.size(); ++i) out += (i ? ", " : "") + patterns[i];
+  return out;
+}
+
+}  // namespace
+
+core::Result<SketchResult> DxfToGraph(const std::string& path, const DxfOptions& options) {
+  SKETCHNAV_RETURN_IF_ERROR(options.Validate().WithContext("DXF options"));
+  SKETCHNAV_ASSIGN_OR_RETURN(const std::string bytes, core::ReadFile(path, 1ull << 30));
+
+  dxf::ReadOptions read;
+  read.unit_scale_m = options.unit_scale_m;
+  read.max_entities = options.max_entities;
+  read.max_abs_coordinate = options.max_abs_coordinate;
+  read.is_door_layer = [&](const std::string& layer) {
+    return LayerMatchesAny(options.door_layers, layer);
+  };
+  read.keep_layer = [&](const std::string& layer) {
+    return LayerMatchesAny(options.wall_layers, layer) ||
+           LayerMatchesAny(options.window_layers, layer) ||
+           LayerMatchesAny(options.door_layers, layer) ||
+           LayerMatchesAny(options.stair_layers, layer) ||
+           LayerMatchesAny(options.elevator_layers, layer);
+  };
+  SKETCHNAV_ASSIGN_OR_RETURN(dxf::Drawing drawing, dxf::ReadDxf(path, bytes, read));
+
+  SketchResult result;
+  result.warnings = drawing.warnings;
+  Builder builder(options, drawing);
+  builder.CollectWalls();
+  if (builder.WallSegmentCount() == 0) {
+    const std::string layers = drawing.layers.empty()
+                                   ? std::string("the drawing has no entities")
+                                   : "layers are " + LayerList(drawing.layers);
+    return core::BadInput("no wall layer: " + layers + " (wall layer patterns: " +
+                          PatternList(options.wall_layers) + "; see --layers)")
+        .WithFile(path);
+  }
+  result.stats.entities = drawing.entities;
+  if (drawing.entities + static_cast<int64_t>(builder.WallSegmentCount()) > options.max_entities) {
+    return core::BadInput("too many entities: " + std::to_string(drawing.entities) +
+                          " entities and " + std::to_string(builder.WallSegmentCount()) +
+                          " wall segments, more than " + std::to_string(options.max_entities) +
+                          " (max_entities)")
+        .WithFile(path);
+  }
+  builder.Snap();
+  builder.FindGaps();
+  const dxf::ArrangementResult arr = dxf::BuildArrangement(builder.ArrangementInput());
+
+  // Faces -> candidate regions.
+  struct Candidate {
+    core::Polygon polygon;
+    double area = 0.0;
+    Vec2 task = Vec2::Zero();
+  };
+  std::vector<double> face_areas;
+  std::vector<int> region_of_face(arr.faces.size(), -1);
+  std::vector<Candidate> candidates;
+  for (size_t f = 0; f < arr.faces.size(); ++f) {
+    const dxf::ArrFace& face = arr.faces[f];
+    if (face.polygon.outer.size() < 3) continue;
+    Candidate c;
+    c.polygon.outer = CleanRing(face.polygon.outer);
+    for (const core::Ring& h : face.polygon.holes) {
+      core::Ring ring = CleanRing(h);
+      if (ring.size() >= 3 && std::fabs(core::SignedArea(ring)) > 1e-9) {
+        c.polygon.holes.push_back(std::move(ring));
+      }
+    }
+    c.area = core::Area(c.polygon);
+    if (!(c.area > 0.0)) continue;
+    face_areas.push_back(c.area);
+    if (c.area < options.min_region_area_m2) continue;
+    c.task = core::PoleOfInaccessibility(c.polygon, 0.05);
+    const double inscribed = core::PolygonContains(c.polygon, c.task)
+                                 ? core::PolygonBoundaryDistance(c.polygon, c.task)
+                                 : 0.0;
+    if (inscribed < 0.5 * options.max_wall_thickness_m) continue;  // inside a wall solid
+    region_of_face[f] = static_cast<int>(candidates.size());
+    candidates.push_back(std::move(c));
+  }
+  const double median_area = RoomLikeMedianArea(face_areas);
+  const bool implausible = !face_areas.empty() && (median_area < 1.0 || median_area > 10000.0);
+  if (candidates.empty()) {
+    std::string hint;
+    if (implausible) {
+      hint = " (enclosed faces have a median area of " + Num(median_area) +
+             " m^2: is $INSUNITS right? use --units)";
+    }
+    return core::BadInput("no enclosed region: the walls form no closed room; are door gaps " +
+                          std::string("wider than ") + Num(options.max_opening_width_m) +
+                          " m (max_opening_width_m)?" + hint)
+        .WithFile(path);
+  }
+  if (implausible) {
+    result.warnings.push_back("room areas look implausible (median " + Num(median_area) +
+                              " m^2): is $INSUNITS right? use --units");
+  }
+
+  graph::RegionGraph& g = result.graph;
+  graph::Floor floor;
+  floor.id = "f0";
+  floor.name = "f0";
+  floor.frame.file = path;
+  floor.frame.sha256 = core::Sha256Hex(bytes);
+  floor.frame.kind = "dxf";
+  floor.frame.resolution_m = 0.0;
+  floor.frame.origin = core::Pose2::Identity();
+  floor.frame.unit_scale_m = drawing.unit_scale_m;
+  g.floors.push_back(floor);
+
+  // Stair and elevator outlines (closed shapes on those layers).
+  std::vector<core::Ring> stair_rings;
+  std::vector<core::Ring> elevator_rings;
+  for (const dxf::Shape& s : drawing.shapes) {
+    if (s.points.size() < 3) continue;
+    const bool closed = s.closed || (s.points.front() - s.points.back()).norm() < 1e-6;
+    if (!closed) continue;
+    const bool wallish = LayerMatchesAny(options.wall_layers, s.layer) ||
+                         LayerMatchesAny(options.window_layers, s.layer);
+    if (wallish) continue;
+    if (LayerMatchesAny(options.stair_layers, s.layer)) stair_rings.push_back(s.points);
+    else if (LayerMatchesAny(options.elevator_layers, s.layer)) elevator_rings.push_back(s.points);
+  }
+  auto overlaps = [](const core::Ring& ring, const Candidate& c) {
+    return core::RingContains(ring, c.task) || core::PolygonContains(c.polygon, core::Centroid(ring));
+  };
+
+  ShapeClassOptions shape;
+  shape.min_corridor_elongation = options.min_corridor_elongation;
+  shape.max_corridor_width_m = options.max_corridor_width_m;
+  shape.min_hall_area_m2 = options.min_hall_area_m2;
+  for (size_t i = 0; i < candidates.size(); ++i) {
+    Candidate& c = candidates[i];
+    graph::Region r;
+    r.id = "tmp" + std::to_string(i + 1);
+    r.floor = "f0";
+    r.polygon = c.polygon;
+    r.area_m2 = c.area;
+    r.task_point = c.task;
+    r.kind = ClassifyByShape(c.polygon, shape);
+    for (const core::Ring& ring : elevator_rings) {
+      if (overlaps(ring, c)) r.kind = graph::RegionKind::kElevator;
+    }
+    for (const core::Ring& ring : stair_rings) {
+      if (overlaps(ring, c)) r.kind = graph::RegionKind::kStairwell;
+    }
+    // Names: the texts inside, in reading order (top to bottom, then left to right).
+    std::vector<const dxf::Text*> inside;
+    for (const dxf::Text& t : drawing.texts) {
+      if (t.text.empty() || !LayerMatchesAny(options.text_layers, t.layer)) continue;
+      if (core::PolygonContains(c.polygon, t.position)) inside.push_back(&t);
+    }
+    std::stable_sort(inside.begin(), inside.end(), [](const dxf::Text* x, const dxf::Text* y) {
+      if (x->position.y() != y->position.y()) return x->position.y() > y->position.y();
+      return x->position.x() < y->position.x();
+    });
+    for (const dxf::Text* t : inside) r.name += (r.name.empty() ? "" : " ") + t->text;
+    if (r.name.empty()) r.name = r.id;
+    g.regions.push_back(std::move(r));
+  }
+
+  // Portals: chord edges between two kept regions, merged per (chord, region pair).
+  std::map<std::tuple<int, int, int>, std::pair<double, double>> spans;  // ordered: deterministic
+  const auto& chords = builder.chords();
+  for (const dxf::ArrChordEdge& e : arr.chord_edges) {
+    if (e.left < 0 || e.right < 0) continue;
+    const int ra = region_of_face[static_cast<size_t>(e.left)];
+    const int rb = region_of_face[static_cast<size_t>(e.right)];
+    if (ra < 0 || rb < 0 || ra == rb) continue;
+    const auto& chord = chords[static_cast<size_t>(e.chord)];
+    const Vec2 u = (chord.b - chord.a).normalized();
+    const double t0 = (e.p0 - chord.a).dot(u);
+    const double t1 = (e.p1 - chord.a).dot(u);
+    const auto key = std::make_tuple(e.chord, std::min(ra, rb), std::max(ra, rb));
+    auto it = spans.find(key);
+    if (it == spans.end()) {
+      spans.emplace(key, std::make_pair(std::min(t0, t1), std::max(t0, t1)));
+    } else {
+      it->second.first = std::min(it->second.first, std::min(t0, t1));
+      it->second.second = std::max(it->second.second, std::max(t0, t1));
+    }
+  }
+  for (const auto& [key, span] : spans) {
+    const auto [chord_id, ra, rb] = key;
+    const auto& chord = chords[static_cast<size_t>(chord_id)];
+    const Vec2 u = (chord.b - chord.a).normalized();
+    graph::Portal p;
+    p.id = "tmpd" + std::to_string(g.portals.size() + 1);
+    p.a = g.regions[static_cast<size_t>(ra)].id;
+    p.b = g.regions[static_cast<size_t>(rb)].id;
+    p.p0 = chord.a + span.first * u;
+    p.p1 = chord.a + span.second * u;
+    p.width_m = span.second - span.first;
+    if (p.width_m < 0.05) continue;  // a sliver where a chord grazes a corner
+    p.kind = p.width_m > options.max_door_width_m ? graph::PortalKind::kOpening
+                                                  : graph::PortalKind::kDoor;
+    p.floors = {"f0"};
+    g.portals.push_back(std::move(p));
+  }
+
+  // Walls: the drawing's wall polylines, plus the short closures added between wall ends.
+  for (const dxf::Shape* s : builder.wall_shapes()) {
+    graph::Wall w;
+    w.floor = "f0";
+    w.points = s->points;
+    if (s->closed && w.points.size() > 2) w.points.push_back(w.points.front());
+    if (w.points.size() >= 2) g.walls.push_back(std::move(w));
+  }
+  for (const auto& c : builder.closures()) g.walls.push_back({"f0", {c.a, c.b}});
+
+  graph::AssignStableIds(g);
+  return result;
+}
+
+}  // namespace sketchnav::sketch
