@@ -6,6 +6,10 @@ sketchnav_add_module(sketch
     src/labels.cpp
     # raster pipeline
     # dxf pipeline
+    src/dxf_arrangement.cpp
+    src/dxf_layers.cpp
+    src/dxf_read.cpp
+    src/dxf_to_graph.cpp
     # rendering
     src/render.cpp
     # synthetic plans and scoring
