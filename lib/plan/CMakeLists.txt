@@ -1,3 +1,3 @@
 sketchnav_add_module(plan
-  SOURCES src/astar.cpp src/guide.cpp src/minco.cpp
+  SOURCES src/astar.cpp src/guide.cpp src/minco.cpp src/velocity.cpp
   PUBLIC_DEPS sketchnav::core sketchnav::map)
