@@ -5,6 +5,7 @@ find_package(yaml-cpp REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
 find_package(CGAL REQUIRED)
+find_package(Ceres 2.1 REQUIRED)
 
 # dxflib ships no CMake config.
 find_path(DXFLIB_INCLUDE_DIR dxflib/dl_dxf.h REQUIRED)

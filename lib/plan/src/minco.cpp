@@ -169,6 +169,7 @@ core::Vec3 MincoS3::EvaluatePiece(int piece, double t_s, int derivative) const {
 
 core::Vec3 MincoS3::Evaluate(double t_s, int derivative) const {
   const int m = num_pieces();
+  SKETCHNAV_CHECK(m > 0);
   double t = std::clamp(t_s, 0.0, total_duration());
   int i = 0;
   while (i + 1 < m && t >= durations_[i]) {

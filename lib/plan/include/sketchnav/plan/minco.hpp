@@ -55,6 +55,9 @@ struct ParameterGradient {
 /// A solved minimum-jerk trajectory. Cheap to copy (O(M) storage).
 class MincoS3 {
  public:
+  /// An empty trajectory (0 pieces): a placeholder to assign to; evaluating it is a bug.
+  MincoS3() = default;
+
   /// Builds and solves the system. BadInput when durations is empty, points does not have
   /// durations.size() - 1 columns, a duration is not > 0 and finite, or an input is not finite.
   static core::Result<MincoS3> Create(const BoundaryState& head, const BoundaryState& tail,
@@ -87,8 +90,6 @@ class MincoS3 {
   ParameterGradient Propagate(const CoefficientGradient& partials) const;
 
  private:
-  MincoS3() = default;
-
   BoundaryState head_;
   BoundaryState tail_;
   Eigen::Matrix3Xd points_;

@@ -1,0 +1,131 @@
+#include "sketchnav/plan/optimizer.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "sketchnav/core/rng.hpp"
+
+namespace sketchnav::plan {
+namespace {
+
+using core::Vec3;
+
+// A smooth distance field: a vertical cylinder of radius r around (cx, cy).
+DistanceField Cylinder(double cx, double cy, double r) {
+  return [=](const Vec3& p) {
+    const Eigen::Vector2d d(p.x() - cx, p.y() - cy);
+    const double n = d.norm();
+    DistanceSample s;
+    s.distance_m = n - r;
+    if (n > 0.0) s.gradient = Vec3(d.x() / n, d.y() / n, 0.0);
+    return s;
+  };
+}
+
+DistanceField FreeSpace() {
+  return [](const Vec3&) { return DistanceSample{100.0, Vec3::Zero()}; };
+}
+
+TEST(OptimizerTest, DefaultOptionsAreValid) { EXPECT_TRUE(OptimizerOptions{}.Validate().ok()); }
+
+TEST(OptimizerTest, ValidateNamesFieldValueAndRule) {
+  OptimizerOptions o;
+  o.lambda_obs = -1.0;
+  EXPECT_EQ(o.Validate().message(), "lambda_obs = -1: must be >= 0 and finite");
+  o = OptimizerOptions{};
+  o.samples_per_piece = 0;
+  EXPECT_EQ(o.Validate().message(), "samples_per_piece = 0: must be in [1, 1000]");
+  o = OptimizerOptions{};
+  o.v_max_mps = 0.0;
+  EXPECT_EQ(o.Validate().message(), "v_max_mps = 0: must be > 0 and finite");
+  Eigen::Matrix3Xd ref = Eigen::Matrix3Xd::Zero(3, 1);
+  ref(0, 0) = std::nan("");
+  auto r = OptimizeTrajectory(BoundaryState{}, BoundaryState{}, ref, FreeSpace());
+  EXPECT_EQ(r.status().message(), "reference: must be finite");
+}
+
+// Every term active; the analytic gradient against central differences, relative error <= 1e-6.
+TEST(OptimizerTest, CostGradientMatchesFiniteDifferences) {
+  core::Rng rng(31, 0);
+  for (int trial = 0; trial < 8; ++trial) {
+    const int k = static_cast<int>(rng.UniformInt(1, 5));
+    BoundaryState head, tail;
+    head.p_m = Vec3(0.0, 0.0, 1.0);
+    head.v_mps = Vec3(rng.Uniform(-1, 1), rng.Uniform(-1, 1), 0.0);
+    tail.p_m = Vec3(k + 1.0, rng.Uniform(-1, 1), 1.0);
+    Eigen::Matrix3Xd ref(3, k);
+    for (int j = 0; j < k; ++j) ref.col(j) = Vec3(j + 1.0, rng.Uniform(-0.5, 0.5), 1.0);
+    OptimizerOptions o;
+    o.d_safe_m = 1.0;
+    o.v_max_mps = 0.5;
+    o.a_max_mps2 = 0.5;
+    o.initial_speed_mps = 2.0;  // fast enough to violate the limits
+    const TrajectoryCost cost(head, tail, ref, Cylinder(0.5 * (k + 1), 0.6, 0.2), o);
+    Eigen::VectorXd x = cost.InitialParameters();
+    for (int i = 0; i < x.size(); ++i) x[i] += rng.Uniform(-0.1, 0.1);
+    const TrajectoryCost::Evaluation e = cost.Evaluate(x);
+    EXPECT_GT(e.terms.obs, 0.0);
+    EXPECT_GT(e.terms.feas, 0.0);
+    EXPECT_GT(e.terms.wp, 0.0);
+    Eigen::VectorXd fd(x.size());
+    for (int i = 0; i < x.size(); ++i) {
+      const double h = 1e-6 * std::max(1.0, std::abs(x[i]));
+      Eigen::VectorXd a = x, b = x;
+      a[i] += h;
+      b[i] -= h;
+      fd[i] = (cost.Evaluate(a).cost - cost.Evaluate(b).cost) / (2 * h);
+    }
+    const double rel = (e.gradient - fd).norm() / fd.norm();
+    EXPECT_LE(rel, 1e-6) << "trial " << trial << " k " << k;
+  }
+}
+
+TEST(OptimizerTest, FreeSpaceStraightLineConverges) {
+  BoundaryState head, tail;
+  tail.p_m = Vec3(4.0, 0.0, 1.0);
+  head.p_m = Vec3(0.0, 0.0, 1.0);
+  Eigen::Matrix3Xd ref(3, 3);
+  ref << 1.0, 2.0, 3.0, 0.0, 0.0, 0.0, 1.0, 1.0, 1.0;
+  auto r = OptimizeTrajectory(head, tail, ref, FreeSpace());
+  ASSERT_TRUE(r.ok());
+  EXPECT_EQ(r->termination, OptimizerTermination::kConverged) << r->message;
+  EXPECT_GT(r->iterations, 0);
+  EXPECT_GE(r->evaluations, r->iterations);
+  EXPECT_LT(r->final.total, r->initial.total);
+  EXPECT_EQ(r->final.obs, 0.0);
+  // The limits are respected up to the penalty's slack; the points stay near the guide.
+  for (int j = 0; j < 3; ++j) {
+    const double tj = r->trajectory.durations().head(j + 1).sum();
+    EXPECT_LT((r->trajectory.Evaluate(tj) - Vec3(ref.col(j))).norm(), 0.05) << j;
+  }
+  double vmax = 0.0;
+  for (double t = 0.0; t <= r->trajectory.total_duration(); t += 0.01) {
+    vmax = std::max(vmax, r->trajectory.Evaluate(t, 1).norm());
+  }
+  EXPECT_LT(vmax, 1.5 * 1.1);
+  // Deterministic: the same inputs give bit-identical coefficients.
+  auto again = OptimizeTrajectory(head, tail, ref, FreeSpace());
+  EXPECT_EQ(again->trajectory.coefficients(), r->trajectory.coefficients());
+  EXPECT_EQ(again->iterations, r->iterations);
+}
+
+TEST(OptimizerTest, KeepsClearOfAnObstacleBesideTheGuide) {
+  BoundaryState head, tail;
+  head.p_m = Vec3(0.0, 0.0, 1.0);
+  tail.p_m = Vec3(4.0, 0.0, 1.0);
+  Eigen::Matrix3Xd ref(3, 3);
+  ref << 1.0, 2.0, 3.0, 0.0, 0.0, 0.0, 1.0, 1.0, 1.0;
+  // A pillar of radius 0.2 at (2, 0.35): the guide passes 0.15 m from its surface.
+  const DistanceField field = Cylinder(2.0, 0.35, 0.2);
+  OptimizerOptions o;
+  auto r = OptimizeTrajectory(head, tail, ref, field, o);
+  ASSERT_TRUE(r.ok());
+  EXPECT_NE(r->termination, OptimizerTermination::kFailure) << r->message;
+  EXPECT_GT(r->initial.obs, 0.0);
+  EXPECT_LT(r->final.obs, r->initial.obs);
+  EXPECT_GT(r->min_clearance_m, 0.25);  // pushed out well beyond the guide's 0.15 m
+}
+
+}  // namespace
+}  // namespace sketchnav::plan
