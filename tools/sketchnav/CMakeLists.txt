@@ -1,7 +1,9 @@
 add_executable(sketchnav
   main.cpp
   cmd_sketch2graph.cpp
-  cmd_samples.cpp)
+  cmd_samples.cpp
+  cmd_graph.cpp
+  cmd_render.cpp)
 target_link_libraries(sketchnav PRIVATE sketchnav::sketch sketchnav::graph CLI11::CLI11)
 target_compile_definitions(sketchnav PRIVATE SKETCHNAV_VERSION="${PROJECT_VERSION}")
 sketchnav_set_warnings(sketchnav)
