@@ -111,10 +111,14 @@ core::Status MakeSamples(const SamplesArgs& args) {
     dirs.push_back(dir);
     const sketch::SynthBuilding ground = sketch::TwoFloorsBuilding(0);
     const sketch::SynthBuilding first = sketch::TwoFloorsBuilding(1);
-    SKETCHNAV_RETURN_IF_ERROR(
-        AddRasterPlan(out, dir, "ground", sketch::RenderArchitectural(ground, args.resolution_m)));
-    SKETCHNAV_RETURN_IF_ERROR(
-        AddRasterPlan(out, dir, "first", sketch::RenderArchitectural(first, args.resolution_m)));
+    // No tread lines in the raster plans: the stairwell is a plain room there and floors.yaml
+    // declares its kind (the DXF draws the treads on A-FLOR-STRS).
+    sketch::ArchStyle style;
+    style.stair_treads = false;
+    SKETCHNAV_RETURN_IF_ERROR(AddRasterPlan(
+        out, dir, "ground", sketch::RenderArchitectural(ground, args.resolution_m, style)));
+    SKETCHNAV_RETURN_IF_ERROR(AddRasterPlan(
+        out, dir, "first", sketch::RenderArchitectural(first, args.resolution_m, style)));
     out.Add(Join(dir, "first.dxf"), sketch::WriteBuildingDxf(first));
     // The stairwell is at x in [0, 4], y in [7, 12] on both floors (building frame, metres).
     out.Add(Join(dir, "floors.yaml"),
@@ -129,7 +133,8 @@ core::Status MakeSamples(const SamplesArgs& args) {
     out.Add(Join(dir, "README.md"),
             "# two-floors\n\nA 20 m x 12 m office building on two floors joined by a stairwell "
             "(x 0-4 m, y 7-12 m on both). Files: ground.png + ground.yaml, first.png + first.yaml "
-            "(also first.dxf, the same first floor as DXF), floors.yaml (elevations 0 and 3.5 m, "
+            "(also first.dxf, the same first floor as DXF, with stair treads on A-FLOR-STRS; the PNGs "
+            "draw no treads), floors.yaml (elevations 0 and 3.5 m, "
             "ceilings 3 m, flight height 1.5 m). Try `sketchnav sketch2graph ground.yaml first.dxf "
             "--floors floors.yaml -o building.graph.json`. " + how + "\n");
     index += "- `two-floors/`: two floors joined by a stairwell, PNG + YAML per floor (first also "

@@ -1,0 +1,21 @@
+# Benchmark programs (Google Benchmark), built with -DSKETCHNAV_BUILD_BENCHMARKS=ON (preset
+# `bench`) and run by scripts/bench.sh, which writes docs/benchmarks.md. Not run by `make test`.
+# scripts/bench.sh runs sketch_bench and sketch_quality itself and every other *_bench program
+# of this folder with its default arguments.
+
+# RasterToGraph speed on 1000 x 1000 and 4000 x 4000 px plans, one core, peak memory.
+add_executable(sketch_bench sketch_bench.cpp)
+target_link_libraries(sketch_bench PRIVATE sketchnav::sketch benchmark::benchmark opencv_core)
+sketchnav_set_warnings(sketch_bench)
+
+# Room-segmentation quality table over the labelled synthetic test set.
+add_executable(sketch_quality quality_table.cpp)
+target_link_libraries(sketch_quality PRIVATE sketchnav::sketch opencv_core)
+sketchnav_set_warnings(sketch_quality)
+
+# A* planner speed (lib/plan).
+if(TARGET sketchnav_plan)
+  add_executable(plan_bench plan_bench.cpp)
+  target_link_libraries(plan_bench PRIVATE sketchnav::plan benchmark::benchmark)
+  sketchnav_set_warnings(plan_bench)
+endif()
