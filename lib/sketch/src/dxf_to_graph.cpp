@@ -897,6 +897,7 @@ core::Result<SketchResult> DxfToGraph(const std::string& path, const DxfOptions&
   // Portals: chord edges between two kept regions, merged per (chord, region pair).
   std::map<std::tuple<int, int, int>, std::pair<double, double>> spans;  // ordered: deterministic
   const auto& chords = builder.chords();
+  std::vector<graph::Portal> joined;
   for (const dxf::ArrChordEdge& e : arr.chord_edges) {
     if (e.left < 0 || e.right < 0) continue;
     const int ra = region_of_face[static_cast<size_t>(e.left)];
@@ -913,6 +914,63 @@ core::Result<SketchResult> DxfToGraph(const std::string& path, const DxfOptions&
     } else {
       it->second.first = std::min(it->second.first, std::min(t0, t1));
       it->second.second = std::max(it->second.second, std::max(t0, t1));
+    }
+  }
+  // A door drawn on both faces of a wall solid leaves a thin face between its two chords; the
+  // regions on either side are joined across it, the portal running midway between the chords.
+  {
+    struct Side {
+      int region;
+      int chord;
+      Vec2 p0;
+      Vec2 p1;
+    };
+    std::map<int, std::vector<Side>> sides;  // dropped face -> chord edges to kept regions
+    for (const dxf::ArrChordEdge& e : arr.chord_edges) {
+      if (e.left < 0 || e.right < 0) continue;
+      const int ra = region_of_face[static_cast<size_t>(e.left)];
+      const int rb = region_of_face[static_cast<size_t>(e.right)];
+      if ((ra < 0) == (rb < 0)) continue;
+      const int dropped = ra < 0 ? e.left : e.right;
+      sides[dropped].push_back({ra < 0 ? rb : ra, e.chord, e.p0, e.p1});
+    }
+    for (const auto& [face, list] : sides) {
+      // Per (region, chord): the span of its edges.
+      std::map<std::pair<int, int>, std::pair<Vec2, Vec2>> span_of;
+      for (const Side& sd : list) {
+        const auto& chord = chords[static_cast<size_t>(sd.chord)];
+        const Vec2 u = (chord.b - chord.a).normalized();
+        auto key = std::make_pair(sd.region, sd.chord);
+        auto it = span_of.find(key);
+        Vec2 lo = (sd.p0 - chord.a).dot(u) < (sd.p1 - chord.a).dot(u) ? sd.p0 : sd.p1;
+        Vec2 hi = lo == sd.p0 ? sd.p1 : sd.p0;
+        if (it != span_of.end()) {
+          if ((it->second.first - chord.a).dot(u) < (lo - chord.a).dot(u)) lo = it->second.first;
+          if ((it->second.second - chord.a).dot(u) > (hi - chord.a).dot(u)) hi = it->second.second;
+        }
+        span_of[key] = {lo, hi};
+      }
+      if (span_of.size() != 2) continue;  // only the simple case: one chord on each side
+      auto first = span_of.begin();
+      auto second = std::next(first);
+      if (first->first.first == second->first.first) continue;
+      Vec2 a0 = first->second.first, a1 = first->second.second;
+      Vec2 b0 = second->second.first, b1 = second->second.second;
+      if ((a1 - a0).dot(b1 - b0) < 0.0) std::swap(b0, b1);
+      const int ra = first->first.first;
+      const int rb = second->first.first;
+      graph::Portal p;
+      p.id = "tmpj" + std::to_string(face);
+      p.a = g.regions[static_cast<size_t>(std::min(ra, rb))].id;
+      p.b = g.regions[static_cast<size_t>(std::max(ra, rb))].id;
+      p.p0 = 0.5 * (a0 + b0);
+      p.p1 = 0.5 * (a1 + b1);
+      p.width_m = (p.p1 - p.p0).norm();
+      if (p.width_m < 0.05) continue;
+      p.kind = p.width_m > options.max_door_width_m ? graph::PortalKind::kOpening
+                                                    : graph::PortalKind::kDoor;
+      p.floors = {"f0"};
+      joined.push_back(std::move(p));
     }
   }
   for (const auto& [key, span] : spans) {
@@ -932,6 +990,8 @@ core::Result<SketchResult> DxfToGraph(const std::string& path, const DxfOptions&
     p.floors = {"f0"};
     g.portals.push_back(std::move(p));
   }
+
+  for (graph::Portal& p : joined) g.portals.push_back(std::move(p));
 
   // Walls: the drawing's wall polylines, plus the short closures added between wall ends.
   for (const dxf::Shape* s : builder.wall_shapes()) {

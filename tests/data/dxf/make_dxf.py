@@ -87,6 +87,31 @@ def wall_solids(out, t=0.2):
     doc.saveas(os.path.join(out, "wall_solids.dxf"))
 
 
+def wall_lines(out, t=0.2):
+    """The same plan with each wall as two parallel LINEs, open at the door jambs (no end caps):
+    the doors are chords on both faces, with a thin face between them."""
+    doc = new_doc()
+    msp = doc.modelspace()
+    h = t / 2
+    jambs = {(1, 4), (2, 4), (7, 4), (8.2, 4), (5, 1), (5, 1.9)}
+    for x0, y0, x1, y1 in centre_line_walls():
+        dx, dy = x1 - x0, y1 - y0
+        n = math.hypot(dx, dy)
+        ux, uy = dx / n, dy / n
+        e0 = 0 if (x0, y0) in jambs else h
+        e1 = 0 if (x1, y1) in jambs else h
+        ax, ay = x0 - ux * e0, y0 - uy * e0
+        bx, by = x1 + ux * e1, y1 + uy * e1
+        px, py = -uy * h, ux * h
+        for s in (1, -1):
+            msp.add_line((ax + s * px, ay + s * py), (bx + s * px, by + s * py),
+                         dxfattribs={"layer": WALL})
+        for (cx, cy), e in (((ax, ay), e0), ((bx, by), e1)):
+            if e:
+                msp.add_line((cx + px, cy + py), (cx - px, cy - py), dxfattribs={"layer": WALL})
+    doc.saveas(os.path.join(out, "wall_lines.dxf"))
+
+
 def bulges(out):
     """A 6 x 4 m room whose top side is a semicircle (bulge 1), area 24 + 4.5 pi m^2."""
     doc = new_doc()
@@ -156,6 +181,7 @@ def main():
     os.makedirs(out, exist_ok=True)
     centre_lines(out)
     wall_solids(out)
+    wall_lines(out)
     bulges(out)
     nested_inserts(out)
     swing_arcs(out)

@@ -231,6 +231,11 @@ TEST_F(GeneratedDxf, WallSolidOutlines) {
   EXPECT_NEAR(RegionById(r.graph, "r2").area_m2, 4.8 * 3.8, 0.2);
 }
 
+TEST_F(GeneratedDxf, WallLinePairsOpenAtTheJambs) {
+  const SketchResult r = Convert("wall_lines.dxf");
+  ExpectThreeSpacePlan(r.graph, 1.0, 1.9);
+}
+
 TEST_F(GeneratedDxf, PolylineBulgesBecomeArcs) {
   const SketchResult r = Convert("bulges.dxf");
   ASSERT_EQ(r.graph.regions.size(), 1u);

@@ -138,8 +138,21 @@ struct SketchResult {
 /// no enclosed region.
 core::Result<SketchResult> RasterToGraph(const std::string& path, const RasterOptions& options);
 
-/// Converts a DXF sketch. Errors: not DXF, no wall layer, non-finite coordinates, no enclosed
-/// region, too many entities.
+/// Converts an ASCII DXF sketch (read with dxflib, after our own structural check) into one floor
+/// "f0" (frame kind "dxf", unit_scale_m as used). Model space only; INSERTs are expanded (nested,
+/// scaled, rotated, mirrored, MINSERT arrays); arcs and bulges are flattened with chord error
+/// <= 1 cm. Wall-layer geometry (centre lines or closed wall outlines) plus door chords (facing
+/// wall ends or end caps of door width, door swing arcs and door blocks) form a planar
+/// arrangement (CGAL, exact); its bounded faces that are large enough and not inside a wall are
+/// the regions (outer ring CCW, holes CW, metres); a chord between two regions is a portal (door,
+/// or opening when wider than max_door_width_m). TEXT/MTEXT inside a region, joined in reading
+/// order, name it; closed stair / elevator outlines set the kind, else ClassifyByShape. Ids by
+/// graph::AssignStableIds. Warnings: implausible room areas for the unit, undefined blocks.
+/// Errors (kBadInput, naming the file and where known the line): unreadable file, not DXF (binary
+/// data, other file types, no leading 0 / SECTION, non-integer group codes, over-long lines),
+/// non-numeric / non-finite / huge coordinates (naming entity and layer), inconsistent vertex
+/// counts, recursive blocks, too many entities, no wall layer (listing the layers), no enclosed
+/// region. Deterministic.
 core::Result<SketchResult> DxfToGraph(const std::string& path, const DxfOptions& options);
 
 /// True if `path`'s extension is .dxf (case-insensitive).
