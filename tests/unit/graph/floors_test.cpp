@@ -90,6 +90,20 @@ TEST_F(FloorsYamlTest, LoadsTheDocumentedExample) {
   EXPECT_EQ(c.source, path_);
 }
 
+// The example of formats/floors.md must stay loadable.
+TEST_F(FloorsYamlTest, FormatsDocExampleLoads) {
+  const std::string doc =
+      core::ReadFile(std::string(SKETCHNAV_SOURCE_DIR) + "/formats/floors.md").value();
+  const size_t start = doc.find("```yaml\n");
+  ASSERT_NE(start, std::string::npos);
+  const size_t end = doc.find("```", start + 8);
+  const core::Result<FloorsConfig> r = Load(doc.substr(start + 8, end - start - 8));
+  ASSERT_TRUE(r.ok()) << r.status().ToString();
+  EXPECT_EQ(r->floors.size(), 2u);
+  EXPECT_DOUBLE_EQ(r->floors[1].offset.yaw_rad, M_PI / 2);
+  EXPECT_EQ(r->connections.size(), 1u);
+}
+
 TEST_F(FloorsYamlTest, StrictErrorsNameTheKey) {
   EXPECT_EQ(Error("floors:\n  - {id: a, elevation: 0, colour: red}\n"),
             "floors[0].colour: unknown key");

@@ -6,6 +6,7 @@
 #include <fstream>
 
 #include "sketchnav/core/file_io.hpp"
+#include "sketchnav/graph/validate.hpp"
 #include "temp_dir.hpp"
 #include "test_graphs.hpp"
 
@@ -184,6 +185,21 @@ TEST(GraphIoTest, ReadGraphFileNamesTheFile) {
   const Result<RegionGraph> missing = ReadGraphFile(dir.File("nope.json"));
   ASSERT_FALSE(missing.ok());
   EXPECT_NE(missing.status().ToString().find("nope.json"), std::string::npos);
+}
+
+// The example of formats/region_graph.md must stay readable and valid.
+TEST(GraphIoTest, FormatsDocExampleReads) {
+  const std::string doc =
+      core::ReadFile(std::string(SKETCHNAV_SOURCE_DIR) + "/formats/region_graph.md").value();
+  const size_t start = doc.find("```json\n");
+  ASSERT_NE(start, std::string::npos);
+  const size_t end = doc.find("```", start + 8);
+  const core::Result<core::Json> j = core::ParseJson(doc.substr(start + 8, end - start - 8), "md");
+  ASSERT_TRUE(j.ok()) << j.status().ToString();
+  const Result<RegionGraph> g = GraphFromJson(j.value(), "md");
+  ASSERT_TRUE(g.ok()) << g.status().ToString();
+  EXPECT_TRUE(ValidateGraph(g.value()).ok());
+  EXPECT_EQ(g->regions[1].polygon.holes.size(), 1u);
 }
 
 // The schema in formats/ is an independent check of what the writer produces (python3-jsonschema).
