@@ -1,6 +1,8 @@
 // Google Benchmark programs for lib/plan (issue 4, "Speed"). Not run by `make test`.
 //   BM_AStar1000/<kind>: A* corner to corner on a 1000 x 1000 grid (5 cm cells, 50 m x 50 m);
 //   the counter expansions_per_s is the figure of merit (target >= 10 M/s).
+//   BM_MincoCostGradient: MINCO solve + jerk energy + gradient propagation for 10 pieces.
+//   BM_OptimizeTrajectory: one full guide-driven optimisation (4 pieces, a pillar beside the guide).
 
 #include <benchmark/benchmark.h>
 
@@ -9,6 +11,8 @@
 #include "sketchnav/core/rng.hpp"
 #include "sketchnav/map/grid2d.hpp"
 #include "sketchnav/plan/astar.hpp"
+#include "sketchnav/plan/minco.hpp"
+#include "sketchnav/plan/optimizer.hpp"
 
 namespace {
 
@@ -55,6 +59,45 @@ void BM_AStar1000(benchmark::State& state) {
       benchmark::Counter(static_cast<double>(expansions), benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_AStar1000)->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
+
+void BM_MincoCostGradient(benchmark::State& state) {
+  using sketchnav::core::Vec3;
+  sketchnav::plan::BoundaryState head, tail;
+  tail.p_m = Vec3(10.0, 0.0, 1.0);
+  const int m = 10;
+  Eigen::Matrix3Xd q(3, m - 1);
+  for (int j = 0; j < m - 1; ++j) q.col(j) = Vec3(j + 1.0, 0.3 * (j % 2), 1.0);
+  const Eigen::VectorXd t = Eigen::VectorXd::Constant(m, 1.0);
+  for (auto _ : state) {
+    auto traj = sketchnav::plan::MincoS3::Create(head, tail, q, t);
+    const auto g = traj->Propagate(traj->JerkEnergyPartials());
+    benchmark::DoNotOptimize(traj->JerkEnergy());
+    benchmark::DoNotOptimize(g.durations[0]);
+  }
+}
+BENCHMARK(BM_MincoCostGradient)->Unit(benchmark::kMicrosecond);
+
+void BM_OptimizeTrajectory(benchmark::State& state) {
+  using sketchnav::core::Vec3;
+  sketchnav::plan::BoundaryState head, tail;
+  head.p_m = Vec3(0.0, 0.0, 1.0);
+  tail.p_m = Vec3(4.0, 0.0, 1.0);
+  Eigen::Matrix3Xd ref(3, 3);
+  ref << 1.0, 2.0, 3.0, 0.0, 0.0, 0.0, 1.0, 1.0, 1.0;
+  const sketchnav::plan::DistanceField field = [](const Vec3& p) {
+    const Eigen::Vector2d d(p.x() - 2.0, p.y() - 0.35);
+    const double n = d.norm();
+    return sketchnav::plan::DistanceSample{n - 0.2, Vec3(d.x() / n, d.y() / n, 0.0)};
+  };
+  int iterations = 0;
+  for (auto _ : state) {
+    auto r = sketchnav::plan::OptimizeTrajectory(head, tail, ref, field);
+    iterations = r->iterations;
+    benchmark::DoNotOptimize(r->final.total);
+  }
+  state.counters["lbfgs_iterations"] = iterations;
+}
+BENCHMARK(BM_OptimizeTrajectory)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 
