@@ -5,6 +5,10 @@ sketchnav_add_module(sketch
     src/classify.cpp
     src/labels.cpp
     # raster pipeline
+    src/raster_graph.cpp
+    src/raster_input.cpp
+    src/raster_options.cpp
+    src/raster_segment.cpp
     # dxf pipeline
     src/dxf_arrangement.cpp
     src/dxf_layers.cpp

@@ -57,6 +57,27 @@ struct RasterOptions {
   double min_corridor_elongation = 3.0;
   double max_corridor_width_m = 3.5;
   double min_hall_area_m2 = 80.0;
+  /// Two spaces joined by a passage at most `max_door_width_m` wide are separate regions when the
+  /// passage's half-width is at most this share of the smaller of the two spaces' largest
+  /// clearances (distance to the nearest wall): a door narrows between rooms. In (0, 1]; lower
+  /// splits less (raise it for rooms barely wider than their doors). Default 0.8.
+  double door_narrowing_ratio = 0.8;
+  /// Occupied blobs not joined to the wall network, at most this long (m, bounding box side, > 0)
+  /// and not wall-like, are furniture, pillars or clutter: the segmentation ignores them and their
+  /// area belongs to the room around them. Default 2.5.
+  double max_clutter_size_m = 2.5;
+  /// A free-standing blob at least this elongated (bounding-box diagonal^2 / filled area, >= 2) is
+  /// a piece of wall, not clutter. Default 4.
+  double min_wall_elongation = 4.0;
+  /// Solid, compact clutter up to this size (m, longer side, >= 0) is a pillar: a hole in its
+  /// region's polygon and label 0. 0 = no pillar holes (everything is furniture). Default 1.0.
+  double max_pillar_size_m = 1.0;
+  /// Drawing lines (door swings and leaves, furniture outlines) at most this thick (m, >= 0) are
+  /// dropped when the plan's walls are at least twice as thick; windows and hatching in walls are
+  /// closed first. 0 = keep every line. Default 0.05.
+  double max_line_width_m = 0.05;
+  /// Also export the outlines of the walls as graph walls (simplified polylines).
+  bool export_walls = true;
 
   /// Error naming the field, value and rule, or ok.
   core::Status Validate() const;

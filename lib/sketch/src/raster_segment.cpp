@@ -1,0 +1,559 @@
+#include "raster_segment.hpp"
+
+#include <opencv2/imgproc.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <map>
+#include <numeric>
+#include <vector>
+
+#include "raster_input.hpp"
+#include "sketchnav/core/check.hpp"
+
+namespace sketchnav::sketch::raster {
+
+namespace {
+
+// Median stroke width of the ink, in pixels: for every ink pixel the shorter of its horizontal and
+// vertical run; walls dominate by area, so thin drawing lines do not move the median.
+int MedianStrokeWidth(const cv::Mat& ink) {
+  const int rows = ink.rows;
+  const int cols = ink.cols;
+  cv::Mat hrun(rows, cols, CV_16U, cv::Scalar(0));
+  for (int r = 0; r < rows; ++r) {
+    const uint8_t* in = ink.ptr<uint8_t>(r);
+    uint16_t* h = hrun.ptr<uint16_t>(r);
+    int c = 0;
+    while (c < cols) {
+      if (!in[c]) {
+        ++c;
+        continue;
+      }
+      int e = c;
+      while (e < cols && in[e]) ++e;
+      const uint16_t len = static_cast<uint16_t>(std::min(e - c, 65535));
+      for (int k = c; k < e; ++k) h[k] = len;
+      c = e;
+    }
+  }
+  std::vector<int64_t> hist(257, 0);
+  std::vector<int> run_start(static_cast<size_t>(cols), -1);
+  // Column runs, processed row by row (cache-friendly): close a run when it ends.
+  auto close_run = [&](int c, int end_row) {
+    const int start = run_start[static_cast<size_t>(c)];
+    const int len = end_row - start;
+    for (int r = start; r < end_row; ++r) {
+      const int w = std::min<int>(len, hrun.at<uint16_t>(r, c));
+      ++hist[static_cast<size_t>(std::min(w, 256))];
+    }
+    run_start[static_cast<size_t>(c)] = -1;
+  };
+  for (int r = 0; r < rows; ++r) {
+    const uint8_t* in = ink.ptr<uint8_t>(r);
+    for (int c = 0; c < cols; ++c) {
+      if (in[c]) {
+        if (run_start[static_cast<size_t>(c)] < 0) run_start[static_cast<size_t>(c)] = r;
+      } else if (run_start[static_cast<size_t>(c)] >= 0) {
+        close_run(c, r);
+      }
+    }
+  }
+  for (int c = 0; c < cols; ++c) {
+    if (run_start[static_cast<size_t>(c)] >= 0) close_run(c, rows);
+  }
+  const int64_t total = std::accumulate(hist.begin(), hist.end(), int64_t{0});
+  if (total == 0) return 0;
+  int64_t acc = 0;
+  for (size_t w = 0; w < hist.size(); ++w) {
+    acc += hist[w];
+    if (2 * acc >= total) return static_cast<int>(w);
+  }
+  return 256;
+}
+
+// Connected components of `mask` (8-connected) whose area is below `max_area_px` and whose
+// bounding box is below `max_extent_px` on both sides are cleared in `mask` and set in `cleared`.
+void RemoveSmallComponents(cv::Mat& mask, int64_t max_area_px, int max_extent_px,
+                           cv::Mat* cleared) {
+  cv::Mat lab;
+  cv::Mat stats;
+  cv::Mat centroids;
+  const int n = cv::connectedComponentsWithStats(mask, lab, stats, centroids, 8, CV_32S);
+  std::vector<uint8_t> drop(static_cast<size_t>(n), 0);
+  bool any = false;
+  for (int i = 1; i < n; ++i) {
+    const int64_t area = stats.at<int>(i, cv::CC_STAT_AREA);
+    const int w = stats.at<int>(i, cv::CC_STAT_WIDTH);
+    const int h = stats.at<int>(i, cv::CC_STAT_HEIGHT);
+    if (area < max_area_px && w < max_extent_px && h < max_extent_px) {
+      drop[static_cast<size_t>(i)] = 1;
+      any = true;
+    }
+  }
+  if (!any) return;
+  for (int r = 0; r < mask.rows; ++r) {
+    const int* l = lab.ptr<int>(r);
+    uint8_t* m = mask.ptr<uint8_t>(r);
+    uint8_t* c = cleared ? cleared->ptr<uint8_t>(r) : nullptr;
+    for (int k = 0; k < mask.cols; ++k) {
+      if (drop[static_cast<size_t>(l[k])]) {
+        m[k] = 0;
+        if (c) c[k] = 255;
+      }
+    }
+  }
+}
+
+// 1D squared distance transform of f (lower envelope of parabolas, Felzenszwalb & Huttenlocher
+// 2012), in double: float loses the envelope's breakpoints beyond a few thousand pixels (the
+// cause of OpenCV 4.6's DIST_MASK_PRECISE errors on wide images). `v`, `z` are scratch of size
+// n and n + 1.
+void EnvelopeRow(const double* f, float* out, int n, int* v, double* z) {
+  int k = 0;
+  v[0] = 0;
+  z[0] = -1e300;
+  z[1] = 1e300;
+  for (int q = 1; q < n; ++q) {
+    const double fq = f[q] + static_cast<double>(q) * q;
+    double s = 0.0;
+    while (true) {
+      const int p = v[k];
+      s = (fq - (f[p] + static_cast<double>(p) * p)) / (2.0 * (q - p));
+      if (s > z[k] || k == 0) break;
+      --k;
+    }
+    if (s <= z[k]) {  // k == 0 and the new parabola is lower everywhere
+      v[0] = q;
+      z[0] = -1e300;
+      z[1] = 1e300;
+      continue;
+    }
+    ++k;
+    v[k] = q;
+    z[k] = s;
+    z[k + 1] = 1e300;
+  }
+  k = 0;
+  for (int q = 0; q < n; ++q) {
+    while (z[k + 1] < q) ++k;
+    const double d = q - v[k];
+    out[q] = static_cast<float>(std::sqrt(d * d + f[v[k]]));
+  }
+}
+
+// Union-find over basin ids, with the peak clearance of each set.
+struct Basins {
+  std::vector<int> parent;
+  std::vector<float> peak;
+
+  int Add(float p) {
+    parent.push_back(static_cast<int>(parent.size()));
+    peak.push_back(p);
+    return parent.back();
+  }
+  int Find(int x) {
+    while (parent[static_cast<size_t>(x)] != x) {
+      parent[static_cast<size_t>(x)] = parent[static_cast<size_t>(parent[static_cast<size_t>(x)])];
+      x = parent[static_cast<size_t>(x)];
+    }
+    return x;
+  }
+  // Joins b into a (roots); the lower id stays the root for determinism.
+  int Union(int a, int b) {
+    if (b < a) std::swap(a, b);
+    parent[static_cast<size_t>(b)] = a;
+    peak[static_cast<size_t>(a)] = std::max(peak[static_cast<size_t>(a)], peak[static_cast<size_t>(b)]);
+    return a;
+  }
+};
+
+}  // namespace
+
+cv::Mat ExactDistance(const cv::Mat& mask) {
+  SKETCHNAV_CHECK(mask.type() == CV_8U);
+  const int rows = mask.rows;
+  const int cols = mask.cols;
+  // OpenCV's exact transform is faster; its float envelope is exact while squared column
+  // indices fit a float mantissa (2^24 = 4096^2).
+  if (cols <= 4096 && rows <= 4096) {
+    cv::Mat dt;
+    cv::distanceTransform(mask, dt, cv::DIST_L2, cv::DIST_MASK_PRECISE, CV_32F);
+    return dt;
+  }
+  // Vertical distance to the nearest zero pixel in the column (rows sweeps, cache-friendly);
+  // pixels with no zero in their column get a value larger than any in-image distance.
+  const float inf = static_cast<float>(rows + cols) * static_cast<float>(rows + cols);
+  cv::Mat g(rows, cols, CV_32F);
+  for (int r = 0; r < rows; ++r) {
+    const uint8_t* m = mask.ptr<uint8_t>(r);
+    float* gr = g.ptr<float>(r);
+    const float* up = r > 0 ? g.ptr<float>(r - 1) : nullptr;
+    for (int c = 0; c < cols; ++c) gr[c] = m[c] == 0 ? 0.0f : (up ? up[c] + 1.0f : inf);
+  }
+  for (int r = rows - 2; r >= 0; --r) {
+    float* gr = g.ptr<float>(r);
+    const float* down = g.ptr<float>(r + 1);
+    for (int c = 0; c < cols; ++c) gr[c] = std::min(gr[c], down[c] + 1.0f);
+  }
+  std::vector<double> f(static_cast<size_t>(cols));
+  std::vector<double> z(static_cast<size_t>(cols) + 1);
+  std::vector<int> v(static_cast<size_t>(cols));
+  for (int r = 0; r < rows; ++r) {
+    float* gr = g.ptr<float>(r);
+    for (int c = 0; c < cols; ++c) {
+      f[static_cast<size_t>(c)] = static_cast<double>(gr[c]) * gr[c];
+    }
+    EnvelopeRow(f.data(), gr, cols, v.data(), z.data());
+  }
+  return g;
+}
+
+Segmentation SegmentPlan(const cv::Mat& classes, const cv::Mat& lean_free, double res,
+                         const RasterOptions& o) {
+  SKETCHNAV_CHECK(classes.type() == CV_8U && res > 0.0);
+  const int rows = classes.rows;
+  const int cols = classes.cols;
+  const double px_area = res * res;
+  Segmentation seg;
+
+  cv::Mat ink = classes == kOccupied;
+  cv::Mat unknown = classes == kUnknown;
+
+  // 1. Small unknown pieces are anti-aliased ink edges or noise, not unexplored space: each pixel
+  //    goes to the nearer of free and ink.
+  if (cv::countNonZero(unknown) > 0) {
+    cv::Mat small = unknown.clone();
+    cv::Mat cleared(rows, cols, CV_8U, cv::Scalar(0));
+    RemoveSmallComponents(small, static_cast<int64_t>(std::ceil(o.min_region_area_m2 / px_area)),
+                          std::max(rows, cols) + 1, &cleared);
+    unknown = small;
+    cleared.setTo(0, lean_free);
+    ink |= cleared;
+  }
+  // 2. Specks and text: small ink components (small area and small extent) are dropped.
+  RemoveSmallComponents(ink, static_cast<int64_t>(std::ceil(o.max_speck_area_m2 / px_area)),
+                        static_cast<int>(std::ceil(o.min_door_width_m / res)), nullptr);
+
+  // 3. Thin drawing lines (door swings, leaves, furniture outlines) when walls are clearly thicker.
+  seg.wall_thickness_px = MedianStrokeWidth(ink);
+  const int line_px = static_cast<int>(std::floor(o.max_line_width_m / res + 1e-9));
+  if (line_px >= 1 && seg.wall_thickness_px >= line_px + 2) {
+    // Close gaps narrower than a wall first (windows, hatching), so that walls stay whole.
+    const int k = seg.wall_thickness_px;
+    cv::morphologyEx(ink, ink, cv::MORPH_CLOSE,
+                     cv::getStructuringElement(cv::MORPH_RECT, cv::Size(k, k)), cv::Point(-1, -1),
+                     1, cv::BORDER_CONSTANT, cv::Scalar(0));
+    cv::morphologyEx(ink, ink, cv::MORPH_OPEN,
+                     cv::getStructuringElement(cv::MORPH_RECT, cv::Size(line_px + 1, line_px + 1)),
+                     cv::Point(-1, -1), 1, cv::BORDER_CONSTANT, cv::Scalar(0));
+    // Ink is never created where the plan is unknown.
+    ink.setTo(0, unknown);
+  }
+
+  // 4. Free-standing clutter (not part of the wall network, small, not wall-like) is filled for
+  //    the segmentation; solid compact pieces are pillars (holes in the result). Rows of
+  //    letter-sized pieces are text, never pillars or walls.
+  cv::Mat clutter(rows, cols, CV_8U, cv::Scalar(0));
+  cv::Mat pillars(rows, cols, CV_8U, cv::Scalar(0));
+  {
+    std::vector<std::vector<cv::Point>> contours;
+    std::vector<cv::Vec4i> hierarchy;
+    cv::findContours(ink, contours, hierarchy, cv::RETR_CCOMP, cv::CHAIN_APPROX_SIMPLE);
+    const double max_clutter_px = o.max_clutter_size_m / res;
+    const double max_pillar_px = o.max_pillar_size_m / res;
+    const double letter_px = o.min_door_width_m / res;
+    struct Piece {
+      size_t contour;
+      cv::Rect box;
+      bool text = false;
+    };
+    std::vector<Piece> pieces;
+    for (size_t i = 0; i < contours.size(); ++i) {
+      if (hierarchy[i][3] >= 0) continue;  // a hole boundary
+      const cv::Rect box = cv::boundingRect(contours[i]);
+      if (box.x == 0 || box.y == 0 || box.x + box.width == cols || box.y + box.height == rows) {
+        continue;
+      }
+      if (std::max(box.width, box.height) > max_clutter_px) continue;
+      pieces.push_back({i, box});
+    }
+    // Text: a letter-sized piece with another one beside it on the same line.
+    std::vector<size_t> letters;
+    for (size_t i = 0; i < pieces.size(); ++i) {
+      if (std::max(pieces[i].box.width, pieces[i].box.height) < letter_px) letters.push_back(i);
+    }
+    std::sort(letters.begin(), letters.end(), [&](size_t a, size_t b) {
+      return std::make_pair(pieces[a].box.x, pieces[a].contour) <
+             std::make_pair(pieces[b].box.x, pieces[b].contour);
+    });
+    for (size_t u = 0; u < letters.size(); ++u) {
+      Piece& a = pieces[letters[u]];
+      for (size_t v = u + 1; v < letters.size(); ++v) {
+        Piece& b = pieces[letters[v]];
+        const int gap_max = std::max(a.box.height, b.box.height);
+        if (b.box.x > a.box.x + a.box.width + gap_max) break;
+        const int overlap = std::min(a.box.y + a.box.height, b.box.y + b.box.height) -
+                            std::max(a.box.y, b.box.y);
+        if (2 * overlap >= std::min(a.box.height, b.box.height)) a.text = b.text = true;
+      }
+    }
+    for (const Piece& piece : pieces) {
+      const std::vector<cv::Point>& contour = contours[piece.contour];
+      const cv::Rect& box = piece.box;
+      const int extent = std::max(box.width, box.height);
+      // Area enclosed by the outer boundary, in pixels (the contour runs through pixel centres).
+      const double filled = cv::contourArea(contour) + 0.5 * cv::arcLength(contour, true) + 1.0;
+      const double elongation =
+          (static_cast<double>(box.width) * box.width + static_cast<double>(box.height) * box.height) /
+          filled;
+      if (!piece.text && elongation >= o.min_wall_elongation) continue;
+      cv::Mat fill_roi(box.height, box.width, CV_8U, cv::Scalar(0));
+      cv::drawContours(fill_roi, contours, static_cast<int>(piece.contour), cv::Scalar(255),
+                       cv::FILLED, cv::LINE_8, cv::noArray(), 0, cv::Point(-box.x, -box.y));
+      clutter(box) |= fill_roi;
+      if (!piece.text && extent <= max_pillar_px && elongation <= 2.6) {
+        cv::Mat solid = ink(box) & fill_roi;
+        const double ink_px = cv::countNonZero(solid);
+        if (ink_px >= 0.9 * cv::countNonZero(fill_roi)) pillars(box) |= solid;
+      }
+    }
+  }
+  ink.setTo(0, clutter);
+  seg.walls = ink;
+
+  // 5. The free space to segment: neither ink nor unknown (clutter counts as free).
+  cv::Mat domain = ~(ink | unknown);
+  domain.setTo(255, clutter);
+  // Clearance in quarter pixels, with a border of zeros so that neighbours need no bounds checks.
+  cv::Mat padded_domain;
+  cv::copyMakeBorder(domain, padded_domain, 1, 1, 1, 1, cv::BORDER_CONSTANT, cv::Scalar(0));
+  cv::Mat level;
+  {
+    // Our own exact transform: OpenCV 4.6's DIST_MASK_PRECISE is wrong for images wider
+    // than 4096 px (non-zero distances on zero pixels).
+    const cv::Mat dt = ExactDistance(padded_domain);
+    dt.convertTo(level, CV_16U, 4.0);  // rounds; monotone in the clearance
+  }
+  padded_domain.release();
+  constexpr float kLevelsPerPx = 4.0f;
+  const int pcols = cols + 2;
+  const size_t ppx = static_cast<size_t>(rows + 2) * static_cast<size_t>(pcols);
+  SKETCHNAV_CHECK(level.isContinuous());
+  const uint16_t* lv = level.ptr<uint16_t>(0);
+  double max_level = 0.0;
+  cv::minMaxLoc(level, nullptr, &max_level);
+  const int levels = static_cast<int>(max_level);
+
+  // 6. Max-tree flooding in decreasing clearance, refusing merges at doors.
+  std::vector<int> level_count(static_cast<size_t>(levels) + 1, 0);
+  for (size_t i = 0; i < ppx; ++i) ++level_count[lv[i]];
+  level_count[0] = 0;  // not free space
+  // Start offsets, highest level first; within a level ascending pixel index (stable).
+  std::vector<int> start(static_cast<size_t>(levels) + 1, 0);
+  seg.labels = cv::Mat(rows, cols, CV_32S, cv::Scalar(0));
+  {
+    int acc = 0;
+    for (int l = levels; l >= 1; --l) {
+      start[static_cast<size_t>(l)] = acc;
+      acc += level_count[static_cast<size_t>(l)];
+    }
+    std::vector<int> order(static_cast<size_t>(acc));
+    {
+      std::vector<int> fill = start;
+      for (size_t i = 0; i < ppx; ++i) {
+        if (lv[i] > 0) order[static_cast<size_t>(fill[lv[i]]++)] = static_cast<int>(i);
+      }
+    }
+    // Flood level by level (a hierarchical queue): inside a level, labels spread breadth-first
+    // from the pixels next to labelled ones, so plateaus (door channels in thick walls) split
+    // at their middle; each pixel takes the label of its highest neighbour (steepest ascent).
+    // lab: -1 unvisited, -2 queued, >= 0 basin id.
+    std::vector<int> lab(ppx, -1);
+    Basins basins;
+    // Clear width of a passage whose centre has clearance L quarter pixels: about 2 L / 4 - 1 px.
+    const double max_door_px = o.max_door_width_m / res + 0.5;
+    const float ratio = static_cast<float>(o.door_narrowing_ratio);
+    const int offsets[4] = {-pcols, -1, 1, pcols};
+    auto assign = [&](int p) {
+      const float d = lv[p] / kLevelsPerPx;
+      int mine = -1;
+      int best = -1;
+      for (const int off : offsets) {
+        const int q = p + off;
+        if (lab[static_cast<size_t>(q)] >= 0 && lv[q] > best) {
+          best = lv[q];
+          mine = lab[static_cast<size_t>(q)];
+        }
+      }
+      if (mine < 0) {
+        mine = basins.Add(d);
+      } else {
+        mine = basins.Find(mine);
+        for (const int off : offsets) {
+          const int q = p + off;
+          if (lab[static_cast<size_t>(q)] < 0) continue;
+          const int root = basins.Find(lab[static_cast<size_t>(q)]);
+          if (root == mine) continue;
+          // A door: the passage is narrow and narrower than both basins.
+          const bool door = 2.0 * d - 1.0 <= max_door_px &&
+                            d <= ratio * std::min(basins.peak[static_cast<size_t>(mine)],
+                                                  basins.peak[static_cast<size_t>(root)]);
+          if (!door) mine = basins.Union(mine, root);
+        }
+      }
+      lab[static_cast<size_t>(p)] = mine;
+    };
+    std::vector<int> queue;
+    for (int l = levels; l >= 1; --l) {
+      const int first = start[static_cast<size_t>(l)];
+      const int last = first + level_count[static_cast<size_t>(l)];
+      if (first == last) continue;
+      auto spread = [&]() {
+        for (size_t head = 0; head < queue.size(); ++head) {
+          const int p = queue[head];
+          assign(p);
+          for (const int off : offsets) {
+            const int q = p + off;
+            if (lab[static_cast<size_t>(q)] == -1 && lv[q] == l) {
+              lab[static_cast<size_t>(q)] = -2;
+              queue.push_back(q);
+            }
+          }
+        }
+        queue.clear();
+      };
+      for (int i = first; i < last; ++i) {
+        const int p = order[static_cast<size_t>(i)];
+        if (lab[static_cast<size_t>(p - pcols)] >= 0 || lab[static_cast<size_t>(p - 1)] >= 0 ||
+            lab[static_cast<size_t>(p + 1)] >= 0 || lab[static_cast<size_t>(p + pcols)] >= 0) {
+          lab[static_cast<size_t>(p)] = -2;
+          queue.push_back(p);
+        }
+      }
+      spread();
+      // What the flood did not reach starts new basins (local maxima of the clearance).
+      for (int i = first; i < last; ++i) {
+        const int p = order[static_cast<size_t>(i)];
+        if (lab[static_cast<size_t>(p)] != -1) continue;
+        lab[static_cast<size_t>(p)] = -2;
+        queue.push_back(p);
+        spread();
+      }
+    }
+    order.clear();
+    order.shrink_to_fit();
+    level.release();
+
+    // 7. Compact labels in row-major order of first pixel.
+    std::vector<int> compact(basins.parent.size(), 0);
+    for (size_t b = 0; b < compact.size(); ++b) {
+      compact[b] = basins.Find(static_cast<int>(b));
+    }
+    std::vector<int> number(basins.parent.size(), 0);
+    int n = 0;
+    for (int r = 0; r < rows; ++r) {
+      int* out = seg.labels.ptr<int>(r);
+      const int* in = lab.data() + static_cast<size_t>(r + 1) * pcols + 1;
+      for (int c = 0; c < cols; ++c) {
+        if (in[c] < 0) continue;
+        const size_t root = static_cast<size_t>(compact[static_cast<size_t>(in[c])]);
+        if (number[root] == 0) number[root] = ++n;
+        out[c] = number[root];
+      }
+    }
+    seg.region_count = n;
+  }
+
+  // 8. Areas, border contact and shared boundary lengths of the pieces.
+  const int n = seg.region_count;
+  std::vector<int64_t> area(static_cast<size_t>(n) + 1, 0);
+  std::vector<uint8_t> outside(static_cast<size_t>(n) + 1, 0);
+  std::vector<std::map<int, int64_t>> adj(static_cast<size_t>(n) + 1);
+  for (int r = 0; r < rows; ++r) {
+    const int* l = seg.labels.ptr<int>(r);
+    const int* below = r + 1 < rows ? seg.labels.ptr<int>(r + 1) : nullptr;
+    for (int c = 0; c < cols; ++c) {
+      const int a = l[c];
+      if (a == 0) continue;
+      ++area[static_cast<size_t>(a)];
+      if (r == 0 || c == 0 || r + 1 == rows || c + 1 == cols) outside[static_cast<size_t>(a)] = 1;
+      if (c + 1 < cols && l[c + 1] != 0 && l[c + 1] != a) {
+        ++adj[static_cast<size_t>(a)][l[c + 1]];
+        ++adj[static_cast<size_t>(l[c + 1])][a];
+      }
+      if (below && below[c] != 0 && below[c] != a) {
+        ++adj[static_cast<size_t>(a)][below[c]];
+        ++adj[static_cast<size_t>(below[c])][a];
+      }
+    }
+  }
+  // 9. Small pieces merge into the neighbour they share most boundary with (smallest first);
+  //    without a neighbour they vanish.
+  std::vector<int> target(static_cast<size_t>(n) + 1);
+  std::iota(target.begin(), target.end(), 0);
+  std::vector<uint8_t> dropped(static_cast<size_t>(n) + 1, 0);
+  const int64_t min_area_px = static_cast<int64_t>(std::ceil(o.min_region_area_m2 / px_area));
+  while (true) {
+    int best = -1;
+    for (int k = 1; k <= n; ++k) {
+      if (target[static_cast<size_t>(k)] != k || dropped[static_cast<size_t>(k)] ||
+          outside[static_cast<size_t>(k)] || area[static_cast<size_t>(k)] >= min_area_px) {
+        continue;
+      }
+      if (best < 0 || area[static_cast<size_t>(k)] < area[static_cast<size_t>(best)]) best = k;
+    }
+    if (best < 0) break;
+    int into = -1;
+    int64_t shared = 0;
+    for (const auto& [other, len] : adj[static_cast<size_t>(best)]) {
+      if (len > shared) {
+        shared = len;
+        into = other;
+      }
+    }
+    if (into < 0) {
+      dropped[static_cast<size_t>(best)] = 1;
+      continue;
+    }
+    target[static_cast<size_t>(best)] = into;
+    area[static_cast<size_t>(into)] += area[static_cast<size_t>(best)];
+    outside[static_cast<size_t>(into)] |= outside[static_cast<size_t>(best)];
+    for (const auto& [other, len] : adj[static_cast<size_t>(best)]) {
+      if (other == into) continue;
+      adj[static_cast<size_t>(into)][other] += len;
+      auto& back = adj[static_cast<size_t>(other)];
+      back.erase(best);
+      back[into] += len;
+    }
+    adj[static_cast<size_t>(into)].erase(best);
+    adj[static_cast<size_t>(best)].clear();
+  }
+  auto resolve = [&](int k) {
+    while (target[static_cast<size_t>(k)] != k) k = target[static_cast<size_t>(k)];
+    return k;
+  };
+  const size_t npx = static_cast<size_t>(rows) * static_cast<size_t>(cols);
+  std::vector<int> final_id(static_cast<size_t>(n) + 1, 0);
+  int count = 0;
+  std::vector<int> new_of_root(static_cast<size_t>(n) + 1, 0);
+  int* lp = seg.labels.ptr<int>(0);
+  const uint8_t* pil = pillars.ptr<uint8_t>(0);
+  SKETCHNAV_CHECK(pillars.isContinuous() && seg.labels.isContinuous());
+  for (int k = 1; k <= n; ++k) final_id[static_cast<size_t>(k)] = resolve(k);
+  for (size_t i = 0; i < npx; ++i) {
+    if (lp[i] == 0) continue;
+    const int root = final_id[static_cast<size_t>(lp[i])];
+    if (outside[static_cast<size_t>(root)] || dropped[static_cast<size_t>(root)] || pil[i]) {
+      lp[i] = 0;
+      continue;
+    }
+    if (new_of_root[static_cast<size_t>(root)] == 0) new_of_root[static_cast<size_t>(root)] = ++count;
+    lp[i] = new_of_root[static_cast<size_t>(root)];
+  }
+  seg.region_count = count;
+  return seg;
+}
+
+}  // namespace sketchnav::sketch::raster

@@ -1,0 +1,40 @@
+#pragma once
+/// @file
+/// Room segmentation of a classified raster plan (private to lib/sketch).
+
+#include <opencv2/core.hpp>
+
+#include "sketchnav/sketch/sketch.hpp"
+
+namespace sketchnav::sketch::raster {
+
+/// The segmentation of one plan.
+struct Segmentation {
+  /// CV_32S, same size as the plan: 0 = no region (walls, unknown, outside, pillars, dropped
+  /// pieces), k = region k (1-based, numbered by first pixel in row-major order).
+  cv::Mat labels;
+  int region_count = 0;
+  /// CV_8U 0/255: the cleaned wall ink (after specks, thin drawing lines and clutter are removed).
+  cv::Mat walls;
+  /// Estimated main wall thickness, pixels (median of the ink's local stroke width).
+  int wall_thickness_px = 0;
+};
+
+/// Exact Euclidean distance (pixels, CV_32F) from each pixel to the nearest zero pixel of `mask`
+/// (CV_8U); 0 on zero pixels. Linear time. (OpenCV 4.6's DIST_MASK_PRECISE is wrong on images
+/// wider than 4096 px.)
+cv::Mat ExactDistance(const cv::Mat& mask);
+
+/// Segments `classes` (CV_8U PixelClass values) at `resolution_m` metres per pixel; `lean_free`
+/// (CV_8U 0/255) marks pixels nearer to free than to occupied, used for small unknown pieces:
+/// unknown fringes and specks are cleaned, thin drawing lines dropped when walls are thicker,
+/// free-standing clutter filled, then the free space is flooded from its distance-transform maxima
+/// in decreasing clearance (a max-tree), keeping two basins apart where they meet through a
+/// passage that is at most `max_door_width_m` wide and narrower than both by
+/// `door_narrowing_ratio` (a door). Pieces below `min_region_area_m2` merge into the neighbour
+/// they share most boundary with; pieces touching the image border are outside.
+/// Deterministic; O(pixels) apart from the counting sort over clearance levels.
+Segmentation SegmentPlan(const cv::Mat& classes, const cv::Mat& lean_free, double resolution_m,
+                         const RasterOptions& options);
+
+}  // namespace sketchnav::sketch::raster

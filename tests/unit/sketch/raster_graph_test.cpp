@@ -1,0 +1,203 @@
+// RasterToGraph on small plans drawn with OpenCV: rooms, doors, frames, labels, clutter.
+#include <gtest/gtest.h>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include "sketchnav/sketch/sketch.hpp"
+
+namespace sketchnav::sketch {
+namespace {
+
+namespace fs = std::filesystem;
+
+constexpr double kRes = 0.05;  // m per pixel
+
+class RasterGraphTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    dir_ = fs::temp_directory_path() / (std::string("sketchnav_raster_graph_") + info->name());
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  std::string Save(const std::string& name, const cv::Mat& img) {
+    const std::string p = (dir_ / name).string();
+    EXPECT_TRUE(cv::imwrite(p, img));
+    return p;
+  }
+  std::string WriteText(const std::string& name, const std::string& text) {
+    const std::string p = (dir_ / name).string();
+    std::ofstream(p) << text;
+    return p;
+  }
+
+  fs::path dir_;
+};
+
+// Two rooms of about 4.2 m x 4.6 m side by side (10 m x 6 m image, 0.05 m/px), walls `wall` px thick,
+// joined by an 18 px (0.9 m) door in the middle wall at rows 50..67.
+cv::Mat TwoRooms(int wall) {
+  cv::Mat img(120, 200, CV_8U, cv::Scalar(255));
+  cv::rectangle(img, cv::Rect(10, 10, 180, 100), cv::Scalar(0), cv::FILLED);
+  cv::rectangle(img, cv::Rect(10 + wall, 10 + wall, 180 - 2 * wall, 100 - 2 * wall),
+                cv::Scalar(255), cv::FILLED);
+  cv::rectangle(img, cv::Rect(100 - wall / 2, 10, wall, 100), cv::Scalar(0), cv::FILLED);
+  cv::rectangle(img, cv::Rect(100 - wall / 2, 50, wall, 18), cv::Scalar(255), cv::FILLED);
+  return img;
+}
+
+// The region (index) whose polygon contains pixel (col, row)'s centre, or -1.
+int RegionAtPixel(const SketchResult& r, int col, int row) {
+  const core::Vec2 p = r.graph.floors[0].frame.PixelToMetres(col, row);
+  for (size_t i = 0; i < r.graph.regions.size(); ++i) {
+    if (core::PolygonContains(r.graph.regions[i].polygon, p)) return static_cast<int>(i);
+  }
+  return -1;
+}
+
+void ExpectTwoRoomsWithDoor(const SketchResult& r) {
+  ASSERT_EQ(r.graph.regions.size(), 2u);
+  ASSERT_EQ(r.graph.portals.size(), 1u);
+  const graph::Portal& d = r.graph.portals[0];
+  EXPECT_EQ(d.kind, graph::PortalKind::kDoor);
+  EXPECT_NEAR(d.width_m, 0.9, kRes);  // the clear opening, within one pixel
+  EXPECT_EQ(d.a, "r1");
+  EXPECT_EQ(d.b, "r2");
+}
+
+TEST_F(RasterGraphTest, TwoRoomsOneDoorInMetresWithYamlOrigin) {
+  cv::Mat img = TwoRooms(4);
+  Save("plan.pgm", img);
+  const std::string yaml = WriteText(
+      "plan.yaml",
+      "image: plan.pgm\nresolution: 0.05\norigin: [1.0, 2.0, 0.0]\nnegate: 0\n"
+      "occupied_thresh: 0.65\nfree_thresh: 0.196\n");
+  auto r = RasterToGraph(yaml, RasterOptions());
+  ASSERT_TRUE(r.ok()) << r.status().ToString();
+  ExpectTwoRoomsWithDoor(*r);
+  const graph::Floor& f = r->graph.floors[0];
+  EXPECT_EQ(f.id, "f0");
+  EXPECT_EQ(f.frame.kind, "raster");
+  EXPECT_EQ(f.frame.width_px, 200);
+  EXPECT_EQ(f.frame.height_px, 120);
+  EXPECT_DOUBLE_EQ(f.frame.origin.x_m, 1.0);
+  EXPECT_EQ(f.frame.sha256.size(), 64u);
+  // The door is the gap at columns 98..101, rows 50..67: x = 1 + 100 * 0.05 = 6 m, y from
+  // 2 + (120 - 68) * 0.05 = 4.6 m to 2 + (120 - 50) * 0.05 = 5.5 m. The segment lies where the
+  // two regions meet inside the opening, within the graph's 0.15 m portal tolerance.
+  const graph::Portal& d = r->graph.portals[0];
+  const core::Vec2 mid = d.Midpoint();
+  EXPECT_NEAR(mid.x(), 6.0, 0.2);
+  EXPECT_NEAR(mid.y(), 5.05, 0.15);
+  EXPECT_NEAR(std::min(d.p0.y(), d.p1.y()), 4.6, 0.15);
+  EXPECT_NEAR(std::max(d.p0.y(), d.p1.y()), 5.5, 0.15);
+  // r1 is the left room (reading order), its task point near the room centre.
+  const graph::Region& left = r->graph.regions[0];
+  EXPECT_NEAR(left.task_point.x(), 1.0 + 55 * kRes, 0.2);
+  EXPECT_NEAR(left.task_point.y(), 2.0 + 60 * kRes, 0.2);
+  // 84 x 92 px of free space; the outline runs through the boundary pixels' centres.
+  EXPECT_NEAR(left.area_m2, 4.15 * 4.55, 0.4);
+  // Labels: same size, the 1-based index of the region that contains the pixel.
+  ASSERT_EQ(r->labels.width, 200);
+  ASSERT_EQ(r->labels.height, 120);
+  EXPECT_EQ(r->labels.at(50, 60), 1);
+  EXPECT_EQ(r->labels.at(150, 60), 2);
+  EXPECT_EQ(r->labels.at(5, 5), 0);    // outside
+  EXPECT_EQ(r->labels.at(11, 60), 0);  // wall
+  for (int row = 20; row < 100; row += 7) {
+    for (int col = 20; col < 180; col += 7) {
+      const int label = r->labels.at(col, row);
+      if (label == 0) continue;
+      EXPECT_EQ(RegionAtPixel(*r, col, row), label - 1) << col << "," << row;
+    }
+  }
+}
+
+TEST_F(RasterGraphTest, ThinAndThickWalls) {
+  RasterOptions o;
+  o.resolution_m = kRes;
+  for (int wall : {1, 2, 6}) {
+    auto r = RasterToGraph(Save("plan" + std::to_string(wall) + ".png", TwoRooms(wall)), o);
+    ASSERT_TRUE(r.ok()) << r.status().ToString();
+    SCOPED_TRACE("wall " + std::to_string(wall) + " px");
+    ExpectTwoRoomsWithDoor(*r);
+  }
+}
+
+TEST_F(RasterGraphTest, DoorArcNeitherSplitsNorMerges) {
+  cv::Mat img = TwoRooms(4);
+  // Leaf hinged at the upper jamb, opened into the left room, and its swing arc to the other jamb.
+  cv::line(img, cv::Point(97, 50), cv::Point(79, 50), cv::Scalar(0), 1);
+  cv::ellipse(img, cv::Point(97, 50), cv::Size(18, 18), 0, 90, 180, cv::Scalar(0), 1);
+  RasterOptions o;
+  o.resolution_m = kRes;
+  auto r = RasterToGraph(Save("arc.png", img), o);
+  ASSERT_TRUE(r.ok()) << r.status().ToString();
+  ExpectTwoRoomsWithDoor(*r);
+  // The quarter disc behind the leaf belongs to the left room.
+  EXPECT_EQ(r->labels.at(90, 56), 1);
+}
+
+TEST_F(RasterGraphTest, FurnitureDoesNotSplitAndPillarIsAHole) {
+  cv::Mat img = TwoRooms(4);
+  // A 1.4 m x 0.6 m desk across the left room's middle, and a solid 0.4 m pillar in the right.
+  cv::rectangle(img, cv::Rect(28, 54, 28, 12), cv::Scalar(0), cv::FILLED);
+  cv::rectangle(img, cv::Rect(140, 50, 8, 8), cv::Scalar(0), cv::FILLED);
+  RasterOptions o;
+  o.resolution_m = kRes;
+  auto r = RasterToGraph(Save("clutter.png", img), o);
+  ASSERT_TRUE(r.ok()) << r.status().ToString();
+  ExpectTwoRoomsWithDoor(*r);
+  EXPECT_EQ(r->labels.at(40, 60), 1);  // under the desk: the room
+  EXPECT_EQ(r->labels.at(143, 53), 0);  // the pillar: no region
+  EXPECT_TRUE(r->graph.regions[0].polygon.holes.empty());
+  ASSERT_EQ(r->graph.regions[1].polygon.holes.size(), 1u);
+  const core::Vec2 pillar = r->graph.floors[0].frame.PixelToMetres(143.5, 53.5);
+  EXPECT_FALSE(core::PolygonContains(r->graph.regions[1].polygon, pillar));
+}
+
+TEST_F(RasterGraphTest, WideOpeningIsNotADoor) {
+  cv::Mat img = TwoRooms(4);
+  cv::rectangle(img, cv::Rect(98, 14, 4, 70), cv::Scalar(255), cv::FILLED);  // 3.5 m gap
+  RasterOptions o;
+  o.resolution_m = kRes;
+  auto r = RasterToGraph(Save("wide.png", img), o);
+  ASSERT_TRUE(r.ok()) << r.status().ToString();
+  EXPECT_EQ(r->graph.regions.size(), 1u);
+  EXPECT_TRUE(r->graph.portals.empty());
+}
+
+TEST_F(RasterGraphTest, Deterministic) {
+  cv::Mat img = TwoRooms(3);
+  cv::rectangle(img, cv::Rect(30, 30, 10, 20), cv::Scalar(0), cv::FILLED);
+  cv::putText(img, "Lab 2", cv::Point(120, 40), cv::FONT_HERSHEY_SIMPLEX, 0.4, cv::Scalar(0), 1);
+  RasterOptions o;
+  o.resolution_m = kRes;
+  const std::string path = Save("det.png", img);
+  auto a = RasterToGraph(path, o);
+  auto b = RasterToGraph(path, o);
+  ASSERT_TRUE(a.ok() && b.ok());
+  EXPECT_EQ(a->labels.pixels, b->labels.pixels);
+  ASSERT_EQ(a->graph.regions.size(), b->graph.regions.size());
+  for (size_t i = 0; i < a->graph.regions.size(); ++i) {
+    EXPECT_EQ(a->graph.regions[i].id, b->graph.regions[i].id);
+    EXPECT_EQ(a->graph.regions[i].polygon.outer, b->graph.regions[i].polygon.outer);
+    EXPECT_EQ(a->graph.regions[i].task_point, b->graph.regions[i].task_point);
+  }
+  ASSERT_EQ(a->graph.portals.size(), b->graph.portals.size());
+  for (size_t i = 0; i < a->graph.portals.size(); ++i) {
+    EXPECT_EQ(a->graph.portals[i].p0, b->graph.portals[i].p0);
+    EXPECT_EQ(a->graph.portals[i].width_m, b->graph.portals[i].width_m);
+  }
+  EXPECT_EQ(a->graph.walls.size(), b->graph.walls.size());
+}
+
+}  // namespace
+}  // namespace sketchnav::sketch
