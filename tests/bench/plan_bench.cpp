@@ -2,7 +2,8 @@
 //   BM_AStar1000/<kind>: A* corner to corner on a 1000 x 1000 grid (5 cm cells, 50 m x 50 m);
 //   the counter expansions_per_s is the figure of merit (target >= 10 M/s).
 //   BM_MincoCostGradient: MINCO solve + jerk energy + gradient propagation for 10 pieces.
-//   BM_OptimizeTrajectory: one full guide-driven optimisation (4 pieces, a pillar beside the guide).
+//   BM_OptimizeTrajectory: one full guide-driven optimisation (4 pieces, a pillar beside the
+//   guide).
 
 #include <benchmark/benchmark.h>
 

@@ -17,8 +17,9 @@ core::Status GridGeometry::Validate() const {
   if (width <= 0) return core::BadInput(FieldMessage("width", width, "must be > 0"));
   if (height <= 0) return core::BadInput(FieldMessage("height", height, "must be > 0"));
   if (static_cast<long long>(width) * height > std::numeric_limits<int>::max()) {
-    return core::BadInput("width * height = " + std::to_string(static_cast<long long>(width) * height) +
-                          ": must be < 2^31");
+    return core::BadInput(
+        "width * height = " + std::to_string(static_cast<long long>(width) * height) +
+        ": must be < 2^31");
   }
   if (!std::isfinite(origin_m.x()) || !std::isfinite(origin_m.y())) {
     return core::BadInput("origin_m = (" + internal::Num(origin_m.x()) + ", " +

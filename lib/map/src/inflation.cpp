@@ -64,8 +64,8 @@ core::Status DynamicLayerOptions::Validate() const {
     return core::BadInput(FieldMessage("r_ins_m", r_ins_m, "must be >= 0 and finite"));
   }
   if (!(r_inf_m >= r_ins_m) || !std::isfinite(r_inf_m)) {
-    return core::BadInput(FieldMessage("r_inf_m", r_inf_m,
-                                       "must be >= r_ins_m (" + internal::Num(r_ins_m) + ")"));
+    return core::BadInput(
+        FieldMessage("r_inf_m", r_inf_m, "must be >= r_ins_m (" + internal::Num(r_ins_m) + ")"));
   }
   if (!(c_lethal > 0.0) || !std::isfinite(c_lethal)) {
     return core::BadInput(FieldMessage("c_lethal", c_lethal, "must be > 0 and finite"));
@@ -111,9 +111,8 @@ Grid2D<float> DistanceTransform(const OccupancyGrid& occupancy, const CellWindow
     for (int y = 0; y < ny; ++y) f[y] = sq[static_cast<std::size_t>(y) * nx + x];
     SquaredDistance1D(f.data(), ny, d.data(), v.data(), z.data());
     for (int y = 0; y < ny; ++y) {
-      out.at(w.x_min + x, w.y_min + y) =
-          d[y] == kInf ? std::numeric_limits<float>::infinity()
-                       : static_cast<float>(std::sqrt(d[y]) * res);
+      out.at(w.x_min + x, w.y_min + y) = d[y] == kInf ? std::numeric_limits<float>::infinity()
+                                                      : static_cast<float>(std::sqrt(d[y]) * res);
     }
   }
   return out;

@@ -20,8 +20,8 @@ core::Status PlanCostOptions::Validate() const {
     return core::BadInput(FieldMessage("c_lethal", c_lethal, "must be > 0 and finite"));
   }
   if (!(c_n >= 0.0) || !(c_n < c_lethal)) {
-    return core::BadInput(
-        FieldMessage("c_n", c_n, "must be in [0, c_lethal) = [0, " + internal::Num(c_lethal) + ")"));
+    return core::BadInput(FieldMessage(
+        "c_n", c_n, "must be in [0, c_lethal) = [0, " + internal::Num(c_lethal) + ")"));
   }
   return core::Status::Ok();
 }

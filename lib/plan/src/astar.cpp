@@ -105,19 +105,24 @@ core::Status AStarOptions::Validate() const {
     return core::BadInput(FieldMessage("c_lethal", c_lethal, "must be > 0 and finite"));
   }
   if (max_expansions < 0) {
-    return core::BadInput(FieldMessage("max_expansions", static_cast<double>(max_expansions),
-                                       "must be >= 0"));
+    return core::BadInput(
+        FieldMessage("max_expansions", static_cast<double>(max_expansions), "must be >= 0"));
   }
   return core::Status::Ok();
 }
 
 const char* ToString(AStarTermination termination) {
   switch (termination) {
-    case AStarTermination::kFound: return "found";
-    case AStarTermination::kNoPath: return "no_path";
-    case AStarTermination::kStartBlocked: return "start_blocked";
-    case AStarTermination::kGoalBlocked: return "goal_blocked";
-    case AStarTermination::kExpansionLimit: return "expansion_limit";
+    case AStarTermination::kFound:
+      return "found";
+    case AStarTermination::kNoPath:
+      return "no_path";
+    case AStarTermination::kStartBlocked:
+      return "start_blocked";
+    case AStarTermination::kGoalBlocked:
+      return "goal_blocked";
+    case AStarTermination::kExpansionLimit:
+      return "expansion_limit";
   }
   return "unknown";
 }
@@ -154,8 +159,8 @@ core::Result<AStarResult> AStarPlanner::Plan(const map::CostGrid& costs, const m
   }
   if (costs.at(goal) >= lethal) {
     result.termination = AStarTermination::kGoalBlocked;
-    result.message = "goal cell " + CellText(goal) + " is lethal (cost " +
-                     internal::Num(costs.at(goal)) + ")";
+    result.message =
+        "goal cell " + CellText(goal) + " is lethal (cost " + internal::Num(costs.at(goal)) + ")";
     return result;
   }
 

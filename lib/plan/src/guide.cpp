@@ -64,8 +64,10 @@ PathCost SegmentCost(const map::CostGrid& costs, const core::Vec2& a_m, const co
   const int step_y = d.y() > 0 ? 1 : (d.y() < 0 ? -1 : 0);
   const double delta_x = step_x != 0 ? 1.0 / std::abs(d.x()) : kInf;
   const double delta_y = step_y != 0 ? 1.0 / std::abs(d.y()) : kInf;
-  double next_x = step_x > 0 ? (cx + 1 - ua.x()) / d.x() : (step_x < 0 ? (cx - ua.x()) / d.x() : kInf);
-  double next_y = step_y > 0 ? (cy + 1 - ua.y()) / d.y() : (step_y < 0 ? (cy - ua.y()) / d.y() : kInf);
+  double next_x =
+      step_x > 0 ? (cx + 1 - ua.x()) / d.x() : (step_x < 0 ? (cx - ua.x()) / d.x() : kInf);
+  double next_y =
+      step_y > 0 ? (cy + 1 - ua.y()) / d.y() : (step_y < 0 ? (cy - ua.y()) / d.y() : kInf);
   const int max_steps = std::abs(static_cast<int>(std::floor(ub.x())) - cx) +
                         std::abs(static_cast<int>(std::floor(ub.y())) - cy) + 4;
   double t = 0.0;
@@ -88,7 +90,8 @@ PathCost SegmentCost(const map::CostGrid& costs, const core::Vec2& a_m, const co
       next_y += delta_y;
     } else {
       // Through a cell corner: the two cells beside it must be free too (no corner cutting).
-      if (CellBlocks(costs, cx + step_x, cy, lethal) || CellBlocks(costs, cx, cy + step_y, lethal)) {
+      if (CellBlocks(costs, cx + step_x, cy, lethal) ||
+          CellBlocks(costs, cx, cy + step_y, lethal)) {
         return out;
       }
       cx += step_x;
@@ -119,7 +122,8 @@ PathCost PolylineCost(const map::CostGrid& costs, const std::vector<core::Vec2>&
 
 core::Status PruneOptions::Validate() const {
   if (!(cost_tolerance >= 0.0) || !std::isfinite(cost_tolerance)) {
-    return core::BadInput(FieldMessage("cost_tolerance", cost_tolerance, "must be >= 0 and finite"));
+    return core::BadInput(
+        FieldMessage("cost_tolerance", cost_tolerance, "must be >= 0 and finite"));
   }
   if (!(c_lethal > 0.0) || !std::isfinite(c_lethal)) {
     return core::BadInput(FieldMessage("c_lethal", c_lethal, "must be > 0 and finite"));

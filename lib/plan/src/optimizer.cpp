@@ -33,7 +33,8 @@ class CeresCost final : public ceres::FirstOrderFunction {
     const TrajectoryCost::Evaluation e = cost_.Evaluate(x);
     if (!std::isfinite(e.cost) || !e.gradient.allFinite()) return false;
     *cost = e.cost;
-    if (gradient != nullptr) Eigen::Map<Eigen::VectorXd>(gradient, cost_.NumParameters()) = e.gradient;
+    if (gradient != nullptr)
+      Eigen::Map<Eigen::VectorXd>(gradient, cost_.NumParameters()) = e.gradient;
     return true;
   }
   int NumParameters() const override { return cost_.NumParameters(); }
@@ -201,9 +202,12 @@ TrajectoryCost::Evaluation TrajectoryCost::Evaluate(const Eigen::VectorXd& x) co
 
 const char* ToString(OptimizerTermination termination) {
   switch (termination) {
-    case OptimizerTermination::kConverged: return "converged";
-    case OptimizerTermination::kNoConvergence: return "no_convergence";
-    case OptimizerTermination::kFailure: return "failure";
+    case OptimizerTermination::kConverged:
+      return "converged";
+    case OptimizerTermination::kNoConvergence:
+      return "no_convergence";
+    case OptimizerTermination::kFailure:
+      return "failure";
   }
   return "unknown";
 }

@@ -33,12 +33,12 @@ core::Status VelocityOptions::Validate() const {
     return core::BadInput(FieldMessage("a_max_mps2", a_max_mps2, "must be > 0 and finite"));
   }
   if (!(v_min_mps >= 0.0 && v_min_mps <= v_max_mps)) {
-    return core::BadInput(
-        FieldMessage("v_min_mps", v_min_mps, "must be in [0, v_max_mps] = [0, " + Num(v_max_mps) + "]"));
+    return core::BadInput(FieldMessage("v_min_mps", v_min_mps,
+                                       "must be in [0, v_max_mps] = [0, " + Num(v_max_mps) + "]"));
   }
   if (!(a_min_mps2 >= 0.0 && a_min_mps2 <= a_max_mps2)) {
-    return core::BadInput(FieldMessage("a_min_mps2", a_min_mps2,
-                                       "must be in [0, a_max_mps2] = [0, " + Num(a_max_mps2) + "]"));
+    return core::BadInput(FieldMessage(
+        "a_min_mps2", a_min_mps2, "must be in [0, a_max_mps2] = [0, " + Num(a_max_mps2) + "]"));
   }
   if (!(sample_spacing_m > 0.0) || !std::isfinite(sample_spacing_m)) {
     return core::BadInput(
@@ -60,8 +60,8 @@ VelocityLimits AdaptLimits(double c_front, const VelocityOptions& options) {
     return out;
   }
   if (c_front < options.c_stop) {  // METHOD.md sec. 5, gamma, v'max, a'max
-    out.gamma = 1.0 - (c_front - options.c_s) / (options.c_stop - options.c_s) *
-                          (1.0 - options.gamma_min);
+    out.gamma =
+        1.0 - (c_front - options.c_s) / (options.c_stop - options.c_s) * (1.0 - options.gamma_min);
     out.v_max_mps = std::max(options.v_min_mps, out.gamma * options.v_max_mps);
     out.a_max_mps2 = std::max(options.a_min_mps2, out.gamma * options.a_max_mps2);
     return out;
@@ -90,7 +90,8 @@ core::Result<ForwardRisk> ForwardCost(const map::CostGrid& c_dyn,
   for (std::size_t i = 0; i + 1 < guide_m.size(); ++i) {
     const core::Vec2 d = guide_m[i + 1] - guide_m[i];
     const double len2 = d.squaredNorm();
-    const double t = len2 > 0.0 ? std::clamp((position_m - guide_m[i]).dot(d) / len2, 0.0, 1.0) : 0.0;
+    const double t =
+        len2 > 0.0 ? std::clamp((position_m - guide_m[i]).dot(d) / len2, 0.0, 1.0) : 0.0;
     const double dist = (guide_m[i] + t * d - position_m).norm();
     if (dist < best) {
       best = dist;

@@ -119,9 +119,9 @@ TEST(DistanceTransformTest, WindowIgnoresObstaclesOutside) {
 
 TEST(InflationTest, ExponentialInsideRadiusZeroBeyond) {
   const DynamicLayerOptions o = HandOptions();
-  EXPECT_DOUBLE_EQ(InflationCost(0.5, o), 100.0);  // d = r_ins: beta
-  EXPECT_NEAR(InflationCost(1.0, o), 36.787944117144235, 1e-12);   // 100 e^-1
-  EXPECT_NEAR(InflationCost(1.5, o), 13.533528323661270, 1e-12);   // 100 e^-2, d = r_inf kept
+  EXPECT_DOUBLE_EQ(InflationCost(0.5, o), 100.0);                 // d = r_ins: beta
+  EXPECT_NEAR(InflationCost(1.0, o), 36.787944117144235, 1e-12);  // 100 e^-1
+  EXPECT_NEAR(InflationCost(1.5, o), 13.533528323661270, 1e-12);  // 100 e^-2, d = r_inf kept
   EXPECT_DOUBLE_EQ(InflationCost(1.5000001, o), 0.0);
   EXPECT_NEAR(InflationCost(0.25, o), 164.87212707001282, 1e-11);  // 100 e^0.5 inside r_ins
   EXPECT_DOUBLE_EQ(InflationCost(std::numeric_limits<double>::infinity(), o), 0.0);
@@ -168,12 +168,12 @@ TEST(DynamicLayerTest, TrendTermHandSequence) {
     int valid;
   };
   const Step steps[] = {
-      {10.0f, 0.0, 0.0, 10.0, 0},                  // first observation: no valid score
-      {20.0f, 20.0, 10.0, 30.0, 1},                // score 2*10; Sbar 20; trend 10
-      {50.0f, 80.0, 20.0, 70.0, 2},                // scores 20, 60; Sbar 40
+      {10.0f, 0.0, 0.0, 10.0, 0},                       // first observation: no valid score
+      {20.0f, 20.0, 10.0, 30.0, 1},                     // score 2*10; Sbar 20; trend 10
+      {50.0f, 80.0, 20.0, 70.0, 2},                     // scores 20, 60; Sbar 40
       {50.0f, 80.0, 40.0 / 3.0, 50.0 + 40.0 / 3.0, 3},  // 20, 60, 0; Sbar 80/3
-      {20.0f, 0.0, 0.0, 20.0, 3},                  // 60, 0, -60 (the 20 left the window)
-      {20.0f, -60.0, 0.0, 20.0, 3},                // 0, -60, 0: Sbar -20, clamped at 0
+      {20.0f, 0.0, 0.0, 20.0, 3},                       // 60, 0, -60 (the 20 left the window)
+      {20.0f, -60.0, 0.0, 20.0, 3},                     // 0, -60, 0: Sbar -20, clamped at 0
   };
   int t = 0;
   for (const Step& s : steps) {

@@ -12,7 +12,7 @@ TEST(PlanCostTest, WeightedSumSaturatesAtLethal) {
   o.w_s = 0.5;
   o.w_d = 2.0;
   o.c_n = 1.0;
-  EXPECT_DOUBLE_EQ(PlanCost(10.0, 20.0, o), 46.0);    // 0.5*10 + 2*20 + 1
+  EXPECT_DOUBLE_EQ(PlanCost(10.0, 20.0, o), 46.0);     // 0.5*10 + 2*20 + 1
   EXPECT_DOUBLE_EQ(PlanCost(100.0, 100.0, o), 251.0);  // below lethal
   EXPECT_DOUBLE_EQ(PlanCost(100.0, 110.0, o), 254.0);  // 271 saturated
   EXPECT_DOUBLE_EQ(PlanCost(0.0, 0.0, o), 1.0);        // neutral cost only

@@ -147,7 +147,8 @@ TEST(AStarTest, NoPathThroughAWall) {
   auto r = PlanAStar(c, {0, 2}, {4, 2});
   ASSERT_TRUE(r.ok());
   EXPECT_EQ(r->termination, AStarTermination::kNoPath);
-  EXPECT_EQ(r->message, "goal cell (4, 2) is not reachable from start cell (0, 2) (10 cells expanded)");
+  EXPECT_EQ(r->message,
+            "goal cell (4, 2) is not reachable from start cell (0, 2) (10 cells expanded)");
   EXPECT_EQ(r->expansions, 10);  // the whole left side
   EXPECT_TRUE(r->path_cells.empty());
   // A diagonal gap between two lethal cells is no passage either.
@@ -177,8 +178,10 @@ TEST(AStarTest, OptimalOnRandomGridsAgainstDijkstra) {
     for (std::size_t i = 0; i < c.size(); ++i) {
       c[i] = rng.Bernoulli(p_lethal) ? 254.0f : static_cast<float>(rng.Uniform(1.0, 20.0));
     }
-    const Cell s{static_cast<int>(rng.UniformInt(0, w - 1)), static_cast<int>(rng.UniformInt(0, h - 1))};
-    const Cell t{static_cast<int>(rng.UniformInt(0, w - 1)), static_cast<int>(rng.UniformInt(0, h - 1))};
+    const Cell s{static_cast<int>(rng.UniformInt(0, w - 1)),
+                 static_cast<int>(rng.UniformInt(0, h - 1))};
+    const Cell t{static_cast<int>(rng.UniformInt(0, w - 1)),
+                 static_cast<int>(rng.UniformInt(0, h - 1))};
     c.at(s) = 1.0f;
     c.at(t) = 1.0f;
     const double ref = Dijkstra(c, s, t, 254.0);

@@ -151,12 +151,14 @@ TEST(SmoothTest, RefusesFarMustPassAndBlockedInput) {
   CostGrid c = Uniform(10, 10, 1.0f, 0.1);
   const std::vector<Vec2> path{{0.05, 0.05}, {0.95, 0.05}};
   auto far = SmoothPath(c, path, {{0.5, 0.5}});
-  EXPECT_EQ(far.status().message(),
-            "must_pass[0] = (0.5, 0.5): 0.45 m from the path; must be within snap_tolerance_m = 0.1");
+  EXPECT_EQ(
+      far.status().message(),
+      "must_pass[0] = (0.5, 0.5): 0.45 m from the path; must be within snap_tolerance_m = 0.1");
   c.at(5, 0) = 254.0f;
   auto blocked = SmoothPath(c, path, {});
-  EXPECT_EQ(blocked.status().message(),
-            "path segment 0 (0.05, 0.05) -> (0.95, 0.05): crosses a lethal cell or leaves the grid");
+  EXPECT_EQ(
+      blocked.status().message(),
+      "path segment 0 (0.05, 0.05) -> (0.95, 0.05): crosses a lethal cell or leaves the grid");
 }
 
 }  // namespace

@@ -45,7 +45,8 @@ double RelativeError(const Eigen::VectorXd& analytic, const Eigen::VectorXd& num
 }
 
 // Central differences of f over the points and durations of `in`, flattened (points first).
-Eigen::VectorXd NumericGradient(const Instance& in, const std::function<double(const MincoS3&)>& f) {
+Eigen::VectorXd NumericGradient(const Instance& in,
+                                const std::function<double(const MincoS3&)>& f) {
   const int m = static_cast<int>(in.durations.size());
   Eigen::VectorXd g(3 * (m - 1) + m);
   int k = 0;
@@ -124,12 +125,12 @@ TEST(MincoTest, SinglePieceIsTheClosedFormQuintic) {
     const Vec3 p0 = in.head.p_m, v0 = in.head.v_mps, a0 = in.head.a_mps2;
     const Vec3 p1 = in.tail.p_m, v1 = in.tail.v_mps, a1 = in.tail.a_mps2;
     // The textbook quintic through (p, v, a) at both ends.
-    const Vec3 c3 = (20 * (p1 - p0) - (8 * v1 + 12 * v0) * T - (3 * a0 - a1) * T * T) /
-                    (2 * T * T * T);
+    const Vec3 c3 =
+        (20 * (p1 - p0) - (8 * v1 + 12 * v0) * T - (3 * a0 - a1) * T * T) / (2 * T * T * T);
     const Vec3 c4 = (30 * (p0 - p1) + (14 * v1 + 16 * v0) * T + (3 * a0 - 2 * a1) * T * T) /
                     (2 * T * T * T * T);
-    const Vec3 c5 = (12 * (p1 - p0) - 6 * (v1 + v0) * T - (a0 - a1) * T * T) /
-                    (2 * T * T * T * T * T);
+    const Vec3 c5 =
+        (12 * (p1 - p0) - 6 * (v1 + v0) * T - (a0 - a1) * T * T) / (2 * T * T * T * T * T);
     const Vec3 expected[6] = {p0, v0, 0.5 * a0, c3, c4, c5};
     for (int k = 0; k < 6; ++k) {
       EXPECT_LT((t.coefficients().row(k).transpose() - expected[k]).norm(),

@@ -37,11 +37,11 @@ struct AStarOptions {
 
 /// How a search ended.
 enum class AStarTermination {
-  kFound,            ///< A path was found.
-  kNoPath,           ///< The goal is not reachable from the start.
-  kStartBlocked,     ///< The start cell is lethal or outside the grid.
-  kGoalBlocked,      ///< The goal cell is lethal or outside the grid.
-  kExpansionLimit,   ///< max_expansions was reached first.
+  kFound,           ///< A path was found.
+  kNoPath,          ///< The goal is not reachable from the start.
+  kStartBlocked,    ///< The start cell is lethal or outside the grid.
+  kGoalBlocked,     ///< The goal cell is lethal or outside the grid.
+  kExpansionLimit,  ///< max_expansions was reached first.
 };
 
 /// "found", "no_path", "start_blocked", "goal_blocked", "expansion_limit".

@@ -15,9 +15,8 @@
 /// Coefficients are stored as a 6M x 3 matrix, row 6i + k holding c_{i,k} (x, y, z). Units:
 /// metres and seconds. Everything here is deterministic.
 
-#include <vector>
-
 #include <Eigen/Core>
+#include <vector>
 
 #include "sketchnav/core/geometry.hpp"
 #include "sketchnav/core/status.hpp"

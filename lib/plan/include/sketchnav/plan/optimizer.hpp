@@ -16,12 +16,11 @@
 /// with phi(x) = x^3 for x > 0 and 0 otherwise (C^2). J_soft and J_var of METHOD.md are not
 /// implemented yet.
 
+#include <Eigen/Core>
 #include <cstdint>
 #include <functional>
 #include <string>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "sketchnav/core/geometry.hpp"
 #include "sketchnav/core/status.hpp"
@@ -111,9 +110,9 @@ class TrajectoryCost {
 
 /// How the solver stopped.
 enum class OptimizerTermination {
-  kConverged,       ///< A Ceres tolerance was met.
-  kNoConvergence,   ///< max_iterations was reached; the trajectory is the last iterate.
-  kFailure,         ///< Ceres failed (e.g. the line search could not make progress).
+  kConverged,      ///< A Ceres tolerance was met.
+  kNoConvergence,  ///< max_iterations was reached; the trajectory is the last iterate.
+  kFailure,        ///< Ceres failed (e.g. the line search could not make progress).
 };
 
 /// "converged", "no_convergence", "failure".
