@@ -8,6 +8,7 @@ sketchnav_add_test(sketch_render_test SOURCES render_test.cpp
   LIBS sketchnav::sketch opencv_core opencv_imgcodecs)
 # synthetic plans and scoring
 sketchnav_add_test(sketch_synth_test SOURCES synth_test.cpp score_test.cpp LIBS sketchnav::sketch)
+sketchnav_add_test(sketch_quality_test SOURCES segmentation_quality_test.cpp LIBS sketchnav::sketch)
 # raster pipeline (tests include its private headers from lib/sketch/src)
 sketchnav_add_test(sketch_raster_test SOURCES raster_input_test.cpp raster_graph_test.cpp
   LIBS sketchnav::sketch opencv_core opencv_imgproc opencv_imgcodecs)
