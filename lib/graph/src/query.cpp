@@ -111,11 +111,17 @@ RouteResult ShortestRoute(const RegionGraph& graph, const std::string& from,
     int portal;
     double cost;
   };
+  std::map<std::string, int> index;  // first occurrence of each id, like RegionIndex
+  for (size_t i = 0; i < n; ++i) index.emplace(graph.regions[i].id, static_cast<int>(i));
+  auto index_of = [&index](const std::string& id) {
+    auto it = index.find(id);
+    return it == index.end() ? -1 : it->second;
+  };
   std::vector<std::vector<Edge>> adj(n);
   for (size_t k = 0; k < graph.portals.size(); ++k) {
     const Portal& p = graph.portals[k];
-    const int a = graph.RegionIndex(p.a);
-    const int b = graph.RegionIndex(p.b);
+    const int a = index_of(p.a);
+    const int b = index_of(p.b);
     if (a < 0 || b < 0 || a == b) continue;
     const Region& ra = graph.regions[static_cast<size_t>(a)];
     const Region& rb = graph.regions[static_cast<size_t>(b)];

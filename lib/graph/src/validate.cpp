@@ -155,8 +155,10 @@ bool CheckRegionGeometry(const Region& r, const std::string& label,
 std::pair<Vec2, double> DeepestPenetration(const std::vector<Vec2>& samples,
                                            const core::Polygon& other, const core::Box2& other_box,
                                            double tol) {
+  // A point deeper than tol has a disk of radius tol inside `other`, so inside its shrunk box.
+  const core::Box2 inner = other_box.Inflated(-tol);
   for (const Vec2& p : samples) {
-    if (!other_box.Contains(p) || !core::PolygonContains(other, p)) continue;
+    if (!inner.Contains(p) || !core::PolygonContains(other, p)) continue;
     const double d = core::PolygonBoundaryDistance(other, p);
     if (d > tol + kOnBoundaryM) return {p, d};
   }
@@ -206,11 +208,18 @@ void CheckOverlaps(const RegionGraph& g, const std::vector<bool>& usable, double
 }
 
 // Returns false if the portal's ends are unusable for reachability.
-bool CheckPortal(const RegionGraph& g, const Portal& p, const std::string& label,
-                 const std::vector<bool>& usable, double tol, std::vector<std::string>& errors) {
+// Index of region `id` (its first occurrence), or -1.
+int IndexOf(const std::map<std::string, int>& index, const std::string& id) {
+  auto it = index.find(id);
+  return it == index.end() ? -1 : it->second;
+}
+
+bool CheckPortal(const RegionGraph& g, const std::map<std::string, int>& index, const Portal& p,
+                 const std::string& label, const std::vector<bool>& usable, double tol,
+                 std::vector<std::string>& errors) {
   bool ends_ok = true;
-  const int ia = g.RegionIndex(p.a);
-  const int ib = g.RegionIndex(p.b);
+  const int ia = IndexOf(index, p.a);
+  const int ib = IndexOf(index, p.b);
   if (ia < 0) {
     errors.push_back(label + ": region a = \"" + p.a + "\" does not exist; " +
                      internal::RegionRange(g));
@@ -340,6 +349,8 @@ ValidationReport ValidateGraph(const RegionGraph& g, const ValidationOptions& op
 
   seen.clear();
   const int n = static_cast<int>(g.regions.size());
+  std::map<std::string, int> index;
+  for (int i = 0; i < n; ++i) index.emplace(g.regions[static_cast<size_t>(i)].id, i);
   std::vector<int> parent(static_cast<size_t>(n));
   std::iota(parent.begin(), parent.end(), 0);
   for (size_t i = 0; i < g.portals.size(); ++i) {
@@ -351,9 +362,9 @@ ValidationReport ValidateGraph(const RegionGraph& g, const ValidationOptions& op
       errors.push_back(label + ": duplicate id (also portals[" + std::to_string(seen[p.id]) +
                        "])");
     }
-    if (CheckPortal(g, p, label, usable, options.portal_tolerance_m, errors)) {
-      const int ra = Find(parent, g.RegionIndex(p.a));
-      const int rb = Find(parent, g.RegionIndex(p.b));
+    if (CheckPortal(g, index, p, label, usable, options.portal_tolerance_m, errors)) {
+      const int ra = Find(parent, IndexOf(index, p.a));
+      const int rb = Find(parent, IndexOf(index, p.b));
       // Union towards the lower index, so each root is its component's lowest region index.
       if (ra != rb) parent[static_cast<size_t>(std::max(ra, rb))] = std::min(ra, rb);
     }
