@@ -19,11 +19,18 @@ std::pair<double, double> StripDimensions(double area_m2, double perimeter_m) {
 
 graph::RegionKind ClassifyByShape(const graph::Polygon& polygon, const ShapeClassOptions& options) {
   const double area = core::Area(polygon);
-  const auto [length, width] = StripDimensions(std::abs(core::SignedArea(polygon.outer)),
-                                               core::Perimeter(polygon.outer));
-  if (width > 0.0 && length / width >= options.min_corridor_elongation &&
-      width <= options.max_corridor_width_m) {
-    return graph::RegionKind::kCorridor;
+  if (area <= 0.0) return graph::RegionKind::kOther;
+  // Width from the largest inscribed circle, not from the perimeter: notches where furniture or
+  // a pillar touches the wall lengthen a room's outline a lot but leave its clear width alone.
+  // For a strip of width w and length L, the inscribed diameter is w and A / w is L.
+  const double step = std::sqrt(area) / 64.0;
+  const core::Vec2 pole = core::PoleOfInaccessibility(polygon, step);
+  const double width = 2.0 * core::PolygonBoundaryDistance(polygon, pole);
+  if (width > 0.0) {
+    const double length = area / width;
+    if (length / width >= options.min_corridor_elongation && width <= options.max_corridor_width_m) {
+      return graph::RegionKind::kCorridor;
+    }
   }
   if (area >= options.min_hall_area_m2) return graph::RegionKind::kHall;
   return graph::RegionKind::kRoom;

@@ -34,6 +34,20 @@ TEST(ClassifyByShapeTest, RoomCorridorHall) {
   EXPECT_EQ(ClassifyByShape(Rect(10, 10), o), graph::RegionKind::kHall);
   // Elongated but too wide to be a corridor: a long hall.
   EXPECT_EQ(ClassifyByShape(Rect(40, 5), o), graph::RegionKind::kHall);
+  // An L-shaped corridor, 2 m wide, 18 m long.
+  const graph::Polygon l{{{0, 0}, {10, 0}, {10, 2}, {2, 2}, {2, 10}, {0, 10}}, {}};
+  EXPECT_EQ(ClassifyByShape(l, o), graph::RegionKind::kCorridor);
+}
+
+TEST(ClassifyByShapeTest, NotchesFromFurnitureKeepARoomARoom) {
+  // A 6 m x 5 m room whose outline has six 1 m x 0.5 m notches (desks against the walls): the
+  // perimeter grows by 6 m, which a perimeter-based measure reads as elongation.
+  graph::Polygon room{{{0, 0}, {1, 0}, {1, 0.5}, {2, 0.5}, {2, 0}, {3, 0}, {3, 0.5}, {4, 0.5},
+                       {4, 0}, {6, 0}, {6, 5}, {5, 5}, {5, 4.5}, {4, 4.5}, {4, 5}, {3, 5},
+                       {3, 4.5}, {2, 4.5}, {2, 5}, {1, 5}, {1, 4.5}, {0.5, 4.5}, {0.5, 5}, {0, 5}},
+                      {}};
+  EXPECT_EQ(ClassifyByShape(room, ShapeClassOptions{}), graph::RegionKind::kRoom);
+  EXPECT_EQ(ClassifyByShape(graph::Polygon{}, ShapeClassOptions{}), graph::RegionKind::kOther);
 }
 
 }  // namespace

@@ -18,7 +18,10 @@ struct ShapeClassOptions {
 /// Returns {length_m, width_m}; for a square both equal its side.
 std::pair<double, double> StripDimensions(double area_m2, double perimeter_m);
 
-/// room / corridor / hall from the outer ring of `polygon` (holes ignored for the perimeter).
+/// room / corridor / hall from the shape of `polygon`: its clear width is the diameter of the
+/// largest inscribed circle (holes count), its length area / width. Corridor: length / width >=
+/// min_corridor_elongation and width <= max_corridor_width_m; else hall if area >=
+/// min_hall_area_m2; else room. Degenerate polygons (zero area) are kOther.
 graph::RegionKind ClassifyByShape(const graph::Polygon& polygon, const ShapeClassOptions& options);
 
 }  // namespace sketchnav::sketch
