@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # make demo: runs sketch2graph on every sample and says what it made and where.
 set -euo pipefail
-bin=${1:?usage: demo.sh path/to/sketchnav}
+bin=$(realpath "${1:?usage: demo.sh path/to/sketchnav}")
 root=$(cd "$(dirname "$0")/.." && pwd)
 out="$root/build/demo"
 mkdir -p "$out"
