@@ -1,4 +1,3 @@
 sketchnav_add_module(map
   SOURCES src/grid2d.cpp src/inflation.cpp src/plan_cost.cpp
-          src/structural_layer.cpp
-  PUBLIC_DEPS sketchnav::core sketchnav::graph)
+  PUBLIC_DEPS sketchnav::core)

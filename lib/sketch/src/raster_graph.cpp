@@ -33,28 +33,165 @@ std::string FormatNumber(double v) {
   return buf;
 }
 
-// A pixel-centre contour (OpenCV, row down) as a ring in metres, simplified, counter-clockwise
-// when `ccw` (else clockwise). Empty if degenerate.
-core::Ring ContourToRing(const std::vector<cv::Point>& contour, const cv::Point& offset,
-                         const SourceFrame& frame, double tolerance_m, bool ccw) {
+// Makes every region's pixel set well-composed: no 2x2 block holds two pixels of one region on a
+// diagonal with the other two pixels not of that region (their outlines would touch at the
+// corner, and a polygon through it is not simple). A diagonal pair gets a bridging pixel from
+// label 0 where one is free, else one of its pixels drops to 0. Repeats until none is left.
+void MakeWellComposed(cv::Mat& labels) {
+  const int rows = labels.rows;
+  const int cols = labels.cols;
+  // Pixels dropped to 0 are never filled again, so each pixel changes at most twice.
+  cv::Mat dropped(rows, cols, CV_8U, cv::Scalar(0));
+  bool changed = true;
+  while (changed) {
+    changed = false;
+    for (int r = 0; r + 1 < rows; ++r) {
+      int* up = labels.ptr<int>(r);
+      int* dn = labels.ptr<int>(r + 1);
+      uint8_t* xu = dropped.ptr<uint8_t>(r);
+      uint8_t* xd = dropped.ptr<uint8_t>(r + 1);
+      for (int c = 0; c + 1 < cols; ++c) {
+        // Diagonal (r, c)-(r+1, c+1) of one region, the other two pixels not of it; then the
+        // diagonal (r, c+1)-(r+1, c).
+        for (int diag = 0; diag < 2; ++diag) {
+          int& a = diag == 0 ? up[c] : up[c + 1];
+          int& d = diag == 0 ? dn[c + 1] : dn[c];
+          int& b = diag == 0 ? up[c + 1] : up[c];
+          int& e = diag == 0 ? dn[c] : dn[c + 1];
+          uint8_t& xb = diag == 0 ? xu[c + 1] : xu[c];
+          uint8_t& xe = diag == 0 ? xd[c] : xd[c + 1];
+          uint8_t& xdd = diag == 0 ? xd[c + 1] : xd[c];
+          if (a == 0 || a != d || b == a || e == a) continue;
+          if (b == 0 && !xb) {
+            b = a;
+          } else if (e == 0 && !xe) {
+            e = a;
+          } else {
+            d = 0;
+            xdd = 1;
+          }
+          changed = true;
+        }
+      }
+    }
+  }
+}
+
+// The outlines of every region of a well-composed label image (CV_32S, 0 = none) along pixel
+// edges: for each label, its closed loops with the region on the left, as pixel-corner
+// coordinates (corner (x, y) is the top-left corner of pixel (x, y)), one vertex per turn. Outer
+// loops are counter-clockwise in the graph frame (y up), holes clockwise. O(pixels).
+std::vector<std::vector<std::vector<cv::Point>>> TraceRegionLoops(const cv::Mat& labels, int n) {
+  const int rows = labels.rows;
+  const int cols = labels.cols;
+  cv::Mat padded;
+  cv::copyMakeBorder(labels, padded, 1, 1, 1, 1, cv::BORDER_CONSTANT, cv::Scalar(0));
+  const int stride = cols + 2;
+  const int* lab = padded.ptr<int>(0);
+  // Label of pixel (x, y) (image coordinates, may be -1 or cols / rows: the zero border).
+  auto at = [&](int x, int y) { return lab[static_cast<size_t>(y + 1) * stride + (x + 1)]; };
+  // Visited edges: bit d of pixel p = the edge traversed in direction d with p on its left.
+  std::vector<uint8_t> visited(static_cast<size_t>(rows) * cols, 0);
+  // Directions (screen coordinates, y down): 0 +x, 1 +y, 2 -x, 3 -y; the region is on the
+  // screen-left of each edge, so outer loops run counter-clockwise as drawn.
+  static const int kDx[4] = {1, 0, -1, 0};
+  static const int kDy[4] = {0, 1, 0, -1};
+  std::vector<std::vector<std::vector<cv::Point>>> loops(static_cast<size_t>(n) + 1);
+  for (int r = 0; r < rows; ++r) {
+    for (int c = 0; c < cols; ++c) {
+      const int k = at(c, r);
+      if (k <= 0) continue;
+      // The four edges of pixel (c, r) with the pixel on their left: bottom (+x from (c, r+1)),
+      // left (+y from (c, r)), top (-x from (c+1, r)), right (-y from (c+1, r+1)).
+      const int sx[4] = {c, c, c + 1, c + 1};
+      const int sy[4] = {r + 1, r, r, r + 1};
+      const int ox[4] = {c, c - 1, c, c + 1};  // the pixel across each edge
+      const int oy[4] = {r + 1, r, r - 1, r};
+      for (int d0 = 0; d0 < 4; ++d0) {
+        if (visited[static_cast<size_t>(r) * cols + c] & (1u << d0)) continue;
+        if (at(ox[d0], oy[d0]) == k) continue;
+        std::vector<cv::Point> loop;
+        int x = sx[d0];
+        int y = sy[d0];
+        int d = d0;
+        const int x0 = x;
+        const int y0 = y;
+        while (true) {
+          // Mark the edge (x, y) -> (x, y) + d through its left pixel.
+          int px = 0;
+          int py = 0;
+          switch (d) {
+            case 0: px = x; py = y - 1; break;
+            case 1: px = x; py = y; break;
+            case 2: px = x - 1; py = y; break;
+            default: px = x - 1; py = y - 1; break;
+          }
+          visited[static_cast<size_t>(py) * cols + px] |= static_cast<uint8_t>(1u << d);
+          x += kDx[d];
+          y += kDy[d];
+          // Next direction at vertex (x, y): pixels ahead-left and ahead-right.
+          int alx = 0, aly = 0, arx = 0, ary = 0;
+          switch (d) {
+            case 0: alx = x; aly = y - 1; arx = x; ary = y; break;
+            case 1: alx = x; aly = y; arx = x - 1; ary = y; break;
+            case 2: alx = x - 1; aly = y; arx = x - 1; ary = y - 1; break;
+            default: alx = x - 1; aly = y - 1; arx = x; ary = y - 1; break;
+          }
+          int nd = d;
+          if (at(alx, aly) != k) {
+            nd = (d + 3) % 4;  // turn left
+          } else if (at(arx, ary) == k) {
+            nd = (d + 1) % 4;  // turn right
+          }
+          if (nd != d) loop.emplace_back(x, y);
+          d = nd;
+          if (x == x0 && y == y0 && d == d0) break;
+        }
+        loops[static_cast<size_t>(k)].push_back(std::move(loop));
+      }
+    }
+  }
+  return loops;
+}
+
+// A pixel-corner loop as a ring in metres (corner (x, y) is at pixel coordinates x - 1/2,
+// y - 1/2).
+core::Ring LoopToRing(const std::vector<cv::Point>& loop, const SourceFrame& frame) {
   core::Ring ring;
-  ring.reserve(contour.size());
-  for (const cv::Point& p : contour) {
-    const Vec2 v = frame.PixelToMetres(p.x + offset.x, p.y + offset.y);
-    if (!ring.empty() && (ring.back() - v).norm() < 1e-12) continue;
-    ring.push_back(v);
+  ring.reserve(loop.size());
+  for (const cv::Point& p : loop) ring.push_back(frame.PixelToMetres(p.x - 0.5, p.y - 0.5));
+  return ring;
+}
+
+// True if `outer` and `holes` form a valid polygon: every ring simple, holes strictly inside the
+// outer ring, no two rings touching or crossing.
+bool PolygonIsValid(const core::Ring& outer, const std::vector<core::Ring>& holes) {
+  if (!core::IsSimple(outer)) return false;
+  std::vector<const core::Ring*> rings = {&outer};
+  for (const core::Ring& h : holes) {
+    if (!core::IsSimple(h) || !core::RingContains(outer, h.front())) return false;
+    rings.push_back(&h);
   }
-  while (ring.size() > 1 && (ring.front() - ring.back()).norm() < 1e-12) ring.pop_back();
-  if (ring.size() < 3) return {};
-  core::Ring out = tolerance_m > 0.0 ? core::SimplifyRing(ring, tolerance_m) : ring;
-  if (!core::IsSimple(out)) {
-    // Simplification can fold a narrow part over itself; retry finer, then unsimplified.
-    out = core::SimplifyRing(ring, 0.25 * tolerance_m);
-    if (!core::IsSimple(out)) out = ring;
+  for (size_t i = 0; i < rings.size(); ++i) {
+    const core::Ring& a = *rings[i];
+    const core::Box2 ba = core::BoundingBox(a);
+    for (size_t j = i + 1; j < rings.size(); ++j) {
+      const core::Ring& b = *rings[j];
+      const core::Box2 bb = core::BoundingBox(b);
+      if (bb.min.x() > ba.max.x() || bb.max.x() < ba.min.x() || bb.min.y() > ba.max.y() ||
+          bb.max.y() < ba.min.y()) {
+        continue;
+      }
+      for (size_t p = 0; p < a.size(); ++p) {
+        const core::Vec2& a0 = a[p];
+        const core::Vec2& a1 = a[(p + 1) % a.size()];
+        for (size_t q = 0; q < b.size(); ++q) {
+          if (core::SegmentsIntersect(a0, a1, b[q], b[(q + 1) % b.size()])) return false;
+        }
+      }
+    }
   }
-  if (std::abs(core::SignedArea(out)) < 1e-12) return {};
-  if ((core::SignedArea(out) > 0.0) != ccw) std::reverse(out.begin(), out.end());
-  return out;
+  return true;
 }
 
 struct RegionPixels {
@@ -188,6 +325,7 @@ Result<SketchResult> RasterToGraph(const std::string& path, const RasterOptions&
   frame.unit_scale_m = 1.0;
 
   const int n = seg.region_count;
+  MakeWellComposed(seg.labels);
   // Per-region boxes and task points: the labelled pixel farthest from any unlabelled pixel
   // (walls, pillars, unknown, outside); ties go to the first in row-major order.
   cv::Mat labelled = seg.labels > 0;
@@ -239,43 +377,49 @@ Result<SketchResult> RasterToGraph(const std::string& path, const RasterOptions&
 
   // Region index in g.regions for each label (-1 if the polygon was degenerate).
   std::vector<int> region_of(static_cast<size_t>(n) + 1, -1);
+  const std::vector<std::vector<std::vector<cv::Point>>> loops =
+      TraceRegionLoops(seg.labels, n);
   for (int k = 1; k <= n; ++k) {
-    const cv::Rect box(lo[static_cast<size_t>(k)], hi[static_cast<size_t>(k)] + cv::Point(1, 1));
-    // One pixel of padding so that contours never touch the ROI edge.
-    const cv::Rect padded = (box - cv::Point(1, 1) + cv::Size(2, 2)) & cv::Rect(0, 0, cols, rows);
-    cv::Mat mask = seg.labels(padded) == k;
-    std::vector<std::vector<cv::Point>> contours;
-    std::vector<cv::Vec4i> hierarchy;
-    cv::findContours(mask, contours, hierarchy, cv::RETR_CCOMP, cv::CHAIN_APPROX_SIMPLE);
+    // The outer ring: the loop of largest (positive) area; holes: the clockwise loops inside it.
+    std::vector<core::Ring> rings;
     int outer = -1;
-    double best = -1.0;
-    for (size_t i = 0; i < contours.size(); ++i) {
-      if (hierarchy[i][3] >= 0) continue;
-      const double a = std::abs(cv::contourArea(contours[i])) + contours[i].size();
+    double best = 0.0;
+    for (const std::vector<cv::Point>& loop : loops[static_cast<size_t>(k)]) {
+      rings.push_back(LoopToRing(loop, frame));
+      const double a = core::SignedArea(rings.back());
       if (a > best) {
         best = a;
-        outer = static_cast<int>(i);
+        outer = static_cast<int>(rings.size()) - 1;
       }
     }
     if (outer < 0) continue;
     graph::Region region;
-    region.polygon.outer = ContourToRing(contours[static_cast<size_t>(outer)], padded.tl(), frame,
-                                         options.simplify_tolerance_m, true);
-    if (region.polygon.outer.size() < 3) {
-      result.warnings.push_back("a region of " + std::to_string(px[static_cast<size_t>(k)].count) +
-                                " px has a degenerate outline and was left out");
-      continue;
-    }
-    for (int h = hierarchy[static_cast<size_t>(outer)][2]; h >= 0;
-         h = hierarchy[static_cast<size_t>(h)][0]) {
-      const std::vector<cv::Point>& hc = contours[static_cast<size_t>(h)];
+    core::Ring exact_outer = std::move(rings[static_cast<size_t>(outer)]);
+    std::vector<core::Ring> exact_holes;
+    for (size_t i = 0; i < rings.size(); ++i) {
+      if (static_cast<int>(i) == outer || core::SignedArea(rings[i]) >= 0.0) continue;
       // Holes of a few pixels (noise) are not worth a ring.
-      if (std::abs(cv::contourArea(hc)) * res * res < 4.0 * res * res + 1e-12 &&
-          hc.size() < 8) {
-        continue;
+      if (-core::SignedArea(rings[i]) < 4.0 * res * res + 1e-12) continue;
+      if (!core::RingContains(exact_outer, rings[i].front())) continue;
+      exact_holes.push_back(std::move(rings[i]));
+    }
+    // Simplified rings when they still form a valid polygon, else the exact pixel outline
+    // (always valid on a well-composed label image).
+    const double tol = options.simplify_tolerance_m;
+    bool simplified = false;
+    if (tol > 0.0) {
+      core::Ring so = core::SimplifyRing(exact_outer, tol);
+      std::vector<core::Ring> sh;
+      for (const core::Ring& h : exact_holes) sh.push_back(core::SimplifyRing(h, tol));
+      if (so.size() >= 3 && PolygonIsValid(so, sh)) {
+        region.polygon.outer = std::move(so);
+        region.polygon.holes = std::move(sh);
+        simplified = true;
       }
-      core::Ring ring = ContourToRing(hc, padded.tl(), frame, options.simplify_tolerance_m, false);
-      if (ring.size() >= 3) region.polygon.holes.push_back(std::move(ring));
+    }
+    if (!simplified) {
+      region.polygon.outer = std::move(exact_outer);
+      region.polygon.holes = std::move(exact_holes);
     }
     const RegionPixels& rp = px[static_cast<size_t>(k)];
     region.task_point = frame.PixelToMetres(rp.task_px.x, rp.task_px.y);

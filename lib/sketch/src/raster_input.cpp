@@ -355,10 +355,10 @@ Result<RasterInput> LoadYaml(const std::string& path, const std::string& bytes,
   std::string missing;
   for (const char* key : {"image", "resolution", "origin", "negate", "occupied_thresh",
                           "free_thresh"}) {
-    if (!map.Has(key)) missing += std::string(missing.empty() ? "" : ", ") + key;
+    if (!map.Has(key)) missing += std::string(missing.empty() ? "" : ", ") + key + ": missing";
   }
   if (!missing.empty()) {
-    return BadInput("map_server YAML is missing: " + missing).WithFile(path);
+    return BadInput("incomplete map_server YAML: " + missing).WithFile(path);
   }
   auto fail = [&](const Status& s) { return s.WithFile(path); };
   Result<std::string> image = map.String("image");

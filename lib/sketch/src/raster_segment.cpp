@@ -7,6 +7,8 @@
 #include <cstdint>
 #include <map>
 #include <numeric>
+#include <queue>
+#include <utility>
 #include <vector>
 
 #include "raster_input.hpp"
@@ -71,6 +73,25 @@ int MedianStrokeWidth(const cv::Mat& ink) {
     if (2 * acc >= total) return static_cast<int>(w);
   }
   return 256;
+}
+
+// Morphological closing / opening of a 0/255 mask by a k x k square (any k >= 1), without the
+// half-pixel shift of even sizes: the second step uses the reflected anchor.
+void Close(cv::Mat& mask, int k) {
+  if (k <= 1) return;
+  const cv::Mat se = cv::getStructuringElement(cv::MORPH_RECT, cv::Size(k, k));
+  const cv::Point a(k / 2, k / 2);
+  const cv::Point b(k - 1 - k / 2, k - 1 - k / 2);
+  cv::dilate(mask, mask, se, a, 1, cv::BORDER_CONSTANT, cv::Scalar(0));
+  cv::erode(mask, mask, se, b, 1, cv::BORDER_CONSTANT, cv::Scalar(255));
+}
+void Open(cv::Mat& mask, int k) {
+  if (k <= 1) return;
+  const cv::Mat se = cv::getStructuringElement(cv::MORPH_RECT, cv::Size(k, k));
+  const cv::Point a(k / 2, k / 2);
+  const cv::Point b(k - 1 - k / 2, k - 1 - k / 2);
+  cv::erode(mask, mask, se, a, 1, cv::BORDER_CONSTANT, cv::Scalar(0));
+  cv::dilate(mask, mask, se, b, 1, cv::BORDER_CONSTANT, cv::Scalar(0));
 }
 
 // Connected components of `mask` (8-connected) whose area is below `max_area_px` and whose
@@ -241,13 +262,10 @@ Segmentation SegmentPlan(const cv::Mat& classes, const cv::Mat& lean_free, doubl
   const int line_px = static_cast<int>(std::floor(o.max_line_width_m / res + 1e-9));
   if (line_px >= 1 && seg.wall_thickness_px >= line_px + 2) {
     // Close gaps narrower than a wall first (windows, hatching), so that walls stay whole.
-    const int k = seg.wall_thickness_px;
-    cv::morphologyEx(ink, ink, cv::MORPH_CLOSE,
-                     cv::getStructuringElement(cv::MORPH_RECT, cv::Size(k, k)), cv::Point(-1, -1),
-                     1, cv::BORDER_CONSTANT, cv::Scalar(0));
-    cv::morphologyEx(ink, ink, cv::MORPH_OPEN,
-                     cv::getStructuringElement(cv::MORPH_RECT, cv::Size(line_px + 1, line_px + 1)),
-                     cv::Point(-1, -1), 1, cv::BORDER_CONSTANT, cv::Scalar(0));
+    // Even-sized elements need the reflected anchor in the second step, else the result shifts
+    // by a pixel (OpenCV's morphologyEx uses one anchor for both steps).
+    Close(ink, seg.wall_thickness_px);
+    Open(ink, line_px + 1);
     // Ink is never created where the plan is unknown.
     ink.setTo(0, unknown);
   }
@@ -495,16 +513,26 @@ Segmentation SegmentPlan(const cv::Mat& classes, const cv::Mat& lean_free, doubl
   std::iota(target.begin(), target.end(), 0);
   std::vector<uint8_t> dropped(static_cast<size_t>(n) + 1, 0);
   const int64_t min_area_px = static_cast<int64_t>(std::ceil(o.min_region_area_m2 / px_area));
-  while (true) {
-    int best = -1;
-    for (int k = 1; k <= n; ++k) {
-      if (target[static_cast<size_t>(k)] != k || dropped[static_cast<size_t>(k)] ||
-          outside[static_cast<size_t>(k)] || area[static_cast<size_t>(k)] >= min_area_px) {
-        continue;
-      }
-      if (best < 0 || area[static_cast<size_t>(k)] < area[static_cast<size_t>(best)]) best = k;
+  // Min-heap of (area, id): areas only grow, so an entry whose area is stale is pushed again.
+  std::priority_queue<std::pair<int64_t, int>, std::vector<std::pair<int64_t, int>>,
+                      std::greater<>>
+      small;
+  for (int k = 1; k <= n; ++k) {
+    if (!outside[static_cast<size_t>(k)] && area[static_cast<size_t>(k)] < min_area_px) {
+      small.emplace(area[static_cast<size_t>(k)], k);
     }
-    if (best < 0) break;
+  }
+  while (!small.empty()) {
+    const auto [queued_area, best] = small.top();
+    small.pop();
+    if (target[static_cast<size_t>(best)] != best || dropped[static_cast<size_t>(best)] ||
+        outside[static_cast<size_t>(best)] || area[static_cast<size_t>(best)] >= min_area_px) {
+      continue;
+    }
+    if (queued_area != area[static_cast<size_t>(best)]) {
+      small.emplace(area[static_cast<size_t>(best)], best);
+      continue;
+    }
     int into = -1;
     int64_t shared = 0;
     for (const auto& [other, len] : adj[static_cast<size_t>(best)]) {
@@ -531,8 +559,14 @@ Segmentation SegmentPlan(const cv::Mat& classes, const cv::Mat& lean_free, doubl
     adj[static_cast<size_t>(best)].clear();
   }
   auto resolve = [&](int k) {
-    while (target[static_cast<size_t>(k)] != k) k = target[static_cast<size_t>(k)];
-    return k;
+    int root = k;
+    while (target[static_cast<size_t>(root)] != root) root = target[static_cast<size_t>(root)];
+    while (target[static_cast<size_t>(k)] != root) {  // path compression
+      const int next = target[static_cast<size_t>(k)];
+      target[static_cast<size_t>(k)] = root;
+      k = next;
+    }
+    return root;
   };
   const size_t npx = static_cast<size_t>(rows) * static_cast<size_t>(cols);
   std::vector<int> final_id(static_cast<size_t>(n) + 1, 0);

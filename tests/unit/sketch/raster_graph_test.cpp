@@ -8,7 +8,9 @@
 #include <string>
 #include <vector>
 
+#include "sketchnav/graph/validate.hpp"
 #include "sketchnav/sketch/sketch.hpp"
+#include "sketchnav/sketch/synth.hpp"
 
 namespace sketchnav::sketch {
 namespace {
@@ -102,8 +104,10 @@ TEST_F(RasterGraphTest, TwoRoomsOneDoorInMetresWithYamlOrigin) {
   const graph::Region& left = r->graph.regions[0];
   EXPECT_NEAR(left.task_point.x(), 1.0 + 55 * kRes, 0.2);
   EXPECT_NEAR(left.task_point.y(), 2.0 + 60 * kRes, 0.2);
-  // 84 x 92 px of free space; the outline runs through the boundary pixels' centres.
-  EXPECT_NEAR(left.area_m2, 4.15 * 4.55, 0.4);
+  // 84 x 92 px of free space; the outline runs along the pixel edges, so the area is that of the
+  // pixels, plus at most the door channel (3 x 18 px) that the split shares between the rooms.
+  EXPECT_GE(left.area_m2, 84 * 92 * kRes * kRes - 1e-9);
+  EXPECT_LE(left.area_m2, (84 * 92 + 3 * 18) * kRes * kRes + 1e-9);
   // Labels: same size, the 1-based index of the region that contains the pixel.
   ASSERT_EQ(r->labels.width, 200);
   ASSERT_EQ(r->labels.height, 120);
@@ -197,6 +201,65 @@ TEST_F(RasterGraphTest, Deterministic) {
     EXPECT_EQ(a->graph.portals[i].width_m, b->graph.portals[i].width_m);
   }
   EXPECT_EQ(a->graph.walls.size(), b->graph.walls.size());
+}
+
+// A single room's polygon runs along pixel edges: it covers exactly its labelled pixels, so its
+// area is the pixel count times the pixel area and its box spans the free pixels' outer edges.
+TEST_F(RasterGraphTest, PolygonFollowsPixelEdges) {
+  cv::Mat img(100, 120, CV_8U, cv::Scalar(255));
+  cv::rectangle(img, cv::Rect(10, 10, 100, 80), cv::Scalar(0), cv::FILLED);
+  cv::rectangle(img, cv::Rect(13, 13, 94, 74), cv::Scalar(255), cv::FILLED);  // 94 x 74 free px
+  RasterOptions o;
+  o.resolution_m = kRes;
+  auto r = RasterToGraph(Save("room.png", img), o);
+  ASSERT_TRUE(r.ok()) << r.status().ToString();
+  ASSERT_EQ(r->graph.regions.size(), 1u);
+  const graph::Region& g = r->graph.regions[0];
+  EXPECT_NEAR(g.area_m2, 94 * 74 * kRes * kRes, 1e-9);
+  const core::Box2 box = core::BoundingBox(g.polygon.outer);
+  const graph::SourceFrame& f = r->graph.floors[0].frame;
+  EXPECT_NEAR(box.min.x(), f.PixelToMetres(12.5, 0).x(), 1e-9);
+  EXPECT_NEAR(box.max.x(), f.PixelToMetres(106.5, 0).x(), 1e-9);
+  EXPECT_NEAR(box.max.y(), f.PixelToMetres(0, 12.5).y(), 1e-9);
+  EXPECT_NEAR(box.min.y(), f.PixelToMetres(0, 86.5).y(), 1e-9);
+  int64_t labelled = 0;
+  for (uint16_t v : r->labels.pixels) labelled += v == 1;
+  EXPECT_EQ(labelled, 94 * 74);
+}
+
+// Two free areas touching only at a pixel corner inside one region give a simple polygon.
+TEST_F(RasterGraphTest, DiagonalContactStillGivesAValidPolygon) {
+  cv::Mat img = TwoRooms(3);
+  // A wall stub whose end leaves free pixels touching diagonally.
+  cv::rectangle(img, cv::Rect(40, 13, 1, 30), cv::Scalar(0), cv::FILLED);
+  cv::rectangle(img, cv::Rect(41, 43, 1, 1), cv::Scalar(0), cv::FILLED);
+  cv::rectangle(img, cv::Rect(39, 44, 1, 1), cv::Scalar(0), cv::FILLED);
+  RasterOptions o;
+  o.resolution_m = kRes;
+  o.simplify_tolerance_m = 0.0;  // the exact pixel outline
+  auto r = RasterToGraph(Save("diag.png", img), o);
+  ASSERT_TRUE(r.ok()) << r.status().ToString();
+  const graph::ValidationReport rep = graph::ValidateGraph(r->graph);
+  EXPECT_TRUE(rep.ok()) << (rep.errors.empty() ? "" : rep.errors[0]);
+}
+
+// Every graph made from the labelled synthetic set passes graph validation (simple CCW polygons,
+// holes inside, no overlaps, portals on both regions' boundaries, task points inside).
+TEST_F(RasterGraphTest, SyntheticSetGraphsAreValid) {
+  for (const SynthCase& c : QualityTestSet()) {
+    SCOPED_TRACE(c.name);
+    const SynthCaseOutput gen = RenderCase(c);
+    const core::Result<std::string> path = WriteCasePlan(c, gen.render, dir_.string());
+    ASSERT_TRUE(path.ok()) << path.status().ToString();
+    RasterOptions o;
+    if (!c.slam) o.resolution_m = c.resolution_m;
+    const core::Result<SketchResult> r = RasterToGraph(*path, o);
+    ASSERT_TRUE(r.ok()) << r.status().ToString();
+    const graph::ValidationReport rep = graph::ValidateGraph(r->graph);
+    EXPECT_TRUE(rep.ok()) << (rep.errors.empty() ? "" : rep.errors[0]);
+    // Labels are 1-based indices into the regions.
+    for (uint16_t v : r->labels.pixels) ASSERT_LE(v, r->graph.regions.size());
+  }
 }
 
 }  // namespace

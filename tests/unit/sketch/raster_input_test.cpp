@@ -177,7 +177,8 @@ TEST(LoadRasterInput, YamlErrorsNameTheKeys) {
   dir.Write("map.pgm", Encode(RoomPlan(), ".pgm"));
   const std::string missing = dir.Write("missing.yaml", "image: map.pgm\nresolution: 0.05\n");
   EXPECT_EQ(raster::LoadRasterInput(missing, RasterOptions()).status().ToString(),
-            missing + ": map_server YAML is missing: origin, negate, occupied_thresh, free_thresh");
+            missing + ": incomplete map_server YAML: origin: missing, negate: missing, "
+                      "occupied_thresh: missing, free_thresh: missing");
   const std::string unknown = dir.Write(
       "unknown.yaml",
       "image: map.pgm\nresolution: 0.05\norigin: [0, 0, 0]\nnegate: 0\noccupied_thresh: 0.65\n"
