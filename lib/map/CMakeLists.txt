@@ -1,3 +1,4 @@
 sketchnav_add_module(map
   SOURCES src/grid2d.cpp src/inflation.cpp src/plan_cost.cpp
-  PUBLIC_DEPS sketchnav::core)
+          src/structural_layer.cpp
+  PUBLIC_DEPS sketchnav::core sketchnav::graph)

@@ -1,0 +1,219 @@
+#include "sketchnav/map/structural_layer.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "format.hpp"
+
+namespace sketchnav::map {
+namespace {
+
+using internal::FieldMessage;
+
+// Tolerance for snapping the grid's extent to whole cells: 1e-9 cells absorbs the rounding of
+// (extent / resolution) so that a 5 m extent at 0.05 m gives 100 cells, not 101.
+constexpr double kSnapEps = 1e-9;
+
+core::Polygon Transformed(const core::Polygon& p, const core::Pose2& T) {
+  core::Polygon out;
+  out.outer.reserve(p.outer.size());
+  for (const core::Vec2& v : p.outer) out.outer.push_back(T * v);
+  out.holes.reserve(p.holes.size());
+  for (const core::Ring& h : p.holes) {
+    core::Ring r;
+    r.reserve(h.size());
+    for (const core::Vec2& v : h) r.push_back(T * v);
+    out.holes.push_back(std::move(r));
+  }
+  return out;
+}
+
+void AddCrossings(const core::Ring& ring, double y, std::vector<double>* xs) {
+  const std::size_t n = ring.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    const core::Vec2& a = ring[i];
+    const core::Vec2& b = ring[(i + 1) % n];
+    // Half-open rule: an edge counts when exactly one endpoint is at or below the scanline, so a
+    // vertex on the line is counted once and horizontal edges never.
+    if ((a.y() <= y) == (b.y() <= y)) continue;
+    xs->push_back(a.x() + (y - a.y()) * (b.x() - a.x()) / (b.y() - a.y()));
+  }
+}
+
+bool PortalOnFloor(const graph::RegionGraph& graph, const graph::Portal& p,
+                   const std::string& floor) {
+  if (std::find(p.floors.begin(), p.floors.end(), floor) != p.floors.end()) return true;
+  const graph::Region* a = graph.FindRegion(p.a);
+  const graph::Region* b = graph.FindRegion(p.b);
+  return a != nullptr && b != nullptr && a->floor == floor && b->floor == floor;
+}
+
+// Carves portal `p` (world-frame segment w0 -> w1) into `layer`; see BuildStructuralLayer.
+void OpenPortal(const core::Vec2& w0, const core::Vec2& w1, double width_m, int region_a,
+                int region_b, const StructuralLayerOptions& o, StructuralLayer* layer) {
+  const GridGeometry& g = layer->cost.geometry();
+  const core::Vec2 mid = 0.5 * (w0 + w1);
+  const core::Vec2 dir = (w1 - w0).normalized();
+  const core::Vec2 normal(-dir.y(), dir.x());
+  const double half_w = 0.5 * width_m;
+  // Sample spacing res/4: every cell whose centre lies in the band keeps an in-band part that
+  // holds a disc of radius >= res/4, larger than the lattice's covering radius res/(4 sqrt 2).
+  const double step = 0.25 * g.resolution_m;
+  const int n_along = std::max(1, static_cast<int>(std::ceil(2.0 * half_w / step)));
+  const int n_across = static_cast<int>(std::ceil(o.max_wall_thickness_m / step));
+  std::vector<Cell> pending;
+  for (int i = 0; i <= n_along; ++i) {
+    const double u = -half_w + 2.0 * half_w * i / n_along;
+    for (int side = -1; side <= 1; side += 2) {
+      pending.clear();
+      int start_region = -2;  // not yet sampled
+      for (int k = 0; k <= n_across; ++k) {
+        const double v = side * std::min(k * step, o.max_wall_thickness_m);
+        const Cell c = g.WorldToCell(mid + u * dir + v * normal);
+        if (!g.InBounds(c)) break;
+        const int r = layer->region.at(c);
+        if (start_region == -2) start_region = r;
+        if (r < 0) {
+          pending.push_back(c);
+          continue;
+        }
+        if (pending.empty()) continue;  // still in the region the walk started in
+        // The gap ends at a region: open it if that region is one of the portal's two and not
+        // the one the walk started in (which would be a notch of one region).
+        if ((r == region_a || r == region_b) && r != start_region) {
+          for (const Cell& pc : pending) {
+            const double cu = (g.CellCenter(pc) - mid).dot(dir);
+            if (std::abs(cu) <= half_w) {
+              float& cost = layer->cost.at(pc);
+              cost = std::min(cost, static_cast<float>(o.portal_cost));
+            }
+          }
+        }
+        break;
+      }
+    }
+  }
+}
+
+}  // namespace
+
+core::Status StructuralLayerOptions::Validate() const {
+  if (!(resolution_m > 0.0) || !std::isfinite(resolution_m)) {
+    return core::BadInput(FieldMessage("resolution_m", resolution_m, "must be > 0 and finite"));
+  }
+  if (!(margin_m >= 0.0) || !std::isfinite(margin_m)) {
+    return core::BadInput(FieldMessage("margin_m", margin_m, "must be >= 0 and finite"));
+  }
+  if (!(c_lethal > 0.0) || !std::isfinite(c_lethal)) {
+    return core::BadInput(FieldMessage("c_lethal", c_lethal, "must be > 0 and finite"));
+  }
+  const std::string range = "must be in [0, c_lethal) = [0, " + internal::Num(c_lethal) + ")";
+  for (int k = 0; k < kNumRegionKinds; ++k) {
+    const double c = region_kind_cost[static_cast<std::size_t>(k)];
+    if (!(c >= 0.0) || !(c < c_lethal)) {
+      return core::BadInput(FieldMessage(
+          std::string("region_kind_cost[") + graph::ToString(static_cast<graph::RegionKind>(k)) +
+              "]",
+          c, range));
+    }
+  }
+  if (!(portal_cost >= 0.0) || !(portal_cost < c_lethal)) {
+    return core::BadInput(FieldMessage("portal_cost", portal_cost, range));
+  }
+  if (!(max_wall_thickness_m > 0.0) || !std::isfinite(max_wall_thickness_m)) {
+    return core::BadInput(
+        FieldMessage("max_wall_thickness_m", max_wall_thickness_m, "must be > 0 and finite"));
+  }
+  return core::Status::Ok();
+}
+
+void PolygonRowSpans(const core::Polygon& polygon, const GridGeometry& geometry, int y,
+                     std::vector<std::pair<int, int>>* spans) {
+  spans->clear();
+  const double res = geometry.resolution_m;
+  const double cy = geometry.origin_m.y() + (y + 0.5) * res;
+  std::vector<double> xs;
+  AddCrossings(polygon.outer, cy, &xs);
+  for (const core::Ring& h : polygon.holes) AddCrossings(h, cy, &xs);
+  std::sort(xs.begin(), xs.end());
+  const double ox = geometry.origin_m.x();
+  auto first_centre_at_or_after = [&](double x) {
+    const double k = std::ceil((x - ox) / res - 0.5);
+    return static_cast<int>(std::clamp(k, 0.0, static_cast<double>(geometry.width)));
+  };
+  // Even-odd: inside between crossings 2i and 2i+1; a cell is in when its centre is in [xa, xb).
+  for (std::size_t i = 0; i + 1 < xs.size(); i += 2) {
+    const int x0 = first_centre_at_or_after(xs[i]);
+    const int x1 = first_centre_at_or_after(xs[i + 1]);
+    if (x1 > x0) spans->emplace_back(x0, x1);
+  }
+}
+
+core::Result<StructuralLayer> BuildStructuralLayer(const graph::RegionGraph& graph,
+                                                   const std::string& floor,
+                                                   const core::Pose2& T_world_sketch,
+                                                   const StructuralLayerOptions& options) {
+  SKETCHNAV_RETURN_IF_ERROR(options.Validate());
+  if (graph.FindFloor(floor) == nullptr) {
+    return core::BadInput("floor '" + floor + "': not in the region graph");
+  }
+  std::vector<int> on_floor;
+  std::vector<core::Polygon> world;
+  core::Box2 box;
+  for (std::size_t i = 0; i < graph.regions.size(); ++i) {
+    const graph::Region& r = graph.regions[i];
+    if (r.floor != floor) continue;
+    on_floor.push_back(static_cast<int>(i));
+    world.push_back(Transformed(r.polygon, T_world_sketch));
+    box.Extend(core::BoundingBox(world.back().outer));
+  }
+  if (on_floor.empty() || box.Empty()) {
+    return core::BadInput("floor '" + floor + "': has no region polygons");
+  }
+  // Grid: the box grown by the margin, origin snapped down to a multiple of the resolution.
+  const double res = options.resolution_m;
+  GridGeometry g;
+  g.resolution_m = res;
+  const core::Vec2 lo = box.min - core::Vec2::Constant(options.margin_m);
+  const core::Vec2 hi = box.max + core::Vec2::Constant(options.margin_m);
+  g.origin_m = core::Vec2(std::floor(lo.x() / res + kSnapEps) * res,
+                          std::floor(lo.y() / res + kSnapEps) * res);
+  const double wx = std::ceil((hi.x() - g.origin_m.x()) / res - kSnapEps);
+  const double wy = std::ceil((hi.y() - g.origin_m.y()) / res - kSnapEps);
+  if (!(wx * wy < 2147483647.0)) {
+    return core::BadInput("floor '" + floor + "': grid of " + internal::Num(wx) + " x " +
+                          internal::Num(wy) + " cells at resolution_m = " + internal::Num(res) +
+                          ": must have < 2^31 cells");
+  }
+  g.width = std::max(1, static_cast<int>(wx));
+  g.height = std::max(1, static_cast<int>(wy));
+  SKETCHNAV_RETURN_IF_ERROR(g.Validate());
+
+  StructuralLayer layer{CostGrid(g, static_cast<float>(options.c_lethal)),
+                        Grid2D<std::int32_t>(g, -1)};
+  for (std::size_t k = 0; k < on_floor.size(); ++k) {
+    FillPolygon(world[k], static_cast<std::int32_t>(on_floor[k]),
+                [](std::int32_t v) { return v < 0; }, &layer.region);
+  }
+  // METHOD.md sec. 1: inside a region its kind's cost; everything else lethal.
+  for (std::size_t i = 0; i < layer.region.size(); ++i) {
+    const std::int32_t r = layer.region[i];
+    if (r < 0) continue;
+    const auto kind = static_cast<std::size_t>(graph.regions[static_cast<std::size_t>(r)].kind);
+    layer.cost[i] = static_cast<float>(options.region_kind_cost[kind]);
+  }
+  // Portals open the wall gap between their two regions.
+  for (const graph::Portal& p : graph.portals) {
+    if (graph::IsVertical(p.kind) || !PortalOnFloor(graph, p, floor)) continue;
+    const core::Vec2 w0 = T_world_sketch * p.p0;
+    const core::Vec2 w1 = T_world_sketch * p.p1;
+    if (!((w1 - w0).norm() > 0.0)) {
+      return core::BadInput("portal '" + p.id + "': p0 == p1, the opening has no direction");
+    }
+    const double width = p.width_m > 0.0 ? p.width_m : (w1 - w0).norm();
+    OpenPortal(w0, w1, width, graph.RegionIndex(p.a), graph.RegionIndex(p.b), options, &layer);
+  }
+  return layer;
+}
+
+}  // namespace sketchnav::map
