@@ -1,0 +1,113 @@
+#pragma once
+/// @file
+/// Feeding the dynamic layer (METHOD.md sec. 2) from point clouds and neighbour positions, the
+/// nav2 way: each update first computes the bounds its data affects, then recomputes costs only
+/// inside them. Points are world-frame (metres, z up); only those in a height band around the
+/// flight height count. Stale obstacles clear by ray casting from the sensor origin through the
+/// free space up to each hit (Amanatides-Woo grid traversal), and optionally by decay. Neighbour
+/// UAVs (when the radio works) are written as occupied discs that are replaced every update.
+/// Deterministic: no clock, ordered containers only.
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <set>
+#include <vector>
+
+#include "sketchnav/core/geometry.hpp"
+#include "sketchnav/core/status.hpp"
+#include "sketchnav/map/grid2d.hpp"
+#include "sketchnav/map/inflation.hpp"
+
+namespace sketchnav::map {
+
+/// Parameters of DynamicMapUpdater.
+struct DynamicUpdateOptions {
+  /// World z of the flight plane, metres; finite. Default 1.5 m.
+  double flight_height_m = 1.5;
+  /// A point counts when flight_height_m - band_below_m <= z <= flight_height_m + band_above_m;
+  /// metres, each >= 0. Defaults 0.3 m: obstacles a UAV at flight height could touch.
+  double band_below_m = 0.3;
+  double band_above_m = 0.3;
+  /// Points farther than this from the sensor origin (in the plane) are ignored, metres; > 0.
+  /// Default 8 m.
+  double max_range_m = 8.0;
+  /// Clear the cells that rays from the sensor origin pass through before their hit. Default on.
+  bool clear_by_raycast = true;
+  /// An obstacle not re-observed for longer than this is cleared, seconds; 0 disables decay,
+  /// else > 0. Default 0.
+  double decay_s = 0.0;
+  /// Radius of the occupied disc written at each neighbour UAV, metres; >= 0. Default 0.3 m.
+  double neighbour_radius_m = 0.3;
+
+  /// Ok, or the first violated rule: "<field> = <value>: <rule>".
+  core::Status Validate() const;
+};
+
+/// One update's input. Points and positions are in the world frame of the grid.
+struct DynamicObservation {
+  /// Time of the observation, seconds; not earlier than the previous update's.
+  double t_s = 0.0;
+  /// Sensor origin, metres (world frame; only x, y are used for ray casting).
+  Eigen::Vector3d sensor_origin_m = Eigen::Vector3d::Zero();
+  /// Point cloud, metres (world frame).
+  std::vector<Eigen::Vector3d> points_m;
+  /// Neighbour UAV positions received over the radio (x, y), metres; empty when the radio is
+  /// down (the neighbours are then seen, if at all, in the point cloud).
+  std::vector<core::Vec2> neighbours_m;
+};
+
+/// What an update did.
+struct DynamicUpdateStats {
+  /// The update's bounds (clipped): the bounding box of the sensor origin and every used point
+  /// (the cells the rays observed, as nav2's obstacle layer), of the decayed cells and of the old
+  /// and new neighbour discs. Every cell whose occupancy changed lies inside. Empty when the
+  /// update observed nothing and changed nothing.
+  CellWindow bounds;
+  /// `bounds` grown by the inflation radius, clipped: the cells whose costs were recomputed.
+  CellWindow cost_window;
+  int points_used = 0;     ///< Points in the band, range and grid that marked a cell.
+  int cells_marked = 0;    ///< Free cells that became occupied.
+  int cells_cleared = 0;   ///< Occupied cells freed by ray casting.
+  int cells_decayed = 0;   ///< Occupied cells freed by decay.
+};
+
+/// Cells traversed by the segment a -> b (world, metres) in order, from a's cell to b's cell
+/// inclusive (Amanatides and Woo 1987), clipped to the grid: out-of-grid cells are skipped.
+void TraverseCells(const GridGeometry& geometry, const core::Vec2& a, const core::Vec2& b,
+                   std::vector<Cell>* cells);
+
+/// Sensed occupancy + neighbour discs + the DynamicLayer over one grid.
+class DynamicMapUpdater {
+ public:
+  /// Validates geometry and both option sets.
+  static core::Result<DynamicMapUpdater> Create(const GridGeometry& geometry,
+                                                const DynamicLayerOptions& layer_options,
+                                                const DynamicUpdateOptions& options);
+
+  /// One update: (1) bounds: decayed cells, the previous and new neighbour discs, and the cells
+  /// of every ray (origin to hit) of the band points; (2) occupancy: clear decayed cells, clear
+  /// ray cells before their hits, then mark hits, rewrite neighbour discs; (3) costs: one
+  /// DynamicLayer::Update over `bounds` grown by ceil(r_inf / resolution) + 1 cells. Cells outside
+  /// that window are not touched. BadInput when t_s goes back in time or is not finite, or the origin is not finite.
+  core::Result<DynamicUpdateStats> Update(const DynamicObservation& observation);
+
+  /// Sensed obstacles (1) and neighbour discs (2); 0 free.
+  const OccupancyGrid& occupancy() const { return occupancy_; }
+  const DynamicLayer& layer() const { return layer_; }
+  const DynamicUpdateOptions& options() const { return options_; }
+
+ private:
+  DynamicMapUpdater(const GridGeometry& geometry, DynamicLayer layer,
+                    const DynamicUpdateOptions& options);
+
+  DynamicUpdateOptions options_;
+  OccupancyGrid sensed_;        // 1 where a point was last seen
+  OccupancyGrid occupancy_;     // sensed | neighbour discs (value 2)
+  std::vector<double> last_seen_s_;
+  std::set<std::size_t> occupied_;  // sensed cells, ordered (for decay)
+  std::vector<std::size_t> neighbour_cells_;
+  DynamicLayer layer_;
+  double last_t_s_ = -1e300;
+};
+
+}  // namespace sketchnav::map

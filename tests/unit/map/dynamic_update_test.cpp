@@ -1,0 +1,212 @@
+#include "sketchnav/map/dynamic_update.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cstring>
+
+namespace sketchnav::map {
+namespace {
+
+using Eigen::Vector3d;
+
+GridGeometry Geometry8x4() {
+  GridGeometry g;
+  g.resolution_m = 0.1;
+  g.width = 80;
+  g.height = 40;
+  return g;
+}
+
+DynamicLayerOptions LayerOptions() {
+  DynamicLayerOptions o;
+  o.r_ins_m = 0.2;
+  o.r_inf_m = 0.45;  // margin ceil(4.5) + 1 = 6 cells
+  return o;
+}
+
+// Points on the line x = `x`, y = y0, y0 + 0.1, ... (n points), at height z.
+std::vector<Vector3d> Line(double x, double y0, int n, double z = 1.5) {
+  std::vector<Vector3d> p;
+  for (int i = 0; i < n; ++i) p.emplace_back(x, y0 + 0.1 * i, z);
+  return p;
+}
+
+int CountOccupied(const OccupancyGrid& g, std::uint8_t value) {
+  int n = 0;
+  for (std::size_t i = 0; i < g.size(); ++i) n += g[i] == value ? 1 : 0;
+  return n;
+}
+
+bool SameBits(float a, float b) { return std::memcmp(&a, &b, sizeof a) == 0; }
+
+TEST(DynamicUpdateTest, DefaultOptionsAreValid) {
+  EXPECT_TRUE(DynamicUpdateOptions{}.Validate().ok());
+}
+
+TEST(DynamicUpdateTest, BadOptionsAndInput) {
+  DynamicUpdateOptions o;
+  o.decay_s = -1.0;
+  EXPECT_EQ(o.Validate().message(), "decay_s = -1: must be 0 (no decay) or > 0, and finite");
+  o = {};
+  o.max_range_m = 0.0;
+  EXPECT_EQ(o.Validate().message(), "max_range_m = 0: must be > 0 and finite");
+  auto u = DynamicMapUpdater::Create(Geometry8x4(), LayerOptions(), {});
+  ASSERT_TRUE(u.ok());
+  DynamicObservation obs;
+  obs.t_s = 2.0;
+  ASSERT_TRUE(u->Update(obs).ok());
+  obs.t_s = 1.0;
+  EXPECT_EQ(u->Update(obs).status().message(),
+            "t_s = 1: must be finite and >= the previous update's t_s (2)");
+}
+
+TEST(DynamicUpdateTest, TraverseCellsHandCases) {
+  GridGeometry g;
+  g.resolution_m = 1.0;
+  g.width = 10;
+  g.height = 10;
+  std::vector<Cell> c;
+  // y = 0.5 + (x - 0.5) / 3 crosses x = 1 first, then x = 2 and y = 1 together (x first).
+  TraverseCells(g, {0.5, 0.5}, {3.5, 1.5}, &c);
+  EXPECT_EQ(c, (std::vector<Cell>{{0, 0}, {1, 0}, {2, 0}, {2, 1}, {3, 1}}));
+  TraverseCells(g, {0.5, 3.5}, {0.5, 0.5}, &c);
+  EXPECT_EQ(c, (std::vector<Cell>{{0, 3}, {0, 2}, {0, 1}, {0, 0}}));
+  // Starting outside the grid: out-of-grid cells are skipped.
+  TraverseCells(g, {-1.5, 0.5}, {1.5, 0.5}, &c);
+  EXPECT_EQ(c, (std::vector<Cell>{{0, 0}, {1, 0}}));
+}
+
+TEST(DynamicUpdateTest, WallMarksThenClearsByRayCastingOnlyInsideTheWindow) {
+  auto made = DynamicMapUpdater::Create(Geometry8x4(), LayerOptions(), {});
+  ASSERT_TRUE(made.ok());
+  DynamicMapUpdater& u = *made;
+  // Scan 1 from (0.55, 2.05): a wall at x = 3.05, y = 1.05 .. 2.95 (cells x = 30, y = 10..29),
+  // plus a floor point and a ceiling point outside the height band [1.2, 1.8].
+  DynamicObservation s1;
+  s1.t_s = 0.0;
+  s1.sensor_origin_m = {0.55, 2.05, 1.5};
+  s1.points_m = Line(3.05, 1.05, 20);
+  s1.points_m.emplace_back(2.05, 2.05, 0.2);
+  s1.points_m.emplace_back(2.05, 2.05, 2.9);
+  auto st = u.Update(s1);
+  ASSERT_TRUE(st.ok());
+  EXPECT_EQ(st->points_used, 20);
+  EXPECT_EQ(st->cells_marked, 20);
+  EXPECT_EQ(CountOccupied(u.occupancy(), 1), 20);
+  for (int y = 10; y < 30; ++y) EXPECT_EQ(u.occupancy().at(30, y), 1) << y;
+  EXPECT_EQ(u.occupancy().at(20, 20), 0);  // the out-of-band points marked nothing
+  // Bounds: origin cell (5, 20) and hits (30, 10..29); costs in the bounds grown by 6 cells.
+  EXPECT_EQ(st->bounds.x_min, 5);
+  EXPECT_EQ(st->bounds.y_min, 10);
+  EXPECT_EQ(st->bounds.x_max, 31);
+  EXPECT_EQ(st->bounds.y_max, 30);
+  EXPECT_EQ(st->cost_window.x_min, 0);
+  EXPECT_EQ(st->cost_window.y_min, 4);
+  EXPECT_EQ(st->cost_window.x_max, 37);
+  EXPECT_EQ(st->cost_window.y_max, 36);
+  EXPECT_FLOAT_EQ(u.layer().base().at(30, 20), 254.0f);
+
+  // Scan 2 from (7.55, 2.05): a post at (6.05, 2.05), cell (60, 20), far from the wall.
+  DynamicObservation s2;
+  s2.t_s = 0.1;
+  s2.sensor_origin_m = {7.55, 2.05, 1.5};
+  s2.points_m = {Vector3d(6.05, 2.05, 1.5)};
+  ASSERT_TRUE(u.Update(s2).ok());
+  EXPECT_EQ(u.occupancy().at(60, 20), 1);
+
+  // Scan 3 from (0.55, 2.05): the wall is gone; hits at x = 3.85, y = 0.45 .. 3.65 (cells x = 38,
+  // y = 4..36). Their rays cross x = 3.05 at spacing 0.076 m < 0.1 m over y = 0.84 .. 3.26, so
+  // every wall cell is traversed and cleared.
+  const CostGrid base_before = u.layer().base();
+  const CostGrid trend_before = u.layer().trend();
+  const CostGrid dyn_before = u.layer().dyn();
+  DynamicObservation s3;
+  s3.t_s = 0.2;
+  s3.sensor_origin_m = {0.55, 2.05, 1.5};
+  s3.points_m = Line(3.85, 0.45, 33);
+  st = u.Update(s3);
+  ASSERT_TRUE(st.ok());
+  EXPECT_EQ(st->cells_cleared, 20);
+  EXPECT_EQ(st->cells_marked, 33);
+  for (int y = 10; y < 30; ++y) EXPECT_EQ(u.occupancy().at(30, y), 0) << y;
+  EXPECT_EQ(u.occupancy().at(60, 20), 1);  // the post is not on any ray
+  EXPECT_EQ(CountOccupied(u.occupancy(), 1), 34);
+  EXPECT_LT(u.layer().base().at(30, 20), 254.0f);
+  // Bounds x 5..38, y 4..36; the cost window adds 6 cells: x [0, 45), y [0, 40).
+  const CellWindow w = st->cost_window;
+  EXPECT_EQ(w.x_min, 0);
+  EXPECT_EQ(w.y_min, 0);
+  EXPECT_EQ(w.x_max, 45);
+  EXPECT_EQ(w.y_max, 40);
+  int outside = 0;
+  for (int y = 0; y < 40; ++y) {
+    for (int x = 0; x < 80; ++x) {
+      if (x >= w.x_min && x < w.x_max && y >= w.y_min && y < w.y_max) continue;
+      ++outside;
+      EXPECT_TRUE(SameBits(u.layer().base().at(x, y), base_before.at(x, y))) << x << "," << y;
+      EXPECT_TRUE(SameBits(u.layer().trend().at(x, y), trend_before.at(x, y))) << x << "," << y;
+      EXPECT_TRUE(SameBits(u.layer().dyn().at(x, y), dyn_before.at(x, y))) << x << "," << y;
+    }
+  }
+  EXPECT_EQ(outside, 35 * 40);
+  EXPECT_FLOAT_EQ(u.layer().base().at(60, 20), 254.0f);  // the post's cost survived
+}
+
+TEST(DynamicUpdateTest, WithoutRayCastingObstaclesDecay) {
+  DynamicUpdateOptions o;
+  o.clear_by_raycast = false;
+  o.decay_s = 1.0;
+  auto made = DynamicMapUpdater::Create(Geometry8x4(), LayerOptions(), o);
+  ASSERT_TRUE(made.ok());
+  DynamicMapUpdater& u = *made;
+  DynamicObservation s;
+  s.sensor_origin_m = {0.55, 2.05, 1.5};
+  s.points_m = Line(3.05, 1.05, 20);
+  ASSERT_TRUE(u.Update(s).ok());
+  s.points_m = Line(3.85, 0.45, 33);  // rays through the wall do not clear it
+  s.t_s = 0.5;
+  auto st = u.Update(s);
+  ASSERT_TRUE(st.ok());
+  EXPECT_EQ(st->cells_cleared, 0);
+  EXPECT_EQ(CountOccupied(u.occupancy(), 1), 53);
+  s.points_m.clear();
+  s.t_s = 1.0;  // the wall is 1.0 s old: not yet stale (> decay_s clears)
+  st = u.Update(s);
+  ASSERT_TRUE(st.ok());
+  EXPECT_EQ(st->cells_decayed, 0);
+  s.t_s = 1.2;  // wall 1.2 s old: decays; the second line is 0.7 s old and stays
+  st = u.Update(s);
+  ASSERT_TRUE(st.ok());
+  EXPECT_EQ(st->cells_decayed, 20);
+  EXPECT_EQ(CountOccupied(u.occupancy(), 1), 33);
+  EXPECT_EQ(u.occupancy().at(30, 20), 0);
+  EXPECT_EQ(st->bounds.x_min, 30);  // only the decayed cells bound this update
+  EXPECT_EQ(st->bounds.x_max, 31);
+}
+
+TEST(DynamicUpdateTest, NeighbourDiscsMoveWithTheNeighbour) {
+  DynamicUpdateOptions o;
+  o.neighbour_radius_m = 0.25;
+  auto made = DynamicMapUpdater::Create(Geometry8x4(), LayerOptions(), o);
+  ASSERT_TRUE(made.ok());
+  DynamicMapUpdater& u = *made;
+  DynamicObservation s;
+  s.neighbours_m = {{2.05, 2.05}};
+  ASSERT_TRUE(u.Update(s).ok());
+  // Cells with i^2 + j^2 <= 6.25 (offsets in cells): 5 + 2 * 5 + 2 * 3 = 21.
+  EXPECT_EQ(CountOccupied(u.occupancy(), 2), 21);
+  EXPECT_EQ(u.occupancy().at(20, 20), 2);
+  EXPECT_EQ(u.occupancy().at(22, 21), 2);
+  EXPECT_EQ(u.occupancy().at(22, 22), 0);
+  EXPECT_FLOAT_EQ(u.layer().base().at(20, 20), 254.0f);
+  s.t_s = 0.1;
+  s.neighbours_m = {{5.05, 3.05}};
+  ASSERT_TRUE(u.Update(s).ok());
+  EXPECT_EQ(CountOccupied(u.occupancy(), 2), 21);
+  EXPECT_EQ(u.occupancy().at(20, 20), 0);
+  EXPECT_EQ(u.occupancy().at(50, 30), 2);
+  EXPECT_LT(u.layer().base().at(20, 20), 254.0f);
+}
+
+}  // namespace
+}  // namespace sketchnav::map
