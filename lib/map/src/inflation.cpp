@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "edt1d.hpp"
 #include "format.hpp"
 
 namespace sketchnav::map {
@@ -11,6 +12,10 @@ namespace {
 using internal::FieldMessage;
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
+
+}  // namespace
+
+namespace internal {
 
 // Felzenszwalb-Huttenlocher 1D squared distance transform of samples f[0..n) (f = +inf means "no
 // parabola"): d[q] = min_p (q - p)^2 + f[p]. v, z are scratch of size n and n + 1.
@@ -51,6 +56,10 @@ void SquaredDistance1D(const double* f, int n, double* d, int* v, double* z) {
   }
 }
 
+}  // namespace internal
+
+namespace {
+using internal::SquaredDistance1D;
 }  // namespace
 
 core::Status DynamicLayerOptions::Validate() const {

@@ -1,0 +1,267 @@
+#include "sketchnav/map/local_map3d.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <string>
+
+#include "edt1d.hpp"
+#include "format.hpp"
+#include "sketchnav/core/check.hpp"
+
+namespace sketchnav::map {
+namespace {
+
+using internal::FieldMessage;
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+}  // namespace
+
+core::Status LocalMap3DOptions::Validate() const {
+  if (!(resolution_m > 0.0) || !std::isfinite(resolution_m)) {
+    return core::BadInput(FieldMessage("resolution_m", resolution_m, "must be > 0 and finite"));
+  }
+  if (size_xy < 2 || size_xy > 1024) {
+    return core::BadInput(FieldMessage("size_xy", size_xy, "must be in [2, 1024]"));
+  }
+  if (size_z < 2 || size_z > 1024) {
+    return core::BadInput(FieldMessage("size_z", size_z, "must be in [2, 1024]"));
+  }
+  if (static_cast<long long>(size_xy) * size_xy * size_z > (1LL << 27)) {
+    return core::BadInput(FieldMessage("size_z", size_z,
+                                       "size_xy^2 * size_z must be <= 2^27 voxels"));
+  }
+  if (!(uav_radius_m >= 0.0) || !std::isfinite(uav_radius_m)) {
+    return core::BadInput(FieldMessage("uav_radius_m", uav_radius_m, "must be >= 0 and finite"));
+  }
+  if (!(max_distance_m > 0.0) || !std::isfinite(max_distance_m)) {
+    return core::BadInput(FieldMessage("max_distance_m", max_distance_m, "must be > 0 and finite"));
+  }
+  return core::Status::Ok();
+}
+
+LocalMap3D::LocalMap3D(const LocalMap3DOptions& options)
+    : options_(options),
+      nx_(options.size_xy),
+      ny_(options.size_xy),
+      nz_(options.size_z),
+      occupied_(static_cast<std::size_t>(nx_) * ny_ * nz_, 0),
+      distance_m_(occupied_.size(), static_cast<float>(options.max_distance_m)) {}
+
+core::Result<LocalMap3D> LocalMap3D::Create(const LocalMap3DOptions& options) {
+  SKETCHNAV_RETURN_IF_ERROR(options.Validate());
+  return LocalMap3D(options);
+}
+
+Eigen::Vector3i LocalMap3D::WorldToVoxel(const Eigen::Vector3d& p_m) const {
+  // Clamp far points so the int conversion is defined; they are outside any window anyway.
+  Eigen::Vector3i v;
+  for (int a = 0; a < 3; ++a) {
+    const double f = std::floor(p_m[a] / options_.resolution_m);
+    v[a] = static_cast<int>(std::clamp(std::isnan(f) ? -1e9 : f, -1e9, 1e9));
+  }
+  return v;
+}
+
+Eigen::Vector3d LocalMap3D::VoxelCenter(const Eigen::Vector3i& v) const {
+  return (v.cast<double>() + Eigen::Vector3d::Constant(0.5)) * options_.resolution_m;
+}
+
+bool LocalMap3D::InWindow(const Eigen::Vector3i& v) const {
+  const Eigen::Vector3i l = v - origin_;
+  return l.x() >= 0 && l.y() >= 0 && l.z() >= 0 && l.x() < nx_ && l.y() < ny_ && l.z() < nz_;
+}
+
+void LocalMap3D::Recenter(const Eigen::Vector3d& center_m) {
+  const Eigen::Vector3i o =
+      WorldToVoxel(center_m) - Eigen::Vector3i(nx_ / 2, ny_ / 2, nz_ / 2);
+  if (o == origin_) return;
+  std::vector<std::uint8_t> moved(occupied_.size(), 0);
+  const Eigen::Vector3i shift = o - origin_;  // new local + shift = old local
+  for (int z = 0; z < nz_; ++z) {
+    const int oz = z + shift.z();
+    if (oz < 0 || oz >= nz_) continue;
+    for (int y = 0; y < ny_; ++y) {
+      const int oy = y + shift.y();
+      if (oy < 0 || oy >= ny_) continue;
+      for (int x = 0; x < nx_; ++x) {
+        const int ox = x + shift.x();
+        if (ox < 0 || ox >= nx_) continue;
+        moved[LocalIndex(x, y, z)] = occupied_[LocalIndex(ox, oy, oz)];
+      }
+    }
+  }
+  occupied_.swap(moved);
+  origin_ = o;
+  field_valid_ = false;
+}
+
+void LocalMap3D::Clear() {
+  std::fill(occupied_.begin(), occupied_.end(), 0);
+  field_valid_ = false;
+}
+
+int LocalMap3D::InsertPoints(const std::vector<Eigen::Vector3d>& points_m) {
+  int n = 0;
+  for (const Eigen::Vector3d& p : points_m) {
+    if (!p.allFinite()) continue;
+    const Eigen::Vector3i v = WorldToVoxel(p);
+    if (!InWindow(v)) continue;
+    const Eigen::Vector3i l = v - origin_;
+    occupied_[LocalIndex(l.x(), l.y(), l.z())] = 1;
+    ++n;
+  }
+  if (n > 0) field_valid_ = false;
+  return n;
+}
+
+void LocalMap3D::UpdateDistanceField() {
+  // Exact squared EDT by three separable 1D passes (x, then y, then z), in voxel units.
+  const int n = std::max({nx_, ny_, nz_});
+  std::vector<double> f(static_cast<std::size_t>(n)), d(static_cast<std::size_t>(n));
+  std::vector<int> v(static_cast<std::size_t>(n));
+  std::vector<double> z(static_cast<std::size_t>(n) + 1);
+  std::vector<double> sq(occupied_.size());
+  for (int k = 0; k < nz_; ++k) {
+    for (int j = 0; j < ny_; ++j) {
+      const std::size_t row = LocalIndex(0, j, k);
+      for (int i = 0; i < nx_; ++i) f[i] = occupied_[row + i] != 0 ? 0.0 : kInf;
+      internal::SquaredDistance1D(f.data(), nx_, d.data(), v.data(), z.data());
+      std::copy(d.begin(), d.begin() + nx_, sq.begin() + static_cast<std::ptrdiff_t>(row));
+    }
+  }
+  const std::size_t sy = static_cast<std::size_t>(nx_);
+  const std::size_t sz = static_cast<std::size_t>(nx_) * ny_;
+  for (int k = 0; k < nz_; ++k) {
+    for (int i = 0; i < nx_; ++i) {
+      const std::size_t base = LocalIndex(i, 0, k);
+      for (int j = 0; j < ny_; ++j) f[j] = sq[base + j * sy];
+      internal::SquaredDistance1D(f.data(), ny_, d.data(), v.data(), z.data());
+      for (int j = 0; j < ny_; ++j) sq[base + j * sy] = d[j];
+    }
+  }
+  const double res = options_.resolution_m;
+  const double cap = options_.max_distance_m;
+  for (int j = 0; j < ny_; ++j) {
+    for (int i = 0; i < nx_; ++i) {
+      const std::size_t base = LocalIndex(i, j, 0);
+      for (int k = 0; k < nz_; ++k) f[k] = sq[base + k * sz];
+      internal::SquaredDistance1D(f.data(), nz_, d.data(), v.data(), z.data());
+      for (int k = 0; k < nz_; ++k) {
+        distance_m_[base + k * sz] =
+            static_cast<float>(d[k] == kInf ? cap : std::min(cap, std::sqrt(d[k]) * res));
+      }
+    }
+  }
+  field_valid_ = true;
+}
+
+bool LocalMap3D::IsOccupied(const Eigen::Vector3d& p_m) const {
+  const Eigen::Vector3i v = WorldToVoxel(p_m);
+  if (!InWindow(v)) return false;
+  const Eigen::Vector3i l = v - origin_;
+  return occupied_[LocalIndex(l.x(), l.y(), l.z())] != 0;
+}
+
+bool LocalMap3D::IsInflatedOccupied(const Eigen::Vector3d& p_m) const {
+  return Distance(p_m) <= options_.uav_radius_m;
+}
+
+double LocalMap3D::VoxelDistance(const Eigen::Vector3i& v) const {
+  SKETCHNAV_CHECK(field_valid_);
+  if (!InWindow(v)) return options_.max_distance_m;
+  const Eigen::Vector3i l = v - origin_;
+  return distance_m_[LocalIndex(l.x(), l.y(), l.z())];
+}
+
+double LocalMap3D::Distance(const Eigen::Vector3d& p_m, Eigen::Vector3d* gradient) const {
+  SKETCHNAV_CHECK_MSG(field_valid_, "LocalMap3D::Distance before UpdateDistanceField");
+  if (gradient != nullptr) gradient->setZero();
+  const double res = options_.resolution_m;
+  const int size[3] = {nx_, ny_, nz_};
+  int i0[3];
+  double fr[3];
+  bool clamped[3];
+  for (int a = 0; a < 3; ++a) {
+    const double w = p_m[a] / res - origin_[a];  // window coordinate, voxel units
+    if (!(w >= 0.0 && w <= size[a])) return options_.max_distance_m;
+    // Continuous index between voxel centres, clamped to the outermost centres.
+    const double u = std::clamp(w - 0.5, 0.0, static_cast<double>(size[a] - 1));
+    clamped[a] = u != w - 0.5;
+    i0[a] = std::min(static_cast<int>(std::floor(u)), size[a] - 2);
+    fr[a] = u - i0[a];
+  }
+  double c[2][2][2];
+  for (int dz = 0; dz < 2; ++dz) {
+    for (int dy = 0; dy < 2; ++dy) {
+      for (int dx = 0; dx < 2; ++dx) {
+        c[dx][dy][dz] = distance_m_[LocalIndex(i0[0] + dx, i0[1] + dy, i0[2] + dz)];
+      }
+    }
+  }
+  const double fx = fr[0], fy = fr[1], fz = fr[2];
+  // Trilinear interpolation and its partial derivatives (per voxel, then / res for per metre).
+  const double c00 = c[0][0][0] * (1 - fx) + c[1][0][0] * fx;
+  const double c10 = c[0][1][0] * (1 - fx) + c[1][1][0] * fx;
+  const double c01 = c[0][0][1] * (1 - fx) + c[1][0][1] * fx;
+  const double c11 = c[0][1][1] * (1 - fx) + c[1][1][1] * fx;
+  const double c0 = c00 * (1 - fy) + c10 * fy;
+  const double c1 = c01 * (1 - fy) + c11 * fy;
+  const double value = c0 * (1 - fz) + c1 * fz;
+  if (gradient != nullptr) {
+    const double gx = ((c[1][0][0] - c[0][0][0]) * (1 - fy) + (c[1][1][0] - c[0][1][0]) * fy) *
+                          (1 - fz) +
+                      ((c[1][0][1] - c[0][0][1]) * (1 - fy) + (c[1][1][1] - c[0][1][1]) * fy) * fz;
+    const double gy = (c10 - c00) * (1 - fz) + (c11 - c01) * fz;
+    const double gz = c1 - c0;
+    *gradient = Eigen::Vector3d(clamped[0] ? 0.0 : gx, clamped[1] ? 0.0 : gy,
+                                clamped[2] ? 0.0 : gz) /
+                res;
+  }
+  return value;
+}
+
+core::Result<ClearanceResult> LocalMap3D::CheckClearance(
+    const std::vector<Eigen::Vector3d>& polyline, double step_m) const {
+  if (polyline.empty()) return core::BadInput("polyline: must have at least one point");
+  if (!(step_m > 0.0) || !std::isfinite(step_m)) {
+    return core::BadInput(FieldMessage("step_m", step_m, "must be > 0 and finite"));
+  }
+  ClearanceResult r;
+  r.min_distance_m = kInf;
+  auto sample = [&](const Eigen::Vector3d& p, int segment) {
+    const double d = Distance(p);
+    ++r.samples;
+    if (d < r.min_distance_m) {
+      r.min_distance_m = d;
+      r.at_m = p;
+      r.segment = segment;
+    }
+  };
+  sample(polyline.front(), 0);
+  for (std::size_t s = 0; s + 1 < polyline.size(); ++s) {
+    const Eigen::Vector3d& a = polyline[s];
+    const Eigen::Vector3d& b = polyline[s + 1];
+    const double pieces = std::ceil((b - a).norm() / step_m);
+    if (!(pieces <= 1e7)) {
+      return core::BadInput(FieldMessage("step_m", step_m,
+                                         "gives more than 1e7 samples on segment " +
+                                             std::to_string(s) + " (or the polyline is not finite)"));
+    }
+    const int n = std::max(1, static_cast<int>(pieces));
+    for (int k = 1; k <= n; ++k) {
+      sample(a + (b - a) * (static_cast<double>(k) / n), static_cast<int>(s));
+    }
+  }
+  r.clearance_m = r.min_distance_m - options_.uav_radius_m;
+  return r;
+}
+
+int LocalMap3D::OccupiedCount() const {
+  int n = 0;
+  for (std::uint8_t o : occupied_) n += o != 0 ? 1 : 0;
+  return n;
+}
+
+}  // namespace sketchnav::map

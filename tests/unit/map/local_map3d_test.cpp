@@ -1,0 +1,140 @@
+#include "sketchnav/map/local_map3d.hpp"
+
+#include <gtest/gtest.h>
+
+namespace sketchnav::map {
+namespace {
+
+using Eigen::Vector3d;
+using Eigen::Vector3i;
+
+LocalMap3D Small() {
+  LocalMap3DOptions o;
+  o.size_xy = 20;
+  o.size_z = 20;  // window [0, 2)^3 m at 0.1 m
+  auto m = LocalMap3D::Create(o);
+  SKETCHNAV_CHECK(m.ok());
+  return std::move(m).value();
+}
+
+TEST(LocalMap3DTest, DefaultOptionsAreValid) { EXPECT_TRUE(LocalMap3DOptions{}.Validate().ok()); }
+
+TEST(LocalMap3DTest, BadOptionsAndInput) {
+  LocalMap3DOptions o;
+  o.size_xy = 1;
+  EXPECT_EQ(o.Validate().message(), "size_xy = 1: must be in [2, 1024]");
+  o = {};
+  o.max_distance_m = 0.0;
+  EXPECT_EQ(o.Validate().message(), "max_distance_m = 0: must be > 0 and finite");
+  LocalMap3D m = Small();
+  EXPECT_EQ(m.CheckClearance({}, 0.1).status().message(),
+            "polyline: must have at least one point");
+  EXPECT_EQ(m.CheckClearance({Vector3d::Zero()}, 0.0).status().message(),
+            "step_m = 0: must be > 0 and finite");
+}
+
+TEST(LocalMap3DTest, EmptyMapIsCappedEverywhere) {
+  LocalMap3D m = Small();
+  Vector3d g;
+  EXPECT_DOUBLE_EQ(m.Distance({1.0, 1.0, 1.0}, &g), 3.0);
+  EXPECT_EQ(g, Vector3d::Zero());
+  EXPECT_DOUBLE_EQ(m.Distance({-5.0, 1.0, 1.0}, &g), 3.0);  // outside the window
+}
+
+TEST(LocalMap3DTest, SingleVoxelDistanceAndGradient) {
+  LocalMap3D m = Small();
+  const Vector3d c(1.05, 1.05, 1.05);  // centre of voxel (10, 10, 10)
+  ASSERT_EQ(m.InsertPoints({c, Vector3d(7.0, 0.0, 0.0)}), 1);  // the second is outside
+  EXPECT_FALSE(m.distance_field_valid());
+  m.UpdateDistanceField();
+  // Exact at voxel centres: (13, 14, 10) is (3, 4, 0) voxels away: 0.5 m.
+  EXPECT_NEAR(m.VoxelDistance({13, 14, 10}), 0.5, 1e-6);
+  EXPECT_NEAR(m.VoxelDistance({10, 10, 10}), 0.0, 0.0);
+  EXPECT_NEAR(m.VoxelDistance({11, 11, 11}), 0.1 * std::sqrt(3.0), 1e-6);
+  // Interpolated distance within half a voxel of |p - c| on a lattice of points around c; the
+  // gradient points away from c.
+  int checked = 0;
+  for (int a = -10; a <= 10; ++a) {
+    for (int b = -10; b <= 10; ++b) {
+      for (int k = -10; k <= 10; k += 5) {
+        const Vector3d p = c + 0.037 * Vector3d(a, b, k);
+        Vector3d g;
+        const double d = m.Distance(p, &g);
+        const double r = (p - c).norm();
+        EXPECT_NEAR(d, r, 0.05) << p.transpose();
+        if (r > 0.02) {
+          EXPECT_GT(g.dot(p - c), 0.0) << p.transpose();
+          ++checked;
+        }
+      }
+    }
+  }
+  EXPECT_EQ(checked, 21 * 21 * 5 - 1);
+  // The gradient is the derivative of the interpolant: central differences inside one cell.
+  const Vector3d p(1.33, 0.87, 1.21);
+  Vector3d g;
+  m.Distance(p, &g);
+  const double h = 1e-6;
+  for (int a = 0; a < 3; ++a) {
+    Vector3d e = Vector3d::Zero();
+    e[a] = h;
+    const double fd = (m.Distance(p + e) - m.Distance(p - e)) / (2 * h);
+    EXPECT_NEAR(g[a], fd, 1e-6 * std::max(1.0, std::abs(fd)));
+  }
+  // Inflation by the UAV radius (0.25 m).
+  EXPECT_TRUE(m.IsInflatedOccupied({1.25, 1.05, 1.05}));   // 0.2 m
+  EXPECT_FALSE(m.IsInflatedOccupied({1.45, 1.05, 1.05}));  // 0.4 m
+  EXPECT_TRUE(m.IsOccupied({1.01, 1.09, 1.0}));
+}
+
+TEST(LocalMap3DTest, ClearanceOfAPolyline) {
+  LocalMap3D m = Small();
+  m.InsertPoints({Vector3d(1.05, 1.05, 1.05)});
+  m.UpdateDistanceField();
+  // A line 0.5 m from the voxel, sampled every 0.05 m: 24 pieces, 25 samples; the nearest sample
+  // is at y = 1.05.
+  auto r = m.CheckClearance({{0.55, 0.45, 1.05}, {0.55, 1.65, 1.05}}, 0.05);
+  ASSERT_TRUE(r.ok());
+  EXPECT_EQ(r->samples, 25);
+  EXPECT_NEAR(r->min_distance_m, 0.5, 1e-6);
+  EXPECT_NEAR(r->clearance_m, 0.25, 1e-6);
+  EXPECT_NEAR(r->at_m.y(), 1.05, 1e-9);
+  EXPECT_EQ(r->segment, 0);
+  // A second segment through the voxel: clearance negative, found on segment 1.
+  r = m.CheckClearance({{0.55, 0.45, 1.05}, {0.55, 1.05, 1.05}, {1.55, 1.05, 1.05}}, 0.05);
+  ASSERT_TRUE(r.ok());
+  EXPECT_NEAR(r->min_distance_m, 0.0, 1e-6);
+  EXPECT_LT(r->clearance_m, 0.0);
+  EXPECT_EQ(r->segment, 1);
+}
+
+TEST(LocalMap3DTest, WindowMovesKeepVoxelsInWorldCoordinates) {
+  LocalMap3D m = Small();
+  const Vector3d p(1.05, 1.05, 1.05);
+  m.InsertPoints({p});
+  // Centre (2, 1, 1) is world voxel (20, 10, 10): origin (20, 10, 10) - (10, 10, 10).
+  m.Recenter({2.0, 1.0, 1.0});
+  EXPECT_EQ(m.origin_index(), Vector3i(10, 0, 0));
+  EXPECT_TRUE(m.IsOccupied(p));
+  EXPECT_EQ(m.OccupiedCount(), 1);
+  EXPECT_FALSE(m.distance_field_valid());
+  m.UpdateDistanceField();
+  EXPECT_NEAR(m.VoxelDistance({13, 10, 10}), 0.3, 1e-6);  // still measured from world voxel 10
+  EXPECT_NEAR(m.Distance({1.35, 1.05, 1.05}), 0.3, 1e-6);
+  // Far away: the voxel leaves the window and is forgotten.
+  m.Recenter({4.0, 1.0, 1.0});
+  EXPECT_EQ(m.origin_index(), Vector3i(30, 0, 0));
+  EXPECT_EQ(m.OccupiedCount(), 0);
+  m.Recenter({1.0, 1.0, 1.0});
+  EXPECT_EQ(m.origin_index(), Vector3i(0, 0, 0));
+  EXPECT_FALSE(m.IsOccupied(p));
+  // Negative coordinates floor downwards: -0.05 m is world voxel -1.
+  m.Recenter({-0.05, 1.0, 1.0});
+  EXPECT_EQ(m.origin_index(), Vector3i(-11, 0, 0));
+  m.InsertPoints({Vector3d(-0.05, 0.05, 0.05)});
+  EXPECT_TRUE(m.IsOccupied({-0.01, 0.01, 0.01}));
+  EXPECT_FALSE(m.IsOccupied({0.01, 0.01, 0.01}));
+}
+
+}  // namespace
+}  // namespace sketchnav::map
