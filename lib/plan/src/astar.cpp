@@ -41,54 +41,77 @@ inline bool Before(const OpenEntry& a, const OpenEntry& b) {
   return (a.f_bits < b.f_bits) | ((a.f_bits == b.f_bits) & (a.tie < b.tie));
 }
 
-// A 4-ary min-heap on Before: the four children of a node share one 64-byte cache line, and the
-// tree is half as deep as a binary heap's (std::push_heap/pop_heap were the search's bottleneck).
+// An indexed 4-ary min-heap on Before with decrease-key: each open cell has exactly one entry
+// (no stale duplicates to pop and skip), and `pos[cell]` is its slot. The four children of a node
+// share one 64-byte cache line, and the tree is half as deep as a binary heap's.
 class OpenList {
  public:
-  explicit OpenList(std::vector<OpenEntry>& storage) : heap_(storage) { heap_.clear(); }
-  bool empty() const { return heap_.empty(); }
-  void push(const OpenEntry& e) {
-    std::size_t i = heap_.size();
-    heap_.push_back(e);
-    while (i > 0) {
-      const std::size_t p = (i - 1) / 4;
-      if (!Before(e, heap_[p])) break;
-      heap_[i] = heap_[p];
-      i = p;
-    }
-    heap_[i] = e;
+  OpenList(std::vector<OpenEntry>& storage, std::int32_t* pos) : heap_(storage), pos_(pos) {
+    heap_.clear();
   }
-  OpenEntry pop() {
-    const OpenEntry top = heap_.front();
-    const OpenEntry last = heap_.back();
+  bool empty() const { return heap_.empty(); }
+  static std::int32_t CellOf(const OpenEntry& e) {
+    return static_cast<std::int32_t>(e.tie & 0xffffffffu);
+  }
+  void Push(const OpenEntry& e) {
+    heap_.push_back(e);
+    SiftUp(heap_.size() - 1, e);
+  }
+  // The entry of `cell` (in the heap) gets the smaller priority `e`.
+  void Decrease(std::int32_t cell, const OpenEntry& e) {
+    SiftUp(static_cast<std::size_t>(pos_[cell]), e);
+  }
+  // Bottom-up deletion: the hole left by the minimum moves down to a leaf along the smaller
+  // children (three comparisons per level instead of four), then the last entry sifts up from
+  // there (usually zero or one level: it came from the bottom).
+  OpenEntry Pop() {
+    OpenEntry* heap = heap_.data();
+    const OpenEntry top = heap[0];
+    const std::size_t n = heap_.size() - 1;
+    const OpenEntry last = heap[n];
     heap_.pop_back();
-    const std::size_t n = heap_.size();
     if (n == 0) return top;
     std::size_t i = 0;
-    while (true) {
+    while (4 * i + 5 <= n) {
+      // Full node: a branch-free tournament over the four children.
       const std::size_t first = 4 * i + 1;
-      if (first >= n) break;
-      std::size_t c = first;
-      if (first + 4 <= n) {
-        // Full node: a branch-free tournament over the four children.
-        const std::size_t a = Before(heap_[first + 1], heap_[first]) ? first + 1 : first;
-        const std::size_t b = Before(heap_[first + 3], heap_[first + 2]) ? first + 3 : first + 2;
-        c = Before(heap_[b], heap_[a]) ? b : a;
-      } else {
-        for (std::size_t k = first + 1; k < n; ++k) {
-          if (Before(heap_[k], heap_[c])) c = k;
-        }
-      }
-      if (!Before(heap_[c], last)) break;
-      heap_[i] = heap_[c];
+      const std::size_t a = Before(heap[first + 1], heap[first]) ? first + 1 : first;
+      const std::size_t b = Before(heap[first + 3], heap[first + 2]) ? first + 3 : first + 2;
+      const std::size_t c = Before(heap[b], heap[a]) ? b : a;
+      Place(i, heap[c]);
       i = c;
     }
-    heap_[i] = last;
+    const std::size_t first = 4 * i + 1;
+    if (first < n) {
+      std::size_t c = first;
+      for (std::size_t k = first + 1; k < n; ++k) {
+        if (Before(heap[k], heap[c])) c = k;
+      }
+      Place(i, heap[c]);
+      i = c;
+    }
+    SiftUp(i, last);
     return top;
   }
 
  private:
+  void Place(std::size_t i, const OpenEntry& e) {
+    heap_.data()[i] = e;
+    pos_[CellOf(e)] = static_cast<std::int32_t>(i);
+  }
+  void SiftUp(std::size_t i, const OpenEntry& e) {
+    const OpenEntry* heap = heap_.data();
+    while (i > 0) {
+      const std::size_t p = (i - 1) / 4;
+      if (!Before(e, heap[p])) break;
+      Place(i, heap[p]);
+      i = p;
+    }
+    Place(i, e);
+  }
+
   std::vector<OpenEntry>& heap_;
+  std::int32_t* pos_;
 };
 
 std::string CellText(const map::Cell& c) {
@@ -167,13 +190,20 @@ core::Result<AStarResult> AStarPlanner::Plan(const map::CostGrid& costs, const m
   const int w = geo.width;
   const int h = geo.height;
   const double res = geo.resolution_m;
-  // The search runs on a copy padded by one blocked cell on every side, so neighbour steps are
+  // The search runs on arrays padded by one blocked cell on every side, so neighbour steps are
   // constant index offsets without bounds checks. Padded index p = (y + 1) * pw + (x + 1).
   const std::int32_t pw = w + 2;
   const std::size_t np = static_cast<std::size_t>(pw) * static_cast<std::size_t>(h + 2);
-  constexpr std::uint8_t kClosed = 1;
-  constexpr std::uint8_t kBlocked = 2;
-  std::vector<std::uint8_t>& state = state_;  // 1 byte per cell: the hot array stays in cache
+  SKETCHNAV_CHECK(np < static_cast<std::size_t>(std::numeric_limits<std::int32_t>::max()));
+  // One byte per cell (the hot array stays in cache): bits 0-1 the state, bits 2-4 the direction
+  // of the step that reached the cell (its parent is the cell minus that step's offset). g and
+  // the heap slot are only read for cells that are open or closed, so they need no set-up.
+  constexpr std::uint8_t kUnseen = 0;
+  constexpr std::uint8_t kOpen = 1;
+  constexpr std::uint8_t kClosed = 2;
+  constexpr std::uint8_t kBlocked = 3;
+  constexpr std::uint8_t kStateMask = 3;
+  std::vector<std::uint8_t>& state = state_;
   state.assign(np, kBlocked);
   // The smallest step cost per metre keeps the octile heuristic admissible and consistent.
   float min_cost = std::numeric_limits<float>::infinity();
@@ -181,81 +211,90 @@ core::Result<AStarResult> AStarPlanner::Plan(const map::CostGrid& costs, const m
     const float* row = &costs[static_cast<std::size_t>(y) * static_cast<std::size_t>(w)];
     std::uint8_t* srow = &state[static_cast<std::size_t>(y + 1) * static_cast<std::size_t>(pw) + 1];
     for (int x = 0; x < w; ++x) {
-      if (row[x] < lethal) {
-        srow[x] = 0;
-        min_cost = std::min(min_cost, row[x]);
-      }
+      const bool free = row[x] < lethal;
+      srow[x] = free ? kUnseen : kBlocked;
+      min_cost = std::min(min_cost, free ? row[x] : min_cost);
     }
   }
   const double h_scale = res * std::max(0.0, static_cast<double>(min_cost));
   const double eps = options.eps;
-  auto heuristic = [&](int x, int y) {
-    const int dx = std::abs(x - goal.x);
-    const int dy = std::abs(y - goal.y);
+  const int gx = goal.x;
+  const int gy = goal.y;
+  auto heuristic = [h_scale, gx, gy](int x, int y) {
+    const int dx = std::abs(x - gx);
+    const int dy = std::abs(y - gy);
     const int lo = std::min(dx, dy);
     const int hi = std::max(dx, dy);
     return h_scale * ((hi - lo) + kSqrt2 * lo);
   };
-
-  // g is initialised; parent is written before it is read (whenever g is lowered).
-  std::vector<double>& g = g_;
-  g.assign(np, std::numeric_limits<double>::infinity());
-  std::vector<std::int32_t>& parent = parent_;
-  if (parent.size() < np) parent.resize(np);
-  OpenList open(open_);
+  if (g_.size() < np) g_.resize(np);
+  if (pos_.size() < np) pos_.resize(np);
+  double* g = g_.data();
+  OpenList open(open_, pos_.data());
   const float* cost = costs.data().data();
 
   const std::int32_t start_p = (start.y + 1) * pw + start.x + 1;
   const std::int32_t goal_p = (goal.y + 1) * pw + goal.x + 1;
   g[start_p] = 0.0;
-  parent[start_p] = -1;
+  state[start_p] = kOpen;
   {
     const double h0 = heuristic(start.x, start.y);
-    open.push({DoubleBits(eps * h0), TieKey(h0, start_p)});
+    open.Push({DoubleBits(eps * h0), TieKey(h0, start_p)});
   }
-  // Orthogonal steps first, then diagonals; (dx, dy) and the padded offset of each.
+  // Orthogonal steps first, then diagonals; (dx, dy), the padded offset and the offset in
+  // `costs` of each.
   static constexpr int kDx[8] = {1, -1, 0, 0, 1, 1, -1, -1};
   static constexpr int kDy[8] = {0, 0, 1, -1, 1, -1, 1, -1};
   std::int32_t offset[8];
-  for (int k = 0; k < 8; ++k) offset[k] = kDy[k] * pw + kDx[k];
-  SKETCHNAV_CHECK(np < static_cast<std::size_t>(std::numeric_limits<std::int32_t>::max()));
-  const double diagonal_m = kSqrt2 * res;
+  std::int32_t cost_offset[8];
+  for (int k = 0; k < 8; ++k) {
+    offset[k] = kDy[k] * pw + kDx[k];
+    cost_offset[k] = kDy[k] * w + kDx[k];
+  }
+  const double step_m[2] = {res, kSqrt2 * res};
+  const std::int64_t max_expansions =
+      options.max_expansions > 0 ? options.max_expansions : std::numeric_limits<std::int64_t>::max();
   bool found = false;
   while (!open.empty()) {
-    const std::int32_t u = static_cast<std::int32_t>(open.pop().tie & 0xffffffffu);
-    if (state[u] == kClosed) continue;  // a stale entry: the cell was closed with a smaller f
-    state[u] = kClosed;
+    const std::int32_t u = OpenList::CellOf(open.Pop());
+    state[u] = static_cast<std::uint8_t>((state[u] & ~kStateMask) | kClosed);
     ++result.expansions;
     if (u == goal_p) {
       found = true;
       break;
     }
-    if (options.max_expansions > 0 && result.expansions >= options.max_expansions) {
+    if (result.expansions >= max_expansions) {
       result.termination = AStarTermination::kExpansionLimit;
       result.message = "stopped after " + std::to_string(result.expansions) + " expansions";
       return result;
     }
-    const int ux = u % pw - 1;
     const int uy = u / pw - 1;
+    const int ux = u - (uy + 1) * pw - 1;
     const std::int32_t u_orig = uy * w + ux;  // index into `costs`
     const double gu = g[u];
     for (int k = 0; k < 8; ++k) {
       const std::int32_t v = u + offset[k];
-      if (state[v] != 0) continue;  // closed, lethal or padding
-      double step = res;
-      if (k >= 4) {
-        // No corner cutting: both orthogonal neighbours of a diagonal step must be non-lethal.
-        if (state[u + kDx[k]] == kBlocked || state[u + kDy[k] * pw] == kBlocked) continue;
-        step = diagonal_m;
+      const std::uint8_t sv = state[v] & kStateMask;
+      if (sv >= kClosed) continue;  // closed, lethal or padding
+      const int diagonal = k >> 2;
+      // No corner cutting: both orthogonal neighbours of a diagonal step must be non-lethal.
+      if (diagonal && (((state[u + kDx[k]] & kStateMask) == kBlocked) |
+                       ((state[u + kDy[k] * pw] & kStateMask) == kBlocked))) {
+        continue;
       }
       // METHOD.md sec. 4, c_acc: summed Cbar
-      const double gv = gu + step * cost[u_orig + kDy[k] * w + kDx[k]];
-      if (gv < g[v]) {
+      const double gv = gu + step_m[diagonal] * cost[u_orig + cost_offset[k]];
+      if (sv == kUnseen || gv < g[v]) {
         g[v] = gv;
-        parent[v] = u;
+        state[v] = static_cast<std::uint8_t>((k << 2) | kOpen);
         const double hv = heuristic(ux + kDx[k], uy + kDy[k]);
         // METHOD.md sec. 4, f = c_acc + eps h
-        open.push({DoubleBits(gv + eps * hv), TieKey(hv, v)});
+        const OpenEntry e{DoubleBits(gv + eps * hv), TieKey(hv, v)};
+        if (sv == kUnseen) {
+          open.Push(e);
+        } else {
+          open.Decrease(v, e);
+        }
       }
     }
   }
@@ -266,8 +305,9 @@ core::Result<AStarResult> AStarPlanner::Plan(const map::CostGrid& costs, const m
                      " cells expanded)";
     return result;
   }
-  for (std::int32_t i = goal_p; i >= 0; i = parent[i]) {
+  for (std::int32_t i = goal_p;; i -= offset[state[i] >> 2]) {
     result.path_cells.push_back({i % pw - 1, i / pw - 1});
+    if (i == start_p) break;
   }
   std::reverse(result.path_cells.begin(), result.path_cells.end());
   result.path_m.reserve(result.path_cells.size());

@@ -82,9 +82,9 @@ class AStarPlanner {
                                  const map::Cell& goal, const AStarOptions& options = {});
 
  private:
-  std::vector<std::uint8_t> state_;
-  std::vector<double> g_;
-  std::vector<std::int32_t> parent_;
+  std::vector<std::uint8_t> state_;  // per padded cell: state and the direction to the parent
+  std::vector<double> g_;             // c_acc per padded cell (valid for open and closed cells)
+  std::vector<std::int32_t> pos_;     // heap slot per padded cell (valid for open cells)
   std::vector<internal::OpenEntry> open_;
 };
 
