@@ -7,6 +7,7 @@
 #include <limits>
 #include <memory>
 #include <utility>
+#include <vector>
 
 #include "format.hpp"
 
@@ -62,6 +63,17 @@ core::Status OptimizerOptions::Validate() const {
   }
   if (!NonNegativeFinite(d_safe_m)) {
     return core::BadInput(FieldMessage("d_safe_m", d_safe_m, "must be >= 0 and finite"));
+  }
+  if (!NonNegativeFinite(lambda_soft)) {
+    return core::BadInput(FieldMessage("lambda_soft", lambda_soft, "must be >= 0 and finite"));
+  }
+  if (!NonNegativeFinite(lambda_var)) {
+    return core::BadInput(FieldMessage("lambda_var", lambda_var, "must be >= 0 and finite"));
+  }
+  if (!(d_soft_m >= d_safe_m) || !std::isfinite(d_soft_m)) {
+    return core::BadInput(FieldMessage("d_soft_m", d_soft_m, "must be >= d_safe_m (" +
+                                                                internal::Num(d_safe_m) +
+                                                                ") and finite"));
   }
   if (!PositiveFinite(v_max_mps)) {
     return core::BadInput(FieldMessage("v_max_mps", v_max_mps, "must be > 0 and finite"));
@@ -154,14 +166,19 @@ TrajectoryCost::Evaluation TrajectoryCost::Evaluate(const Eigen::VectorXd& x) co
       const Vec3 jerk = traj.EvaluatePiece(i, t, 3);
       const DistanceSample d = field_(p);
       const double x_obs = o.d_safe_m - d.distance_m;
+      const double x_soft = o.d_soft_m - d.distance_m;
       const double x_v = v.squaredNorm() - v2;
       const double x_a = a.squaredNorm() - a2;
       const double g_obs = Phi(x_obs);
+      const double g_soft = Phi(x_soft);
       const double g_feas = Phi(x_v) + Phi(x_a);
       e.terms.obs += w * dt * g_obs;
+      e.terms.soft += w * dt * g_soft;
       e.terms.feas += w * dt * g_feas;
-      const double g = o.lambda_obs * g_obs + o.lambda_feas * g_feas;
-      const Vec3 dg_dp = -o.lambda_obs * PhiDerivative(x_obs) * d.gradient;
+      const double g = o.lambda_obs * g_obs + o.lambda_soft * g_soft + o.lambda_feas * g_feas;
+      const Vec3 dg_dp =
+          -(o.lambda_obs * PhiDerivative(x_obs) + o.lambda_soft * PhiDerivative(x_soft)) *
+          d.gradient;
       const Vec3 dg_dv = o.lambda_feas * PhiDerivative(x_v) * 2.0 * v;
       const Vec3 dg_da = o.lambda_feas * PhiDerivative(x_a) * 2.0 * a;
       if (g == 0.0 && dg_dp.isZero(0.0) && dg_dv.isZero(0.0) && dg_da.isZero(0.0)) continue;
@@ -191,10 +208,32 @@ TrajectoryCost::Evaluation TrajectoryCost::Evaluate(const Eigen::VectorXd& x) co
     e.terms.wp += diff.squaredNorm();
     e.gradient.segment<3>(3 * j) = pg.points.col(j) + 2.0 * o.lambda_wp * diff;
   }
+  // METHOD.md sec. 6, J_var: the variance of the M segment lengths L_i = |q_i - q_{i-1}| of the
+  // polyline head, q_1 .. q_{M-1}, tail. dJ_var/dL_i = 2 (L_i - mean) / M (the mean's own
+  // derivative cancels: the deviations sum to zero); dL_i/dq_i = u_i, dL_i/dq_{i-1} = -u_i with
+  // u_i the unit direction (zero for a degenerate segment).
+  {
+    std::vector<Vec3> u(static_cast<std::size_t>(m));
+    Eigen::VectorXd len(m);
+    for (int i = 0; i < m; ++i) {
+      const Vec3 a = i == 0 ? head_.p_m : Vec3(x.segment<3>(3 * (i - 1)));
+      const Vec3 b = i == k ? tail_.p_m : Vec3(x.segment<3>(3 * i));
+      len[i] = (b - a).norm();
+      u[static_cast<std::size_t>(i)] = len[i] > 0.0 ? Vec3((b - a) / len[i]) : Vec3::Zero();
+    }
+    const double mean = len.mean();
+    e.terms.var = (len.array() - mean).square().sum() / m;
+    for (int i = 0; i < m; ++i) {
+      const Vec3 gi = (o.lambda_var * 2.0 * (len[i] - mean) / m) * u[static_cast<std::size_t>(i)];
+      if (i < k) e.gradient.segment<3>(3 * i) += gi;        // q_i is the segment's end
+      if (i > 0) e.gradient.segment<3>(3 * (i - 1)) -= gi;  // q_{i-1} is its start
+    }
+  }
   for (int i = 0; i < m; ++i) {
     e.gradient[3 * k + i] = pg.durations[i] * DurationFromTauDerivative(x[3 * k + i]);
   }
-  e.terms.total = e.terms.smooth + o.lambda_obs * e.terms.obs + o.lambda_feas * e.terms.feas +
+  e.terms.total = e.terms.smooth + o.lambda_obs * e.terms.obs + o.lambda_soft * e.terms.soft +
+                  o.lambda_feas * e.terms.feas + o.lambda_var * e.terms.var +
                   o.lambda_wp * e.terms.wp + o.lambda_t * e.terms.time;
   e.cost = e.terms.total;
   return e;

@@ -45,6 +45,125 @@ TEST(OptimizerTest, ValidateNamesFieldValueAndRule) {
   EXPECT_EQ(r.status().message(), "reference: must be finite");
 }
 
+TEST(OptimizerTest, ValidateNewTerms) {
+  OptimizerOptions o;
+  o.lambda_soft = -2.0;
+  EXPECT_EQ(o.Validate().message(), "lambda_soft = -2: must be >= 0 and finite");
+  o = OptimizerOptions{};
+  o.lambda_var = std::nan("");
+  EXPECT_EQ(o.Validate().message(), "lambda_var = nan: must be >= 0 and finite");
+  o = OptimizerOptions{};
+  o.d_soft_m = 0.3;
+  EXPECT_EQ(o.Validate().message(), "d_soft_m = 0.3: must be >= d_safe_m (0.4) and finite");
+}
+
+// Central differences of cost.Evaluate at x, relative error of the analytic gradient.
+double GradientError(const TrajectoryCost& cost, const Eigen::VectorXd& x) {
+  const TrajectoryCost::Evaluation e = cost.Evaluate(x);
+  Eigen::VectorXd fd(x.size());
+  for (int i = 0; i < x.size(); ++i) {
+    const double h = 1e-6 * std::max(1.0, std::abs(x[i]));
+    Eigen::VectorXd a = x, b = x;
+    a[i] += h;
+    b[i] -= h;
+    fd[i] = (cost.Evaluate(a).cost - cost.Evaluate(b).cost) / (2 * h);
+  }
+  return (e.gradient - fd).norm() / fd.norm();
+}
+
+// A random instance: k intermediate points near the x axis, a pillar beside them.
+struct Instance {
+  BoundaryState head, tail;
+  Eigen::Matrix3Xd ref;
+};
+Instance RandomInstance(core::Rng& rng) {
+  const int k = static_cast<int>(rng.UniformInt(1, 5));
+  Instance in;
+  in.head.p_m = Vec3(0.0, 0.0, 1.0);
+  in.head.v_mps = Vec3(rng.Uniform(-1, 1), rng.Uniform(-1, 1), 0.0);
+  in.tail.p_m = Vec3(k + 1.0, rng.Uniform(-1, 1), 1.0);
+  in.ref.resize(3, k);
+  for (int j = 0; j < k; ++j) {
+    in.ref.col(j) = Vec3(j + 1.0 + rng.Uniform(-0.4, 0.4), rng.Uniform(-0.5, 0.5), 1.0);
+  }
+  return in;
+}
+
+// Each of J_soft and J_var alone (every other weight 0 except the smoothness term, which has no
+// weight), against central differences: relative error <= 1e-6.
+TEST(OptimizerTest, SoftAndVarGradientsMatchFiniteDifferences) {
+  core::Rng rng(77, 1);
+  for (int trial = 0; trial < 8; ++trial) {
+    const Instance in = RandomInstance(rng);
+    const int k = static_cast<int>(in.ref.cols());
+    OptimizerOptions base;
+    base.lambda_obs = 0.0;
+    base.lambda_feas = 0.0;
+    base.lambda_wp = 0.0;
+    base.lambda_t = 0.0;
+    base.lambda_soft = 0.0;
+    base.lambda_var = 0.0;
+    base.d_safe_m = 0.1;  // J_obs stays zero: only the soft margin reaches the trajectory
+    base.d_soft_m = 1.0;
+    OptimizerOptions soft = base;
+    soft.lambda_soft = 1e3;
+    OptimizerOptions var = base;
+    var.lambda_var = 1e3;
+    const DistanceField field = Cylinder(0.5 * (k + 1), 0.6, 0.2);
+    for (const OptimizerOptions& o : {soft, var}) {
+      const TrajectoryCost cost(in.head, in.tail, in.ref, field, o);
+      Eigen::VectorXd x = cost.InitialParameters();
+      for (int i = 0; i < x.size(); ++i) x[i] += rng.Uniform(-0.1, 0.1);
+      const TrajectoryCost::Evaluation e = cost.Evaluate(x);
+      if (o.lambda_soft > 0.0) {
+        EXPECT_GT(e.terms.soft, 0.0);
+      } else {
+        EXPECT_GT(e.terms.var, 0.0);
+      }
+      EXPECT_LE(GradientError(cost, x), 1e-6) << "trial " << trial << " k " << k;
+    }
+  }
+}
+
+// J_var by hand: head (0,0,0), points (1,0,0), (3,0,0), tail (3,1,0): lengths 1, 2, 1, mean 4/3,
+// variance ((1/3)^2 + (2/3)^2 + (1/3)^2) / 3 = 2/9. J_wp: |q - ref|^2 summed.
+TEST(OptimizerTest, VarAndWaypointTermsByHand) {
+  BoundaryState head, tail;
+  tail.p_m = Vec3(3.0, 1.0, 0.0);
+  Eigen::Matrix3Xd ref(3, 2);
+  ref << 1.0, 3.0, 0.0, 0.5, 0.0, 0.0;  // (1,0,0) and (3,0.5,0)
+  const TrajectoryCost cost(head, tail, ref, FreeSpace(), OptimizerOptions{});
+  Eigen::VectorXd x = cost.InitialParameters();
+  x.segment<3>(3) = Vec3(3.0, 0.0, 0.0);  // q_2 moved 0.5 m from its reference
+  const TrajectoryCost::Evaluation e = cost.Evaluate(x);
+  EXPECT_NEAR(e.terms.var, 2.0 / 9.0, 1e-12);
+  EXPECT_NEAR(e.terms.wp, 0.25, 1e-12);
+  EXPECT_EQ(e.terms.soft, 0.0);  // free space: d = 100 m
+  // The total is the weighted sum of the terms.
+  const OptimizerOptions o;
+  EXPECT_NEAR(e.cost,
+              e.terms.smooth + o.lambda_obs * e.terms.obs + o.lambda_soft * e.terms.soft +
+                  o.lambda_feas * e.terms.feas + o.lambda_var * e.terms.var +
+                  o.lambda_wp * e.terms.wp + o.lambda_t * e.terms.time,
+              1e-9 * e.cost);
+}
+
+// J_soft by hand: a trajectory at rest at distance 0.5 m from a wall (a constant field) for the
+// given durations: integral of (d_soft - 0.5)^3 dt = 0.1^3 x total duration.
+TEST(OptimizerTest, SoftTermByHand) {
+  BoundaryState head, tail;
+  head.p_m = Vec3(0.0, 0.0, 1.0);
+  tail.p_m = head.p_m;
+  Eigen::Matrix3Xd ref(3, 1);
+  ref.col(0) = head.p_m;
+  const DistanceField wall = [](const Vec3&) { return DistanceSample{0.5, Vec3(0, 1, 0)}; };
+  const TrajectoryCost cost(head, tail, ref, wall, OptimizerOptions{});
+  Eigen::VectorXd x = cost.InitialParameters();  // two pieces of 0.1 s (the minimum)
+  const TrajectoryCost::Evaluation e = cost.Evaluate(x);
+  EXPECT_NEAR(e.terms.soft, 1e-3 * 0.2, 1e-15);
+  EXPECT_EQ(e.terms.obs, 0.0);  // 0.5 m > d_safe = 0.4 m
+}
+
 // Every term active; the analytic gradient against central differences, relative error <= 1e-6.
 TEST(OptimizerTest, CostGradientMatchesFiniteDifferences) {
   core::Rng rng(31, 0);
@@ -58,6 +177,7 @@ TEST(OptimizerTest, CostGradientMatchesFiniteDifferences) {
     for (int j = 0; j < k; ++j) ref.col(j) = Vec3(j + 1.0, rng.Uniform(-0.5, 0.5), 1.0);
     OptimizerOptions o;
     o.d_safe_m = 1.0;
+    o.d_soft_m = 1.3;
     o.v_max_mps = 0.5;
     o.a_max_mps2 = 0.5;
     o.initial_speed_mps = 2.0;  // fast enough to violate the limits
@@ -68,6 +188,8 @@ TEST(OptimizerTest, CostGradientMatchesFiniteDifferences) {
     EXPECT_GT(e.terms.obs, 0.0);
     EXPECT_GT(e.terms.feas, 0.0);
     EXPECT_GT(e.terms.wp, 0.0);
+    EXPECT_GT(e.terms.soft, 0.0);
+    EXPECT_GT(e.terms.var, 0.0);
     Eigen::VectorXd fd(x.size());
     for (int i = 0; i < x.size(); ++i) {
       const double h = 1e-6 * std::max(1.0, std::abs(x[i]));

@@ -2,19 +2,27 @@
 /// @file
 /// Guide-driven trajectory optimisation (METHOD.md sec. 6): a MINCO trajectory from a head state
 /// to a tail state through M - 1 intermediate points, minimising
-///   J = J_smooth + l_obs J_obs + l_feas J_feas + l_wp J_wp + l_t J_t
+///   J = J_smooth + l_obs J_obs + l_soft J_soft + l_feas J_feas + l_var J_var + l_wp J_wp + l_t J_t
 /// over the intermediate points q and the durations T (T = DurationFromTau(tau), so T > 0), with
 /// Ceres' gradient-based solver (ceres::GradientProblem, L-BFGS line search).
 ///
 /// Terms (all deterministic; time integrals by the trapezoidal rule on `samples_per_piece`
 /// intervals per piece):
 ///   J_smooth = jerk energy (MincoS3::JerkEnergy);
-///   J_obs    = integral of phi(d_safe - d(p(t))) dt, d from the distance field;
+///   J_obs    = integral of phi(d_safe - d(p(t))) dt, d from the distance field (the hard margin);
+///   J_soft   = integral of phi(d_soft - d(p(t))) dt with d_soft >= d_safe (a soft margin: a gentle
+///              push away from obstacles that are near but not yet inside d_safe);
 ///   J_feas   = integral of phi(|v|^2 - v_max^2) + phi(|a|^2 - a_max^2) dt (adapted limits);
-///   J_wp     = sum_k |p(t_k) - q_ref_k|^2 with t_k the k-th joint, where p(t_k) = q_k;
+///   J_var    = (1/M) sum_i (L_i - mean L)^2, L_i = |q_i - q_{i-1}| the lengths of the M segments
+///              of the polyline head, q_1 .. q_{M-1}, tail (evenness of the intermediate points),
+///              m^2;
+///   J_wp     = sum_k |p(t_k) - q_ref_k|^2, m^2. Choice of t_k: reference sample k (column k of
+///              `reference`) is matched at the k-th joint t_k = T_1 + .. + T_k, where the MINCO
+///              trajectory passes exactly through the intermediate point q_k; so p(t_k) = q_k and
+///              J_wp = sum_k |q_k - q_ref_k|^2, with no dependence on the durations. The caller
+///              passes one reference sample per intermediate point (M - 1 samples);
 ///   J_t      = sum_i T_i;
-/// with phi(x) = x^3 for x > 0 and 0 otherwise (C^2). J_soft and J_var of METHOD.md are not
-/// implemented yet.
+/// with phi(x) = x^3 for x > 0 and 0 otherwise (C^2).
 
 #include <Eigen/Core>
 #include <cstdint>
@@ -42,14 +50,21 @@ using DistanceField = std::function<DistanceSample(const core::Vec3&)>;
 struct OptimizerOptions {
   /// l_obs, weight of J_obs; >= 0. Default 1e4 (10 cm inside d_safe for 1 s costs 10).
   double lambda_obs = 1e4;
+  /// l_soft, weight of J_soft; >= 0. Default 100 (0.2 m inside d_soft for 1 s costs 0.8, a
+  /// nudge next to J_obs's 1e4).
+  double lambda_soft = 100.0;
   /// l_feas, weight of J_feas; >= 0. Default 1e3.
   double lambda_feas = 1e3;
+  /// l_var, weight of J_var, 1/m^2; >= 0. Default 10 (segments of 0.5 m and 1.5 m cost 2.5).
+  double lambda_var = 10.0;
   /// l_wp, weight of J_wp, 1/m^2; >= 0. Default 100.
   double lambda_wp = 100.0;
   /// l_t, weight of J_t, 1/s; >= 0. Default 100.
   double lambda_t = 100.0;
   /// Clearance below which J_obs is positive, metres; >= 0. Default 0.4 m.
   double d_safe_m = 0.4;
+  /// Soft clearance d_soft below which J_soft is positive, metres; >= d_safe_m. Default 0.6 m.
+  double d_soft_m = 0.6;
   /// Speed limit for J_feas (METHOD.md sec. 5's v'max), m/s; > 0. Default 1.5.
   double v_max_mps = 1.5;
   /// Acceleration limit for J_feas (a'max), m/s^2; > 0. Default 2.0.
@@ -73,7 +88,9 @@ struct OptimizerOptions {
 struct TermCosts {
   double smooth = 0.0;
   double obs = 0.0;
+  double soft = 0.0;
   double feas = 0.0;
+  double var = 0.0;
   double wp = 0.0;
   double time = 0.0;
   double total = 0.0;
