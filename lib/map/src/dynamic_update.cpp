@@ -70,12 +70,8 @@ void TraverseCells(const GridGeometry& g, const core::Vec2& a, const core::Vec2&
   constexpr double kInf = std::numeric_limits<double>::infinity();
   const double dt_x = step_x != 0 ? 1.0 / std::abs(d.x()) : kInf;
   const double dt_y = step_y != 0 ? 1.0 / std::abs(d.y()) : kInf;
-  double t_x = step_x > 0   ? (c.x + 1 - s.x()) * dt_x
-               : step_x < 0 ? (s.x() - c.x) * dt_x
-                            : kInf;
-  double t_y = step_y > 0   ? (c.y + 1 - s.y()) * dt_y
-               : step_y < 0 ? (s.y() - c.y) * dt_y
-                            : kInf;
+  double t_x = step_x > 0 ? (c.x + 1 - s.x()) * dt_x : step_x < 0 ? (s.x() - c.x) * dt_x : kInf;
+  double t_y = step_y > 0 ? (c.y + 1 - s.y()) * dt_y : step_y < 0 ? (s.y() - c.y) * dt_y : kInf;
   const int n = std::abs(end.x - c.x) + std::abs(end.y - c.y);
   if (g.InBounds(c)) cells->push_back(c);
   for (int k = 0; k < n; ++k) {
@@ -99,9 +95,9 @@ DynamicMapUpdater::DynamicMapUpdater(const GridGeometry& geometry, DynamicLayer 
       last_seen_s_(geometry.Size(), 0.0),
       layer_(std::move(layer)) {}
 
-core::Result<DynamicMapUpdater> DynamicMapUpdater::Create(
-    const GridGeometry& geometry, const DynamicLayerOptions& layer_options,
-    const DynamicUpdateOptions& options) {
+core::Result<DynamicMapUpdater> DynamicMapUpdater::Create(const GridGeometry& geometry,
+                                                          const DynamicLayerOptions& layer_options,
+                                                          const DynamicUpdateOptions& options) {
   SKETCHNAV_RETURN_IF_ERROR(options.Validate());
   SKETCHNAV_ASSIGN_OR_RETURN(DynamicLayer layer, DynamicLayer::Create(geometry, layer_options));
   return DynamicMapUpdater(geometry, std::move(layer), options);
@@ -109,9 +105,9 @@ core::Result<DynamicMapUpdater> DynamicMapUpdater::Create(
 
 core::Result<DynamicUpdateStats> DynamicMapUpdater::Update(const DynamicObservation& obs) {
   if (!std::isfinite(obs.t_s) || obs.t_s < last_t_s_) {
-    return core::BadInput(FieldMessage("t_s", obs.t_s,
-                                       "must be finite and >= the previous update's t_s (" +
-                                           internal::Num(last_t_s_) + ")"));
+    return core::BadInput(FieldMessage(
+        "t_s", obs.t_s,
+        "must be finite and >= the previous update's t_s (" + internal::Num(last_t_s_) + ")"));
   }
   if (!obs.sensor_origin_m.allFinite()) {
     return core::BadInput("sensor_origin_m: must be finite");
@@ -173,7 +169,18 @@ core::Result<DynamicUpdateStats> DynamicMapUpdater::Update(const DynamicObservat
   }
   std::vector<Cell> ray;
   if (options_.clear_by_raycast) {
-    for (const core::Vec2& q : used) {
+    // One ray per hit cell (to its first point in input order): dense clouds put many points in
+    // a cell, and rays to the same cell clear almost the same cells.
+    std::vector<std::pair<std::pair<int, int>, std::size_t>> ends;
+    ends.reserve(used.size());
+    for (std::size_t k = 0; k < used.size(); ++k) {
+      const Cell c = RawCell(g, used[k]);
+      ends.push_back({{c.y, c.x}, k});
+    }
+    std::sort(ends.begin(), ends.end());
+    for (std::size_t e = 0; e < ends.size(); ++e) {
+      if (e > 0 && ends[e].first == ends[e - 1].first) continue;
+      const core::Vec2& q = used[ends[e].second];
       TraverseCells(g, origin, q, &ray);
       const Cell hit = RawCell(g, q);
       for (const Cell& c : ray) {

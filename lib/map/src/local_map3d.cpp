@@ -29,8 +29,8 @@ core::Status LocalMap3DOptions::Validate() const {
     return core::BadInput(FieldMessage("size_z", size_z, "must be in [2, 1024]"));
   }
   if (static_cast<long long>(size_xy) * size_xy * size_z > (1LL << 27)) {
-    return core::BadInput(FieldMessage("size_z", size_z,
-                                       "size_xy^2 * size_z must be <= 2^27 voxels"));
+    return core::BadInput(
+        FieldMessage("size_z", size_z, "size_xy^2 * size_z must be <= 2^27 voxels"));
   }
   if (!(uav_radius_m >= 0.0) || !std::isfinite(uav_radius_m)) {
     return core::BadInput(FieldMessage("uav_radius_m", uav_radius_m, "must be >= 0 and finite"));
@@ -74,8 +74,7 @@ bool LocalMap3D::InWindow(const Eigen::Vector3i& v) const {
 }
 
 void LocalMap3D::Recenter(const Eigen::Vector3d& center_m) {
-  const Eigen::Vector3i o =
-      WorldToVoxel(center_m) - Eigen::Vector3i(nx_ / 2, ny_ / 2, nz_ / 2);
+  const Eigen::Vector3i o = WorldToVoxel(center_m) - Eigen::Vector3i(nx_ / 2, ny_ / 2, nz_ / 2);
   if (o == origin_) return;
   std::vector<std::uint8_t> moved(occupied_.size(), 0);
   const Eigen::Vector3i shift = o - origin_;  // new local + shift = old local
@@ -210,14 +209,13 @@ double LocalMap3D::Distance(const Eigen::Vector3d& p_m, Eigen::Vector3d* gradien
   const double c1 = c01 * (1 - fy) + c11 * fy;
   const double value = c0 * (1 - fz) + c1 * fz;
   if (gradient != nullptr) {
-    const double gx = ((c[1][0][0] - c[0][0][0]) * (1 - fy) + (c[1][1][0] - c[0][1][0]) * fy) *
-                          (1 - fz) +
-                      ((c[1][0][1] - c[0][0][1]) * (1 - fy) + (c[1][1][1] - c[0][1][1]) * fy) * fz;
+    const double gx =
+        ((c[1][0][0] - c[0][0][0]) * (1 - fy) + (c[1][1][0] - c[0][1][0]) * fy) * (1 - fz) +
+        ((c[1][0][1] - c[0][0][1]) * (1 - fy) + (c[1][1][1] - c[0][1][1]) * fy) * fz;
     const double gy = (c10 - c00) * (1 - fz) + (c11 - c01) * fz;
     const double gz = c1 - c0;
-    *gradient = Eigen::Vector3d(clamped[0] ? 0.0 : gx, clamped[1] ? 0.0 : gy,
-                                clamped[2] ? 0.0 : gz) /
-                res;
+    *gradient =
+        Eigen::Vector3d(clamped[0] ? 0.0 : gx, clamped[1] ? 0.0 : gy, clamped[2] ? 0.0 : gz) / res;
   }
   return value;
 }
@@ -247,7 +245,8 @@ core::Result<ClearanceResult> LocalMap3D::CheckClearance(
     if (!(pieces <= 1e7)) {
       return core::BadInput(FieldMessage("step_m", step_m,
                                          "gives more than 1e7 samples on segment " +
-                                             std::to_string(s) + " (or the polyline is not finite)"));
+                                             std::to_string(s) +
+                                             " (or the polyline is not finite)"));
     }
     const int n = std::max(1, static_cast<int>(pieces));
     for (int k = 1; k <= n; ++k) {

@@ -11,18 +11,24 @@ using internal::FieldMessage;
 
 const char* ToString(RegionStatus s) {
   switch (s) {
-    case RegionStatus::kUnvisited: return "unvisited";
-    case RegionStatus::kActive: return "active";
-    case RegionStatus::kCompleted: return "completed";
+    case RegionStatus::kUnvisited:
+      return "unvisited";
+    case RegionStatus::kActive:
+      return "active";
+    case RegionStatus::kCompleted:
+      return "completed";
   }
   return "?";
 }
 
 const char* ToString(CompletionPolicy p) {
   switch (p) {
-    case CompletionPolicy::kAll: return "all";
-    case CompletionPolicy::kAny: return "any";
-    case CompletionPolicy::kKOfN: return "k_of_n";
+    case CompletionPolicy::kAll:
+      return "all";
+    case CompletionPolicy::kAny:
+      return "any";
+    case CompletionPolicy::kKOfN:
+      return "k_of_n";
   }
   return "?";
 }
@@ -61,9 +67,15 @@ std::optional<double> PolicyMetAt(const MissionStep& step, int num_uavs,
                                   const RegionStateOptions& options) {
   int needed = 1;
   switch (options.policy) {
-    case CompletionPolicy::kAll: needed = num_uavs; break;
-    case CompletionPolicy::kAny: needed = 1; break;
-    case CompletionPolicy::kKOfN: needed = options.k; break;
+    case CompletionPolicy::kAll:
+      needed = num_uavs;
+      break;
+    case CompletionPolicy::kAny:
+      needed = 1;
+      break;
+    case CompletionPolicy::kKOfN:
+      needed = options.k;
+      break;
   }
   if (static_cast<int>(step.visits.size()) < needed || needed < 1) return std::nullopt;
   std::vector<double> times;
@@ -128,8 +140,8 @@ core::Status MissionState::Merge(const MissionState& other, const RegionStateOpt
       }
     }
     if (o.completed) {
-      s.completed_at_s = s.completed ? std::min(s.completed_at_s, o.completed_at_s)
-                                     : o.completed_at_s;
+      s.completed_at_s =
+          s.completed ? std::min(s.completed_at_s, o.completed_at_s) : o.completed_at_s;
       s.completed = true;
     }
     if (!s.completed) {
@@ -224,13 +236,13 @@ core::Result<RegionStateTracker> RegionStateTracker::Create(
   SKETCHNAV_RETURN_IF_ERROR(options.Validate());
   if (num_uavs < 1) return core::BadInput(FieldMessage("num_uavs", num_uavs, "must be >= 1"));
   if (options.policy == CompletionPolicy::kKOfN && options.k > num_uavs) {
-    return core::BadInput(FieldMessage("k", options.k,
-                                       "must be <= num_uavs (" + std::to_string(num_uavs) + ")"));
+    return core::BadInput(
+        FieldMessage("k", options.k, "must be <= num_uavs (" + std::to_string(num_uavs) + ")"));
   }
   if (sequence.empty()) return core::BadInput("sequence: must list at least one region");
   if (task_points.size() != sequence.size()) {
-    return core::BadInput("task_points: " + std::to_string(task_points.size()) +
-                          " points for " + std::to_string(sequence.size()) + " steps");
+    return core::BadInput("task_points: " + std::to_string(task_points.size()) + " points for " +
+                          std::to_string(sequence.size()) + " steps");
   }
   MissionState st;
   st.num_uavs = num_uavs;

@@ -111,10 +111,10 @@ core::Status StructuralLayerOptions::Validate() const {
   for (int k = 0; k < kNumRegionKinds; ++k) {
     const double c = region_kind_cost[static_cast<std::size_t>(k)];
     if (!(c >= 0.0) || !(c < c_lethal)) {
-      return core::BadInput(FieldMessage(
-          std::string("region_kind_cost[") + graph::ToString(static_cast<graph::RegionKind>(k)) +
-              "]",
-          c, range));
+      return core::BadInput(FieldMessage(std::string("region_kind_cost[") +
+                                             graph::ToString(static_cast<graph::RegionKind>(k)) +
+                                             "]",
+                                         c, range));
     }
   }
   if (!(portal_cost >= 0.0) || !(portal_cost < c_lethal)) {
@@ -192,8 +192,9 @@ core::Result<StructuralLayer> BuildStructuralLayer(const graph::RegionGraph& gra
   StructuralLayer layer{CostGrid(g, static_cast<float>(options.c_lethal)),
                         Grid2D<std::int32_t>(g, -1)};
   for (std::size_t k = 0; k < on_floor.size(); ++k) {
-    FillPolygon(world[k], static_cast<std::int32_t>(on_floor[k]),
-                [](std::int32_t v) { return v < 0; }, &layer.region);
+    FillPolygon(
+        world[k], static_cast<std::int32_t>(on_floor[k]), [](std::int32_t v) { return v < 0; },
+        &layer.region);
   }
   // METHOD.md sec. 1: inside a region its kind's cost; everything else lethal.
   for (std::size_t i = 0; i < layer.region.size(); ++i) {

@@ -27,8 +27,7 @@ TEST(LocalMap3DTest, BadOptionsAndInput) {
   o.max_distance_m = 0.0;
   EXPECT_EQ(o.Validate().message(), "max_distance_m = 0: must be > 0 and finite");
   LocalMap3D m = Small();
-  EXPECT_EQ(m.CheckClearance({}, 0.1).status().message(),
-            "polyline: must have at least one point");
+  EXPECT_EQ(m.CheckClearance({}, 0.1).status().message(), "polyline: must have at least one point");
   EXPECT_EQ(m.CheckClearance({Vector3d::Zero()}, 0.0).status().message(),
             "step_m = 0: must be > 0 and finite");
 }
@@ -43,7 +42,7 @@ TEST(LocalMap3DTest, EmptyMapIsCappedEverywhere) {
 
 TEST(LocalMap3DTest, SingleVoxelDistanceAndGradient) {
   LocalMap3D m = Small();
-  const Vector3d c(1.05, 1.05, 1.05);  // centre of voxel (10, 10, 10)
+  const Vector3d c(1.05, 1.05, 1.05);                          // centre of voxel (10, 10, 10)
   ASSERT_EQ(m.InsertPoints({c, Vector3d(7.0, 0.0, 0.0)}), 1);  // the second is outside
   EXPECT_FALSE(m.distance_field_valid());
   m.UpdateDistanceField();

@@ -16,9 +16,7 @@ RegionStateTracker Make(int n, const RegionStateOptions& o) {
   return std::move(t).value();
 }
 
-TEST(RegionStateTest, DefaultOptionsAreValid) {
-  EXPECT_TRUE(RegionStateOptions{}.Validate().ok());
-}
+TEST(RegionStateTest, DefaultOptionsAreValid) { EXPECT_TRUE(RegionStateOptions{}.Validate().ok()); }
 
 TEST(RegionStateTest, BadOptionsAndInput) {
   RegionStateOptions o;
@@ -106,13 +104,13 @@ TEST(RegionStateTest, DwellVersusRadius) {
   EXPECT_FALSE(*t.Update(0, p, "", 1.6));    // leaves: timer resets
   EXPECT_FALSE(*t.Update(0, p, "r1", 2.0));  // re-enters at 2.0
   EXPECT_FALSE(*t.Update(0, p, "r1", 3.9));
-  EXPECT_TRUE(*t.Update(0, p, "r1", 4.0));   // 2.0 s inside
+  EXPECT_TRUE(*t.Update(0, p, "r1", 4.0));  // 2.0 s inside
   EXPECT_DOUBLE_EQ(t.state().steps[0].completed_at_s, 4.0);
 
   o.visit_rule = VisitRule::kRadius;
   RegionStateTracker r = Make(1, o);
   EXPECT_FALSE(*r.Update(0, p, "r1", 0.0));
-  EXPECT_FALSE(*r.Update(0, p, "r1", 10.0));  // inside for 10 s, 4.2 m from the task point
+  EXPECT_FALSE(*r.Update(0, p, "r1", 10.0));          // inside for 10 s, 4.2 m from the task point
   EXPECT_TRUE(*r.Update(0, {0.5, 0.0}, "r1", 11.0));  // on the radius: counts
 }
 
@@ -173,11 +171,10 @@ TEST(RegionStateTest, JsonRoundTripIsExact) {
   MissionState s = v.a.state();
   ASSERT_TRUE(s.Merge(v.b.state(), {}).ok());
   const core::Json j = s.ToJson();
-  EXPECT_EQ(j.dump(),
-            R"({"num_uavs":2,"steps":[{"region":"r1","visits":[{"uav":0,"t_s":1.0},)"
-            R"({"uav":1,"t_s":2.0}],"completed":true,"completed_at_s":2.0},)"
-            R"({"region":"r2","visits":[],"completed":false},)"
-            R"({"region":"r3","visits":[],"completed":false}]})");
+  EXPECT_EQ(j.dump(), R"({"num_uavs":2,"steps":[{"region":"r1","visits":[{"uav":0,"t_s":1.0},)"
+                      R"({"uav":1,"t_s":2.0}],"completed":true,"completed_at_s":2.0},)"
+                      R"({"region":"r2","visits":[],"completed":false},)"
+                      R"({"region":"r3","visits":[],"completed":false}]})");
   auto back = MissionState::FromJson(j);
   ASSERT_TRUE(back.ok()) << back.status().message();
   EXPECT_EQ(*back, s);

@@ -184,6 +184,38 @@ TEST(StructuralLayerTest, TransformMovesTheGrid) {
   EXPECT_EQ(free_cells(r->cost), free_cells(id->cost));
 }
 
+TEST(StructuralLayerTest, Oblique30DegreeDoorStillConnects) {
+  // At 30 degrees the door band crosses cells obliquely; the res/4 sampling must still carve a
+  // 4-connected passage, and without the portal the rooms stay apart.
+  const core::Pose2 T{-3.0, 1.0, M_PI / 6};
+  graph::RegionGraph g = TwoRooms();
+  auto r = BuildStructuralLayer(g, "f0", T, {});
+  ASSERT_TRUE(r.ok());
+  const GridGeometry& geo = r->cost.geometry();
+  const Cell in_a = geo.WorldToCell(T * Vec2(2.0, 2.0));
+  const Cell in_b = geo.WorldToCell(T * Vec2(6.0, 2.0));
+  EXPECT_EQ(Flood(r->cost, in_a, 254.0f).at(in_b), 1);
+  g.portals.clear();
+  auto closed = BuildStructuralLayer(g, "f0", T, {});
+  ASSERT_TRUE(closed.ok());
+  EXPECT_EQ(Flood(closed->cost, in_a, 254.0f).at(in_b), 0);
+  // Opened cells lie within the door band: |u| <= 0.45 m along the wall, within the wall gap.
+  const core::Pose2 Ti = T.Inverse();
+  int opened = 0;
+  for (std::size_t i = 0; i < r->cost.size(); ++i) {
+    if (r->cost[i] < 254.0f && closed->cost[i] >= 254.0f) {
+      const Vec2 p = Ti * geo.CellCenter(geo.CellOf(i));
+      EXPECT_NEAR(p.y(), 2.01, 0.45 + 1e-9) << p.transpose();
+      EXPECT_GT(p.x(), 4.0 - 1e-9);
+      EXPECT_LT(p.x(), 4.2 + 1e-9);
+      ++opened;
+    }
+  }
+  // The band holds 0.9 m x 0.2 m = 72 cells of 0.05 m in area; centres give 72 +- the border.
+  EXPECT_GT(opened, 60);
+  EXPECT_LT(opened, 85);
+}
+
 TEST(StructuralLayerTest, PolygonRowSpansHandHand) {
   GridGeometry g;
   g.resolution_m = 1.0;

@@ -65,10 +65,10 @@ struct DynamicUpdateStats {
   CellWindow bounds;
   /// `bounds` grown by the inflation radius, clipped: the cells whose costs were recomputed.
   CellWindow cost_window;
-  int points_used = 0;     ///< Points in the band, range and grid that marked a cell.
-  int cells_marked = 0;    ///< Free cells that became occupied.
-  int cells_cleared = 0;   ///< Occupied cells freed by ray casting.
-  int cells_decayed = 0;   ///< Occupied cells freed by decay.
+  int points_used = 0;    ///< Points in the band, range and grid that marked a cell.
+  int cells_marked = 0;   ///< Free cells that became occupied.
+  int cells_cleared = 0;  ///< Occupied cells freed by ray casting.
+  int cells_decayed = 0;  ///< Occupied cells freed by decay.
 };
 
 /// Cells traversed by the segment a -> b (world, metres) in order, from a's cell to b's cell
@@ -86,9 +86,10 @@ class DynamicMapUpdater {
 
   /// One update: (1) bounds: decayed cells, the previous and new neighbour discs, and the cells
   /// of every ray (origin to hit) of the band points; (2) occupancy: clear decayed cells, clear
-  /// ray cells before their hits, then mark hits, rewrite neighbour discs; (3) costs: one
-  /// DynamicLayer::Update over `bounds` grown by ceil(r_inf / resolution) + 1 cells. Cells outside
-  /// that window are not touched. BadInput when t_s goes back in time or is not finite, or the origin is not finite.
+  /// the ray cells before their hits (one ray per hit cell, to its first point in input order),
+  /// then mark the hits and rewrite the neighbour discs; (3) costs: one DynamicLayer::Update over
+  /// `bounds` grown by ceil(r_inf / resolution) + 1 cells. Cells outside that window are not
+  /// touched. BadInput when t_s is not finite or goes back in time, or the origin is not finite.
   core::Result<DynamicUpdateStats> Update(const DynamicObservation& observation);
 
   /// Sensed obstacles (1) and neighbour discs (2); 0 free.
@@ -101,8 +102,8 @@ class DynamicMapUpdater {
                     const DynamicUpdateOptions& options);
 
   DynamicUpdateOptions options_;
-  OccupancyGrid sensed_;        // 1 where a point was last seen
-  OccupancyGrid occupancy_;     // sensed | neighbour discs (value 2)
+  OccupancyGrid sensed_;     // 1 where a point was last seen
+  OccupancyGrid occupancy_;  // sensed | neighbour discs (value 2)
   std::vector<double> last_seen_s_;
   std::set<std::size_t> occupied_;  // sensed cells, ordered (for decay)
   std::vector<std::size_t> neighbour_cells_;

@@ -175,8 +175,8 @@ class RegionStateTracker {
   RegionStateOptions options_;
   MissionState state_;
   std::vector<core::Vec2> task_points_;
-  std::vector<int> dwell_step_;       // per UAV: step its dwell timer runs for, -1 none
-  std::vector<double> dwell_start_s_;  // per UAV
+  std::vector<int> dwell_step_;             // per UAV: step its dwell timer runs for, -1 none
+  std::vector<double> dwell_start_s_;       // per UAV
   std::vector<std::vector<bool>> skipped_;  // per UAV, per step
   double last_message_s_ = 0.0;
 };
