@@ -23,3 +23,8 @@ sketchnav_add_module(sketch
     src/synth_render.cpp
   PUBLIC_DEPS sketchnav::graph
   PRIVATE_DEPS opencv_core opencv_imgproc opencv_imgcodecs sketchnav_dxflib CGAL::CGAL)
+# dxf pipeline: CGAL's arrangement DCEL downcasts its own base classes, which UBSan's vptr check
+# reports as a false positive.
+if(SKETCHNAV_SANITIZE)
+  set_source_files_properties(src/dxf_arrangement.cpp PROPERTIES COMPILE_OPTIONS -fno-sanitize=vptr)
+endif()

@@ -2,6 +2,11 @@
 
 #include "dxf_arrangement.hpp"
 
+// GCC 12 with the sanitizers reports a false -Wmaybe-uninitialized inside CGAL's
+// Epic_converter (a default-constructed Line_2 returned with `false`); the warning is emitted
+// where CGAL templates are instantiated, i.e. anywhere in this file.
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+
 #include <CGAL/Arr_consolidated_curve_data_traits_2.h>
 #include <CGAL/Arr_segment_traits_2.h>
 #include <CGAL/Arrangement_2.h>

@@ -171,7 +171,10 @@ class SegmentIndex {
 
  private:
   int64_t Cell(double v) const { return static_cast<int64_t>(std::floor(v / cell_)); }
-  static int64_t Pack(int64_t x, int64_t y) { return (x << 32) ^ (y & 0xffffffffLL); }
+  static int64_t Pack(int64_t x, int64_t y) {
+    return static_cast<int64_t>((static_cast<uint64_t>(x) << 32) ^
+                                (static_cast<uint64_t>(y) & 0xffffffffULL));
+  }
   int64_t Key(const Vec2& p) const { return Pack(Cell(p.x()), Cell(p.y())); }
 
   const std::vector<Seg>& segs_;
@@ -220,7 +223,10 @@ class Builder {
     const double tol = options_.snap_tolerance_m;
     std::unordered_map<int64_t, std::vector<int>> grid;  // lookups only
     auto cell = [&](double v) { return static_cast<int64_t>(std::floor(v / tol)); };
-    auto pack = [](int64_t x, int64_t y) { return (x << 32) ^ (y & 0xffffffffLL); };
+    auto pack = [](int64_t x, int64_t y) {
+      return static_cast<int64_t>((static_cast<uint64_t>(x) << 32) ^
+                                  (static_cast<uint64_t>(y) & 0xffffffffULL));
+    };
     auto cluster_of = [&](const Vec2& p) {
       const int64_t cx = cell(p.x()), cy = cell(p.y());
       int best = -1;
