@@ -122,12 +122,23 @@ void LocalMap3D::UpdateDistanceField() {
   std::vector<int> v(static_cast<std::size_t>(n));
   std::vector<double> z(static_cast<std::size_t>(n) + 1);
   std::vector<double> sq(occupied_.size());
+  // Pass 1 (x) on binary input needs no parabolas: two sweeps give the distance to the nearest
+  // occupied voxel of the row, squared.
   for (int k = 0; k < nz_; ++k) {
     for (int j = 0; j < ny_; ++j) {
       const std::size_t row = LocalIndex(0, j, k);
-      for (int i = 0; i < nx_; ++i) f[i] = occupied_[row + i] != 0 ? 0.0 : kInf;
-      internal::SquaredDistance1D(f.data(), nx_, d.data(), v.data(), z.data());
-      std::copy(d.begin(), d.begin() + nx_, sq.begin() + static_cast<std::ptrdiff_t>(row));
+      double* out = sq.data() + row;
+      int last = -1;
+      for (int i = 0; i < nx_; ++i) {
+        if (occupied_[row + static_cast<std::size_t>(i)] != 0) last = i;
+        out[i] = last < 0 ? kInf : static_cast<double>(i - last);
+      }
+      last = -1;
+      for (int i = nx_ - 1; i >= 0; --i) {
+        if (occupied_[row + static_cast<std::size_t>(i)] != 0) last = i;
+        if (last >= 0) out[i] = std::min(out[i], static_cast<double>(last - i));
+        out[i] = out[i] * out[i];
+      }
     }
   }
   const std::size_t sy = static_cast<std::size_t>(nx_);

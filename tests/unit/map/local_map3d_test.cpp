@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include "sketchnav/core/rng.hpp"
+
 namespace sketchnav::map {
 namespace {
 
@@ -84,6 +86,40 @@ TEST(LocalMap3DTest, SingleVoxelDistanceAndGradient) {
   EXPECT_TRUE(m.IsInflatedOccupied({1.25, 1.05, 1.05}));   // 0.2 m
   EXPECT_FALSE(m.IsInflatedOccupied({1.45, 1.05, 1.05}));  // 0.4 m
   EXPECT_TRUE(m.IsOccupied({1.01, 1.09, 1.0}));
+}
+
+TEST(LocalMap3DTest, DistanceFieldMatchesBruteForce) {
+  LocalMap3DOptions o;
+  o.size_xy = 12;
+  o.size_z = 7;
+  o.max_distance_m = 100.0;  // no cap inside this window
+  auto made = LocalMap3D::Create(o);
+  ASSERT_TRUE(made.ok());
+  LocalMap3D& m = *made;
+  m.Recenter({-0.3, 0.2, 0.1});  // a window with negative indices
+  core::Rng rng(7);
+  std::vector<Vector3i> occ;
+  std::vector<Vector3d> pts;
+  const Vector3i o0 = m.origin_index();
+  for (int k = 0; k < 15; ++k) {
+    const Vector3i v = o0 + Vector3i(static_cast<int>(rng.UniformInt(0, 11)),
+                                     static_cast<int>(rng.UniformInt(0, 11)),
+                                     static_cast<int>(rng.UniformInt(0, 6)));
+    occ.push_back(v);
+    pts.push_back(m.VoxelCenter(v));
+  }
+  ASSERT_EQ(m.InsertPoints(pts), 15);
+  m.UpdateDistanceField();
+  for (int z = 0; z < 7; ++z) {
+    for (int y = 0; y < 12; ++y) {
+      for (int x = 0; x < 12; ++x) {
+        const Vector3i v = o0 + Vector3i(x, y, z);
+        double best = 1e9;
+        for (const Vector3i& c : occ) best = std::min(best, 0.1 * (v - c).cast<double>().norm());
+        ASSERT_NEAR(m.VoxelDistance(v), best, 1e-6) << v.transpose();
+      }
+    }
+  }
 }
 
 TEST(LocalMap3DTest, ClearanceOfAPolyline) {
