@@ -8,7 +8,7 @@ function(sketchnav_add_test name)
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gmock GTest::gtest_main)
   target_compile_definitions(${name} PRIVATE
-    SKETCHNAV_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../data"
+    SKETCHNAV_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data"
     SKETCHNAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     SKETCHNAV_BINARY="$<TARGET_FILE:sketchnav>")
   sketchnav_set_warnings(${name})
