@@ -23,10 +23,14 @@ void Extend(CellWindow* w, const Cell& c) {
   w->y_max = std::max(w->y_max, c.y + 1);
 }
 
-// Unclamped cell of a world point (cell units), for ray casting; points are range-limited.
+// Cell of a world point, not clipped to the grid (rays start and end outside it), but clamped to
+// +-2^30 so the int conversion is defined for any finite point.
 Cell RawCell(const GridGeometry& g, const core::Vec2& p) {
-  return {static_cast<int>(std::floor((p.x() - g.origin_m.x()) / g.resolution_m)),
-          static_cast<int>(std::floor((p.y() - g.origin_m.y()) / g.resolution_m))};
+  auto to_int = [](double v) {
+    return static_cast<int>(std::clamp(std::floor(v), -1073741824.0, 1073741824.0));
+  };
+  return {to_int((p.x() - g.origin_m.x()) / g.resolution_m),
+          to_int((p.y() - g.origin_m.y()) / g.resolution_m)};
 }
 
 }  // namespace

@@ -73,6 +73,7 @@ struct DynamicUpdateStats {
 
 /// Cells traversed by the segment a -> b (world, metres) in order, from a's cell to b's cell
 /// inclusive (Amanatides and Woo 1987), clipped to the grid: out-of-grid cells are skipped.
+/// O(|b - a|_1 / resolution) steps; both points must be finite.
 void TraverseCells(const GridGeometry& geometry, const core::Vec2& a, const core::Vec2& b,
                    std::vector<Cell>* cells);
 
