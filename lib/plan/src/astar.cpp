@@ -252,8 +252,9 @@ core::Result<AStarResult> AStarPlanner::Plan(const map::CostGrid& costs, const m
     cost_offset[k] = kDy[k] * w + kDx[k];
   }
   const double step_m[2] = {res, kSqrt2 * res};
-  const std::int64_t max_expansions =
-      options.max_expansions > 0 ? options.max_expansions : std::numeric_limits<std::int64_t>::max();
+  const std::int64_t max_expansions = options.max_expansions > 0
+                                          ? options.max_expansions
+                                          : std::numeric_limits<std::int64_t>::max();
   bool found = false;
   while (!open.empty()) {
     const std::int32_t u = OpenList::CellOf(open.Pop());

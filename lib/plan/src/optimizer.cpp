@@ -71,9 +71,8 @@ core::Status OptimizerOptions::Validate() const {
     return core::BadInput(FieldMessage("lambda_var", lambda_var, "must be >= 0 and finite"));
   }
   if (!(d_soft_m >= d_safe_m) || !std::isfinite(d_soft_m)) {
-    return core::BadInput(FieldMessage("d_soft_m", d_soft_m, "must be >= d_safe_m (" +
-                                                                internal::Num(d_safe_m) +
-                                                                ") and finite"));
+    return core::BadInput(FieldMessage(
+        "d_soft_m", d_soft_m, "must be >= d_safe_m (" + internal::Num(d_safe_m) + ") and finite"));
   }
   if (!PositiveFinite(v_max_mps)) {
     return core::BadInput(FieldMessage("v_max_mps", v_max_mps, "must be > 0 and finite"));

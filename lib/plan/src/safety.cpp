@@ -33,8 +33,8 @@ double SpeedBound(const MincoS3& trajectory, int piece) {
 
 core::Status SafetyOptions::Validate() const {
   if (!(emergency_clearance_m >= 0.0) || !std::isfinite(emergency_clearance_m)) {
-    return core::BadInput(FieldMessage("emergency_clearance_m", emergency_clearance_m,
-                                       "must be >= 0 and finite"));
+    return core::BadInput(
+        FieldMessage("emergency_clearance_m", emergency_clearance_m, "must be >= 0 and finite"));
   }
   if (!PositiveFinite(max_time_step_s)) {
     return core::BadInput(
@@ -123,8 +123,7 @@ core::Result<SafetyCheckResult> CheckTrajectoryClearance(const MincoS3& trajecto
     t0 += T;
   }
   const std::string where = " at t = " + Num(result.t_min_s) + " s, (" + Num(result.p_min_m.x()) +
-                            ", " + Num(result.p_min_m.y()) + ", " + Num(result.p_min_m.z()) +
-                            ")";
+                            ", " + Num(result.p_min_m.y()) + ", " + Num(result.p_min_m.z()) + ")";
   if (result.min_clearance_m >= options.emergency_clearance_m) {
     result.verdict = SafetyVerdict::kAccept;
     result.action = SafetyAction::kPublish;
@@ -139,8 +138,7 @@ core::Result<SafetyCheckResult> CheckTrajectoryClearance(const MincoS3& trajecto
   result.message = "minimum clearance " + Num(result.min_clearance_m) + " m" + where +
                    " < emergency threshold " + Num(options.emergency_clearance_m) +
                    " m; forward risk C_front = " + Num(c_front) + (hover ? " >= " : " < ") +
-                   "C_stop = " + Num(options.velocity.c_stop) + ": " +
-                   (hover ? "hover" : "replan");
+                   "C_stop = " + Num(options.velocity.c_stop) + ": " + (hover ? "hover" : "replan");
   return result;
 }
 

@@ -55,9 +55,7 @@ TEST(SafetyTest, ValidateNamesFieldValueAndRule) {
 
 TEST(SafetyTest, BadInputs) {
   const SafetyOptions o;
-  EXPECT_EQ(CheckTrajectoryClearance(MincoS3{}, Ball(Vec3::Zero(), 0.1), o, 0.0)
-                .status()
-                .message(),
+  EXPECT_EQ(CheckTrajectoryClearance(MincoS3{}, Ball(Vec3::Zero(), 0.1), o, 0.0).status().message(),
             "trajectory: must have pieces");
   EXPECT_EQ(CheckTrajectoryClearance(StraightLine(), DistanceField{}, o, 0.0).status().message(),
             "distance field: must be set");

@@ -83,8 +83,8 @@ class AStarPlanner {
 
  private:
   std::vector<std::uint8_t> state_;  // per padded cell: state and the direction to the parent
-  std::vector<double> g_;             // c_acc per padded cell (valid for open and closed cells)
-  std::vector<std::int32_t> pos_;     // heap slot per padded cell (valid for open cells)
+  std::vector<double> g_;            // c_acc per padded cell (valid for open and closed cells)
+  std::vector<std::int32_t> pos_;    // heap slot per padded cell (valid for open cells)
   std::vector<internal::OpenEntry> open_;
 };
 
