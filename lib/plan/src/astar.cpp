@@ -34,19 +34,20 @@ std::uint64_t TieKey(double h, std::int32_t index) {
   return (static_cast<std::uint64_t>(b) << 32) | static_cast<std::uint32_t>(index);
 }
 
-// True when a should be popped before b.
-// Bitwise rather than short-circuit operators: the comparison compiles without branches, which
-// matters because heap comparisons are unpredictable.
-inline bool Before(const OpenEntry& a, const OpenEntry& b) {
-  return (a.f_bits < b.f_bits) | ((a.f_bits == b.f_bits) & (a.tie < b.tie));
-}
+// True when a should be popped before b: (f_bits, tie) compared as one 128-bit integer, which
+// compiles to a branch-free cmp + sbb (heap comparisons are unpredictable; this was the search's
+// bottleneck).
+__extension__ using Key128 = unsigned __int128;  // GCC / Clang: one cmp + sbb per comparison
+inline Key128 Key(const OpenEntry& e) { return (static_cast<Key128>(e.f_bits) << 64) | e.tie; }
+inline bool Before(const OpenEntry& a, const OpenEntry& b) { return Key(a) < Key(b); }
 
 // An indexed 4-ary min-heap on Before with decrease-key: each open cell has exactly one entry
 // (no stale duplicates to pop and skip), and `pos[cell]` is its slot. The four children of a node
 // share one 64-byte cache line, and the tree is half as deep as a binary heap's.
 class OpenList {
  public:
-  OpenList(std::vector<OpenEntry>& storage, std::int32_t* pos) : heap_(storage), pos_(pos) {
+  OpenList(std::vector<OpenEntry>& storage, internal::SearchNode* nodes)
+      : heap_(storage), nodes_(nodes) {
     heap_.clear();
   }
   bool empty() const { return heap_.empty(); }
@@ -59,7 +60,7 @@ class OpenList {
   }
   // The entry of `cell` (in the heap) gets the smaller priority `e`.
   void Decrease(std::int32_t cell, const OpenEntry& e) {
-    SiftUp(static_cast<std::size_t>(pos_[cell]), e);
+    SiftUp(static_cast<std::size_t>(nodes_[cell].heap_slot), e);
   }
   // Bottom-up deletion: the hole left by the minimum moves down to a leaf along the smaller
   // children (three comparisons per level instead of four), then the last entry sifts up from
@@ -97,7 +98,7 @@ class OpenList {
  private:
   void Place(std::size_t i, const OpenEntry& e) {
     heap_.data()[i] = e;
-    pos_[CellOf(e)] = static_cast<std::int32_t>(i);
+    nodes_[CellOf(e)].heap_slot = static_cast<std::int32_t>(i);
   }
   void SiftUp(std::size_t i, const OpenEntry& e) {
     const OpenEntry* heap = heap_.data();
@@ -111,7 +112,7 @@ class OpenList {
   }
 
   std::vector<OpenEntry>& heap_;
-  std::int32_t* pos_;
+  internal::SearchNode* nodes_;
 };
 
 std::string CellText(const map::Cell& c) {
@@ -227,15 +228,14 @@ core::Result<AStarResult> AStarPlanner::Plan(const map::CostGrid& costs, const m
     const int hi = std::max(dx, dy);
     return h_scale * ((hi - lo) + kSqrt2 * lo);
   };
-  if (g_.size() < np) g_.resize(np);
-  if (pos_.size() < np) pos_.resize(np);
-  double* g = g_.data();
-  OpenList open(open_, pos_.data());
+  if (nodes_.size() < np) nodes_.resize(np);
+  internal::SearchNode* node = nodes_.data();
+  OpenList open(open_, node);
   const float* cost = costs.data().data();
 
   const std::int32_t start_p = (start.y + 1) * pw + start.x + 1;
   const std::int32_t goal_p = (goal.y + 1) * pw + goal.x + 1;
-  g[start_p] = 0.0;
+  node[start_p].g = 0.0f;
   state[start_p] = kOpen;
   {
     const double h0 = heuristic(start.x, start.y);
@@ -272,7 +272,7 @@ core::Result<AStarResult> AStarPlanner::Plan(const map::CostGrid& costs, const m
     const int uy = u / pw - 1;
     const int ux = u - (uy + 1) * pw - 1;
     const std::int32_t u_orig = uy * w + ux;  // index into `costs`
-    const double gu = g[u];
+    const double gu = node[u].g;
     for (int k = 0; k < 8; ++k) {
       const std::int32_t v = u + offset[k];
       const std::uint8_t sv = state[v] & kStateMask;
@@ -284,9 +284,9 @@ core::Result<AStarResult> AStarPlanner::Plan(const map::CostGrid& costs, const m
         continue;
       }
       // METHOD.md sec. 4, c_acc: summed Cbar
-      const double gv = gu + step_m[diagonal] * cost[u_orig + cost_offset[k]];
-      if (sv == kUnseen || gv < g[v]) {
-        g[v] = gv;
+      const float gv = static_cast<float>(gu + step_m[diagonal] * cost[u_orig + cost_offset[k]]);
+      if (sv == kUnseen || gv < node[v].g) {
+        node[v].g = gv;
         state[v] = static_cast<std::uint8_t>((k << 2) | kOpen);
         const double hv = heuristic(ux + kDx[k], uy + kDy[k]);
         // METHOD.md sec. 4, f = c_acc + eps h
@@ -313,7 +313,8 @@ core::Result<AStarResult> AStarPlanner::Plan(const map::CostGrid& costs, const m
   std::reverse(result.path_cells.begin(), result.path_cells.end());
   result.path_m.reserve(result.path_cells.size());
   for (const map::Cell& c : result.path_cells) result.path_m.push_back(geo.CellCenter(c));
-  result.cost = g[goal_p];
+  // The search compares costs in float; the reported cost is summed in double along the path.
+  result.cost = CellPathCost(costs, result.path_cells);
   result.termination = AStarTermination::kFound;
   result.message = "path of " + std::to_string(result.path_cells.size()) + " cells, cost " +
                    internal::Num(result.cost);

@@ -8,8 +8,10 @@
 /// and a diagonal step is allowed only when both cells it squeezes between are non-lethal (no
 /// corner cutting). The heuristic is the octile distance to the goal (metres) times the smallest
 /// non-lethal cell cost of the grid, so it is consistent and, with eps = 1, the returned cost is
-/// optimal. Ties in f are broken by smaller h, then smaller cell index: the result is a pure
-/// function of the inputs.
+/// optimal up to rounding: the search keeps c_acc in float (half the memory traffic), so paths
+/// whose costs differ by less than float precision (~1e-7 relative) may be taken for equal;
+/// AStarResult::cost is then summed in double along the returned path. Ties in f are broken by
+/// smaller h, then smaller cell index: the result is a pure function of the inputs.
 
 #include <cstdint>
 #include <string>
@@ -70,6 +72,12 @@ struct OpenEntry {
   std::uint64_t f_bits;
   std::uint64_t tie;
 };
+/// Per-cell search data of AStarPlanner: c_acc (float: half the memory traffic of double) and the
+/// cell's heap slot, side by side so one cache line serves both.
+struct SearchNode {
+  float g;
+  std::int32_t heap_slot;
+};
 }  // namespace internal
 
 /// The search of PlanAStar with buffers kept between calls: repeated searches (a replanning loop)
@@ -83,8 +91,7 @@ class AStarPlanner {
 
  private:
   std::vector<std::uint8_t> state_;  // per padded cell: state and the direction to the parent
-  std::vector<double> g_;            // c_acc per padded cell (valid for open and closed cells)
-  std::vector<std::int32_t> pos_;    // heap slot per padded cell (valid for open cells)
+  std::vector<internal::SearchNode> nodes_;  // per padded cell; valid for open / closed cells
   std::vector<internal::OpenEntry> open_;
 };
 
