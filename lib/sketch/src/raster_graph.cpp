@@ -40,16 +40,15 @@ std::string FormatNumber(double v) {
 void MakeWellComposed(cv::Mat& labels) {
   const int rows = labels.rows;
   const int cols = labels.cols;
-  // Pixels dropped to 0 are never filled again, so each pixel changes at most twice.
-  cv::Mat dropped(rows, cols, CV_8U, cv::Scalar(0));
+  // Pixels dropped to 0 are marked -1 meanwhile and never filled again, so each pixel changes at
+  // most twice.
   bool changed = true;
+  bool any_dropped = false;
   while (changed) {
     changed = false;
     for (int r = 0; r + 1 < rows; ++r) {
       int* up = labels.ptr<int>(r);
       int* dn = labels.ptr<int>(r + 1);
-      uint8_t* xu = dropped.ptr<uint8_t>(r);
-      uint8_t* xd = dropped.ptr<uint8_t>(r + 1);
       for (int c = 0; c + 1 < cols; ++c) {
         // Diagonal (r, c)-(r+1, c+1) of one region, the other two pixels not of it; then the
         // diagonal (r, c+1)-(r+1, c).
@@ -58,23 +57,21 @@ void MakeWellComposed(cv::Mat& labels) {
           int& d = diag == 0 ? dn[c + 1] : dn[c];
           int& b = diag == 0 ? up[c + 1] : up[c];
           int& e = diag == 0 ? dn[c] : dn[c + 1];
-          uint8_t& xb = diag == 0 ? xu[c + 1] : xu[c];
-          uint8_t& xe = diag == 0 ? xd[c] : xd[c + 1];
-          uint8_t& xdd = diag == 0 ? xd[c + 1] : xd[c];
-          if (a == 0 || a != d || b == a || e == a) continue;
-          if (b == 0 && !xb) {
+          if (a <= 0 || a != d || b == a || e == a) continue;
+          if (b == 0) {
             b = a;
-          } else if (e == 0 && !xe) {
+          } else if (e == 0) {
             e = a;
           } else {
-            d = 0;
-            xdd = 1;
+            d = -1;
+            any_dropped = true;
           }
           changed = true;
         }
       }
     }
   }
+  if (any_dropped) labels.setTo(0, labels < 0);
 }
 
 // The outlines of every region of a well-composed label image (CV_32S, 0 = none) along pixel
@@ -84,12 +81,13 @@ void MakeWellComposed(cv::Mat& labels) {
 std::vector<std::vector<std::vector<cv::Point>>> TraceRegionLoops(const cv::Mat& labels, int n) {
   const int rows = labels.rows;
   const int cols = labels.cols;
-  cv::Mat padded;
-  cv::copyMakeBorder(labels, padded, 1, 1, 1, 1, cv::BORDER_CONSTANT, cv::Scalar(0));
-  const int stride = cols + 2;
-  const int* lab = padded.ptr<int>(0);
-  // Label of pixel (x, y) (image coordinates, may be -1 or cols / rows: the zero border).
-  auto at = [&](int x, int y) { return lab[static_cast<size_t>(y + 1) * stride + (x + 1)]; };
+  SKETCHNAV_CHECK(labels.isContinuous());
+  const int* lab = labels.ptr<int>(0);
+  // Label of pixel (x, y) (image coordinates; 0 outside the image).
+  auto at = [&](int x, int y) {
+    return (x < 0 || y < 0 || x >= cols || y >= rows) ? 0
+                                                       : lab[static_cast<size_t>(y) * cols + x];
+  };
   // Visited edges: bit d of pixel p = the edge traversed in direction d with p on its left.
   std::vector<uint8_t> visited(static_cast<size_t>(rows) * cols, 0);
   // Directions (screen coordinates, y down): 0 +x, 1 +y, 2 -x, 3 -y; the region is on the
@@ -272,6 +270,59 @@ std::pair<Vec2, Vec2> FitOpening(const std::vector<Vec2>& pts, const std::vector
   return {mean + tmin * u, mean + tmax * u};
 }
 
+// Moves an axis-parallel portal (p0, p1 in pixel-centre coordinates, col/row) across its opening
+// by at most `max_shift` pixels to the pixel line where the run of pixels of regions a and b
+// through the portal's middle is shortest (the door's narrowest line: its jambs), and sets the
+// portal to that run. Diagonal portals and lines whose middle pixel is not in a or b are left
+// alone. Ties go to the line nearest the original, then the lower index.
+void SnapToNarrowest(const cv::Mat& labels, int a, int b, int max_shift, Vec2* p0, Vec2* p1) {
+  const Vec2 d = *p1 - *p0;
+  const double len = d.norm();
+  if (len <= 0.0) return;
+  const bool vertical = std::abs(d.x()) < 1e-9;
+  const bool horizontal = std::abs(d.y()) < 1e-9;
+  if (!vertical && !horizontal) return;
+  const Vec2 mid = 0.5 * (*p0 + *p1);
+  // Along: the coordinate that varies on the portal; across: the fixed one.
+  const double across = vertical ? mid.x() : mid.y();
+  const int along_mid = static_cast<int>(std::floor((vertical ? mid.y() : mid.x()) + 0.5));
+  const int along_size = vertical ? labels.rows : labels.cols;
+  const int across_size = vertical ? labels.cols : labels.rows;
+  auto in_ab = [&](int line, int t) {
+    const int k = vertical ? labels.at<int>(t, line) : labels.at<int>(line, t);
+    return k == a || k == b;
+  };
+  int best_len = static_cast<int>(std::lround(len)) + 1;
+  int best_line = -1, best_lo = 0, best_hi = 0;
+  double best_off = 1e300;
+  const int first = static_cast<int>(std::floor(across)) - max_shift;
+  const int last = static_cast<int>(std::ceil(across)) + max_shift;
+  for (int line = std::max(0, first); line <= std::min(across_size - 1, last); ++line) {
+    if (along_mid < 0 || along_mid >= along_size || !in_ab(line, along_mid)) continue;
+    int lo = along_mid;
+    int hi = along_mid;
+    while (lo > 0 && in_ab(line, lo - 1)) --lo;
+    while (hi + 1 < along_size && in_ab(line, hi + 1)) ++hi;
+    const int run = hi - lo + 1;
+    const double off = std::abs(line - across);
+    if (run < best_len || (run == best_len && off < best_off)) {
+      best_len = run;
+      best_line = line;
+      best_lo = lo;
+      best_hi = hi;
+      best_off = off;
+    }
+  }
+  if (best_line < 0 || best_len >= static_cast<int>(std::lround(len))) return;
+  if (vertical) {
+    *p0 = Vec2(best_line, best_lo - 0.5);
+    *p1 = Vec2(best_line, best_hi + 0.5);
+  } else {
+    *p0 = Vec2(best_lo - 0.5, best_line);
+    *p1 = Vec2(best_hi + 0.5, best_line);
+  }
+}
+
 }  // namespace
 
 Result<SketchResult> RasterToGraph(const std::string& path, const RasterOptions& options) {
@@ -326,10 +377,42 @@ Result<SketchResult> RasterToGraph(const std::string& path, const RasterOptions&
 
   const int n = seg.region_count;
   MakeWellComposed(seg.labels);
-  // Per-region boxes and task points: the labelled pixel farthest from any unlabelled pixel
-  // (walls, pillars, unknown, outside); ties go to the first in row-major order.
-  cv::Mat labelled = seg.labels > 0;
-  const cv::Mat clearance = raster::ExactDistance(labelled);
+  // Task points: the centre of the cell farthest from any cell not wholly inside one region
+  // (walls, pillars, unknown, outside, other regions), on the segmentation grid; ties go to the
+  // first cell in row-major order. Regions without a whole cell fall back to the polygon's pole
+  // of inaccessibility.
+  const int tf = std::max(
+      1, static_cast<int>(std::floor(options.segmentation_resolution_m / res + 1e-9)));
+  const int trows = rows / tf;
+  const int tcols = cols / tf;
+  cv::Mat cell_label(std::max(trows, 1), std::max(tcols, 1), CV_32S, cv::Scalar(0));
+  for (int tr = 0; tr < trows; ++tr) {
+    int* out = cell_label.ptr<int>(tr);
+    for (int tc = 0; tc < tcols; ++tc) {
+      const int k = seg.labels.ptr<int>(tr * tf)[tc * tf];
+      bool whole = k > 0;
+      for (int dr = 0; dr < tf && whole; ++dr) {
+        const int* l = seg.labels.ptr<int>(tr * tf + dr) + tc * tf;
+        for (int dc = 0; dc < tf; ++dc) whole = whole && l[dc] == k;
+      }
+      out[tc] = whole ? k : 0;
+    }
+  }
+  // Distance to cells of another label, not only to unlabelled cells: erode each region by one
+  // cell where it meets another.
+  cv::Mat inside = cell_label > 0;
+  for (int tr = 0; tr < trows; ++tr) {
+    const int* l = cell_label.ptr<int>(tr);
+    const int* below = tr + 1 < trows ? cell_label.ptr<int>(tr + 1) : nullptr;
+    uint8_t* ins = inside.ptr<uint8_t>(tr);
+    uint8_t* in_below = below ? inside.ptr<uint8_t>(tr + 1) : nullptr;
+    for (int tc = 0; tc < tcols; ++tc) {
+      if (tc + 1 < tcols && l[tc] > 0 && l[tc + 1] > 0 && l[tc] != l[tc + 1]) ins[tc] = ins[tc + 1] = 0;
+      if (below && l[tc] > 0 && below[tc] > 0 && l[tc] != below[tc]) ins[tc] = in_below[tc] = 0;
+    }
+  }
+  const cv::Mat clearance = raster::ExactDistance(inside);
+  inside.release();
   std::vector<RegionPixels> px(static_cast<size_t>(n) + 1);
   std::vector<cv::Point> lo(static_cast<size_t>(n) + 1, cv::Point(cols, rows));
   std::vector<cv::Point> hi(static_cast<size_t>(n) + 1, cv::Point(-1, -1));
@@ -337,7 +420,6 @@ Result<SketchResult> RasterToGraph(const std::string& path, const RasterOptions&
   for (int r = 0; r < rows; ++r) {
     const int* l = seg.labels.ptr<int>(r);
     const int* below = r + 1 < rows ? seg.labels.ptr<int>(r + 1) : nullptr;
-    const float* cl = clearance.ptr<float>(r);
     for (int c = 0; c < cols; ++c) {
       const int k = l[c];
       if (k == 0) continue;
@@ -347,15 +429,24 @@ Result<SketchResult> RasterToGraph(const std::string& path, const RasterOptions&
       lo[static_cast<size_t>(k)].y = std::min(lo[static_cast<size_t>(k)].y, r);
       hi[static_cast<size_t>(k)].x = std::max(hi[static_cast<size_t>(k)].x, c);
       hi[static_cast<size_t>(k)].y = std::max(hi[static_cast<size_t>(k)].y, r);
-      if (cl[c] > rp.task_dt) {
-        rp.task_dt = cl[c];
-        rp.task_px = cv::Point(c, r);
-      }
       if (c + 1 < cols && l[c + 1] != 0 && l[c + 1] != k) {
         edges.push_back({std::min(k, l[c + 1]), std::max(k, l[c + 1]), 2 * r, 2 * c + 1});
       }
       if (below && below[c] != 0 && below[c] != k) {
         edges.push_back({std::min(k, below[c]), std::max(k, below[c]), 2 * r + 1, 2 * c});
+      }
+    }
+  }
+
+  for (int tr = 0; tr < trows; ++tr) {
+    const int* l = cell_label.ptr<int>(tr);
+    const float* cl = clearance.ptr<float>(tr);
+    for (int tc = 0; tc < tcols; ++tc) {
+      if (l[tc] <= 0) continue;
+      RegionPixels& rp = px[static_cast<size_t>(l[tc])];
+      if (cl[tc] > rp.task_dt) {
+        rp.task_dt = cl[tc];
+        rp.task_px = cv::Point(tc * tf + tf / 2, tr * tf + tf / 2);
       }
     }
   }
@@ -441,6 +532,9 @@ Result<SketchResult> RasterToGraph(const std::string& path, const RasterOptions&
   // Portals: one per opening between two regions; openings narrower than min_door_width_m are
   // cracks in a wall (broken SLAM walls), not doors.
   std::sort(edges.begin(), edges.end());
+  // Portals move at most this far (pixels) to the narrowest cross-section of their opening,
+  // staying well within a wall's half thickness of the region boundaries.
+  const int max_snap_px = std::max(1, static_cast<int>(std::floor(0.1 / res + 1e-9)));
   for (size_t i = 0; i < edges.size();) {
     size_t j = i;
     while (j < edges.size() && edges[j].a == edges[i].a && edges[j].b == edges[i].b) ++j;
@@ -455,7 +549,8 @@ Result<SketchResult> RasterToGraph(const std::string& path, const RasterOptions&
           const bool vertical = std::abs(p.x() - std::round(p.x())) > 0.25;
           along.push_back(vertical ? Vec2(0.0, 1.0) : Vec2(1.0, 0.0));
         }
-        const auto [q0, q1] = FitOpening(opening, along);
+        auto [q0, q1] = FitOpening(opening, along);
+        SnapToNarrowest(seg.labels, edges[i].a, edges[i].b, max_snap_px, &q0, &q1);
         const double width = (q1 - q0).norm() * res;
         if (width < options.min_door_width_m) continue;
         graph::Portal portal;

@@ -37,7 +37,8 @@ core::Status RasterOptions::Validate() const {
                 {"max_clutter_size_m", max_clutter_size_m},
                 {"min_wall_elongation", min_wall_elongation},
                 {"max_pillar_size_m", max_pillar_size_m},
-                {"max_line_width_m", max_line_width_m}};
+                {"max_line_width_m", max_line_width_m},
+                {"segmentation_resolution_m", segmentation_resolution_m}};
   for (const auto& f : finite) {
     if (!std::isfinite(f.value)) return Bad(f.name, f.value, "must be a finite number");
   }
@@ -85,6 +86,9 @@ core::Status RasterOptions::Validate() const {
   }
   if (max_pillar_size_m < 0.0) return Bad("max_pillar_size_m", max_pillar_size_m, "must be >= 0");
   if (max_line_width_m < 0.0) return Bad("max_line_width_m", max_line_width_m, "must be >= 0");
+  if (!(segmentation_resolution_m > 0.0)) {
+    return Bad("segmentation_resolution_m", segmentation_resolution_m, "must be > 0");
+  }
   return core::Status::Ok();
 }
 

@@ -190,6 +190,156 @@ struct Basins {
   }
 };
 
+// Floods `domain` (CV_8U 0/255) from its clearance maxima at `res` metres per pixel (steps 6 and
+// 7 of SegmentPlan): `labels` (CV_32S) gets 1-based basin ids numbered by first pixel in
+// row-major order, 0 outside the domain. `bias_px` is added to every clearance in the door test
+// (a coarse grid whose cells are free only when wholly free underestimates clearances by about
+// half a cell). Returns the number of basins.
+int FloodDomain(const cv::Mat& domain, double res, double bias_px, const RasterOptions& o,
+                cv::Mat* labels) {
+  const int rows = domain.rows;
+  const int cols = domain.cols;
+  // Clearance in quarter pixels, with a border of zeros so that neighbours need no bounds checks.
+  cv::Mat padded_domain;
+  cv::copyMakeBorder(domain, padded_domain, 1, 1, 1, 1, cv::BORDER_CONSTANT, cv::Scalar(0));
+  cv::Mat level;
+  {
+    // Our own exact transform: OpenCV 4.6's DIST_MASK_PRECISE is wrong for images wider
+    // than 4096 px (non-zero distances on zero pixels).
+    const cv::Mat dt = ExactDistance(padded_domain);
+    dt.convertTo(level, CV_16U, 4.0);  // rounds; monotone in the clearance
+  }
+  padded_domain.release();
+  constexpr float kLevelsPerPx = 4.0f;
+  const int pcols = cols + 2;
+  const size_t ppx = static_cast<size_t>(rows + 2) * static_cast<size_t>(pcols);
+  SKETCHNAV_CHECK(level.isContinuous());
+  const uint16_t* lv = level.ptr<uint16_t>(0);
+  double max_level = 0.0;
+  cv::minMaxLoc(level, nullptr, &max_level);
+  const int levels = static_cast<int>(max_level);
+
+  // 6. Max-tree flooding in decreasing clearance, refusing merges at doors.
+  std::vector<int> level_count(static_cast<size_t>(levels) + 1, 0);
+  for (size_t i = 0; i < ppx; ++i) ++level_count[lv[i]];
+  level_count[0] = 0;  // not free space
+  // Start offsets, highest level first; within a level ascending pixel index (stable).
+  std::vector<int> start(static_cast<size_t>(levels) + 1, 0);
+  *labels = cv::Mat(rows, cols, CV_32S, cv::Scalar(0));
+  {
+    int acc = 0;
+    for (int l = levels; l >= 1; --l) {
+      start[static_cast<size_t>(l)] = acc;
+      acc += level_count[static_cast<size_t>(l)];
+    }
+    std::vector<int> order(static_cast<size_t>(acc));
+    {
+      std::vector<int> fill = start;
+      for (size_t i = 0; i < ppx; ++i) {
+        if (lv[i] > 0) order[static_cast<size_t>(fill[lv[i]]++)] = static_cast<int>(i);
+      }
+    }
+    // Flood level by level (a hierarchical queue): inside a level, labels spread breadth-first
+    // from the pixels next to labelled ones, so plateaus (door channels in thick walls) split
+    // at their middle; each pixel takes the label of its highest neighbour (steepest ascent).
+    // lab: -1 unvisited, -2 queued, >= 0 basin id.
+    std::vector<int> lab(ppx, -1);
+    Basins basins;
+    // Clear width of a passage whose centre has clearance L quarter pixels: about 2 L / 4 - 1 px.
+    const double max_door_px = o.max_door_width_m / res + 0.5;
+    const float ratio = static_cast<float>(o.door_narrowing_ratio);
+    const int offsets[4] = {-pcols, -1, 1, pcols};
+    auto assign = [&](int p) {
+      const float d = lv[p] / kLevelsPerPx + static_cast<float>(bias_px);
+      int mine = -1;
+      int best = -1;
+      for (const int off : offsets) {
+        const int q = p + off;
+        if (lab[static_cast<size_t>(q)] >= 0 && lv[q] > best) {
+          best = lv[q];
+          mine = lab[static_cast<size_t>(q)];
+        }
+      }
+      if (mine < 0) {
+        mine = basins.Add(d);
+      } else {
+        mine = basins.Find(mine);
+        for (const int off : offsets) {
+          const int q = p + off;
+          if (lab[static_cast<size_t>(q)] < 0) continue;
+          const int root = basins.Find(lab[static_cast<size_t>(q)]);
+          if (root == mine) continue;
+          // A door: the passage is narrow and narrower than both basins.
+          const bool door = 2.0 * d - 1.0 <= max_door_px &&
+                            d <= ratio * std::min(basins.peak[static_cast<size_t>(mine)],
+                                                  basins.peak[static_cast<size_t>(root)]);
+          if (!door) mine = basins.Union(mine, root);
+        }
+      }
+      lab[static_cast<size_t>(p)] = mine;
+    };
+    std::vector<int> queue;
+    for (int l = levels; l >= 1; --l) {
+      const int first = start[static_cast<size_t>(l)];
+      const int last = first + level_count[static_cast<size_t>(l)];
+      if (first == last) continue;
+      auto spread = [&]() {
+        for (size_t head = 0; head < queue.size(); ++head) {
+          const int p = queue[head];
+          assign(p);
+          for (const int off : offsets) {
+            const int q = p + off;
+            if (lab[static_cast<size_t>(q)] == -1 && lv[q] == l) {
+              lab[static_cast<size_t>(q)] = -2;
+              queue.push_back(q);
+            }
+          }
+        }
+        queue.clear();
+      };
+      for (int i = first; i < last; ++i) {
+        const int p = order[static_cast<size_t>(i)];
+        if (lab[static_cast<size_t>(p - pcols)] >= 0 || lab[static_cast<size_t>(p - 1)] >= 0 ||
+            lab[static_cast<size_t>(p + 1)] >= 0 || lab[static_cast<size_t>(p + pcols)] >= 0) {
+          lab[static_cast<size_t>(p)] = -2;
+          queue.push_back(p);
+        }
+      }
+      spread();
+      // What the flood did not reach starts new basins (local maxima of the clearance).
+      for (int i = first; i < last; ++i) {
+        const int p = order[static_cast<size_t>(i)];
+        if (lab[static_cast<size_t>(p)] != -1) continue;
+        lab[static_cast<size_t>(p)] = -2;
+        queue.push_back(p);
+        spread();
+      }
+    }
+    order.clear();
+    order.shrink_to_fit();
+    level.release();
+
+    // 7. Compact labels in row-major order of first pixel.
+    std::vector<int> compact(basins.parent.size() + 1, 0);
+    for (size_t b = 0; b < basins.parent.size(); ++b) {
+      compact[b] = basins.Find(static_cast<int>(b));
+    }
+    std::vector<int> number(basins.parent.size() + 1, 0);
+    int n = 0;
+    for (int r = 0; r < rows; ++r) {
+      int* out = labels->ptr<int>(r);
+      const int* in = lab.data() + static_cast<size_t>(r + 1) * pcols + 1;
+      for (int c = 0; c < cols; ++c) {
+        if (in[c] < 0) continue;
+        const size_t root = static_cast<size_t>(compact[static_cast<size_t>(in[c])]);
+        if (number[root] == 0) number[root] = ++n;
+        out[c] = number[root];
+      }
+    }
+    return n;
+  }
+}
+
 }  // namespace
 
 cv::Mat ExactDistance(const cv::Mat& mask) {
@@ -344,144 +494,76 @@ Segmentation SegmentPlan(const cv::Mat& classes, const cv::Mat& lean_free, doubl
   // 5. The free space to segment: neither ink nor unknown (clutter counts as free).
   cv::Mat domain = ~(ink | unknown);
   domain.setTo(255, clutter);
-  // Clearance in quarter pixels, with a border of zeros so that neighbours need no bounds checks.
-  cv::Mat padded_domain;
-  cv::copyMakeBorder(domain, padded_domain, 1, 1, 1, 1, cv::BORDER_CONSTANT, cv::Scalar(0));
-  cv::Mat level;
-  {
-    // Our own exact transform: OpenCV 4.6's DIST_MASK_PRECISE is wrong for images wider
-    // than 4096 px (non-zero distances on zero pixels).
-    const cv::Mat dt = ExactDistance(padded_domain);
-    dt.convertTo(level, CV_16U, 4.0);  // rounds; monotone in the clearance
-  }
-  padded_domain.release();
-  constexpr float kLevelsPerPx = 4.0f;
-  const int pcols = cols + 2;
-  const size_t ppx = static_cast<size_t>(rows + 2) * static_cast<size_t>(pcols);
-  SKETCHNAV_CHECK(level.isContinuous());
-  const uint16_t* lv = level.ptr<uint16_t>(0);
-  double max_level = 0.0;
-  cv::minMaxLoc(level, nullptr, &max_level);
-  const int levels = static_cast<int>(max_level);
-
-  // 6. Max-tree flooding in decreasing clearance, refusing merges at doors.
-  std::vector<int> level_count(static_cast<size_t>(levels) + 1, 0);
-  for (size_t i = 0; i < ppx; ++i) ++level_count[lv[i]];
-  level_count[0] = 0;  // not free space
-  // Start offsets, highest level first; within a level ascending pixel index (stable).
-  std::vector<int> start(static_cast<size_t>(levels) + 1, 0);
-  seg.labels = cv::Mat(rows, cols, CV_32S, cv::Scalar(0));
-  {
-    int acc = 0;
-    for (int l = levels; l >= 1; --l) {
-      start[static_cast<size_t>(l)] = acc;
-      acc += level_count[static_cast<size_t>(l)];
-    }
-    std::vector<int> order(static_cast<size_t>(acc));
-    {
-      std::vector<int> fill = start;
-      for (size_t i = 0; i < ppx; ++i) {
-        if (lv[i] > 0) order[static_cast<size_t>(fill[lv[i]]++)] = static_cast<int>(i);
-      }
-    }
-    // Flood level by level (a hierarchical queue): inside a level, labels spread breadth-first
-    // from the pixels next to labelled ones, so plateaus (door channels in thick walls) split
-    // at their middle; each pixel takes the label of its highest neighbour (steepest ascent).
-    // lab: -1 unvisited, -2 queued, >= 0 basin id.
-    std::vector<int> lab(ppx, -1);
-    Basins basins;
-    // Clear width of a passage whose centre has clearance L quarter pixels: about 2 L / 4 - 1 px.
-    const double max_door_px = o.max_door_width_m / res + 0.5;
-    const float ratio = static_cast<float>(o.door_narrowing_ratio);
-    const int offsets[4] = {-pcols, -1, 1, pcols};
-    auto assign = [&](int p) {
-      const float d = lv[p] / kLevelsPerPx;
-      int mine = -1;
-      int best = -1;
-      for (const int off : offsets) {
-        const int q = p + off;
-        if (lab[static_cast<size_t>(q)] >= 0 && lv[q] > best) {
-          best = lv[q];
-          mine = lab[static_cast<size_t>(q)];
-        }
-      }
-      if (mine < 0) {
-        mine = basins.Add(d);
-      } else {
-        mine = basins.Find(mine);
-        for (const int off : offsets) {
-          const int q = p + off;
-          if (lab[static_cast<size_t>(q)] < 0) continue;
-          const int root = basins.Find(lab[static_cast<size_t>(q)]);
-          if (root == mine) continue;
-          // A door: the passage is narrow and narrower than both basins.
-          const bool door = 2.0 * d - 1.0 <= max_door_px &&
-                            d <= ratio * std::min(basins.peak[static_cast<size_t>(mine)],
-                                                  basins.peak[static_cast<size_t>(root)]);
-          if (!door) mine = basins.Union(mine, root);
-        }
-      }
-      lab[static_cast<size_t>(p)] = mine;
-    };
+  const int factor = std::max(
+      1, static_cast<int>(std::floor(o.segmentation_resolution_m / res + 1e-9)));
+  if (factor >= 2) {
+    // Segment on a grid `factor` times coarser (a cell is free when all its pixels are), then
+    // give each pixel its cell's label and grow the labels over the remaining free pixels.
+    const int crows = (rows + factor - 1) / factor;
+    const int ccols = (cols + factor - 1) / factor;
+    cv::Mat padded(crows * factor, ccols * factor, CV_8U, cv::Scalar(0));
+    domain.copyTo(padded(cv::Rect(0, 0, cols, rows)));
+    cv::Mat coarse;
+    cv::erode(padded, padded, cv::getStructuringElement(cv::MORPH_RECT, cv::Size(factor, factor)),
+              cv::Point(0, 0), 1, cv::BORDER_CONSTANT, cv::Scalar(0));
+    cv::resize(padded, coarse, cv::Size(ccols, crows), 0, 0, cv::INTER_NEAREST);
+    padded.release();
+    cv::Mat coarse_labels;
+    FloodDomain(coarse, res * factor, 0.5 - 0.5 / factor, o, &coarse_labels);
+    seg.labels = cv::Mat(rows, cols, CV_32S, cv::Scalar(0));
     std::vector<int> queue;
-    for (int l = levels; l >= 1; --l) {
-      const int first = start[static_cast<size_t>(l)];
-      const int last = first + level_count[static_cast<size_t>(l)];
-      if (first == last) continue;
-      auto spread = [&]() {
-        for (size_t head = 0; head < queue.size(); ++head) {
-          const int p = queue[head];
-          assign(p);
-          for (const int off : offsets) {
-            const int q = p + off;
-            if (lab[static_cast<size_t>(q)] == -1 && lv[q] == l) {
-              lab[static_cast<size_t>(q)] = -2;
-              queue.push_back(q);
-            }
-          }
-        }
-        queue.clear();
-      };
-      for (int i = first; i < last; ++i) {
-        const int p = order[static_cast<size_t>(i)];
-        if (lab[static_cast<size_t>(p - pcols)] >= 0 || lab[static_cast<size_t>(p - 1)] >= 0 ||
-            lab[static_cast<size_t>(p + 1)] >= 0 || lab[static_cast<size_t>(p + pcols)] >= 0) {
-          lab[static_cast<size_t>(p)] = -2;
-          queue.push_back(p);
-        }
-      }
-      spread();
-      // What the flood did not reach starts new basins (local maxima of the clearance).
-      for (int i = first; i < last; ++i) {
-        const int p = order[static_cast<size_t>(i)];
-        if (lab[static_cast<size_t>(p)] != -1) continue;
-        lab[static_cast<size_t>(p)] = -2;
-        queue.push_back(p);
-        spread();
-      }
-    }
-    order.clear();
-    order.shrink_to_fit();
-    level.release();
-
-    // 7. Compact labels in row-major order of first pixel.
-    std::vector<int> compact(basins.parent.size(), 0);
-    for (size_t b = 0; b < compact.size(); ++b) {
-      compact[b] = basins.Find(static_cast<int>(b));
-    }
-    std::vector<int> number(basins.parent.size(), 0);
-    int n = 0;
     for (int r = 0; r < rows; ++r) {
+      const int* cl = coarse_labels.ptr<int>(r / factor);
+      const uint8_t* dm = domain.ptr<uint8_t>(r);
       int* out = seg.labels.ptr<int>(r);
-      const int* in = lab.data() + static_cast<size_t>(r + 1) * pcols + 1;
       for (int c = 0; c < cols; ++c) {
-        if (in[c] < 0) continue;
-        const size_t root = static_cast<size_t>(compact[static_cast<size_t>(in[c])]);
-        if (number[root] == 0) number[root] = ++n;
-        out[c] = number[root];
+        if (dm[c]) out[c] = cl[c / factor];
       }
+    }
+    // Breadth-first growth over free pixels without a label, from the labelled ones (raster
+    // order seeds: deterministic).
+    int* lp = seg.labels.ptr<int>(0);
+    const uint8_t* dp = domain.ptr<uint8_t>(0);
+    SKETCHNAV_CHECK(seg.labels.isContinuous() && domain.isContinuous());
+    for (int r = 0; r < rows; ++r) {
+      for (int c = 0; c < cols; ++c) {
+        const int i = r * cols + c;
+        if (lp[i] == 0) continue;
+        if ((c > 0 && dp[i - 1] && !lp[i - 1]) || (c + 1 < cols && dp[i + 1] && !lp[i + 1]) ||
+            (r > 0 && dp[i - cols] && !lp[i - cols]) ||
+            (r + 1 < rows && dp[i + cols] && !lp[i + cols])) {
+          queue.push_back(i);
+        }
+      }
+    }
+    for (size_t head = 0; head < queue.size(); ++head) {
+      const int i = queue[head];
+      const int r = i / cols;
+      const int c = i % cols;
+      const int nb[4] = {c > 0 ? i - 1 : -1, c + 1 < cols ? i + 1 : -1, r > 0 ? i - cols : -1,
+                         r + 1 < rows ? i + cols : -1};
+      for (const int q : nb) {
+        if (q >= 0 && dp[q] && !lp[q]) {
+          lp[q] = lp[i];
+          queue.push_back(q);
+        }
+      }
+    }
+    // Renumber by first pixel in row-major order.
+    double max_label = 0.0;
+    cv::minMaxLoc(coarse_labels, nullptr, &max_label);
+    std::vector<int> number(static_cast<size_t>(max_label) + 1, 0);
+    int n = 0;
+    const size_t npx = static_cast<size_t>(rows) * static_cast<size_t>(cols);
+    for (size_t i = 0; i < npx; ++i) {
+      if (lp[i] == 0) continue;
+      int& id = number[static_cast<size_t>(lp[i])];
+      if (id == 0) id = ++n;
+      lp[i] = id;
     }
     seg.region_count = n;
+  } else {
+    seg.region_count = FloodDomain(domain, res, 0.0, o, &seg.labels);
   }
 
   // 8. Areas, border contact and shared boundary lengths of the pieces.

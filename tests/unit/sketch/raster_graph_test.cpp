@@ -105,9 +105,10 @@ TEST_F(RasterGraphTest, TwoRoomsOneDoorInMetresWithYamlOrigin) {
   EXPECT_NEAR(left.task_point.x(), 1.0 + 55 * kRes, 0.2);
   EXPECT_NEAR(left.task_point.y(), 2.0 + 60 * kRes, 0.2);
   // 84 x 92 px of free space; the outline runs along the pixel edges, so the area is that of the
-  // pixels, plus at most the door channel (3 x 18 px) that the split shares between the rooms.
+  // pixels, plus at most the door channel (3 x 18 px) and one segmentation cell (2 px at the
+  // default 0.1 m grid) beyond it, where the split between the rooms runs.
   EXPECT_GE(left.area_m2, 84 * 92 * kRes * kRes - 1e-9);
-  EXPECT_LE(left.area_m2, (84 * 92 + 3 * 18) * kRes * kRes + 1e-9);
+  EXPECT_LE(left.area_m2, (84 * 92 + (3 + 2) * 18) * kRes * kRes + 1e-9);
   // Labels: same size, the 1-based index of the region that contains the pixel.
   ASSERT_EQ(r->labels.width, 200);
   ASSERT_EQ(r->labels.height, 120);

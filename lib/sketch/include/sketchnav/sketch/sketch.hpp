@@ -76,6 +76,12 @@ struct RasterOptions {
   /// dropped when the plan's walls are at least twice as thick; windows and hatching in walls are
   /// closed first. 0 = keep every line. Default 0.05.
   double max_line_width_m = 0.05;
+  /// The room segmentation (clearance flooding, door detection) runs on a grid of about this
+  /// resolution (m per cell, > 0): plans finer than half of it are segmented on cells of
+  /// floor(segmentation_resolution_m / resolution) pixels (a cell is free when all its pixels
+  /// are), and the labels are then grown back over every free pixel at full resolution. Coarser
+  /// plans are segmented per pixel. Default 0.1 (doors are 0.5 m and wider).
+  double segmentation_resolution_m = 0.1;
   /// Also export the outlines of the walls as graph walls (simplified polylines).
   bool export_walls = true;
 
