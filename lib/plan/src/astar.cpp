@@ -41,9 +41,9 @@ __extension__ using Key128 = unsigned __int128;  // GCC / Clang: one cmp + sbb p
 inline Key128 Key(const OpenEntry& e) { return (static_cast<Key128>(e.f_bits) << 64) | e.tie; }
 inline bool Before(const OpenEntry& a, const OpenEntry& b) { return Key(a) < Key(b); }
 
-// An indexed 4-ary min-heap on Before with decrease-key: each open cell has exactly one entry
-// (no stale duplicates to pop and skip), and `pos[cell]` is its slot. The four children of a node
-// share one 64-byte cache line, and the tree is half as deep as a binary heap's.
+// An indexed binary min-heap on Before with decrease-key: each open cell has exactly one entry
+// (no stale duplicates to pop and skip), and nodes[cell].heap_slot is its slot. (A 4-ary heap
+// executed as many instructions and measured 10-25 % slower on the 1000 x 1000 benchmark.)
 class OpenList {
  public:
   OpenList(std::vector<OpenEntry>& storage, internal::SearchNode* nodes)
@@ -63,8 +63,8 @@ class OpenList {
     SiftUp(static_cast<std::size_t>(nodes_[cell].heap_slot), e);
   }
   // Bottom-up deletion: the hole left by the minimum moves down to a leaf along the smaller
-  // children (three comparisons per level instead of four), then the last entry sifts up from
-  // there (usually zero or one level: it came from the bottom).
+  // children (one comparison per level instead of two), then the last entry sifts up from there
+  // (usually zero or one level: it came from the bottom).
   OpenEntry Pop() {
     OpenEntry* heap = heap_.data();
     const OpenEntry top = heap[0];
@@ -73,23 +73,15 @@ class OpenList {
     heap_.pop_back();
     if (n == 0) return top;
     std::size_t i = 0;
-    while (4 * i + 5 <= n) {
-      // Full node: a branch-free tournament over the four children.
-      const std::size_t first = 4 * i + 1;
-      const std::size_t a = Before(heap[first + 1], heap[first]) ? first + 1 : first;
-      const std::size_t b = Before(heap[first + 3], heap[first + 2]) ? first + 3 : first + 2;
-      const std::size_t c = Before(heap[b], heap[a]) ? b : a;
+    while (2 * i + 2 < n) {
+      const std::size_t first = 2 * i + 1;
+      const std::size_t c = Before(heap[first + 1], heap[first]) ? first + 1 : first;
       Place(i, heap[c]);
       i = c;
     }
-    const std::size_t first = 4 * i + 1;
-    if (first < n) {
-      std::size_t c = first;
-      for (std::size_t k = first + 1; k < n; ++k) {
-        if (Before(heap[k], heap[c])) c = k;
-      }
-      Place(i, heap[c]);
-      i = c;
+    if (2 * i + 1 < n) {
+      Place(i, heap[2 * i + 1]);
+      i = 2 * i + 1;
     }
     SiftUp(i, last);
     return top;
@@ -103,7 +95,7 @@ class OpenList {
   void SiftUp(std::size_t i, const OpenEntry& e) {
     const OpenEntry* heap = heap_.data();
     while (i > 0) {
-      const std::size_t p = (i - 1) / 4;
+      const std::size_t p = (i - 1) / 2;
       if (!Before(e, heap[p])) break;
       Place(i, heap[p]);
       i = p;
