@@ -5,6 +5,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <limits>
+#include <type_traits>
 
 #include "format.hpp"
 
@@ -265,18 +266,21 @@ core::Result<AStarResult> AStarPlanner::Plan(const map::CostGrid& costs, const m
     const int ux = u - (uy + 1) * pw - 1;
     const std::int32_t u_orig = uy * w + ux;  // index into `costs`
     const double gu = node[u].g;
-    for (int k = 0; k < 8; ++k) {
+    // One step k; instantiated for each of the 8 steps so direction, length and the diagonal
+    // test are compile-time constants.
+    auto relax = [&](auto step) {
+      constexpr int k = decltype(step)::value;
+      constexpr bool kDiagonal = k >= 4;
       const std::int32_t v = u + offset[k];
       const std::uint8_t sv = state[v] & kStateMask;
-      if (sv >= kClosed) continue;  // closed, lethal or padding
-      const int diagonal = k >> 2;
+      if (sv >= kClosed) return;  // closed, lethal or padding
       // No corner cutting: both orthogonal neighbours of a diagonal step must be non-lethal.
-      if (diagonal && (((state[u + kDx[k]] & kStateMask) == kBlocked) |
-                       ((state[u + kDy[k] * pw] & kStateMask) == kBlocked))) {
-        continue;
+      if (kDiagonal && (((state[u + kDx[k]] & kStateMask) == kBlocked) |
+                        ((state[u + offset[k] - kDx[k]] & kStateMask) == kBlocked))) {
+        return;
       }
       // METHOD.md sec. 4, c_acc: summed Cbar
-      const float gv = static_cast<float>(gu + step_m[diagonal] * cost[u_orig + cost_offset[k]]);
+      const float gv = static_cast<float>(gu + step_m[kDiagonal] * cost[u_orig + cost_offset[k]]);
       if (sv == kUnseen || gv < node[v].g) {
         node[v].g = gv;
         state[v] = static_cast<std::uint8_t>((k << 2) | kOpen);
@@ -289,7 +293,15 @@ core::Result<AStarResult> AStarPlanner::Plan(const map::CostGrid& costs, const m
           open.Decrease(v, e);
         }
       }
-    }
+    };
+    relax(std::integral_constant<int, 0>{});
+    relax(std::integral_constant<int, 1>{});
+    relax(std::integral_constant<int, 2>{});
+    relax(std::integral_constant<int, 3>{});
+    relax(std::integral_constant<int, 4>{});
+    relax(std::integral_constant<int, 5>{});
+    relax(std::integral_constant<int, 6>{});
+    relax(std::integral_constant<int, 7>{});
   }
   if (!found) {
     result.termination = AStarTermination::kNoPath;
