@@ -4,6 +4,8 @@
 //   BM_MincoCostGradient: MINCO solve + jerk energy + gradient propagation for 10 pieces.
 //   BM_OptimizeTrajectory: one full guide-driven optimisation (4 pieces, a pillar beside the
 //   guide).
+//   BM_SafetyCheck: CheckTrajectoryClearance on a 10-piece, 10 m trajectory (default spacing).
+//   BM_SelectGoal: goal selection on the 1000 x 1000 grid (dominated by the O(cells) flood fill).
 
 #include <benchmark/benchmark.h>
 
@@ -12,8 +14,10 @@
 #include "sketchnav/core/rng.hpp"
 #include "sketchnav/map/grid2d.hpp"
 #include "sketchnav/plan/astar.hpp"
+#include "sketchnav/plan/goal.hpp"
 #include "sketchnav/plan/minco.hpp"
 #include "sketchnav/plan/optimizer.hpp"
+#include "sketchnav/plan/safety.hpp"
 
 namespace {
 
@@ -99,6 +103,46 @@ void BM_OptimizeTrajectory(benchmark::State& state) {
   state.counters["lbfgs_iterations"] = iterations;
 }
 BENCHMARK(BM_OptimizeTrajectory)->Unit(benchmark::kMillisecond);
+
+void BM_SafetyCheck(benchmark::State& state) {
+  using sketchnav::core::Vec3;
+  sketchnav::plan::BoundaryState head, tail;
+  tail.p_m = Vec3(10.0, 0.0, 1.0);
+  head.p_m = Vec3(0.0, 0.0, 1.0);
+  const int m = 10;
+  Eigen::Matrix3Xd q(3, m - 1);
+  for (int j = 0; j < m - 1; ++j) q.col(j) = Vec3(j + 1.0, 0.3 * (j % 2), 1.0);
+  const auto traj =
+      sketchnav::plan::MincoS3::Create(head, tail, q, Eigen::VectorXd::Constant(m, 1.0));
+  const sketchnav::plan::DistanceField field = [](const Vec3& p) {
+    const Eigen::Vector2d d(p.x() - 5.0, p.y() - 1.0);
+    const double n = d.norm();
+    return sketchnav::plan::DistanceSample{n - 0.2, Vec3(d.x() / n, d.y() / n, 0.0)};
+  };
+  std::int64_t samples = 0;
+  for (auto _ : state) {
+    auto r = sketchnav::plan::CheckTrajectoryClearance(*traj, field, {}, 0.0);
+    samples = r->samples;
+    benchmark::DoNotOptimize(r->min_clearance_m);
+  }
+  state.counters["samples"] = static_cast<double>(samples);
+}
+BENCHMARK(BM_SafetyCheck)->Unit(benchmark::kMicrosecond);
+
+void BM_SelectGoal(benchmark::State& state) {
+  using sketchnav::core::Vec2;
+  const CostGrid grid = MakeGrid(1);
+  sketchnav::plan::GoalRegion region;
+  region.id = "r1";
+  region.polygon.outer = {Vec2(25.0, 25.0), Vec2(50.0, 25.0), Vec2(50.0, 50.0), Vec2(25.0, 50.0)};
+  region.task_point_m = Vec2(37.5, 37.5);
+  region.entrances.push_back({"d1", Vec2(25.0, 30.0), Vec2(25.0, 31.0)});
+  for (auto _ : state) {
+    auto r = sketchnav::plan::SelectGoal(grid, {0, 0}, region, false);
+    benchmark::DoNotOptimize(r->cell);
+  }
+}
+BENCHMARK(BM_SelectGoal)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

@@ -27,34 +27,75 @@ std::string CellText(const map::Cell& c) {
 std::string PointText(const Vec2& p) { return "(" + Num(p.x()) + ", " + Num(p.y()) + ")"; }
 
 // Cells reachable from `start` under PlanAStar's rules: 8-connected, lethal cells never entered,
-// a diagonal step only between two non-lethal orthogonal neighbours. 1 = reachable.
-std::vector<std::uint8_t> Flood(const map::CostGrid& costs, const map::Cell& start, float lethal) {
+// a diagonal step only between two non-lethal orthogonal neighbours. Returns 1 per reached cell
+// (row-major, like `costs`). The flood stops early once every cell of `targets` (row-major
+// indices) is reached: only the targets' flags are read afterwards, so the result is the same.
+std::vector<std::uint8_t> Flood(const map::CostGrid& costs, const map::Cell& start, float lethal,
+                                const std::vector<std::size_t>& targets) {
   const int w = costs.width();
   const int h = costs.height();
-  std::vector<std::uint8_t> reach(costs.size(), 0);
-  auto free = [&](int x, int y) {
-    return x >= 0 && y >= 0 && x < w && y < h &&
-           costs[static_cast<std::size_t>(y) * static_cast<std::size_t>(w) +
-                 static_cast<std::size_t>(x)] < lethal;
+  // Padded by one blocked cell on every side: neighbours are constant offsets, no bounds checks.
+  // Values: 0 blocked, 1 free, 2 free target, 3 reached.
+  const std::int32_t pw = w + 2;
+  std::vector<std::uint8_t> cell(static_cast<std::size_t>(pw) * static_cast<std::size_t>(h + 2), 0);
+  auto padded = [pw, w](std::size_t index) {
+    const std::int32_t i = static_cast<std::int32_t>(index);
+    return (i / w + 1) * pw + i % w + 1;
   };
-  std::vector<std::int32_t> queue;
-  queue.push_back(static_cast<std::int32_t>(costs.geometry().Index(start)));
-  reach[queue.back()] = 1;
-  for (std::size_t head = 0; head < queue.size(); ++head) {
-    const int ux = queue[head] % w;
-    const int uy = queue[head] / w;
-    for (int dy = -1; dy <= 1; ++dy) {
-      for (int dx = -1; dx <= 1; ++dx) {
-        if ((dx == 0 && dy == 0) || !free(ux + dx, uy + dy)) continue;
-        if (dx != 0 && dy != 0 && (!free(ux + dx, uy) || !free(ux, uy + dy))) continue;
-        const std::int32_t v = (uy + dy) * w + (ux + dx);
-        if (reach[v] != 0) continue;
-        reach[v] = 1;
-        queue.push_back(v);
-      }
+  for (int y = 0; y < h; ++y) {
+    for (int x = 0; x < w; ++x) {
+      const std::size_t i =
+          static_cast<std::size_t>(y) * static_cast<std::size_t>(w) + static_cast<std::size_t>(x);
+      cell[static_cast<std::size_t>((y + 1) * pw + x + 1)] = costs[i] < lethal ? 1 : 0;
     }
   }
+  std::size_t remaining = 0;
+  for (std::size_t t : targets) {
+    std::uint8_t& c = cell[static_cast<std::size_t>(padded(t))];
+    if (c == 1) {
+      c = 2;
+      ++remaining;
+    }
+  }
+  static constexpr int kDx[8] = {1, -1, 0, 0, 1, 1, -1, -1};
+  static constexpr int kDy[8] = {0, 0, 1, -1, 1, -1, 1, -1};
+  std::vector<std::int32_t> queue;
+  const std::int32_t s = padded(costs.geometry().Index(start));
+  if (cell[s] == 2) --remaining;
+  cell[s] = 3;
+  queue.push_back(s);
+  for (std::size_t head = 0; head < queue.size() && remaining > 0; ++head) {
+    const std::int32_t u = queue[head];
+    for (int k = 0; k < 8; ++k) {
+      const std::int32_t v = u + kDy[k] * pw + kDx[k];
+      const std::uint8_t c = cell[static_cast<std::size_t>(v)];
+      if (c == 0 || c == 3) continue;
+      if (k >= 4 && (cell[static_cast<std::size_t>(u + kDx[k])] == 0 ||
+                     cell[static_cast<std::size_t>(u + kDy[k] * pw)] == 0)) {
+        continue;
+      }
+      if (c == 2) --remaining;
+      cell[static_cast<std::size_t>(v)] = 3;
+      queue.push_back(v);
+    }
+  }
+  std::vector<std::uint8_t> reach(costs.size(), 0);
+  for (std::int32_t p : queue) reach[static_cast<std::size_t>((p / pw - 1) * w + p % pw - 1)] = 1;
   return reach;
+}
+
+// The in-bounds cells a portal segment crosses (sampled every step_m), in order, with repeats.
+std::vector<map::Cell> PortalCells(const map::GridGeometry& geo, const GoalPortal& portal,
+                                   double step_m) {
+  const double len = (portal.p1_m - portal.p0_m).norm();
+  const int n = std::max(1, static_cast<int>(std::ceil(len / step_m)));
+  std::vector<map::Cell> cells;
+  for (int j = 0; j <= n; ++j) {
+    const Vec2 p = portal.p0_m + (portal.p1_m - portal.p0_m) * (static_cast<double>(j) / n);
+    const map::Cell c = geo.WorldToCell(p);
+    if (geo.InBounds(c)) cells.push_back(c);
+  }
+  return cells;
 }
 
 struct Candidate {
@@ -68,18 +109,13 @@ Candidate OnPortal(const map::CostGrid& costs, const std::vector<std::uint8_t>& 
                    const GoalPortal& portal, float lethal, double step_m) {
   const map::GridGeometry& geo = costs.geometry();
   const Vec2 mid = 0.5 * (portal.p0_m + portal.p1_m);
-  const double len = (portal.p1_m - portal.p0_m).norm();
-  const int n = std::max(1, static_cast<int>(std::ceil(len / step_m)));
   Candidate best;
   double best_cost = 0.0;
   double best_dist = 0.0;
   std::size_t best_index = 0;
   int inside = 0;
   int non_lethal = 0;
-  for (int j = 0; j <= n; ++j) {
-    const Vec2 p = portal.p0_m + (portal.p1_m - portal.p0_m) * (static_cast<double>(j) / n);
-    const map::Cell c = geo.WorldToCell(p);
-    if (!geo.InBounds(c)) continue;
+  for (const map::Cell& c : PortalCells(geo, portal, step_m)) {
     ++inside;
     const std::size_t index = geo.Index(c);
     const double cost = costs[index];
@@ -202,7 +238,25 @@ core::Result<GoalResult> SelectGoal(const map::CostGrid& costs, const map::Cell&
     result.reason = "no " + what + ": start cell " + CellText(start) + " is lethal";
     return result;
   }
-  const std::vector<std::uint8_t> reach = Flood(costs, start, lethal);
+  // The candidate cells, so the flood can stop once it has reached all of them.
+  std::vector<std::size_t> targets;
+  if (result.kind == GoalKind::kTask) {
+    const double r = options.task_search_radius_m;
+    const Vec2 t = region.task_point_m;
+    const map::CellWindow win = geo.WindowOf(t - Vec2(r, r), t + Vec2(r, r));
+    for (int y = win.y_min; y < win.y_max; ++y) {
+      for (int x = win.x_min; x < win.x_max; ++x) targets.push_back(geo.Index({x, y}));
+    }
+    if (geo.InBounds(geo.WorldToCell(t))) targets.push_back(geo.Index(geo.WorldToCell(t)));
+  } else {
+    for (const GoalPortal& p :
+         result.kind == GoalKind::kEntrance ? region.entrances : region.exits) {
+      for (const map::Cell& c : PortalCells(geo, p, options.portal_sample_step_m)) {
+        targets.push_back(geo.Index(c));
+      }
+    }
+  }
+  const std::vector<std::uint8_t> reach = Flood(costs, start, lethal, targets);
   if (result.kind == GoalKind::kTask) {
     const Candidate c = AtTask(costs, reach, region, lethal, options.task_search_radius_m);
     if (!c.found) {
