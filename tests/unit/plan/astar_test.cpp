@@ -207,6 +207,30 @@ TEST(AStarTest, OptimalOnRandomGridsAgainstDijkstra) {
   EXPECT_GE(found, 30);  // the test exercises found paths, not only no-path cases
 }
 
+// Longer paths: the search keeps c_acc in float, so its choice is optimal up to float rounding
+// (relative ~1e-7 per step); the reported cost is summed in double along the returned path.
+TEST(AStarTest, OptimalUpToFloatRoundingOnLargerGrids) {
+  core::Rng rng(88, 2);
+  int found = 0;
+  for (int trial = 0; trial < 3; ++trial) {
+    CostGrid c = Uniform(200, 150, 1.0f, 0.05);
+    for (std::size_t i = 0; i < c.size(); ++i) {
+      c[i] = rng.Bernoulli(0.2) ? 254.0f : static_cast<float>(rng.Uniform(1.0, 10.0));
+    }
+    c.at(0, 0) = 1.0f;
+    c.at(199, 149) = 1.0f;
+    const double ref = Dijkstra(c, {0, 0}, {199, 149}, 254.0);
+    if (std::isinf(ref)) continue;
+    auto r = PlanAStar(c, {0, 0}, {199, 149});
+    ASSERT_TRUE(r->found()) << "trial " << trial;
+    ++found;
+    EXPECT_NEAR(r->cost, ref, 1e-5 * ref) << "trial " << trial;
+    EXPECT_GE(r->cost, ref - 1e-9 * ref) << "trial " << trial;  // never below the optimum
+    ExpectValidPath(c, *r, {0, 0}, {199, 149});
+  }
+  EXPECT_GE(found, 2);
+}
+
 TEST(AStarTest, DeterministicAcrossRuns) {
   core::Rng rng(5, 0);
   CostGrid c = Uniform(60, 40, 1.0f);
