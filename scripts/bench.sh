@@ -67,8 +67,11 @@ w("canvas; time per conversion including reading and decoding the PNG; peak memo
 w("process's `ru_maxrss` (one process per size). Recall / precision score the plan's own")
 w("segmentation against the generator's ground truth (Bormann et al. 2016).")
 w("")
-w("| plan | resolution | GT rooms | regions | time (s) | target (s) | met | peak memory (MB) | recall | precision | iterations |")
-w("|---|---|---|---|---|---|---|---|---|---|---|")
+w("`met` compares the CPU time of the (single-threaded) conversion with the target; the wall time")
+w("is shown beside it and is larger when other jobs share the machine while the benchmark runs.")
+w("")
+w("| plan | resolution | GT rooms | regions | CPU time (s) | wall time (s) | target (s) | met | peak memory (MB) | recall | precision | iterations |")
+w("|---|---|---|---|---|---|---|---|---|---|---|---|")
 targets = {1000: 0.15, 4000: 2.0}
 for size in (1000, 4000):
     path = os.path.join(tmp, f"raster_{size}.json")
@@ -78,12 +81,13 @@ for size in (1000, 4000):
         if b.get("run_type") == "aggregate":
             continue
         if "error_message" in b:
-            w(f"| {size} x {size} px | | | error: {b['error_message']} | | {targets[size]} | no | | | | |")
+            w(f"| {size} x {size} px | | | error: {b['error_message']} | | | {targets[size]} | no | | | | |")
             continue
         unit = {"ns": 1e-9, "us": 1e-6, "ms": 1e-3, "s": 1.0}[b.get("time_unit", "ns")]
-        t = b["real_time"] * unit
-        met = "yes" if t <= targets[size] else "**no**"
-        w(f"| {size} x {size} px | {b['resolution_cm']:.1f} cm/px | {b['gt_rooms']:.0f} | {b['regions']:.0f} | {t:.3f} | {targets[size]} | {met} | {b['peak_rss_MB']:.0f} | {b['recall']:.3f} | {b['precision']:.3f} | {b['iterations']} |")
+        wall = b["real_time"] * unit
+        cpu = b["cpu_time"] * unit
+        met = "yes" if cpu <= targets[size] else "**no**"
+        w(f"| {size} x {size} px | {b['resolution_cm']:.1f} cm/px | {b['gt_rooms']:.0f} | {b['regions']:.0f} | {cpu:.3f} | {wall:.3f} | {targets[size]} | {met} | {b['peak_rss_MB']:.0f} | {b['recall']:.3f} | {b['precision']:.3f} | {b['iterations']} |")
 w("")
 w("The reference implementation of the 2016 survey needs 1.6 s (morphological) to 13 s (Voronoi)")
 w("per map of the 1000 x 1000 px kind.")
