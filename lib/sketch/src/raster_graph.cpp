@@ -1,12 +1,11 @@
 // RasterToGraph: load -> classify -> segment -> polygons, portals, task points, walls -> graph.
 
-#include <opencv2/imgproc.hpp>
-
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <map>
+#include <opencv2/imgproc.hpp>
 #include <string>
 #include <tuple>
 #include <vector>
@@ -85,8 +84,7 @@ std::vector<std::vector<std::vector<cv::Point>>> TraceRegionLoops(const cv::Mat&
   const int* lab = labels.ptr<int>(0);
   // Label of pixel (x, y) (image coordinates; 0 outside the image).
   auto at = [&](int x, int y) {
-    return (x < 0 || y < 0 || x >= cols || y >= rows) ? 0
-                                                       : lab[static_cast<size_t>(y) * cols + x];
+    return (x < 0 || y < 0 || x >= cols || y >= rows) ? 0 : lab[static_cast<size_t>(y) * cols + x];
   };
   // Visited edges: bit d of pixel p = the edge traversed in direction d with p on its left.
   std::vector<uint8_t> visited(static_cast<size_t>(rows) * cols, 0);
@@ -119,10 +117,22 @@ std::vector<std::vector<std::vector<cv::Point>>> TraceRegionLoops(const cv::Mat&
           int px = 0;
           int py = 0;
           switch (d) {
-            case 0: px = x; py = y - 1; break;
-            case 1: px = x; py = y; break;
-            case 2: px = x - 1; py = y; break;
-            default: px = x - 1; py = y - 1; break;
+            case 0:
+              px = x;
+              py = y - 1;
+              break;
+            case 1:
+              px = x;
+              py = y;
+              break;
+            case 2:
+              px = x - 1;
+              py = y;
+              break;
+            default:
+              px = x - 1;
+              py = y - 1;
+              break;
           }
           visited[static_cast<size_t>(py) * cols + px] |= static_cast<uint8_t>(1u << d);
           x += kDx[d];
@@ -130,10 +140,30 @@ std::vector<std::vector<std::vector<cv::Point>>> TraceRegionLoops(const cv::Mat&
           // Next direction at vertex (x, y): pixels ahead-left and ahead-right.
           int alx = 0, aly = 0, arx = 0, ary = 0;
           switch (d) {
-            case 0: alx = x; aly = y - 1; arx = x; ary = y; break;
-            case 1: alx = x; aly = y; arx = x - 1; ary = y; break;
-            case 2: alx = x - 1; aly = y; arx = x - 1; ary = y - 1; break;
-            default: alx = x - 1; aly = y - 1; arx = x; ary = y - 1; break;
+            case 0:
+              alx = x;
+              aly = y - 1;
+              arx = x;
+              ary = y;
+              break;
+            case 1:
+              alx = x;
+              aly = y;
+              arx = x - 1;
+              ary = y;
+              break;
+            case 2:
+              alx = x - 1;
+              aly = y;
+              arx = x - 1;
+              ary = y - 1;
+              break;
+            default:
+              alx = x - 1;
+              aly = y - 1;
+              arx = x;
+              ary = y - 1;
+              break;
           }
           int nd = d;
           if (at(alx, aly) != k) {
@@ -217,7 +247,9 @@ std::vector<std::vector<Vec2>> ClusterOpenings(const std::vector<EdgePoint>& pts
   std::vector<int> parent(n);
   for (size_t i = 0; i < n; ++i) parent[i] = static_cast<int>(i);
   auto find = [&](int x) {
-    while (parent[static_cast<size_t>(x)] != x) x = parent[static_cast<size_t>(x)] = parent[static_cast<size_t>(parent[static_cast<size_t>(x)])];
+    while (parent[static_cast<size_t>(x)] != x)
+      x = parent[static_cast<size_t>(x)] =
+          parent[static_cast<size_t>(parent[static_cast<size_t>(x)])];
     return x;
   };
   for (size_t i = 0; i < n; ++i) {
@@ -354,9 +386,10 @@ Result<SketchResult> RasterToGraph(const std::string& path, const RasterOptions&
         .WithFile(path);
   }
   if (seg.region_count == 0) {
-    return BadInput("no enclosed region: all free space touches the image border or is smaller "
-                    "than min_region_area_m2 (" +
-                    FormatNumber(options.min_region_area_m2) + " m^2)")
+    return BadInput(
+               "no enclosed region: all free space touches the image border or is smaller "
+               "than min_region_area_m2 (" +
+               FormatNumber(options.min_region_area_m2) + " m^2)")
         .WithFile(path);
   }
   if (seg.region_count > 65535) {
@@ -381,8 +414,8 @@ Result<SketchResult> RasterToGraph(const std::string& path, const RasterOptions&
   // (walls, pillars, unknown, outside, other regions), on the segmentation grid; ties go to the
   // first cell in row-major order. Regions without a whole cell fall back to the polygon's pole
   // of inaccessibility.
-  const int tf = std::max(
-      1, static_cast<int>(std::floor(options.segmentation_resolution_m / res + 1e-9)));
+  const int tf =
+      std::max(1, static_cast<int>(std::floor(options.segmentation_resolution_m / res + 1e-9)));
   const int trows = rows / tf;
   const int tcols = cols / tf;
   cv::Mat cell_label(std::max(trows, 1), std::max(tcols, 1), CV_32S, cv::Scalar(0));
@@ -407,7 +440,8 @@ Result<SketchResult> RasterToGraph(const std::string& path, const RasterOptions&
     uint8_t* ins = inside.ptr<uint8_t>(tr);
     uint8_t* in_below = below ? inside.ptr<uint8_t>(tr + 1) : nullptr;
     for (int tc = 0; tc < tcols; ++tc) {
-      if (tc + 1 < tcols && l[tc] > 0 && l[tc + 1] > 0 && l[tc] != l[tc + 1]) ins[tc] = ins[tc + 1] = 0;
+      if (tc + 1 < tcols && l[tc] > 0 && l[tc + 1] > 0 && l[tc] != l[tc + 1])
+        ins[tc] = ins[tc + 1] = 0;
       if (below && l[tc] > 0 && below[tc] > 0 && l[tc] != below[tc]) ins[tc] = in_below[tc] = 0;
     }
   }
@@ -468,8 +502,7 @@ Result<SketchResult> RasterToGraph(const std::string& path, const RasterOptions&
 
   // Region index in g.regions for each label (-1 if the polygon was degenerate).
   std::vector<int> region_of(static_cast<size_t>(n) + 1, -1);
-  const std::vector<std::vector<std::vector<cv::Point>>> loops =
-      TraceRegionLoops(seg.labels, n);
+  const std::vector<std::vector<std::vector<cv::Point>>> loops = TraceRegionLoops(seg.labels, n);
   for (int k = 1; k <= n; ++k) {
     // The outer ring: the loop of largest (positive) area; holes: the clockwise loops inside it.
     std::vector<core::Ring> rings;
@@ -603,7 +636,8 @@ Result<SketchResult> RasterToGraph(const std::string& path, const RasterOptions&
   std::vector<uint16_t> lut(static_cast<size_t>(n) + 1, 0);
   for (int k = 1; k <= n; ++k) {
     const int ri = region_of[static_cast<size_t>(k)];
-    if (ri >= 0) lut[static_cast<size_t>(k)] = static_cast<uint16_t>(new_index[static_cast<size_t>(ri)] + 1);
+    if (ri >= 0)
+      lut[static_cast<size_t>(k)] = static_cast<uint16_t>(new_index[static_cast<size_t>(ri)] + 1);
   }
   result.labels.width = cols;
   result.labels.height = rows;

@@ -1,12 +1,11 @@
 #include "raster_segment.hpp"
 
-#include <opencv2/imgproc.hpp>
-
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <map>
 #include <numeric>
+#include <opencv2/imgproc.hpp>
 #include <queue>
 #include <utility>
 #include <vector>
@@ -185,7 +184,8 @@ struct Basins {
   int Union(int a, int b) {
     if (b < a) std::swap(a, b);
     parent[static_cast<size_t>(b)] = a;
-    peak[static_cast<size_t>(a)] = std::max(peak[static_cast<size_t>(a)], peak[static_cast<size_t>(b)]);
+    peak[static_cast<size_t>(a)] =
+        std::max(peak[static_cast<size_t>(a)], peak[static_cast<size_t>(b)]);
     return a;
   }
 };
@@ -462,8 +462,8 @@ Segmentation SegmentPlan(const cv::Mat& classes, const cv::Mat& lean_free, doubl
         Piece& b = pieces[letters[v]];
         const int gap_max = std::max(a.box.height, b.box.height);
         if (b.box.x > a.box.x + a.box.width + gap_max) break;
-        const int overlap = std::min(a.box.y + a.box.height, b.box.y + b.box.height) -
-                            std::max(a.box.y, b.box.y);
+        const int overlap =
+            std::min(a.box.y + a.box.height, b.box.y + b.box.height) - std::max(a.box.y, b.box.y);
         if (2 * overlap >= std::min(a.box.height, b.box.height)) a.text = b.text = true;
       }
     }
@@ -473,9 +473,9 @@ Segmentation SegmentPlan(const cv::Mat& classes, const cv::Mat& lean_free, doubl
       const int extent = std::max(box.width, box.height);
       // Area enclosed by the outer boundary, in pixels (the contour runs through pixel centres).
       const double filled = cv::contourArea(contour) + 0.5 * cv::arcLength(contour, true) + 1.0;
-      const double elongation =
-          (static_cast<double>(box.width) * box.width + static_cast<double>(box.height) * box.height) /
-          filled;
+      const double elongation = (static_cast<double>(box.width) * box.width +
+                                 static_cast<double>(box.height) * box.height) /
+                                filled;
       if (!piece.text && elongation >= o.min_wall_elongation) continue;
       cv::Mat fill_roi(box.height, box.width, CV_8U, cv::Scalar(0));
       cv::drawContours(fill_roi, contours, static_cast<int>(piece.contour), cv::Scalar(255),
@@ -494,8 +494,8 @@ Segmentation SegmentPlan(const cv::Mat& classes, const cv::Mat& lean_free, doubl
   // 5. The free space to segment: neither ink nor unknown (clutter counts as free).
   cv::Mat domain = ~(ink | unknown);
   domain.setTo(255, clutter);
-  const int factor = std::max(
-      1, static_cast<int>(std::floor(o.segmentation_resolution_m / res + 1e-9)));
+  const int factor =
+      std::max(1, static_cast<int>(std::floor(o.segmentation_resolution_m / res + 1e-9)));
   if (factor >= 2) {
     // Segment on a grid `factor` times coarser (a cell is free when all its pixels are), then
     // give each pixel its cell's label and grow the labels over the remaining free pixels.
@@ -596,8 +596,7 @@ Segmentation SegmentPlan(const cv::Mat& classes, const cv::Mat& lean_free, doubl
   std::vector<uint8_t> dropped(static_cast<size_t>(n) + 1, 0);
   const int64_t min_area_px = static_cast<int64_t>(std::ceil(o.min_region_area_m2 / px_area));
   // Min-heap of (area, id): areas only grow, so an entry whose area is stale is pushed again.
-  std::priority_queue<std::pair<int64_t, int>, std::vector<std::pair<int64_t, int>>,
-                      std::greater<>>
+  std::priority_queue<std::pair<int64_t, int>, std::vector<std::pair<int64_t, int>>, std::greater<>>
       small;
   for (int k = 1; k <= n; ++k) {
     if (!outside[static_cast<size_t>(k)] && area[static_cast<size_t>(k)] < min_area_px) {
@@ -665,7 +664,8 @@ Segmentation SegmentPlan(const cv::Mat& classes, const cv::Mat& lean_free, doubl
       lp[i] = 0;
       continue;
     }
-    if (new_of_root[static_cast<size_t>(root)] == 0) new_of_root[static_cast<size_t>(root)] = ++count;
+    if (new_of_root[static_cast<size_t>(root)] == 0)
+      new_of_root[static_cast<size_t>(root)] = ++count;
     lp[i] = new_of_root[static_cast<size_t>(root)];
   }
   seg.region_count = count;

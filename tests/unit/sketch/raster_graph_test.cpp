@@ -1,10 +1,10 @@
 // RasterToGraph on small plans drawn with OpenCV: rooms, doors, frames, labels, clutter.
 #include <gtest/gtest.h>
-#include <opencv2/imgcodecs.hpp>
-#include <opencv2/imgproc.hpp>
 
 #include <filesystem>
 #include <fstream>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
 #include <string>
 #include <vector>
 
@@ -43,8 +43,8 @@ class RasterGraphTest : public ::testing::Test {
   fs::path dir_;
 };
 
-// Two rooms of about 4.2 m x 4.6 m side by side (10 m x 6 m image, 0.05 m/px), walls `wall` px thick,
-// joined by an 18 px (0.9 m) door in the middle wall at rows 50..67.
+// Two rooms of about 4.2 m x 4.6 m side by side (10 m x 6 m image, 0.05 m/px), walls `wall` px
+// thick, joined by an 18 px (0.9 m) door in the middle wall at rows 50..67.
 cv::Mat TwoRooms(int wall) {
   cv::Mat img(120, 200, CV_8U, cv::Scalar(255));
   cv::rectangle(img, cv::Rect(10, 10, 180, 100), cv::Scalar(0), cv::FILLED);
@@ -77,10 +77,10 @@ void ExpectTwoRoomsWithDoor(const SketchResult& r) {
 TEST_F(RasterGraphTest, TwoRoomsOneDoorInMetresWithYamlOrigin) {
   cv::Mat img = TwoRooms(4);
   Save("plan.pgm", img);
-  const std::string yaml = WriteText(
-      "plan.yaml",
-      "image: plan.pgm\nresolution: 0.05\norigin: [1.0, 2.0, 0.0]\nnegate: 0\n"
-      "occupied_thresh: 0.65\nfree_thresh: 0.196\n");
+  const std::string yaml =
+      WriteText("plan.yaml",
+                "image: plan.pgm\nresolution: 0.05\norigin: [1.0, 2.0, 0.0]\nnegate: 0\n"
+                "occupied_thresh: 0.65\nfree_thresh: 0.196\n");
   auto r = RasterToGraph(yaml, RasterOptions());
   ASSERT_TRUE(r.ok()) << r.status().ToString();
   ExpectTwoRoomsWithDoor(*r);
@@ -160,7 +160,7 @@ TEST_F(RasterGraphTest, FurnitureDoesNotSplitAndPillarIsAHole) {
   auto r = RasterToGraph(Save("clutter.png", img), o);
   ASSERT_TRUE(r.ok()) << r.status().ToString();
   ExpectTwoRoomsWithDoor(*r);
-  EXPECT_EQ(r->labels.at(40, 60), 1);  // under the desk: the room
+  EXPECT_EQ(r->labels.at(40, 60), 1);   // under the desk: the room
   EXPECT_EQ(r->labels.at(143, 53), 0);  // the pillar: no region
   EXPECT_TRUE(r->graph.regions[0].polygon.holes.empty());
   ASSERT_EQ(r->graph.regions[1].polygon.holes.size(), 1u);
