@@ -1,5 +1,5 @@
 # End-to-end tests of the sketchnav binary (SKETCHNAV_BINARY).
 sketchnav_add_test(cli_sketch2graph_test
-  SOURCES sketch2graph_bad_input_test.cpp sketch2graph_test.cpp
+  SOURCES sketch2graph_bad_input_test.cpp sketch2graph_test.cpp samples_test.cpp
   LIBS sketchnav::graph)
 add_dependencies(cli_sketch2graph_test sketchnav)
