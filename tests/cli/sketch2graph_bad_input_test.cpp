@@ -12,7 +12,6 @@
 namespace sketchnav::testing {
 namespace {
 
-using ::testing::HasSubstr;
 using ::testing::StartsWith;
 
 // A binary PGM (P5) of w x h pixels, each `fill(col, row)`.
@@ -86,14 +85,13 @@ class Sketch2GraphBadInput : public CliTest {
 
 TEST_F(Sketch2GraphBadInput, MissingFile) {
   const RunResult r = ExpectFailure({"nope.png"}, {"--resolution", "0.05"}, 3);
-  EXPECT_THAT(r.err, HasSubstr("nope.png: cannot open: No such file or directory"));
+  EXPECT_EQ(r.err, "sketchnav: error: nope.png: cannot open: No such file or directory\n");
 }
 
 TEST_F(Sketch2GraphBadInput, NotAnImage) {
   Write("plan.png", "this is a text file, not a floor plan\n");
   const RunResult r = ExpectFailure({"plan.png"}, {"--resolution", "0.05"}, 3);
-  EXPECT_THAT(r.err, HasSubstr("plan.png: "));
-  EXPECT_THAT(r.err, HasSubstr("not an image"));
+  EXPECT_EQ(r.err, "sketchnav: error: plan.png: not an image (PNG, JPEG, BMP, TIFF, PGM/PPM or a map_server YAML expected)\n");
 }
 
 TEST_F(Sketch2GraphBadInput, TruncatedPng) {
@@ -102,64 +100,60 @@ TEST_F(Sketch2GraphBadInput, TruncatedPng) {
   Write("plan.png", std::string("\x89PNG\r\n\x1a\n", 8) + PngChunk("IHDR", ihdr) +
                         Be32(1000) + "IDAT" + std::string(20, '\x01'));
   const RunResult r = ExpectFailure({"plan.png"}, {"--resolution", "0.05"}, 3);
-  EXPECT_THAT(r.err, HasSubstr("plan.png: "));
-  EXPECT_THAT(r.err, HasSubstr("truncated"));
+  EXPECT_EQ(r.err, "sketchnav: error: plan.png: truncated PNG: the file ends before its IEND chunk\n");
 }
 
 TEST_F(Sketch2GraphBadInput, EmptyImage) {
   Write("plan.pgm", "P5\n0 0\n255\n");
   const RunResult r = ExpectFailure({"plan.pgm"}, {"--resolution", "0.05"}, 3);
-  EXPECT_THAT(r.err, HasSubstr("plan.pgm: "));
-  EXPECT_THAT(r.err, HasSubstr("empty"));
+  EXPECT_EQ(r.err, "sketchnav: error: plan.pgm: image is empty (0 x 0 px)\n");
 }
 
 TEST_F(Sketch2GraphBadInput, AllBlackPlan) {
   Write("plan.pgm", Pgm(100, 80, [](int, int) { return 0; }));
   const RunResult r = ExpectFailure({"plan.pgm"}, {"--resolution", "0.05"}, 3);
-  EXPECT_THAT(r.err, HasSubstr("plan.pgm: "));
-  EXPECT_THAT(r.err, HasSubstr("no free space"));
+  EXPECT_EQ(r.err, "sketchnav: error: plan.pgm: no free space: every pixel is occupied or unknown (an all-black plan?)\n");
 }
 
 TEST_F(Sketch2GraphBadInput, AllWhitePlan) {
   Write("plan.pgm", Pgm(100, 80, [](int, int) { return 255; }));
   const RunResult r = ExpectFailure({"plan.pgm"}, {"--resolution", "0.05"}, 3);
-  EXPECT_THAT(r.err, HasSubstr("plan.pgm: "));
-  EXPECT_THAT(r.err, HasSubstr("no walls"));
+  EXPECT_EQ(r.err, "sketchnav: error: plan.pgm: no walls: no pixel is occupied (an all-white or blank plan?)\n");
 }
 
 TEST_F(Sketch2GraphBadInput, ResolutionAbsent) {
   Write("plan.pgm", TwoRoomPgm());
   const RunResult r = ExpectFailure({"plan.pgm"}, {}, 3);
-  EXPECT_THAT(r.err, HasSubstr("--resolution"));
+  EXPECT_EQ(r.err, "sketchnav: error: plan.pgm: no resolution: a plain image needs --resolution (metres per pixel, > 0)\n");
 }
 
 TEST_F(Sketch2GraphBadInput, ResolutionNotPositive) {
   Write("plan.pgm", TwoRoomPgm());
-  for (const char* bad : {"0", "-0.05"}) {
-    const RunResult r = ExpectFailure({"plan.pgm"}, {"--resolution", bad}, 3);
-    EXPECT_THAT(r.err, HasSubstr("resolution"));
-  }
+  // 0 means "not given"; a negative value is a bad flag value, refused before the plan is read.
+  const RunResult zero = ExpectFailure({"plan.pgm"}, {"--resolution", "0"}, 3);
+  EXPECT_EQ(zero.err, "sketchnav: error: plan.pgm: no resolution: a plain image needs --resolution (metres per pixel, > 0)\n");
+  const RunResult negative = ExpectFailure({"plan.pgm"}, {"--resolution", "-0.05"}, 2);
+  EXPECT_EQ(negative.err, "sketchnav: error: options: RasterOptions.resolution_m = -0.05: must be > 0 (0 = not given)\n");
 }
 
 TEST_F(Sketch2GraphBadInput, OverMaxPixelsRefusedBeforeDecoding) {
   Write("plan.png", PngHeaderOnly(60000, 60000));
   const RunResult r = ExpectFailure({"plan.png"}, {"--resolution", "0.05"}, 3);
-  EXPECT_THAT(r.err, HasSubstr("plan.png: image is 60000 x 60000 px, limit is 50 megapixels (--max-pixels)"));
+  EXPECT_EQ(r.err, "sketchnav: error: plan.png: image is 60000 x 60000 px, limit is 50 megapixels (--max-pixels)\n");
 }
 
 TEST_F(Sketch2GraphBadInput, YamlMissingKeys) {
   Write("plan.pgm", TwoRoomPgm());
   Write("map.yaml", "image: plan.pgm\norigin: [0, 0, 0]\nnegate: 0\noccupied_thresh: 0.65\nfree_thresh: 0.196\n");
   const RunResult r = ExpectFailure({"map.yaml"}, {}, 3, {"plan.pgm"});
-  EXPECT_THAT(r.err, HasSubstr("map.yaml"));
-  EXPECT_THAT(r.err, HasSubstr("resolution: missing"));
+  EXPECT_EQ(r.err, "sketchnav: error: map.yaml: incomplete map_server YAML: resolution: missing\n");
 }
 
 TEST_F(Sketch2GraphBadInput, NoEnclosedRegion) {
   // Walls that enclose nothing: a single line across a white page.
   Write("plan.pgm", Pgm(200, 100, [](int, int r) { return (r >= 48 && r < 52) ? 0 : 255; }));
   const RunResult r = ExpectFailure({"plan.pgm"}, {"--resolution", "0.05"}, 3);
-  EXPECT_THAT(r.err, HasSubstr("no enclosed region"));
+  EXPECT_EQ(r.err, "sketchnav: error: plan.pgm: no enclosed region: all free space touches the image border or is smaller than min_region_area_m2 (1 m^2)\n");
 }
 
 TEST_F(Sketch2GraphBadInput, DxfThatIsNotDxf) {
@@ -167,8 +161,7 @@ TEST_F(Sketch2GraphBadInput, DxfThatIsNotDxf) {
   for (int i = 0; i < 4096; ++i) junk.push_back(static_cast<char>((i * 7919) % 251));
   Write("plan.dxf", junk);
   const RunResult r = ExpectFailure({"plan.dxf"}, {}, 3);
-  EXPECT_THAT(r.err, HasSubstr("plan.dxf: "));
-  EXPECT_THAT(r.err, HasSubstr("not a DXF"));
+  EXPECT_EQ(r.err, "sketchnav: error: plan.dxf: not a DXF file: it contains binary data (byte 0 is 0x00)\n");
 }
 
 // A minimal ASCII DXF with LINE entities on `layer`, coordinates as given.
@@ -185,29 +178,27 @@ TEST_F(Sketch2GraphBadInput, DxfWithoutWallLayer) {
   Write("plan.dxf", DxfLines("FURNITURE", {{"0", "0", "5", "0"}, {"5", "0", "5", "5"},
                                            {"5", "5", "0", "5"}, {"0", "5", "0", "0"}}));
   const RunResult r = ExpectFailure({"plan.dxf"}, {}, 3);
-  EXPECT_THAT(r.err, HasSubstr("plan.dxf: no wall layer"));
-  EXPECT_THAT(r.err, HasSubstr("FURNITURE"));
+  EXPECT_EQ(r.err, "sketchnav: error: plan.dxf: no wall layer: layers are FURNITURE (wall layer patterns: A-WALL*, WALL*, *WALLS*, MAUER*, 0-WALL*; see --layers)\n");
 }
 
 TEST_F(Sketch2GraphBadInput, DxfWithNanCoordinates) {
   Write("plan.dxf", DxfLines("A-WALL", {{"0", "0", "5", "0"}, {"5", "0", "nan", "5"},
                                         {"5", "5", "0", "5"}, {"0", "5", "0", "0"}}));
   const RunResult r = ExpectFailure({"plan.dxf"}, {}, 3);
-  EXPECT_THAT(r.err, HasSubstr("plan.dxf"));
-  EXPECT_THAT(r.err, HasSubstr("not a finite"));
+  EXPECT_EQ(r.err, "sketchnav: error: plan.dxf:32: LINE on layer A-WALL: coordinate (group code 11) is nan, not a finite number\n");
 }
 
 TEST_F(Sketch2GraphBadInput, UnknownFlagIsAUsageError) {
   Write("plan.pgm", TwoRoomPgm());
   const RunResult r = ExpectFailure({"plan.pgm"}, {"--resolution", "0.05", "--frobnicate"}, 2);
-  EXPECT_THAT(r.err, HasSubstr("--frobnicate"));
+  EXPECT_EQ(r.err, "sketchnav: error: The following argument was not expected: --frobnicate (see --help)\n");
 }
 
 TEST_F(Sketch2GraphBadInput, SeveralPlansNeedFloorsYaml) {
   Write("a.pgm", TwoRoomPgm());
   Write("b.pgm", TwoRoomPgm());
   const RunResult r = ExpectFailure({"a.pgm", "b.pgm"}, {"--resolution", "0.05"}, 2);
-  EXPECT_THAT(r.err, HasSubstr("2 plans given: several floors need --floors floors.yaml"));
+  EXPECT_EQ(r.err, "sketchnav: error: 2 plans given: several floors need --floors floors.yaml\n");
 }
 
 TEST_F(Sketch2GraphBadInput, OutputFolderMissingLeavesNothing) {

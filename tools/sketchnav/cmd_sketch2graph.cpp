@@ -142,8 +142,10 @@ core::Status Run(Sketch2GraphArgs args) {
   }
   if (!args.wall_layers.empty()) args.dxf.wall_layers = args.wall_layers;
   if (!args.door_layers.empty()) args.dxf.door_layers = args.door_layers;
-  SKETCHNAV_RETURN_IF_ERROR(args.raster.Validate().WithContext("options"));
-  SKETCHNAV_RETURN_IF_ERROR(args.dxf.Validate().WithContext("options"));
+  // An out-of-range option is a bad flag value: a usage error (exit 2).
+  for (const core::Status& st : {args.raster.Validate(), args.dxf.Validate()}) {
+    if (!st.ok()) return core::UsageError("options: " + st.message());
+  }
   std::optional<graph::FloorsConfig> floors;
   if (!args.floors_yaml.empty()) {
     SKETCHNAV_ASSIGN_OR_RETURN(floors, graph::LoadFloorsYaml(args.floors_yaml));
