@@ -23,9 +23,13 @@ graph::RegionKind ClassifyByShape(const graph::Polygon& polygon, const ShapeClas
   // Width from the largest inscribed circle, not from the perimeter: notches where furniture or
   // a pillar touches the wall lengthen a room's outline a lot but leave its clear width alone.
   // For a strip of width w and length L, the inscribed diameter is w and A / w is L.
+  graph::Polygon outline{polygon.outer, {}};
+  for (const core::Ring& hole : polygon.holes) {
+    if (std::abs(core::SignedArea(hole)) >= options.min_hole_area_m2) outline.holes.push_back(hole);
+  }
   const double step = std::sqrt(area) / 64.0;
-  const core::Vec2 pole = core::PoleOfInaccessibility(polygon, step);
-  const double width = 2.0 * core::PolygonBoundaryDistance(polygon, pole);
+  const core::Vec2 pole = core::PoleOfInaccessibility(outline, step);
+  const double width = 2.0 * core::PolygonBoundaryDistance(outline, pole);
   if (width > 0.0) {
     const double length = area / width;
     if (length / width >= options.min_corridor_elongation && width <= options.max_corridor_width_m) {

@@ -50,5 +50,19 @@ TEST(ClassifyByShapeTest, NotchesFromFurnitureKeepARoomARoom) {
   EXPECT_EQ(ClassifyByShape(graph::Polygon{}, ShapeClassOptions{}), graph::RegionKind::kOther);
 }
 
+TEST(ClassifyByShapeTest, SmallHolesDoNotNarrowARoomButPillarsDo) {
+  // A 5 m x 5 m room with a row of letter-sized holes across its middle stays a room ...
+  graph::Polygon room = Rect(5, 5);
+  for (int i = 0; i < 8; ++i) {
+    const double x = 0.6 + 0.5 * i;
+    room.holes.push_back({{x, 2.4}, {x, 2.6}, {x + 0.15, 2.6}, {x + 0.15, 2.4}});
+  }
+  EXPECT_EQ(ClassifyByShape(room, ShapeClassOptions{}), graph::RegionKind::kRoom);
+  // ... while a 12 m x 3.2 m hall split lengthwise by a 10 m x 0.6 m pillar wall is a corridor loop.
+  graph::Polygon loop = Rect(12, 3.2);
+  loop.holes.push_back({{1, 1.3}, {1, 1.9}, {11, 1.9}, {11, 1.3}});
+  EXPECT_EQ(ClassifyByShape(loop, ShapeClassOptions{}), graph::RegionKind::kCorridor);
+}
+
 }  // namespace
 }  // namespace sketchnav::sketch
