@@ -103,6 +103,12 @@ w("clutter, >= 0.90 / 0.90 with (the best published methods reach about 95/95 an
 w("")
 with open(os.path.join(tmp, "quality.md")) as f:
     lines.extend(f.read().rstrip("\n").split("\n"))
+w("")
+w("Where the maps below target lose recall (all by over-segmentation; precision stays >= 0.98):")
+w("door swings drawn as thin as the walls seal their doors, stair treads and wall hatching cut")
+w("rooms into strips, and furniture standing against a wall is read as wall. The regression test")
+w("(tests/unit/sketch/segmentation_quality_test.cpp) holds the target on the other maps and a")
+w("recorded recall floor on these.")
 for path in others:
     name = os.path.basename(path)[len("other_"):-len(".json")]
     with open(path) as f:
@@ -118,14 +124,16 @@ for path in others:
                                            "run_type", "repetitions", "repetition_index", "threads",
                                            "iterations", "real_time", "cpu_time", "time_unit"):
                 keys.append(k)
-    w("| benchmark | time | iterations | " + " | ".join(keys) + " |")
+    w("CPU time per iteration (one thread); wall time is larger when other jobs share the machine.")
+    w("")
+    w("| benchmark | CPU time | iterations | " + " | ".join(keys) + " |")
     w("|---|---|---|" + "---|" * len(keys))
     for b in rows:
         vals = []
         for k in keys:
             v = b.get(k, "")
             vals.append(f"{v:.4g}" if isinstance(v, float) else str(v))
-        w(f"| {b['name']} | {b['real_time']:.3f} {b.get('time_unit', 'ns')} | {b['iterations']} | " + " | ".join(vals) + " |")
+        w(f"| {b['name']} | {b['cpu_time']:.3f} {b.get('time_unit', 'ns')} | {b['iterations']} | " + " | ".join(vals) + " |")
 with open(out + ".tmp", "w") as f:
     f.write("\n".join(lines) + "\n")
 os.replace(out + ".tmp", out)
