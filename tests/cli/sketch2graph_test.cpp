@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <string>
+#include <vector>
 
 #include "cli_util.hpp"
 #include "sketchnav/graph/io.hpp"
@@ -65,6 +66,51 @@ TEST_F(Sketch2GraphRun, TwoRoomsAllOutputs) {
   const std::string cmd = "/usr/bin/python3 " + ShellQuote(script) + " " + ShellQuote(schema) +
                           " " + ShellQuote(Path("g.graph.json"));
   EXPECT_EQ(std::system(cmd.c_str()), 0) << cmd;
+}
+
+// Every sample converts, validates (sketchnav graph validate) and conforms to the JSON Schema
+// (checked by an independent validator, python3-jsonschema).
+TEST_F(Sketch2GraphRun, EverySampleGivesAValidGraphThatMatchesTheSchema) {
+  const std::string samples = std::string(SKETCHNAV_SOURCE_DIR) + "/samples/";
+  const std::vector<std::vector<std::string>> runs = {
+      {"six-rooms/six-rooms.yaml"},
+      {"six-rooms/six-rooms.dxf"},
+      {"narrow-room/narrow-room.yaml"},
+      {"narrow-room/narrow-room.dxf"},
+      {"slam-office/slam-office.yaml"},
+      {"two-floors/ground.yaml", "two-floors/first.yaml", "--floors", "two-floors/floors.yaml"},
+      {"two-floors/ground.yaml", "two-floors/first.dxf", "--floors", "two-floors/floors.yaml"},
+  };
+  std::string graphs;
+  for (size_t i = 0; i < runs.size(); ++i) {
+    std::vector<std::string> args = {"sketch2graph"};
+    for (const std::string& a : runs[i]) args.push_back(a.rfind("--", 0) == 0 ? a : samples + a);
+    const std::string out = "sample" + std::to_string(i) + ".graph.json";
+    args.insert(args.end(), {"-o", out});
+    const RunResult r = Run(args);
+    ASSERT_EQ(r.exit_code, 0) << runs[i][0] << ": " << r.err;
+    const RunResult v = Run({"graph", "validate", out});
+    EXPECT_EQ(v.exit_code, 0) << runs[i][0] << ": " << v.out << v.err;
+    graphs += " " + ShellQuote(Path(out));
+  }
+  const std::string schema = std::string(SKETCHNAV_SOURCE_DIR) + "/formats/region_graph.schema.json";
+  const std::string script = std::string(SKETCHNAV_SOURCE_DIR) + "/tests/tools/validate_json.py";
+  const std::string cmd = "/usr/bin/python3 " + ShellQuote(script) + " " + ShellQuote(schema) + graphs;
+  EXPECT_EQ(std::system(cmd.c_str()), 0) << cmd;
+
+  // The six-rooms plan names its regions r1..r6 as the mission expects, from PNG and from DXF.
+  for (const char* out : {"sample0.graph.json", "sample1.graph.json"}) {
+    const core::Result<graph::RegionGraph> g = graph::ReadGraphFile(Path(out));
+    ASSERT_TRUE(g.ok()) << g.status().ToString();
+    ASSERT_EQ(g->regions.size(), 6u) << out;
+    // Two rows of three: r1..r3 above r4..r6, left to right.
+    for (int k = 0; k < 3; ++k) {
+      EXPECT_GT(g->regions[k].task_point.y(), g->regions[k + 3].task_point.y()) << out;
+      if (k > 0) {
+        EXPECT_GT(g->regions[k].task_point.x(), g->regions[k - 1].task_point.x()) << out;
+      }
+    }
+  }
 }
 
 TEST_F(Sketch2GraphRun, SameInputSameBytes) {
