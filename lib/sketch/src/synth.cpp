@@ -653,6 +653,22 @@ void Finish(SynthBuilding& b, const std::vector<SharedWall>& walls, const SynthP
   if (p.furniture) AddFurniture(b, p.furniture_fill, rng);
 }
 
+// Doors between every pair of neighbouring spaces (a spanning tree from space 0, plus extras),
+// an entrance into space `entrance_space`, then windows and furniture. The shared ending of the
+// generated layouts; the RNG draws happen in the same order as written out in each layout.
+SynthBuilding ConnectAndFinish(SynthBuilding b, const GridPlan& plan, const SynthParams& p,
+                               double passage_probability, double extra_door_probability,
+                               int entrance_space, core::Rng& rng) {
+  const std::vector<SharedWall> walls = SharedWalls(plan);
+  DoorRules rules = RulesFrom(p);
+  rules.passage_probability = passage_probability;
+  rules.extra_door_probability = extra_door_probability;
+  ConnectAll(b, walls, 0, rules, rng);
+  if (p.entrance) AddEntrance(b, walls, entrance_space, rules, rng);
+  Finish(b, walls, p, rng);
+  return b;
+}
+
 SynthBuilding OfficeCorridor(const SynthParams& p, uint64_t seed, bool stairwell) {
   core::Rng rng(seed, 1);
   const double t = RandomThickness(p, rng);
@@ -797,14 +813,7 @@ SynthBuilding OpenHall(const SynthParams& p, uint64_t seed) {
       b.pillars.push_back({c, half, round, 0});
     }
   }
-  const std::vector<SharedWall> walls = SharedWalls(plan);
-  DoorRules rules = RulesFrom(p);
-  rules.passage_probability = 0.3;
-  rules.extra_door_probability = 0.3;
-  ConnectAll(b, walls, 0, rules, rng);
-  if (p.entrance) AddEntrance(b, walls, 0, rules, rng);
-  Finish(b, walls, p, rng);
-  return b;
+  return ConnectAndFinish(std::move(b), plan, p, 0.3, 0.3, 0, rng);
 }
 
 SynthBuilding HallWithSideRooms(const SynthParams& p, uint64_t seed) {
@@ -846,14 +855,7 @@ SynthBuilding HallWithSideRooms(const SynthParams& p, uint64_t seed) {
       b.pillars.push_back({Vec2(RoundTo(dl + 0.5 * wh, 0.05), RoundTo(yy, 0.05)), half, false, 0});
     }
   }
-  const std::vector<SharedWall> walls = SharedWalls(plan);
-  DoorRules rules = RulesFrom(p);
-  rules.passage_probability = 0.35;
-  rules.extra_door_probability = 0.3;
-  ConnectAll(b, walls, 0, rules, rng);
-  if (p.entrance) AddEntrance(b, walls, 0, rules, rng);
-  Finish(b, walls, p, rng);
-  return b;
+  return ConnectAndFinish(std::move(b), plan, p, 0.35, 0.3, 0, rng);
 }
 
 SynthBuilding LShaped(const SynthParams& p, uint64_t seed) {
@@ -913,13 +915,8 @@ SynthBuilding LShaped(const SynthParams& p, uint64_t seed) {
     }
   }
   SynthBuilding b = BuildFromGrid(plan, specs, t, "l_shaped");
-  const std::vector<SharedWall> walls = SharedWalls(plan);
-  DoorRules rules = RulesFrom(p);
-  rules.passage_probability = 0.15;
-  ConnectAll(b, walls, 0, rules, rng);
-  if (p.entrance) AddEntrance(b, walls, 0, rules, rng);
-  Finish(b, walls, p, rng);
-  return b;
+  return ConnectAndFinish(std::move(b), plan, p, 0.15, DoorRules{}.extra_door_probability, 0,
+                          rng);
 }
 
 SynthBuilding NonConvex(const SynthParams& p, uint64_t seed) {
@@ -952,14 +949,7 @@ SynthBuilding NonConvex(const SynthParams& p, uint64_t seed) {
   for (SynthSpace& s : b.spaces) {
     if (std::abs(core::SignedArea(s.outline)) >= 80.0) s.kind = RegionKind::kHall;
   }
-  const std::vector<SharedWall> walls = SharedWalls(plan);
-  DoorRules rules = RulesFrom(p);
-  rules.passage_probability = 0.25;
-  rules.extra_door_probability = 0.5;
-  ConnectAll(b, walls, 0, rules, rng);
-  if (p.entrance) AddEntrance(b, walls, 1, rules, rng);
-  Finish(b, walls, p, rng);
-  return b;
+  return ConnectAndFinish(std::move(b), plan, p, 0.25, 0.5, 1, rng);
 }
 
 // Fixed buildings: hand-placed doors on the grid's shared walls.
