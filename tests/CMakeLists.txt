@@ -7,6 +7,7 @@ function(sketchnav_add_test name)
   cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gmock GTest::gtest_main)
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests)
   target_compile_definitions(${name} PRIVATE
     SKETCHNAV_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data"
     SKETCHNAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

@@ -7,7 +7,7 @@
 
 #include "sketchnav/core/file_io.hpp"
 #include "sketchnav/graph/validate.hpp"
-#include "temp_dir.hpp"
+#include "common/temp_dir.hpp"
 #include "test_graphs.hpp"
 
 namespace sketchnav::graph {
@@ -18,7 +18,7 @@ using testing::MakeFloor;
 using testing::MakePortal;
 using testing::MakeRegion;
 using testing::Rect;
-using testing::TempDir;
+using sketchnav::testing::TempDir;
 
 // One floor as sketch2graph produces it: floor "f0", room r1 [0,6]x[0,4], and r2 [6,9]x[0,4]
 // (a stairwell unless `stair_kind` says otherwise), door d1 between them.

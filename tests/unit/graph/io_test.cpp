@@ -7,7 +7,7 @@
 
 #include "sketchnav/core/file_io.hpp"
 #include "sketchnav/graph/validate.hpp"
-#include "temp_dir.hpp"
+#include "common/temp_dir.hpp"
 #include "test_graphs.hpp"
 
 namespace sketchnav::graph {
@@ -15,7 +15,7 @@ namespace {
 
 using core::Result;
 using testing::Rect;
-using testing::TempDir;
+using sketchnav::testing::TempDir;
 
 RegionGraph RichGraph() {
   RegionGraph g = testing::TwoByTwo();

@@ -11,6 +11,7 @@
 #include <fstream>
 #include <string>
 
+#include "common/temp_dir.hpp"
 #include "sketchnav/core/file_io.hpp"
 #include "sketchnav/core/json_util.hpp"
 #include "sketchnav/graph/io.hpp"
@@ -31,26 +32,7 @@ std::string DataDxf(const std::string& name) {
   return std::string(SKETCHNAV_SOURCE_DIR) + "/tests/data/dxf/" + name;
 }
 
-// Writes `text` to a file in a per-test temporary folder and returns its path.
-class TempDir {
- public:
-  TempDir() {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = fs::path("/tmp") / ("sketchnav_dxf_" + std::string(info->test_suite_name()) + "_" +
-                               info->name() + "_" + std::to_string(::getpid()));
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  ~TempDir() { fs::remove_all(dir_); }
-  std::string Write(const std::string& name, const std::string& text) const {
-    const std::string path = (dir_ / name).string();
-    std::ofstream(path, std::ios::binary) << text;
-    return path;
-  }
-
- private:
-  fs::path dir_;
-};
+using sketchnav::testing::TempDir;
 
 // A minimal DXF: an ENTITIES section with the given entity groups.
 std::string Entities(const std::string& body) {

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "raster_input.hpp"
+#include "common/temp_dir.hpp"
 #include "sketchnav/sketch/sketch.hpp"
 
 namespace sketchnav::sketch {
@@ -16,26 +17,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-class TempDir {
- public:
-  TempDir() {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    path_ = fs::temp_directory_path() /
-            (std::string("sketchnav_raster_input_") + info->test_suite_name() + "_" + info->name());
-    fs::remove_all(path_);
-    fs::create_directories(path_);
-  }
-  ~TempDir() { fs::remove_all(path_); }
-  std::string Write(const std::string& name, const std::string& bytes) const {
-    const std::string p = (path_ / name).string();
-    std::ofstream(p, std::ios::binary) << bytes;
-    return p;
-  }
-  std::string Path(const std::string& name) const { return (path_ / name).string(); }
-
- private:
-  fs::path path_;
-};
+using sketchnav::testing::TempDir;
 
 std::string Encode(const cv::Mat& img, const std::string& ext) {
   std::vector<uint8_t> buf;
@@ -169,7 +151,7 @@ TEST(LoadRasterInput, MapServerYaml) {
   EXPECT_TRUE(in->rule.map_server);
   EXPECT_FALSE(in->rule.negate);
   EXPECT_DOUBLE_EQ(in->rule.occupied_thresh, 0.65);
-  EXPECT_EQ(in->image_path, dir.Path("map.pgm"));
+  EXPECT_EQ(in->image_path, dir.File("map.pgm"));
 }
 
 TEST(LoadRasterInput, YamlErrorsNameTheKeys) {
@@ -204,7 +186,7 @@ TEST(RasterToGraph, BadInputMessages) {
     EXPECT_EQ(r.status().code(), core::ErrorCode::kBadInput);
     return r.status().ToString();
   };
-  const std::string missing = dir.Path("missing.png");
+  const std::string missing = dir.File("missing.png");
   EXPECT_EQ(message(missing, o), missing + ": cannot open: No such file or directory");
   const std::string text = dir.Write("text.png", "this is not an image\n");
   EXPECT_EQ(message(text, o),

@@ -8,7 +8,7 @@
 
 #include <set>
 
-#include "../graph/temp_dir.hpp"
+#include "common/temp_dir.hpp"
 #include "../graph/test_graphs.hpp"
 #include "sketchnav/core/file_io.hpp"
 
@@ -18,7 +18,7 @@ namespace {
 using graph::testing::MakeFloor;
 using graph::testing::MakeRegion;
 using graph::testing::Rect;
-using graph::testing::TempDir;
+using sketchnav::testing::TempDir;
 using graph::testing::TwoByTwo;
 
 cv::Mat Decode(const std::string& png) {

@@ -1,3 +1,4 @@
+#include "common/temp_dir.hpp"
 #include "sketchnav/sketch/synth.hpp"
 
 #include <gtest/gtest.h>
@@ -25,25 +26,7 @@ const SynthLayout kLayouts[] = {SynthLayout::kOfficeCorridor,    SynthLayout::kO
                                 SynthLayout::kLShaped,           SynthLayout::kHallWithSideRooms,
                                 SynthLayout::kStairwellOffices,  SynthLayout::kNonConvex};
 
-class TempDir {
- public:
-  TempDir() {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    path_ = std::filesystem::temp_directory_path() /
-            ("sketchnav_synth_" + std::string(info->test_suite_name()) + "_" + info->name() + "_" +
-             std::to_string(::getpid()));
-    std::filesystem::remove_all(path_);
-    std::filesystem::create_directories(path_);
-  }
-  ~TempDir() {
-    std::error_code ec;
-    std::filesystem::remove_all(path_, ec);
-  }
-  std::string File(const std::string& name) const { return (path_ / name).string(); }
-
- private:
-  std::filesystem::path path_;
-};
+using sketchnav::testing::TempDir;
 
 // Every space reachable from space 0 through doors.
 bool AllConnected(const SynthBuilding& b) {
