@@ -10,25 +10,36 @@ namespace sketchnav::graph {
 
 namespace {
 
-// Reading order of regions on one floor: rows top to bottom (a row holds the task points within
-// row_tolerance of its topmost member), left to right inside a row. Ties by the old index, so
-// the order is total and deterministic.
+// Reading order of regions on one floor: rows top to bottom, left to right inside a row. A row
+// starts with the topmost remaining task point; another region joins it when its task point is
+// within row_tolerance of that one, or when each of the two task points lies within the other
+// region's vertical extent (rooms side by side whose task points furniture has moved apart; a
+// tall corridor beside them does not join, since their task points do not span its own). Ties by
+// the old index, so the order is total and deterministic.
 std::vector<size_t> ReadingOrder(const std::vector<Region>& regions, std::vector<size_t> members,
                                  double row_tolerance_m) {
   std::stable_sort(members.begin(), members.end(), [&](size_t a, size_t b) {
     return regions[a].task_point.y() > regions[b].task_point.y();
   });
+  std::vector<core::Box2> boxes(regions.size());
+  for (size_t i : members) boxes[i] = core::BoundingBox(regions[i].polygon.outer);
+  auto within_extent = [&](size_t of, size_t point) {
+    const double y = regions[point].task_point.y();
+    return y >= boxes[of].min.y() && y <= boxes[of].max.y();
+  };
   std::vector<size_t> ordered;
-  size_t row_start = 0;
-  while (row_start < members.size()) {
-    const double top = regions[members[row_start]].task_point.y();
-    size_t row_end = row_start;
-    while (row_end < members.size() &&
-           top - regions[members[row_end]].task_point.y() < row_tolerance_m) {
-      ++row_end;
+  std::vector<bool> placed(regions.size(), false);
+  for (size_t first : members) {
+    if (placed[first]) continue;
+    std::vector<size_t> row;
+    for (size_t m : members) {
+      if (placed[m]) continue;
+      const bool close = regions[first].task_point.y() - regions[m].task_point.y() < row_tolerance_m;
+      if (m == first || close || (within_extent(first, m) && within_extent(m, first))) {
+        row.push_back(m);
+        placed[m] = true;
+      }
     }
-    std::vector<size_t> row(members.begin() + static_cast<long>(row_start),
-                            members.begin() + static_cast<long>(row_end));
     std::stable_sort(row.begin(), row.end(), [&](size_t a, size_t b) {
       const Vec2& pa = regions[a].task_point;
       const Vec2& pb = regions[b].task_point;
@@ -36,7 +47,6 @@ std::vector<size_t> ReadingOrder(const std::vector<Region>& regions, std::vector
       return a < b;
     });
     ordered.insert(ordered.end(), row.begin(), row.end());
-    row_start = row_end;
   }
   return ordered;
 }

@@ -56,6 +56,29 @@ TEST(NamingTest, ReadingOrderRowsThenColumns) {
   EXPECT_EQ(g.portals[1].b, "r6");
 }
 
+TEST(NamingTest, RoomsSideBySideShareARowWhateverTheirTaskPoints) {
+  RegionGraph g;
+  g.floors.push_back(Floor{"f0", "f0", 0, 3, 1.5, {}});
+  // Three 5 m tall rooms side by side; furniture moved their task points 2-3 m apart vertically.
+  g.regions.push_back(Box("c", 10, 4, 5, 5));
+  g.regions.push_back(Box("a", 0, 4, 5, 5));
+  g.regions.push_back(Box("b", 5, 4, 5, 5));
+  g.regions[0].task_point.y() = 8.5;
+  g.regions[1].task_point.y() = 5.0;
+  g.regions[2].task_point.y() = 7.5;
+  // A corridor below them, and a tall hall on the right spanning both rows.
+  g.regions.push_back(Box("corr", 0, 2, 15, 2));
+  g.regions.push_back(Box("tall", 15, 0, 4, 9));
+  g.regions[4].task_point.y() = 8.8;
+  for (Region& r : g.regions) r.name = "room " + r.id;
+  AssignStableIds(g);
+  std::vector<std::string> names;
+  for (const Region& r : g.regions) names.push_back(r.name);
+  // Row 1: the three rooms and the tall hall (each task point inside the other's extent), left
+  // to right; row 2: the corridor, whose extent holds none of their task points.
+  EXPECT_EQ(names, (std::vector<std::string>{"room a", "room b", "room c", "room tall", "room corr"}));
+}
+
 TEST(NamingTest, FloorsInGraphOrderAndVerticalPortalsSeparate) {
   RegionGraph g;
   g.floors.push_back(Floor{"ground", "", 0, 3, 1.5, {}});

@@ -8,7 +8,8 @@ namespace sketchnav::graph {
 
 struct NamingOptions {
   /// Task points whose y differs from a row's first (topmost) member by less than this share that
-  /// row (metres, > 0). Rows go top to bottom, and left to right inside a row.
+  /// row (metres, > 0); so do regions whose task points each lie within the other's vertical
+  /// extent. Rows go top to bottom, and left to right inside a row.
   double row_tolerance_m = 1.0;
   /// First number given (r1, d1, s1 by default).
   int first_index = 1;
