@@ -1,28 +1,17 @@
 #include "graph_util.hpp"
 
+#include "sketchnav/core/format.hpp"
+
 #include <cmath>
 #include <cstdio>
 
 namespace sketchnav::graph::internal {
 
-std::string Num(double v) {
-  if (v == 0.0) v = 0.0;  // no "-0"
-  char buf[64];
-  std::snprintf(buf, sizeof(buf), "%.6g", v);
-  return buf;
-}
+std::string Num(double v) { return core::FormatNumber(v); }
 
 std::string Pt(const Vec2& p) { return "(" + Num(p.x()) + ", " + Num(p.y()) + ")"; }
 
-std::string Fixed(double v, int decimals) {
-  char buf[64];
-  std::snprintf(buf, sizeof(buf), "%.*f", decimals, v);
-  std::string s = buf;
-  if (s.size() > 1 && s[0] == '-' && s.find_first_not_of("-0.") == std::string::npos) {
-    s.erase(0, 1);  // "-0.00" -> "0.00"
-  }
-  return s;
-}
+std::string Fixed(double v, int decimals) { return core::FormatFixed(v, decimals); }
 
 std::string ItemLabel(const char* array, size_t i, const std::string& id) {
   std::string s = std::string(array) + "[" + std::to_string(i) + "]";

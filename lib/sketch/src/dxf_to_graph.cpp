@@ -15,6 +15,7 @@
 
 #include "dxf_arrangement.hpp"
 #include "dxf_read.hpp"
+#include "sketchnav/core/format.hpp"
 #include "sketchnav/core/file_io.hpp"
 #include "sketchnav/graph/naming.hpp"
 #include "sketchnav/sketch/classify.hpp"
@@ -26,14 +27,8 @@ namespace {
 
 using core::Vec2;
 
-std::string Num(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof(buf), "%g", v);
-  return buf;
-}
-
 core::Status FieldError(const char* field, double value, const char* rule) {
-  return core::BadInput(std::string(field) + " = " + Num(value) + ": " + rule);
+  return core::BadInput(std::string(field) + " = " + core::FormatNumber(value) + ": " + rule);
 }
 
 }  // namespace
@@ -824,16 +819,16 @@ core::Result<SketchResult> DxfToGraph(const std::string& path, const DxfOptions&
   if (candidates.empty()) {
     std::string hint;
     if (implausible) {
-      hint = " (enclosed faces have a median area of " + Num(median_area) +
+      hint = " (enclosed faces have a median area of " + core::FormatNumber(median_area) +
              " m^2: is $INSUNITS right? use --units)";
     }
     return core::BadInput("no enclosed region: the walls form no closed room; are door gaps " +
-                          std::string("wider than ") + Num(options.max_opening_width_m) +
+                          std::string("wider than ") + core::FormatNumber(options.max_opening_width_m) +
                           " m (max_opening_width_m)?" + hint)
         .WithFile(path);
   }
   if (implausible) {
-    result.warnings.push_back("room areas look implausible (median " + Num(median_area) +
+    result.warnings.push_back("room areas look implausible (median " + core::FormatNumber(median_area) +
                               " m^2): is $INSUNITS right? use --units");
   }
 

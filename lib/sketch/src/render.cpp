@@ -1,3 +1,4 @@
+#include "sketchnav/core/format.hpp"
 #include "sketchnav/sketch/render.hpp"
 
 #include <opencv2/core.hpp>
@@ -30,21 +31,7 @@ constexpr int kMaxSide = 32767;
 constexpr int kShift = 3;
 constexpr double kShiftScale = 1 << kShift;
 
-std::string Fixed(double v, int decimals) {
-  char buf[64];
-  std::snprintf(buf, sizeof(buf), "%.*f", decimals, v);
-  std::string s = buf;
-  if (s.size() > 1 && s[0] == '-' && s.find_first_not_of("-0.") == std::string::npos) s.erase(0, 1);
-  return s;
-}
-
-std::string Num(double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof(buf), "%.6g", v == 0.0 ? 0.0 : v);
-  return buf;
-}
-
-std::string WidthLabel(double width_m) { return Fixed(width_m, 2) + " m"; }
+std::string WidthLabel(double width_m) { return core::FormatFixed(width_m, 2) + " m"; }
 
 cv::Scalar Bgr(uint32_t rgb) {
   return cv::Scalar((rgb >> 0) & 0xff, (rgb >> 8) & 0xff, (rgb >> 16) & 0xff);
@@ -114,10 +101,10 @@ Result<Layout> MakeLayout(const RegionGraph& g, const RenderOptions& options) {
   const double w = std::ceil(ext.x() * l.ppm) + 2.0 * l.margin + 1.0;
   const double h = std::ceil(ext.y() * l.ppm) + 2.0 * l.margin + 1.0;
   if (!(w <= kMaxSide && h <= kMaxSide && w * h <= static_cast<double>(kMaxRenderPixels))) {
-    return BadInput("the picture of floor " + id + " would be " + Num(w) + " x " + Num(h) +
+    return BadInput("the picture of floor " + id + " would be " + core::FormatNumber(w) + " x " + core::FormatNumber(h) +
                     " px (limit " + std::to_string(kMaxSide) + " px a side, " +
                     std::to_string(kMaxRenderPixels / 1'000'000) +
-                    " megapixels); lower pixels_per_metre (now " + Num(l.ppm) + ")");
+                    " megapixels); lower pixels_per_metre (now " + core::FormatNumber(l.ppm) + ")");
   }
   l.width = static_cast<int>(w);
   l.height = static_cast<int>(h);
@@ -243,7 +230,7 @@ std::string XmlEscape(const std::string& s) {
 
 Status RenderOptions::Validate() const {
   if (!std::isfinite(pixels_per_metre) || pixels_per_metre <= 0.0 || pixels_per_metre > 10000.0) {
-    return BadInput("pixels_per_metre = " + Num(pixels_per_metre) + ": must be in (0, 10000]");
+    return BadInput("pixels_per_metre = " + core::FormatNumber(pixels_per_metre) + ": must be in (0, 10000]");
   }
   if (margin_px < 0 || margin_px > 10000) {
     return BadInput("margin_px = " + std::to_string(margin_px) + ": must be in [0, 10000]");
@@ -332,7 +319,7 @@ Result<std::string> RenderPreviewPng(const RegionGraph& graph, const LabelImage&
   const graph::SourceFrame& frame = floor->frame;
   if (frame.kind != "raster" || !(frame.resolution_m > 0.0)) {
     return BadInput("preview: floor " + floor->id + " has no raster frame (kind " + frame.kind +
-                    ", resolution_m " + Num(frame.resolution_m) + ")");
+                    ", resolution_m " + core::FormatNumber(frame.resolution_m) + ")");
   }
   RasterOptions load;
   load.resolution_m = frame.resolution_m;
@@ -387,7 +374,7 @@ std::string RenderGraphSvg(const RegionGraph& graph, const RenderOptions& option
   const std::string& floor = l.floor->id;
   auto px = [&l](const Vec2& p) {
     const Vec2 q = l.ToPx(p);
-    return Fixed(q.x(), 2) + " " + Fixed(q.y(), 2);
+    return core::FormatFixed(q.x(), 2) + " " + core::FormatFixed(q.y(), 2);
   };
   const double text_px = std::clamp(l.ppm * 0.35, 8.0, 28.0);
   std::ostringstream out;
@@ -415,13 +402,13 @@ std::string RenderGraphSvg(const RegionGraph& graph, const RenderOptions& option
   }
   out << "</g>\n";
   out << "<g id=\"walls\" stroke=\"#000000\" stroke-width=\""
-      << Fixed(std::max(2.0, 0.08 * l.ppm), 2) << "\" fill=\"none\">\n";
+      << core::FormatFixed(std::max(2.0, 0.08 * l.ppm), 2) << "\" fill=\"none\">\n";
   for (const graph::Wall& w : graph.walls) {
     if (w.floor != floor || w.points.size() < 2) continue;
     out << "<polyline points=\"";
     for (size_t k = 0; k < w.points.size(); ++k) {
       const Vec2 q = l.ToPx(w.points[k]);
-      out << (k == 0 ? "" : " ") << Fixed(q.x(), 2) << "," << Fixed(q.y(), 2);
+      out << (k == 0 ? "" : " ") << core::FormatFixed(q.x(), 2) << "," << core::FormatFixed(q.y(), 2);
     }
     out << "\"/>\n";
   }
@@ -434,9 +421,9 @@ std::string RenderGraphSvg(const RegionGraph& graph, const RenderOptions& option
     if (!here || !p.p0.allFinite() || !p.p1.allFinite()) continue;
     const Vec2 q0 = l.ToPx(p.p0), q1 = l.ToPx(p.p1);
     out << "<line class=\"portal " << graph::ToString(p.kind) << "\" id=\"portal-"
-        << XmlEscape(p.id) << "\" x1=\"" << Fixed(q0.x(), 2) << "\" y1=\"" << Fixed(q0.y(), 2)
-        << "\" x2=\"" << Fixed(q1.x(), 2) << "\" y2=\"" << Fixed(q1.y(), 2) << "\" stroke=\""
-        << Hex(PortalColour(p.kind)) << "\" stroke-width=\"" << Fixed(std::max(3.0, 0.15 * l.ppm), 2)
+        << XmlEscape(p.id) << "\" x1=\"" << core::FormatFixed(q0.x(), 2) << "\" y1=\"" << core::FormatFixed(q0.y(), 2)
+        << "\" x2=\"" << core::FormatFixed(q1.x(), 2) << "\" y2=\"" << core::FormatFixed(q1.y(), 2) << "\" stroke=\""
+        << Hex(PortalColour(p.kind)) << "\" stroke-width=\"" << core::FormatFixed(std::max(3.0, 0.15 * l.ppm), 2)
         << "\"" << (graph::IsVertical(p.kind) ? " stroke-dasharray=\"6 4\"" : "") << "/>\n";
   }
   out << "</g>\n";
@@ -448,8 +435,8 @@ std::string RenderGraphSvg(const RegionGraph& graph, const RenderOptions& option
       if (a == nullptr || a->floor != floor || !p.p0.allFinite() || !p.p1.allFinite()) continue;
       const double font = 0.8 * text_px;
       const Vec2 at = LabelPosition(l.ToPx(p.p0), l.ToPx(p.p1), font, 4.0 + 0.1 * l.ppm);
-      out << "<text class=\"width\" x=\"" << Fixed(at.x(), 2) << "\" y=\"" << Fixed(at.y(), 2)
-          << "\" font-size=\"" << Fixed(0.8 * text_px, 1) << "\" fill=\""
+      out << "<text class=\"width\" x=\"" << core::FormatFixed(at.x(), 2) << "\" y=\"" << core::FormatFixed(at.y(), 2)
+          << "\" font-size=\"" << core::FormatFixed(0.8 * text_px, 1) << "\" fill=\""
           << Hex(PortalColour(p.kind)) << "\">" << WidthLabel(p.width_m) << "</text>\n";
     }
   }
@@ -458,13 +445,13 @@ std::string RenderGraphSvg(const RegionGraph& graph, const RenderOptions& option
       if (r.floor != floor || !r.task_point.allFinite()) continue;
       const Vec2 at = l.ToPx(r.task_point);
       const bool named = !r.name.empty() && r.name != r.id;
-      out << "<text class=\"region-label\" x=\"" << Fixed(at.x(), 2) << "\" y=\""
-          << Fixed(at.y() - (named ? 0.6 * text_px : 0.0), 2) << "\" font-size=\""
-          << Fixed(text_px, 1) << "\">" << XmlEscape(r.id) << " " << graph::ToString(r.kind)
+      out << "<text class=\"region-label\" x=\"" << core::FormatFixed(at.x(), 2) << "\" y=\""
+          << core::FormatFixed(at.y() - (named ? 0.6 * text_px : 0.0), 2) << "\" font-size=\""
+          << core::FormatFixed(text_px, 1) << "\">" << XmlEscape(r.id) << " " << graph::ToString(r.kind)
           << "</text>\n";
       if (named) {
-        out << "<text class=\"region-name\" x=\"" << Fixed(at.x(), 2) << "\" y=\""
-            << Fixed(at.y() + 0.6 * text_px, 2) << "\" font-size=\"" << Fixed(0.8 * text_px, 1)
+        out << "<text class=\"region-name\" x=\"" << core::FormatFixed(at.x(), 2) << "\" y=\""
+            << core::FormatFixed(at.y() + 0.6 * text_px, 2) << "\" font-size=\"" << core::FormatFixed(0.8 * text_px, 1)
             << "\">" << XmlEscape(r.name) << "</text>\n";
       }
     }

@@ -1,0 +1,15 @@
+#pragma once
+/// @file
+/// Number formatting for messages, labels and text outputs: locale-independent and deterministic.
+
+#include <string>
+
+namespace sketchnav::core {
+
+/// Up to 6 significant digits, no trailing zeros ("0.8", "12.25", "-3", "1e+07"); never "-0".
+std::string FormatNumber(double v);
+
+/// Exactly `decimals` decimals ("0.80"); a value that rounds to zero is never written "-0.00".
+std::string FormatFixed(double v, int decimals);
+
+}  // namespace sketchnav::core
