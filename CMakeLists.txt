@@ -29,6 +29,7 @@ include(dependencies)
 
 add_subdirectory(lib/core)
 add_subdirectory(lib/graph)
+add_subdirectory(lib/align)
 add_subdirectory(lib/map)
 add_subdirectory(lib/plan)
 add_subdirectory(lib/sketch)

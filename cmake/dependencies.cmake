@@ -6,6 +6,11 @@ find_package(CLI11 REQUIRED)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
 find_package(CGAL REQUIRED)
 find_package(Ceres 2.1 REQUIRED)
+# PCL's VTK config needs MPI::MPI_C to exist (shared/DEPENDENCIES.md, "PCL note").
+find_package(MPI COMPONENTS C)
+# Only the components lib/align uses; pcl_io is not needed (the cloud readers are ours: they are
+# strict about untrusted files) and would pull VTK into the link.
+find_package(PCL 1.13 REQUIRED COMPONENTS common kdtree search filters features registration segmentation)
 
 # dxflib ships no CMake config.
 find_path(DXFLIB_INCLUDE_DIR dxflib/dl_dxf.h REQUIRED)

@@ -1,0 +1,115 @@
+#pragma once
+/// @file
+/// Aligning a sketch (one floor of a region graph) to a recorded point cloud: preprocessing
+/// (height band, voxel grid, normals, projection to the floor plane), the wall model sampled from
+/// the sketch, global initialisation (dominant wall directions + correlative search), PCL ICP
+/// from each hypothesis, and a Ceres refinement with point-to-line residuals and a robust loss.
+/// The result maps cloud points into the sketch frame. Deterministic at any thread count.
+///
+/// Owner of the implementation: src/align.cpp (+ src/icp_pcl.cpp, the one TU with PCL
+/// registration headers, and src/refine.cpp with Ceres).
+
+#include <Eigen/Core>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "sketchnav/align/cloud.hpp"
+#include "sketchnav/core/geometry.hpp"
+#include "sketchnav/core/status.hpp"
+#include "sketchnav/graph/region_graph.hpp"
+#include "sketchnav/graph/walls.hpp"
+
+namespace sketchnav::align {
+
+/// Degrees of freedom of the refinement.
+enum class AlignMode {
+  kSe2,     ///< x, y, yaw.
+  kSim2,    ///< x, y, yaw and a uniform scale (sketches not drawn to scale).
+  kXyzYaw,  ///< x, y, z, yaw (3D clouds; roll and pitch assumed level).
+};
+/// "se2", "sim2", "xyz-yaw".
+const char* ToString(AlignMode mode);
+std::optional<AlignMode> ParseAlignMode(const std::string& s);
+
+/// Parameters of Align. Defaults suit a 2D or 3D indoor LiDAR scan against a metric floor plan.
+struct AlignOptions {
+  AlignMode mode = AlignMode::kSe2;
+  /// Initial guess of T_sketch_cloud (x, y, yaw); when absent the pose is searched globally.
+  std::optional<core::Pose2> init;
+  /// Height band of wall points, metres above the floor's elevation: points with
+  /// flight_height - band_half <= z - elevation <= flight_height + band_half are kept. When
+  /// absent every point is used (2D scans). > 0 when set.
+  std::optional<double> band_half_m;
+  /// Voxel grid leaf, metres; > 0. Default 0.05 m.
+  double voxel_m = 0.05;
+  /// A cloud point within this distance of a sketch wall is an inlier, metres; > 0. Default 0.1 m.
+  double inlier_dist_m = 0.10;
+  /// Spacing of the points sampled along sketch walls, metres; > 0. Default 0.05 m.
+  double model_spacing_m = 0.05;
+  /// Hypotheses kept from the global search and refined; >= 1. Default 5.
+  int max_hypotheses = 5;
+  /// Two hypotheses whose final scores differ by less than this fraction of the best, and whose
+  /// poses differ by more than ambiguity_min_distance_m or ambiguity_min_angle_rad, make the
+  /// result ambiguous; in [0, 1). Default 0.05.
+  double ambiguity_score_margin = 0.05;
+  double ambiguity_min_distance_m = 0.5;
+  double ambiguity_min_angle_rad = 0.1745;  // 10 degrees
+  /// Scale bounds for sim2; a refinement that leaves them has diverged (Infeasible).
+  double min_scale = 0.5;
+  double max_scale = 2.0;
+  /// Seed of the only randomness (sample subsets); same seed, same result.
+  std::uint64_t seed = 1;
+  /// Ok, or the first violated rule: "<field> = <value>: <rule>".
+  core::Status Validate() const;
+};
+
+/// One pose estimate of the cloud in the sketch.
+struct AlignmentEstimate {
+  /// Maps cloud points into the sketch frame (homogeneous; the upper-left 3x3 block is
+  /// scale * R_z(yaw), z translation only in xyz-yaw mode).
+  Eigen::Matrix4d T_sketch_cloud = Eigen::Matrix4d::Identity();
+  double x_m = 0.0;
+  double y_m = 0.0;
+  double z_m = 0.0;
+  double yaw_rad = 0.0;
+  double scale = 1.0;
+  /// Share of used points within inlier_dist_m of a sketch wall, in [0, 1].
+  double fitness = 0.0;
+  /// RMS point-to-wall distance of the inliers, metres.
+  double inlier_rmse_m = 0.0;
+  /// Covariance of the refined parameters from Ceres, in the order x, y, yaw (se2), x, y, yaw,
+  /// scale (sim2) or x, y, z, yaw (xyz-yaw); metres and radians.
+  Eigen::MatrixXd covariance;
+};
+
+/// The outcome of Align.
+struct AlignmentResult {
+  AlignMode mode = AlignMode::kSe2;
+  std::string floor;
+  AlignmentEstimate best;
+  /// The other refined hypotheses, best first (the runner-up first).
+  std::vector<AlignmentEstimate> alternatives;
+  /// True when the runner-up is nearly as good as the best but far from it in pose (a symmetric
+  /// building): the caller must not trust `best` alone.
+  bool ambiguous = false;
+  /// True when the refinement is weakly constrained along one direction (a long corridor).
+  bool degenerate = false;
+  /// Unit direction (sketch frame, x y [z]) of the weakest constraint when degenerate.
+  Eigen::Vector3d weak_direction = Eigen::Vector3d::Zero();
+  bool global_search = false;  ///< False when options.init was used.
+  int hypotheses_tried = 0;
+  int icp_iterations = 0;      ///< Of the best hypothesis.
+  int refine_iterations = 0;   ///< Of the best hypothesis.
+  std::size_t points_input = 0;    ///< Finite points given.
+  std::size_t points_in_band = 0;  ///< After the height band.
+  std::size_t points_used = 0;     ///< After the voxel grid.
+};
+
+/// Aligns `cloud` to floor `floor_id` of `graph` (which must be valid).
+/// Errors: BadInput for an unknown floor, no points in the band, or a sketch without walls;
+/// Infeasible when sim2's scale leaves [min_scale, max_scale] or no hypothesis converges.
+core::Result<AlignmentResult> Align(const graph::RegionGraph& graph, const std::string& floor_id,
+                                    const Cloud& cloud, const AlignOptions& options);
+
+}  // namespace sketchnav::align
