@@ -6,3 +6,5 @@ sketchnav_add_test(graph_naming_test SOURCES naming_test.cpp LIBS sketchnav::gra
 sketchnav_add_test(graph_test
   SOURCES io_test.cpp validate_test.cpp query_test.cpp floors_test.cpp export_test.cpp
   LIBS sketchnav::graph)
+
+sketchnav_add_test(graph_walls_test SOURCES walls_test.cpp LIBS sketchnav::graph)
