@@ -10,6 +10,7 @@
 /// registration headers, and src/refine.cpp with Ceres).
 
 #include <Eigen/Core>
+#include <cstdint>
 #include <optional>
 #include <string>
 #include <vector>
@@ -31,6 +32,12 @@ enum class AlignMode {
 /// "se2", "sim2", "xyz-yaw".
 const char* ToString(AlignMode mode);
 std::optional<AlignMode> ParseAlignMode(const std::string& s);
+
+/// Robust loss of the Ceres refinement.
+enum class RobustLoss {
+  kHuber,   ///< Quadratic within refine_loss_scale_m, linear beyond.
+  kCauchy,  ///< log(1 + (r / scale)^2): stronger down-weighting of far outliers.
+};
 
 /// Parameters of Align. Defaults suit a 2D or 3D indoor LiDAR scan against a metric floor plan.
 struct AlignOptions {
@@ -60,6 +67,52 @@ struct AlignOptions {
   double max_scale = 2.0;
   /// Seed of the only randomness (sample subsets); same seed, same result.
   std::uint64_t seed = 1;
+
+  // --- Model (the sketch's walls as a distance field). ---
+  /// Cell size of the distance / nearest-wall field used for association and scoring, metres;
+  /// > 0. Default 0.05 m. Smaller is more exact and uses memory quadratically.
+  double field_resolution_m = 0.05;
+  /// Distances are computed up to this range (beyond: "far from every wall"), metres;
+  /// >= inlier_dist_m. Default 1.0 m.
+  double field_max_distance_m = 1.0;
+
+  // --- Global search (used when init is absent). ---
+  /// Translation step of the correlative search (finest level), metres; > 0. Default 0.1 m.
+  double search_resolution_m = 0.10;
+  /// Width of the Gaussian likelihood exp(-d^2 / 2 sigma^2) of a point at distance d from a wall,
+  /// metres; > 0. Default 0.15 m (tolerates the search's translation and rotation steps).
+  double search_sigma_m = 0.15;
+  /// Points used by the search (an evenly spaced subset of the voxelised scan); >= 10.
+  /// Default 1500.
+  int search_max_points = 1500;
+  /// Bin width of the wall-direction histograms that propose rotations, radians; in
+  /// (0, 0.1]. Default 0.5 deg.
+  double search_angle_bin_rad = 0.00872664626;
+  /// Direction peaks tried (each gives the rotation and the rotation + 180 deg); >= 1. Default 4.
+  int search_max_rotation_peaks = 4;
+
+  // --- ICP (PCL, point-to-point, planar). ---
+  int icp_max_iterations = 30;  ///< >= 1. Default 30.
+  /// Pairs farther apart than this are rejected, metres; > 0. Default 0.5 m.
+  double icp_max_correspondence_m = 0.5;
+  /// Points used by ICP (evenly spaced subset); >= 10. Default 3000.
+  int icp_max_points = 3000;
+
+  // --- Ceres refinement (point-to-line residuals). ---
+  RobustLoss refine_loss = RobustLoss::kHuber;
+  /// Scale of the robust loss, metres; > 0. Default 0.05 m.
+  double refine_loss_scale_m = 0.05;
+  /// Points farther than this from every wall get no residual, metres; > 0. Default 0.3 m.
+  double refine_gate_m = 0.30;
+  /// Points used by the refinement (evenly spaced subset); >= 10. Default 4000.
+  int refine_max_points = 4000;
+  /// Re-association rounds (nearest wall recomputed at the current pose); >= 1. Default 3.
+  int refine_rounds = 3;
+  /// Ceres iterations per round; >= 1. Default 15.
+  int refine_max_iterations = 15;
+  /// The result is degenerate when the smallest eigenvalue of the translation information is
+  /// below this fraction of the largest; in [0, 1). Default 0.02.
+  double degeneracy_ratio = 0.02;
   /// Ok, or the first violated rule: "<field> = <value>: <rule>".
   core::Status Validate() const;
 };

@@ -1,0 +1,159 @@
+#pragma once
+/// @file
+/// The stages of Align, exposed one by one so that benchmarks can compare them side by side
+/// (plain PCL ICP from identity, ICP from the global search, ICP + Ceres). Align() is
+/// PreprocessCloud -> BuildWallModel -> GlobalSearch (or options.init) -> RunIcp -> RefineCeres ->
+/// scoring. Every stage is deterministic (single thread, ties broken by index); no PCL or Ceres
+/// type appears here.
+///
+/// Frames: `T_sketch_cloud` maps cloud points into the sketch (graph) frame of one floor. 2D
+/// stages work on points projected to the floor plane (x, y of the cloud frame).
+
+#include <Eigen/Core>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "sketchnav/align/align.hpp"
+#include "sketchnav/align/cloud.hpp"
+#include "sketchnav/core/geometry.hpp"
+#include "sketchnav/core/status.hpp"
+#include "sketchnav/graph/region_graph.hpp"
+#include "sketchnav/graph/walls.hpp"
+
+namespace sketchnav::align {
+
+using core::Vec2;
+
+/// The cloud after the height band and the voxel grid, projected to the floor plane.
+struct PreprocessedCloud {
+  /// Voxel centroids (x, y), cloud frame, metres; sorted by voxel index (deterministic).
+  std::vector<Vec2> points;
+  /// Unit normals of `points` from a PCA of their neighbours within 3 voxels (sign: towards the
+  /// cloud origin); (0, 0) where too few neighbours.
+  std::vector<Vec2> normals;
+  std::size_t points_input = 0;    ///< Finite points given.
+  std::size_t points_in_band = 0;  ///< After the height band.
+  /// Heights (cloud z, metres) of the floor and ceiling planes when the cloud shows them (a
+  /// 5 cm slab holding >= 5 % of the cloud's points, the lowest / highest such); valid only when
+  /// has_floor / has_ceiling.
+  double floor_z_m = 0.0;
+  double ceiling_z_m = 0.0;
+  bool has_floor = false;
+  bool has_ceiling = false;
+  /// Cloud points on the floor / ceiling slab (z values), for the z residuals of xyz-yaw.
+  std::vector<double> floor_z_samples;
+  std::vector<double> ceiling_z_samples;
+};
+
+/// Height band, voxel grid (options.voxel_m) and 2D normals. In xyz-yaw mode the band is taken
+/// relative to the detected floor plane (the cloud's z offset is unknown) when there is one.
+/// Errors (BadInput): no finite points ("empty cloud"), no points in the height band (names the
+/// band).
+core::Result<PreprocessedCloud> PreprocessCloud(const Cloud& cloud, const graph::Floor& floor,
+                                                const AlignOptions& options);
+
+/// Opaque PCL search structure over the model points (defined in src/icp_pcl.cpp).
+struct IcpTarget;
+
+/// The sketch's walls of one floor as sampled points, normals and a distance field.
+struct WallModel {
+  std::vector<graph::WallSegment> segments;
+  /// Points every options.model_spacing_m along each segment (both end points included), sketch
+  /// frame, metres; `normals[i]` is the unit left normal of `segments[segment_of[i]]`.
+  std::vector<Vec2> points;
+  std::vector<Vec2> normals;
+  std::vector<int> segment_of;
+  core::Box2 bounds;  ///< Of the segments.
+  /// Distance field over bounds inflated by field_max_distance_m: cell (i, j) has centre
+  /// origin + (i + 0.5, j + 0.5) * resolution; distance to the nearest segment (capped at
+  /// max_distance_m) and that segment's index (-1 beyond the cap; ties -> lowest index).
+  Vec2 origin = Vec2::Zero();
+  double resolution_m = 0.05;
+  double max_distance_m = 1.0;
+  int width = 0;
+  int height = 0;
+  std::vector<float> distance_m;
+  std::vector<int> nearest;
+  /// Floor elevation and ceiling height of the sketch's floor (for xyz-yaw), metres.
+  double elevation_m = 0.0;
+  double ceiling_m = 3.0;
+  /// PCL k-d tree over `points` for RunIcp, built once.
+  std::shared_ptr<const IcpTarget> icp_target;
+
+  /// Distance (metres) from `p` (sketch frame) to the nearest wall, from the field's cell;
+  /// max_distance_m outside the field.
+  double Distance(const Vec2& p) const;
+  /// Index into `segments` of the nearest wall of `p`'s cell, or -1 (beyond max_distance_m).
+  int Nearest(const Vec2& p) const;
+};
+
+/// Builds the model of floor `floor_id`. Errors (BadInput): unknown floor, a floor without walls,
+/// a field over 16 million cells (names the size and the resolution to raise).
+core::Result<WallModel> BuildWallModel(const graph::RegionGraph& graph, const std::string& floor_id,
+                                       const AlignOptions& options);
+
+/// A planar pose hypothesis with its score.
+struct PoseHypothesis {
+  core::Pose2 T_sketch_cloud;
+  /// Search: mean Gaussian likelihood of the points, in [0, 1]. After refinement: fitness.
+  double score = 0.0;
+};
+
+/// Global initialisation: rotations from the correlation of the wall-direction histograms (mod
+/// 180 deg) of cloud normals and model segments, each with its 180 deg twin; then, per rotation,
+/// a branch-and-bound correlative search over translation against the Gaussian likelihood field
+/// (Olson 2009; Hess et al. 2016), the scan's centroid anywhere inside the model's bounds.
+/// Returns up to options.max_hypotheses, best first, mutually apart by more than
+/// ambiguity_min_distance_m or ambiguity_min_angle_rad. Deterministic (ties by index).
+std::vector<PoseHypothesis> GlobalSearch(const WallModel& model, const PreprocessedCloud& cloud,
+                                         const AlignOptions& options);
+
+/// What RunIcp did.
+struct IcpResult {
+  core::Pose2 T_sketch_cloud;
+  int iterations = 0;
+  bool converged = false;
+  /// PCL's fitness score: mean squared distance of the final correspondences, m^2.
+  double mean_squared_distance_m2 = 0.0;
+};
+
+/// Plain PCL ICP (point-to-point, TransformationEstimation2D, correspondences farther than
+/// options.icp_max_correspondence_m and beyond 3 median distances rejected) of `points_cloud`
+/// (cloud frame) onto the model points from `initial`. Uses at most options.icp_max_points
+/// evenly spaced points. From Pose2::Identity() it is the baseline "ICP from identity".
+IcpResult RunIcp(const WallModel& model, const std::vector<Vec2>& points_cloud,
+                 const core::Pose2& initial, const AlignOptions& options);
+
+/// Parameters of one refinement (the layout of the estimate follows options.mode).
+struct RefineResult {
+  AlignmentEstimate estimate;  ///< Pose, scale, z, covariance; fitness / rmse filled by Score.
+  int iterations = 0;          ///< Ceres iterations over all rounds.
+  bool converged = false;
+  /// Information matrix of x, y (sketch frame) from the final Jacobians, for degeneracy.
+  Eigen::Matrix2d translation_information = Eigen::Matrix2d::Zero();
+  int residuals = 0;  ///< Point-to-line residuals in the last round.
+};
+
+/// Ceres refinement from `initial` (x, y, yaw; scale 1; z from the floor / ceiling planes in
+/// xyz-yaw, else 0): point-to-line residuals n . (s R p + t - a) against the nearest model
+/// segment (re-associated options.refine_rounds times), robust loss options.refine_loss, one
+/// thread. Covariance = sigma^2 (J^T J)^-1 with sigma^2 the residual variance.
+RefineResult RefineCeres(const WallModel& model, const PreprocessedCloud& cloud,
+                         const core::Pose2& initial, const AlignOptions& options);
+
+/// How well a pose explains the points.
+struct FitScore {
+  double fitness = 0.0;        ///< Share of points within inlier_dist_m of a wall, in [0, 1].
+  double inlier_rmse_m = 0.0;  ///< RMS wall distance of those inliers, metres.
+};
+
+/// Scores `points_cloud` (cloud frame, 2D) mapped by `estimate` (its x, y, yaw and scale).
+FitScore ScoreEstimate(const WallModel& model, const std::vector<Vec2>& points_cloud,
+                       const AlignmentEstimate& estimate, const AlignOptions& options);
+
+/// An evenly spaced subset of at most `max_points` of `points` (every k-th, k = ceil(n / max)),
+/// in order. Deterministic.
+std::vector<Vec2> Subsample(const std::vector<Vec2>& points, int max_points);
+
+}  // namespace sketchnav::align
