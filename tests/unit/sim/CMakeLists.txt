@@ -1,0 +1,3 @@
+sketchnav_add_test(sim_lidar_test
+  SOURCES lidar_test.cpp
+  LIBS sketchnav::sim)
