@@ -33,6 +33,7 @@ add_subdirectory(lib/align)
 add_subdirectory(lib/sim)
 add_subdirectory(lib/map)
 add_subdirectory(lib/plan)
+add_subdirectory(lib/agent)
 add_subdirectory(lib/sketch)
 add_subdirectory(tools/sketchnav)
 

@@ -1,0 +1,717 @@
+#include "sketchnav/agent/agent.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <map>
+#include <utility>
+
+#include "sketchnav/core/format.hpp"
+
+namespace sketchnav::agent {
+namespace {
+
+using core::Vec2;
+using core::Vec3;
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+std::string Pt(const Vec2& p) {
+  return "(" + core::FormatFixed(p.x(), 2) + ", " + core::FormatFixed(p.y(), 2) + ")";
+}
+
+bool Finite(const Vec3& v) { return v.allFinite(); }
+
+// Bilinear interpolation of a distance grid at cell centres, with its gradient (metres, 1).
+// Outside the outermost centres the value is clamped, as LocalMap3D::Distance does.
+double Bilinear(const map::Grid2D<float>& grid, const Vec2& p, Vec2* gradient) {
+  const map::GridGeometry& g = grid.geometry();
+  const double gx = (p.x() - g.origin_m.x()) / g.resolution_m - 0.5;
+  const double gy = (p.y() - g.origin_m.y()) / g.resolution_m - 0.5;
+  const double cx = std::clamp(gx, 0.0, static_cast<double>(g.width - 1));
+  const double cy = std::clamp(gy, 0.0, static_cast<double>(g.height - 1));
+  const int x0 = std::min(static_cast<int>(std::floor(cx)), std::max(0, g.width - 2));
+  const int y0 = std::min(static_cast<int>(std::floor(cy)), std::max(0, g.height - 2));
+  const int x1 = std::min(x0 + 1, g.width - 1);
+  const int y1 = std::min(y0 + 1, g.height - 1);
+  const double fx = cx - x0;
+  const double fy = cy - y0;
+  const double d00 = grid.at(x0, y0), d10 = grid.at(x1, y0);
+  const double d01 = grid.at(x0, y1), d11 = grid.at(x1, y1);
+  const double value =
+      (1 - fy) * ((1 - fx) * d00 + fx * d10) + fy * ((1 - fx) * d01 + fx * d11);
+  const bool inside_x = gx > 0.0 && gx < g.width - 1;
+  const bool inside_y = gy > 0.0 && gy < g.height - 1;
+  const double ddx = inside_x ? ((1 - fy) * (d10 - d00) + fy * (d11 - d01)) / g.resolution_m : 0.0;
+  const double ddy = inside_y ? ((1 - fx) * (d01 - d00) + fx * (d11 - d10)) / g.resolution_m : 0.0;
+  *gradient = Vec2(ddx, ddy);
+  return value;
+}
+
+// Length of a polyline.
+double PolylineLength(const std::vector<Vec2>& p) {
+  double l = 0.0;
+  for (std::size_t i = 1; i < p.size(); ++i) l += (p[i] - p[i - 1]).norm();
+  return l;
+}
+
+// The point on `guide` nearest to `q`: segment index and parameter. First of equally near ones.
+std::pair<std::size_t, double> NearestOnGuide(const std::vector<Vec2>& guide, const Vec2& q) {
+  std::size_t best_i = 0;
+  double best_u = 0.0;
+  double best_d = kInf;
+  if (guide.size() == 1) return {0, 0.0};
+  for (std::size_t i = 0; i + 1 < guide.size(); ++i) {
+    const Vec2 a = guide[i], b = guide[i + 1];
+    const Vec2 ab = b - a;
+    const double l2 = ab.squaredNorm();
+    const double u = l2 > 0.0 ? std::clamp((q - a).dot(ab) / l2, 0.0, 1.0) : 0.0;
+    const double d = (a + u * ab - q).squaredNorm();
+    if (d < best_d) {
+      best_d = d;
+      best_i = i;
+      best_u = u;
+    }
+  }
+  return {best_i, best_u};
+}
+
+// The sub-polyline of `guide` from the point nearest `q` for `length_m` (or to the end).
+std::vector<Vec2> LocalSegment(const std::vector<Vec2>& guide, const Vec2& q, double length_m) {
+  std::vector<Vec2> out;
+  if (guide.empty()) return out;
+  if (guide.size() == 1) return {guide[0]};
+  const auto [i0, u0] = NearestOnGuide(guide, q);
+  Vec2 cur = guide[i0] + u0 * (guide[i0 + 1] - guide[i0]);
+  out.push_back(cur);
+  double left = length_m;
+  for (std::size_t i = i0 + 1; i < guide.size(); ++i) {
+    const double l = (guide[i] - cur).norm();
+    if (l >= left) {
+      if (l > 0.0) out.push_back(cur + (guide[i] - cur) * (left / l));
+      return out;
+    }
+    left -= l;
+    cur = guide[i];
+    out.push_back(cur);
+  }
+  return out;
+}
+
+// Points every `spacing` along `poly` (arc length), excluding the start, ending exactly at its
+// end; the last interior sample is dropped when it lies within half a spacing of the end.
+std::vector<Vec2> Resample(const std::vector<Vec2>& poly, double spacing) {
+  std::vector<Vec2> out;
+  const double total = PolylineLength(poly);
+  if (poly.size() < 2 || total <= 0.0) return out;
+  std::size_t seg = 0;
+  double seg_start = 0.0;
+  for (int k = 1;; ++k) {
+    const double s = k * spacing;
+    if (s > total - 0.5 * spacing) break;
+    while (seg + 1 < poly.size() - 1 && seg_start + (poly[seg + 1] - poly[seg]).norm() < s) {
+      seg_start += (poly[seg + 1] - poly[seg]).norm();
+      ++seg;
+    }
+    const double l = (poly[seg + 1] - poly[seg]).norm();
+    const double u = l > 0.0 ? std::clamp((s - seg_start) / l, 0.0, 1.0) : 0.0;
+    out.push_back(poly[seg] + u * (poly[seg + 1] - poly[seg]));
+  }
+  out.push_back(poly.back());
+  return out;
+}
+
+bool WindowsIntersect(const map::CellWindow& a, const map::CellWindow& b) {
+  return !a.Empty() && !b.Empty() && a.x_min < b.x_max && b.x_min < a.x_max && a.y_min < b.y_max &&
+         b.y_min < a.y_max;
+}
+
+}  // namespace
+
+const char* ToString(ReplanReason reason) {
+  switch (reason) {
+    case ReplanReason::kFirstPlan:
+      return "first_plan";
+    case ReplanReason::kNewData:
+      return "new_data";
+    case ReplanReason::kTrajectoryUnsafe:
+      return "trajectory_unsafe";
+    case ReplanReason::kGoalChanged:
+      return "goal_changed";
+    case ReplanReason::kPeriodElapsed:
+      return "period_elapsed";
+  }
+  return "?";
+}
+
+const char* ToString(AgentMode mode) {
+  switch (mode) {
+    case AgentMode::kFlying:
+      return "flying";
+    case AgentMode::kHover:
+      return "hover";
+    case AgentMode::kWaiting:
+      return "waiting";
+    case AgentMode::kDone:
+      return "done";
+  }
+  return "?";
+}
+
+/// Everything an Agent owns; on the heap so that the distance field's captured pointer survives
+/// moves of the Agent.
+struct Agent::State {
+  AgentOptions options;
+  AgentMission mission;
+  plan::SafetyOptions safety;  // options.safety with the agent's velocity thresholds
+  double flight_z = 1.5;
+  std::vector<std::string> region_ids;    // graph order (the structural layer's region index)
+  std::vector<core::Polygon> step_polys;  // per mission step, world frame
+  map::StructuralLayer structural;
+  map::CostGrid struct_cost;     // C_struct + C_inf of the walls, saturated
+  map::Grid2D<float> wall_dist;  // distance to the nearest lethal structural cell, m (capped)
+  std::optional<map::DynamicMapUpdater> updater;
+  std::optional<map::LocalMap3D> local;
+  std::optional<map::RegionStateTracker> tracker;
+  map::CostGrid cplan;
+  plan::AStarPlanner astar;
+  plan::DistanceField field;
+
+  // Dynamic state.
+  double last_t = -kInf;
+  bool first_step = true;
+  int last_target = -1;
+  plan::GoalKind last_kind = plan::GoalKind::kTask;
+  std::vector<Vec2> guide;
+  std::vector<Vec3> reference;
+  plan::MincoS3 traj;
+  double traj_t0 = 0.0;
+  bool have_traj = false;
+  double last_replan_t = -kInf;
+  bool hovering = false;
+  bool hover_latched = false;  // the hover_min_s rule applies to the current hover
+  double hover_since = 0.0;
+  Vec3 hover_p = Vec3::Zero();
+  double yaw = 0.0;
+  std::map<int, std::pair<double, Vec2>> neighbours;  // uav -> (t received, position)
+  double c_front = 0.0;
+  plan::VelocityLimits limits;
+
+  plan::DistanceSample SampleField(const Vec3& p) const {
+    Vec2 g2;
+    const double d2 = Bilinear(wall_dist, p.head<2>(), &g2);
+    Eigen::Vector3d g3;
+    const double d3 = local->Distance(p, &g3);
+    const double r = options.local_map.uav_radius_m;
+    if (d2 <= d3) return {d2 - r, Vec3(g2.x(), g2.y(), 0.0)};
+    return {d3 - r, g3};
+  }
+
+  void StartHover(const Vec3& p, double t, bool latch) {
+    if (!hovering) {
+      hovering = true;
+      hover_since = t;
+      hover_p = p;
+    }
+    hover_latched = hover_latched || latch;
+    have_traj = false;
+    traj = plan::MincoS3();
+  }
+
+  // Goal cell of mission step `step`: the task point's cell when non-lethal in C_plan, else the
+  // nearest non-lethal cell inside the region within goal.task_search_radius_m (then smaller
+  // index). nullopt when none.
+  std::optional<map::Cell> TaskGoal(int step) const {
+    const map::GridGeometry& g = cplan.geometry();
+    const double lethal = options.plan_cost.c_lethal;
+    const Vec2 tp = tracker->TaskPoint(step);
+    const map::Cell c = g.WorldToCell(tp);
+    if (g.InBounds(c) && cplan.at(c) < lethal) return c;
+    const double r = options.goal.task_search_radius_m;
+    const map::CellWindow w = g.WindowOf(tp - Vec2(r, r), tp + Vec2(r, r));
+    std::optional<map::Cell> best;
+    double best_d = kInf;
+    for (int y = w.y_min; y < w.y_max; ++y) {
+      for (int x = w.x_min; x < w.x_max; ++x) {
+        if (cplan.at(x, y) >= lethal) continue;
+        const Vec2 centre = g.CellCenter({x, y});
+        const double d = (centre - tp).norm();
+        if (d > r || d >= best_d - 1e-9) continue;
+        if (!core::PolygonContains(step_polys[static_cast<std::size_t>(step)], centre)) continue;
+        best_d = d;
+        best = map::Cell{x, y};
+      }
+    }
+    return best;
+  }
+
+  // A* start: the UAV's cell, or, when only the walls' inflation makes it lethal (the UAV drifted
+  // close to a wall), the nearest non-lethal cell within r_ins + 2 cells.
+  std::optional<map::Cell> StartCell(const Vec2& p, std::string* why) const {
+    const map::GridGeometry& g = cplan.geometry();
+    const double lethal = options.plan_cost.c_lethal;
+    const map::Cell c = g.WorldToCell(p);
+    if (!g.InBounds(c)) {
+      *why = "start " + Pt(p) + " is outside the map of floor " + mission.floor;
+      return std::nullopt;
+    }
+    if (cplan.at(c) < lethal) return c;
+    if (structural.cost.at(c) >= lethal) {
+      *why = "start " + Pt(p) + " is in a wall or outside every region (cell (" +
+             std::to_string(c.x) + ", " + std::to_string(c.y) + "))";
+      return std::nullopt;
+    }
+    const int r = static_cast<int>(std::ceil(options.dynamic_layer.r_ins_m / g.resolution_m)) + 2;
+    std::optional<map::Cell> best;
+    double best_d = kInf;
+    for (int y = c.y - r; y <= c.y + r; ++y) {
+      for (int x = c.x - r; x <= c.x + r; ++x) {
+        const map::Cell q{x, y};
+        if (!g.InBounds(q) || cplan.at(q) >= lethal) continue;
+        const double d = (g.CellCenter(q) - p).norm();
+        if (d < best_d - 1e-9) {
+          best_d = d;
+          best = q;
+        }
+      }
+    }
+    if (!best) {
+      *why = "start " + Pt(p) + " is lethal in C_plan (an obstacle or a wall within r_ins) and "
+             "no free cell is near";
+    }
+    return best;
+  }
+
+  void UpdatePlanCost(const map::CellWindow& window) {
+    const map::CellWindow w = cplan.geometry().Clip(window);
+    const map::CostGrid& dyn = updater->layer().dyn();
+    for (int y = w.y_min; y < w.y_max; ++y) {
+      for (int x = w.x_min; x < w.x_max; ++x) {
+        cplan.at(x, y) = static_cast<float>(
+            map::PlanCost(struct_cost.at(x, y), dyn.at(x, y), options.plan_cost));
+      }
+    }
+  }
+};
+
+Agent::Agent(std::unique_ptr<State> state) : s_(std::move(state)) {}
+Agent::Agent(Agent&&) noexcept = default;
+Agent& Agent::operator=(Agent&&) noexcept = default;
+Agent::~Agent() = default;
+
+double Agent::flight_height_m() const { return s_->flight_z; }
+const map::CostGrid& Agent::structural_cost() const { return s_->struct_cost; }
+const map::CostGrid& Agent::plan_cost() const { return s_->cplan; }
+const map::DynamicMapUpdater& Agent::dynamic_map() const { return *s_->updater; }
+const map::RegionStateTracker& Agent::tracker() const { return *s_->tracker; }
+
+core::Result<Agent> Agent::Create(const graph::RegionGraph& graph,
+                                  const core::Pose2& T_world_sketch, const AgentMission& mission,
+                                  const AgentOptions& options) {
+  SKETCHNAV_RETURN_IF_ERROR(options.Validate());
+  if (mission.num_uavs < 1) {
+    return core::BadInput("mission.num_uavs = " + std::to_string(mission.num_uavs) +
+                          ": must be >= 1");
+  }
+  if (mission.uav < 0 || mission.uav >= mission.num_uavs) {
+    return core::BadInput("mission.uav = " + std::to_string(mission.uav) + ": must be in [0, " +
+                          std::to_string(mission.num_uavs) + ")");
+  }
+  if (graph.floors.empty()) return core::BadInput("graph: has no floor");
+  if (mission.sequence.empty()) return core::BadInput("mission.sequence: must not be empty");
+  auto s = std::make_unique<State>();
+  s->options = options;
+  s->mission = mission;
+  if (s->mission.floor.empty()) s->mission.floor = graph.floors.front().id;
+  const graph::Floor* floor = graph.FindFloor(s->mission.floor);
+  if (floor == nullptr) {
+    std::string ids;
+    for (const graph::Floor& f : graph.floors) ids += (ids.empty() ? "" : ", ") + f.id;
+    return core::BadInput("mission.floor = \"" + s->mission.floor + "\": no such floor; floors are " +
+                          ids);
+  }
+  for (std::size_t k = 0; k < mission.sequence.size(); ++k) {
+    const graph::Region* r = graph.FindRegion(mission.sequence[k]);
+    if (r == nullptr || r->floor != s->mission.floor) {
+      std::string ids;
+      for (const graph::Region& q : graph.regions) {
+        if (q.floor == s->mission.floor) ids += (ids.empty() ? "" : ", ") + q.id;
+      }
+      return core::BadInput("mission.sequence[" + std::to_string(k) + "] = \"" +
+                            mission.sequence[k] + "\": no such region on floor " +
+                            s->mission.floor + "; regions are " + ids);
+    }
+  }
+  s->flight_z = floor->elevation_m + floor->flight_height_m;
+  s->safety = options.safety;
+  s->safety.velocity = options.velocity;
+  for (const graph::Region& r : graph.regions) s->region_ids.push_back(r.id);
+
+  SKETCHNAV_ASSIGN_OR_RETURN(
+      s->structural,
+      map::BuildStructuralLayer(graph, s->mission.floor, T_world_sketch, options.structural));
+  const map::GridGeometry& geo = s->structural.cost.geometry();
+  const double lethal = options.plan_cost.c_lethal;
+
+  // The walls' inflation, computed once: nav2's inflation layer over the static map.
+  map::OccupancyGrid walls(geo, 0);
+  for (std::size_t i = 0; i < walls.size(); ++i) {
+    walls[i] = s->structural.cost[i] >= lethal ? 1 : 0;
+  }
+  s->wall_dist = map::DistanceTransform(walls);
+  const float cap = static_cast<float>(options.local_map.max_distance_m);
+  s->struct_cost = map::CostGrid(geo, 0.0f);
+  for (std::size_t i = 0; i < walls.size(); ++i) {
+    s->wall_dist[i] = std::min(s->wall_dist[i], cap);
+    const double c = walls[i] != 0 ? lethal
+                                    : s->structural.cost[i] +
+                                          map::InflationCost(s->wall_dist[i], options.dynamic_layer);
+    s->struct_cost[i] = static_cast<float>(std::min(c, lethal));
+  }
+
+  map::DynamicUpdateOptions du = options.dynamic_update;
+  du.flight_height_m = s->flight_z;
+  SKETCHNAV_ASSIGN_OR_RETURN(auto updater,
+                             map::DynamicMapUpdater::Create(geo, options.dynamic_layer, du));
+  s->updater.emplace(std::move(updater));
+  SKETCHNAV_ASSIGN_OR_RETURN(auto local, map::LocalMap3D::Create(options.local_map));
+  s->local.emplace(std::move(local));
+
+  std::vector<Vec2> task_points;
+  for (const std::string& id : mission.sequence) {
+    const graph::Region* r = graph.FindRegion(id);
+    task_points.push_back(T_world_sketch * r->task_point);
+    core::Polygon poly;
+    for (const Vec2& p : r->polygon.outer) poly.outer.push_back(T_world_sketch * p);
+    for (const core::Ring& h : r->polygon.holes) {
+      core::Ring ring;
+      for (const Vec2& p : h) ring.push_back(T_world_sketch * p);
+      poly.holes.push_back(ring);
+    }
+    s->step_polys.push_back(std::move(poly));
+  }
+  SKETCHNAV_ASSIGN_OR_RETURN(auto tracker,
+                             map::RegionStateTracker::Create(mission.sequence, task_points,
+                                                             mission.num_uavs,
+                                                             options.region_state));
+  s->tracker.emplace(std::move(tracker));
+  s->cplan = map::CostGrid(geo, 0.0f);
+  s->UpdatePlanCost(geo.Full());
+  const State* raw = s.get();
+  s->field = [raw](const Vec3& p) { return raw->SampleField(p); };
+  return Agent(std::move(s));
+}
+
+core::Result<AgentOutputs> Agent::Step(const AgentInputs& in) {
+  State& s = *s_;
+  const AgentOptions& o = s.options;
+  // ---- Inputs.
+  if (!std::isfinite(in.t_s)) return core::BadInput("inputs.t_s: must be finite");
+  if (in.t_s < s.last_t) {
+    return core::BadInput("inputs.t_s = " + core::FormatNumber(in.t_s) +
+                          ": goes back in time (last step at " + core::FormatNumber(s.last_t) +
+                          ")");
+  }
+  if (!Finite(in.odometry.p_m) || !Finite(in.odometry.v_mps) || !Finite(in.odometry.a_mps2) ||
+      !std::isfinite(in.odometry.yaw_rad)) {
+    return core::BadInput("inputs.odometry: must be finite");
+  }
+  if (in.cloud && !Finite(in.cloud->origin_m)) {
+    return core::BadInput("inputs.cloud.origin_m: must be finite");
+  }
+  for (std::size_t i = 0; i < in.messages.size(); ++i) {
+    const NeighbourMessage& m = in.messages[i];
+    if (m.uav < 0 || m.uav >= s.mission.num_uavs || m.uav == s.mission.uav) {
+      return core::BadInput("inputs.messages[" + std::to_string(i) + "].uav = " +
+                            std::to_string(m.uav) + ": must be another UAV of the team [0, " +
+                            std::to_string(s.mission.num_uavs) + ")");
+    }
+    if (m.position_m && !m.position_m->allFinite()) {
+      return core::BadInput("inputs.messages[" + std::to_string(i) +
+                            "].position_m: must be finite");
+    }
+  }
+  const double t = in.t_s;
+  const Vec3 p3 = in.odometry.p_m;
+  const Vec2 p2 = p3.head<2>();
+  if (s.first_step) s.yaw = in.odometry.yaw_rad;
+
+  AgentOutputs out;
+  AgentTrace& tr = out.trace;
+
+  // ---- 1. Messages (radio up only), then the map update (METHOD.md sec. 2).
+  const map::MissionState before = s.tracker->state();
+  if (in.radio_up) {
+    for (std::size_t i = 0; i < in.messages.size(); ++i) {
+      const NeighbourMessage& m = in.messages[i];
+      if (m.position_m) s.neighbours[m.uav] = {t, *m.position_m};
+      if (m.mission_state) {
+        core::Status st = s.tracker->Merge(*m.mission_state, t);
+        if (!st.ok()) {
+          return core::Status(st.code(), "inputs.messages[" + std::to_string(i) +
+                                             "].mission_state: " + st.message());
+        }
+      }
+    }
+  }
+  map::DynamicObservation obs;
+  obs.t_s = t;
+  obs.sensor_origin_m = in.cloud ? in.cloud->origin_m : p3;
+  if (in.cloud) {
+    obs.points_m.reserve(in.cloud->points_m.size());
+    for (const Eigen::Vector3d& q : in.cloud->points_m) {
+      if (q.allFinite()) obs.points_m.push_back(q);
+    }
+  }
+  if (in.radio_up) {
+    for (const auto& [uav, tp] : s.neighbours) {
+      if (t - tp.first <= o.neighbour_timeout_s) obs.neighbours_m.push_back(tp.second);
+    }
+  }
+  SKETCHNAV_ASSIGN_OR_RETURN(tr.map_update, s.updater->Update(obs));
+  s.UpdatePlanCost(tr.map_update.cost_window);
+  if (in.cloud) {
+    s.local->Recenter(p3);
+    s.local->Clear();
+    s.local->InsertPoints(obs.points_m);
+    s.local->UpdateDistanceField();
+  }
+
+  // ---- 2. Region states (METHOD.md sec. 3).
+  const map::GridGeometry& geo = s.cplan.geometry();
+  const map::Cell here = geo.WorldToCell(p2);
+  if (geo.InBounds(here) && s.structural.region.at(here) >= 0) {
+    tr.current_region = s.region_ids[static_cast<std::size_t>(s.structural.region.at(here))];
+  }
+  SKETCHNAV_ASSIGN_OR_RETURN(bool changed,
+                             s.tracker->Update(s.mission.uav, p2, tr.current_region, t));
+  (void)changed;
+  const int num_steps = static_cast<int>(s.tracker->state().steps.size());
+  int target = s.tracker->TargetStep(s.mission.uav);
+  if (target < num_steps) {
+    tr.comm = s.tracker->ResolveCommWait(s.mission.uav, t);
+    if (tr.comm == map::CommDecision::kContinue) target = s.tracker->TargetStep(s.mission.uav);
+  }
+  out.region_states = s.tracker->state();
+  out.region_states_changed = !(out.region_states == before);
+  tr.target_step = target;
+  out.mission_done = target >= num_steps;
+
+  auto finish = [&](AgentMode mode, std::string reason) -> AgentOutputs {
+    tr.mode = mode;
+    tr.reason = std::move(reason);
+    tr.c_front = s.c_front;
+    tr.limits = s.limits;
+    out.hover = mode != AgentMode::kFlying;
+    out.guide_m = s.guide;
+    out.reference_m = s.reference;
+    if (mode == AgentMode::kFlying) {
+      out.trajectory = s.traj;
+      out.trajectory_t0_s = s.traj_t0;
+      const double tl = t - s.traj_t0;
+      out.command.p_m = s.traj.Evaluate(tl, 0);
+      out.command.v_mps = s.traj.Evaluate(tl, 1);
+      out.command.a_mps2 = s.traj.Evaluate(tl, 2);
+      out.velocity_ratio = s.limits.gamma;
+    } else {
+      out.command.p_m = s.hover_p;
+      out.velocity_ratio = 0.0;
+    }
+    const Vec2 v2 = out.command.v_mps.head<2>();
+    if (v2.norm() >= o.yaw_min_speed_mps && v2.norm() > 0.0) s.yaw = std::atan2(v2.y(), v2.x());
+    out.command.yaw_rad = s.yaw;
+    s.last_t = t;
+    s.first_step = false;
+    return out;
+  };
+
+  if (out.mission_done) {
+    tr.target_step = num_steps;
+    s.StartHover(p3, t, false);
+    return finish(AgentMode::kDone, "mission complete: every step completed or skipped");
+  }
+  tr.target_region = s.mission.sequence[static_cast<std::size_t>(target)];
+  if (tr.comm == map::CommDecision::kWait) {
+    s.StartHover(p3, t, false);
+    s.guide.clear();
+    s.reference.clear();
+    return finish(AgentMode::kWaiting,
+                  "visited " + tr.target_region + "; waiting for the team (last message " +
+                      core::FormatNumber(t - s.tracker->last_message_s()) + " s ago, max_comm_wait " +
+                      core::FormatNumber(o.region_state.max_comm_wait_s) + " s)");
+  }
+
+  // ---- 3. Goal of the active region (METHOD.md sec. 4). The guide always ends at the task
+  // location: planned from outside, it enters the region through the portal A* finds cheapest
+  // (the entrance), so the UAV does not stop in the door as it would with the entrance as goal.
+  const bool inside =
+      core::PolygonContains(s.step_polys[static_cast<std::size_t>(target)], p2);
+  tr.goal_kind = inside ? plan::GoalKind::kTask : plan::GoalKind::kEntrance;
+  const std::optional<map::Cell> goal_cell = s.TaskGoal(target);
+  if (goal_cell) tr.goal_m = geo.CellCenter(*goal_cell);
+  const bool goal_changed = target != s.last_target;
+  s.last_target = target;
+  s.last_kind = tr.goal_kind;
+
+  // ---- 4. Replanning decision.
+  const bool hover_hold = s.hovering && s.hover_latched && t - s.hover_since < o.hover_min_s;
+  std::vector<ReplanReason>& why = tr.replan_reasons;
+  if (!s.have_traj) why.push_back(ReplanReason::kFirstPlan);
+  const map::DynamicUpdateStats& mu = tr.map_update;
+  if (mu.cells_marked + mu.cells_cleared + mu.cells_decayed > 0 && !s.guide.empty()) {
+    core::Box2 box;
+    for (const Vec2& q : LocalSegment(s.guide, p2, o.velocity.lookahead_m + o.horizon_m)) {
+      box.Extend(q);
+    }
+    const Vec2 m(o.new_data_margin_m, o.new_data_margin_m);
+    if (WindowsIntersect(geo.WindowOf(box.min - m, box.max + m), mu.cost_window)) {
+      why.push_back(ReplanReason::kNewData);
+    }
+  }
+  if (s.have_traj && in.cloud) {
+    SKETCHNAV_ASSIGN_OR_RETURN(plan::SafetyCheckResult check,
+                               plan::CheckTrajectoryClearance(s.traj, s.field, s.safety,
+                                                              s.c_front));
+    tr.safety_checked = true;
+    tr.safety_verdict = check.verdict;
+    tr.safety_action = check.action;
+    tr.min_clearance_m = check.min_clearance_m;
+    if (!check.accepted()) why.push_back(ReplanReason::kTrajectoryUnsafe);
+  }
+  if (goal_changed) why.push_back(ReplanReason::kGoalChanged);
+  if (t - s.last_replan_t >= o.replan_period_s) why.push_back(ReplanReason::kPeriodElapsed);
+
+  if (hover_hold) {
+    tr.replan_reasons.clear();
+    return finish(AgentMode::kHover, "holding the hover for hover_min_s (" +
+                                         core::FormatNumber(o.hover_min_s) + " s) since t = " +
+                                         core::FormatNumber(s.hover_since) + " s");
+  }
+  if (why.empty()) {
+    if (s.have_traj) return finish(AgentMode::kFlying, "tracking the trajectory");
+    return finish(AgentMode::kHover, "hovering");
+  }
+
+  // ---- 5. Replan: guide, forward risk, limits, local segment, optimisation, safety.
+  tr.replanned = true;
+  s.last_replan_t = t;
+  if (!goal_cell) {
+    s.StartHover(p3, t, false);
+    s.guide.clear();
+    s.reference.clear();
+    return finish(AgentMode::kHover, "region " + tr.target_region +
+                                         ": no free cell at its task point " +
+                                         Pt(s.tracker->TaskPoint(target)) + " within " +
+                                         core::FormatNumber(o.goal.task_search_radius_m) + " m");
+  }
+  // Planning start: on the active trajectory when tracking well, else the measured state.
+  plan::BoundaryState head;
+  head.p_m = p3;
+  head.v_mps = in.odometry.v_mps;
+  head.a_mps2 = in.odometry.a_mps2;
+  if (s.have_traj) {
+    const double tl = t - s.traj_t0;
+    const Vec3 pt = s.traj.Evaluate(tl, 0);
+    if ((pt - p3).norm() <= o.max_tracking_error_m) {
+      head.p_m = pt;
+      head.v_mps = s.traj.Evaluate(tl, 1);
+      head.a_mps2 = s.traj.Evaluate(tl, 2);
+    }
+  }
+  const Vec2 start2 = head.p_m.head<2>();
+  std::string start_why;
+  const std::optional<map::Cell> start_cell = s.StartCell(start2, &start_why);
+  if (!start_cell) {
+    s.StartHover(p3, t, false);
+    s.guide.clear();
+    s.reference.clear();
+    tr.astar_termination = plan::AStarTermination::kStartBlocked;
+    return finish(AgentMode::kHover, start_why);
+  }
+  SKETCHNAV_ASSIGN_OR_RETURN(plan::AStarResult path,
+                             s.astar.Plan(s.cplan, *start_cell, *goal_cell, o.astar));
+  tr.astar_termination = path.termination;
+  tr.astar_expansions = path.expansions;
+  tr.astar_cost = path.cost;
+  if (!path.found()) {
+    s.StartHover(p3, t, false);
+    s.guide.clear();
+    s.reference.clear();
+    return finish(AgentMode::kHover, "region " + tr.target_region + " unreachable from " +
+                                         Pt(start2) + ": " + path.message);
+  }
+  std::vector<Vec2> raw = path.path_m;
+  if (geo.WorldToCell(start2) == *start_cell) raw.front() = start2;
+  if (raw.size() >= 2) {
+    SKETCHNAV_ASSIGN_OR_RETURN(raw, plan::PruneByLineOfSight(s.cplan, raw, {}, o.prune));
+    auto smoothed = plan::SmoothPath(s.cplan, raw, {}, o.smooth);
+    if (smoothed.ok()) raw = std::move(smoothed).value();  // else keep the (clear) pruned path
+  }
+  s.guide = raw;
+  SKETCHNAV_ASSIGN_OR_RETURN(plan::ForwardRisk risk,
+                             plan::ForwardCost(s.updater->layer().dyn(), s.guide, start2,
+                                               o.velocity));
+  s.c_front = risk.c_front;
+  s.limits = plan::AdaptLimits(risk.c_front, o.velocity);
+  if (s.limits.hover) {
+    s.StartHover(p3, t, true);
+    s.reference.clear();
+    return finish(AgentMode::kHover, "forward risk C_front = " + core::FormatNumber(risk.c_front) +
+                                         " >= C_stop = " + core::FormatNumber(o.velocity.c_stop) +
+                                         " at " + Pt(risk.worst_m));
+  }
+
+  const std::vector<Vec2> segment = LocalSegment(s.guide, start2, o.horizon_m);
+  const std::vector<Vec2> samples = Resample(segment, o.waypoint_spacing_m);
+  if (samples.empty()) {
+    // At the goal already: hold here until the visit rule or the team moves the target on.
+    s.StartHover(p3, t, false);
+    s.reference.clear();
+    return finish(AgentMode::kHover, "at the goal of " + tr.target_region);
+  }
+  s.reference.clear();
+  for (const Vec2& q : samples) s.reference.emplace_back(q.x(), q.y(), s.flight_z);
+  Eigen::Matrix3Xd ref(3, static_cast<Eigen::Index>(samples.size()) - 1);
+  for (Eigen::Index k = 0; k < ref.cols(); ++k) ref.col(k) = s.reference[static_cast<size_t>(k)];
+  plan::BoundaryState tail;
+  tail.p_m = s.reference.back();
+  plan::OptimizerOptions oo = o.optimizer;
+  oo.v_max_mps = s.limits.v_max_mps;
+  oo.a_max_mps2 = s.limits.a_max_mps2;
+  SKETCHNAV_ASSIGN_OR_RETURN(plan::OptimizerResult opt,
+                             plan::OptimizeTrajectory(head, tail, ref, s.field, oo));
+  tr.optimized = true;
+  tr.optimizer_termination = opt.termination;
+  tr.optimizer_iterations = opt.iterations;
+  tr.optimizer_costs = opt.final;
+  SKETCHNAV_ASSIGN_OR_RETURN(
+      plan::SafetyCheckResult check,
+      plan::CheckTrajectoryClearance(opt.trajectory, s.field, s.safety, s.c_front));
+  tr.safety_checked = true;
+  tr.safety_verdict = check.verdict;
+  tr.safety_action = check.action;
+  tr.min_clearance_m = check.min_clearance_m;
+  if (check.accepted()) {
+    s.traj = opt.trajectory;
+    s.traj_t0 = t;
+    s.have_traj = true;
+    s.hovering = false;
+    s.hover_latched = false;
+    return finish(AgentMode::kFlying, "published a trajectory: " + check.message);
+  }
+  // Rejected (METHOD.md sec. 6): replan next step, or hover on high forward risk. Until then the
+  // UAV keeps the active trajectory if it is still safe (not unsafe on this step's map), else
+  // holds where it is.
+  const bool old_ok = s.have_traj && !(tr.replan_reasons.end() !=
+                                       std::find(tr.replan_reasons.begin(), tr.replan_reasons.end(),
+                                                 ReplanReason::kTrajectoryUnsafe));
+  if (old_ok && check.action == plan::SafetyAction::kReplan) {
+    return finish(AgentMode::kFlying,
+                  "new trajectory rejected, keeping the active one: " + check.message);
+  }
+  s.StartHover(p3, t, check.action == plan::SafetyAction::kHover);
+  return finish(AgentMode::kHover, std::string("trajectory rejected (") +
+                                       plan::ToString(check.action) + "): " + check.message);
+}
+
+}  // namespace sketchnav::agent

@@ -1,0 +1,3 @@
+sketchnav_add_test(agent_test
+  SOURCES agent_test.cpp
+  LIBS sketchnav::agent)
