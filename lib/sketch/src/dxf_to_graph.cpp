@@ -177,10 +177,19 @@ class SegmentIndex {
   std::unordered_map<int64_t, std::vector<int>> cells_;  // lookups only; never iterated
 };
 
-// A door chord or an opening chord before the arrangement.
+// Shortest distance between segments [a0, a1] and [b0, b1].
+double SegmentDistance(const Vec2& a0, const Vec2& a1, const Vec2& b0, const Vec2& b1) {
+  if (core::SegmentsIntersect(a0, a1, b0, b1)) return 0.0;
+  return std::min(std::min(core::PointSegmentDistance(a0, b0, b1), core::PointSegmentDistance(a1, b0, b1)),
+                  std::min(core::PointSegmentDistance(b0, a0, a1), core::PointSegmentDistance(b1, a0, a1)));
+}
+
+// A door chord or an opening chord before the arrangement. `door`: a door symbol (swing arc,
+// door block, a line on a door layer) marks it; a bare gap in the wall is an opening.
 struct Chord {
   Vec2 a;
   Vec2 b;
+  bool door = false;
 };
 
 class Builder {
@@ -271,6 +280,7 @@ class Builder {
     FacingCaps();
     ShortGaps();
     SwingArcs();
+    MarkDoorSymbols();
   }
 
   std::vector<dxf::ArrSegment> ArrangementInput() const {
@@ -361,13 +371,14 @@ class Builder {
     if (width < options_.min_door_width_m) {
       closures_.push_back({a, b});
     } else {
-      chords_.push_back({a, b});
+      chords_.push_back({a, b, false});
     }
   }
 
   void FacingEnds() {
     FindFreeEnds();
     const double reach = options_.max_opening_width_m;
+    std::vector<Seg> found;  // gaps between facing free ends
     std::vector<Seg> pts;
     for (int v : free_) pts.push_back({P(v), P(v)});
     SegmentIndex free_index(pts, std::max(cell_, reach));
@@ -395,7 +406,61 @@ class Builder {
       const Vec2 b = P(free_[static_cast<size_t>(j)]);
       if (!Clear(a, b)) continue;
       used_[i] = used_[static_cast<size_t>(j)] = true;
-      AddGap(a, b);
+      found.push_back({a, b});
+    }
+    // A wall drawn as two face lines, open at the jambs (no end caps), leaves the same gap on
+    // both faces. Chords on both faces would leave the slot between them to neither room, and a
+    // portal between the faces would lie up to half a wall thickness off both rooms' boundaries.
+    // Instead the jambs are closed as wall and one chord runs along the wall's centre line, jamb
+    // to jamb: each room reaches into its half of the slot, and the chord is their shared
+    // boundary, for any wall up to max_wall_thickness_m.
+    std::vector<int> twin(found.size(), -1);
+    std::vector<std::pair<Vec2, Vec2>> twin_ends(found.size());
+    for (size_t i = 0; i < found.size(); ++i) {
+      const Seg& gi = found[i];
+      const double wi = (gi.b - gi.a).norm();
+      const Vec2 ui = (gi.b - gi.a) / wi;
+      double best_off = std::numeric_limits<double>::infinity();
+      for (size_t j = 0; j < found.size(); ++j) {
+        if (i == j) continue;
+        const Seg& gj = found[j];
+        const Vec2 uj = (gj.b - gj.a).normalized();
+        if (std::fabs(ui.dot(uj)) < kParallelCos) continue;
+        Vec2 ja = gj.a;
+        Vec2 jb = gj.b;
+        if (ui.dot(uj) < 0.0) std::swap(ja, jb);
+        const double off = std::fabs(Cross(ui, ja - gi.a));
+        if (off < 2.0 * options_.snap_tolerance_m || off > options_.max_wall_thickness_m + 1e-9 ||
+            off >= best_off) {
+          continue;
+        }
+        // Jambs roughly across the wall: the ends shift along it by at most half the offset.
+        const double shift = 0.5 * off + 0.02;
+        if (std::fabs((ja - gi.a).dot(ui)) > shift || std::fabs((jb - gi.b).dot(ui)) > shift) {
+          continue;
+        }
+        best_off = off;
+        twin[i] = static_cast<int>(j);
+        twin_ends[i] = {ja, jb};
+      }
+    }
+    for (size_t i = 0; i < found.size(); ++i) {
+      const int j = twin[i];
+      if (j >= 0 && twin[static_cast<size_t>(j)] == static_cast<int>(i)) {
+        if (static_cast<size_t>(j) < i) continue;  // done with its twin
+        const Seg& gi = found[i];
+        const auto [ja, jb] = twin_ends[i];
+        const Vec2 ma = 0.5 * (gi.a + ja);
+        const Vec2 mb = 0.5 * (gi.b + jb);
+        if (Clear(gi.a, ja) && Clear(gi.b, jb) && Clear(ma, mb)) {
+          closures_.push_back({gi.a, ja});
+          closures_.push_back({gi.b, jb});
+          AddGap(ma, mb);
+          continue;
+        }
+        AddGap(found[static_cast<size_t>(j)].a, found[static_cast<size_t>(j)].b);
+      }
+      AddGap(found[i].a, found[i].b);
     }
   }
 
@@ -650,7 +715,37 @@ class Builder {
       const Vec2 u = (b - a).normalized();
       if (!a_on) a -= 0.02 * u;
       if (!b_on) b += 0.02 * u;
-      chords_.push_back({a, b});
+      chords_.push_back({a, b, true});
+    }
+  }
+
+  // A gap chord is a door when door-layer geometry (a swing arc, a leaf, a door block) comes
+  // within reach of its middle half: a leaf hinged at a jamb or an arc ending at the far jamb is
+  // a quarter of the width from it, plus half a wall where the symbol sits on a wall face.
+  void MarkDoorSymbols() {
+    std::vector<Seg> door_segs;
+    for (const dxf::Shape& s : drawing_.shapes) {
+      if (RoleOf(s) != Role::kDoor || s.points.empty()) continue;
+      const size_t n = s.points.size();
+      if (n == 1) door_segs.push_back({s.points[0], s.points[0]});
+      const size_t edges = (s.closed && n > 2) ? n : n - 1;
+      for (size_t i = 0; i < edges; ++i) door_segs.push_back({s.points[i], s.points[(i + 1) % n]});
+    }
+    if (door_segs.empty()) return;
+    const SegmentIndex index(door_segs, cell_);
+    for (Chord& c : chords_) {
+      if (c.door) continue;
+      const double width = (c.b - c.a).norm();
+      const Vec2 m0 = c.a + 0.25 * (c.b - c.a);
+      const Vec2 m1 = c.a + 0.75 * (c.b - c.a);
+      const double reach = std::min(0.5 * width, 0.5 * options_.max_wall_thickness_m + 0.1);
+      for (int k : index.Query(m0.cwiseMin(m1), m0.cwiseMax(m1), reach)) {
+        const Seg& d = door_segs[static_cast<size_t>(k)];
+        if (SegmentDistance(d.a, d.b, m0, m1) <= reach) {
+          c.door = true;
+          break;
+        }
+      }
     }
   }
 
@@ -810,7 +905,9 @@ core::Result<SketchResult> DxfToGraph(const std::string& path, const DxfOptions&
     const double inscribed = core::PolygonContains(c.polygon, c.task)
                                  ? core::PolygonBoundaryDistance(c.polygon, c.task)
                                  : 0.0;
-    if (inscribed < 0.5 * options.max_wall_thickness_m) continue;  // inside a wall solid
+    // Inside a wall solid: narrower than the thickest wall, with 5 cm for the pole's precision
+    // (so a wall of exactly max_wall_thickness_m is still a wall).
+    if (inscribed < 0.5 * options.max_wall_thickness_m + 0.025) continue;
     region_of_face[f] = static_cast<int>(candidates.size());
     candidates.push_back(std::move(c));
   }
@@ -968,8 +1065,10 @@ core::Result<SketchResult> DxfToGraph(const std::string& path, const DxfOptions&
       p.p1 = 0.5 * (a1 + b1);
       p.width_m = (p.p1 - p.p0).norm();
       if (p.width_m < 0.05) continue;
-      p.kind = p.width_m > options.max_door_width_m ? graph::PortalKind::kOpening
-                                                    : graph::PortalKind::kDoor;
+      const bool door = chords[static_cast<size_t>(first->first.second)].door ||
+                        chords[static_cast<size_t>(second->first.second)].door;
+      p.kind = (!door || p.width_m > options.max_door_width_m) ? graph::PortalKind::kOpening
+                                                               : graph::PortalKind::kDoor;
       p.floors = {"f0"};
       joined.push_back(std::move(p));
     }
@@ -986,8 +1085,8 @@ core::Result<SketchResult> DxfToGraph(const std::string& path, const DxfOptions&
     p.p1 = chord.a + span.second * u;
     p.width_m = span.second - span.first;
     if (p.width_m < 0.05) continue;  // a sliver where a chord grazes a corner
-    p.kind = p.width_m > options.max_door_width_m ? graph::PortalKind::kOpening
-                                                  : graph::PortalKind::kDoor;
+    p.kind = (!chord.door || p.width_m > options.max_door_width_m) ? graph::PortalKind::kOpening
+                                                                   : graph::PortalKind::kDoor;
     p.floors = {"f0"};
     g.portals.push_back(std::move(p));
   }

@@ -66,7 +66,7 @@ def centre_lines(out):
     doc.saveas(os.path.join(out, "centre_lines.dxf"))
 
 
-def wall_solids(out, t=0.2):
+def wall_solids(out, t=0.2, name="wall_solids.dxf"):
     """The same plan with walls as closed outlines of thickness t (one rectangle per piece)."""
     doc = new_doc()
     msp = doc.modelspace()
@@ -84,10 +84,10 @@ def wall_solids(out, t=0.2):
         px, py = -uy * h, ux * h
         msp.add_lwpolyline([(ax + px, ay + py), (bx + px, by + py), (bx - px, by - py),
                             (ax - px, ay - py)], close=True, dxfattribs={"layer": "Walls"})
-    doc.saveas(os.path.join(out, "wall_solids.dxf"))
+    doc.saveas(os.path.join(out, name))
 
 
-def wall_lines(out, t=0.2):
+def wall_lines(out, t=0.2, name="wall_lines.dxf"):
     """The same plan with each wall as two parallel LINEs, open at the door jambs (no end caps):
     the doors are chords on both faces, with a thin face between them."""
     doc = new_doc()
@@ -109,7 +109,7 @@ def wall_lines(out, t=0.2):
         for (cx, cy), e in (((ax, ay), e0), ((bx, by), e1)):
             if e:
                 msp.add_line((cx + px, cy + py), (cx - px, cy - py), dxfattribs={"layer": WALL})
-    doc.saveas(os.path.join(out, "wall_lines.dxf"))
+    doc.saveas(os.path.join(out, name))
 
 
 def bulges(out):
@@ -182,6 +182,9 @@ def main():
     centre_lines(out)
     wall_solids(out)
     wall_lines(out)
+    for t in (0.2, 0.4, 0.6):  # thick walls: wall_solids_40.dxf is t = 0.4 m
+        wall_solids(out, t, "wall_solids_%02d.dxf" % round(100 * t))
+        wall_lines(out, t, "wall_lines_%02d.dxf" % round(100 * t))
     bulges(out)
     nested_inserts(out)
     swing_arcs(out)

@@ -91,8 +91,14 @@ class GeneratedDxf : public ::testing::Test {
 std::string GeneratedDxf::dir_;
 bool GeneratedDxf::generated_ = false;
 
-// The three-space plan of make_dxf.py: corridor r1 (top), A r2, B r3.
-void ExpectThreeSpacePlan(const graph::RegionGraph& g, double door_ab_y0, double door_ab_y1) {
+graph::PortalKind KindOf(char c) {
+  return c == 'd' ? graph::PortalKind::kDoor : graph::PortalKind::kOpening;
+}
+
+// The three-space plan of make_dxf.py: corridor r1 (top), A r2, B r3. `kinds` gives the kinds of
+// the portals r1-r2, r1-r3 and r2-r3: 'd' door (a door symbol marks it), 'o' opening (a bare gap).
+void ExpectThreeSpacePlan(const graph::RegionGraph& g, double door_ab_y0, double door_ab_y1,
+                          const std::string& kinds = "ooo") {
   ASSERT_EQ(g.regions.size(), 3u);
   EXPECT_EQ(g.portals.size(), 3u);
   const graph::Region& corridor = RegionById(g, "r1");
@@ -105,17 +111,19 @@ void ExpectThreeSpacePlan(const graph::RegionGraph& g, double door_ab_y0, double
     if (p.a == "r1" && p.b == "r2") {
       EXPECT_NEAR(p.width_m, 1.0, 0.03);
       EXPECT_NEAR(p.Midpoint().x(), 1.5, 0.03);
+      EXPECT_EQ(p.kind, KindOf(kinds[0])) << p.id;
     } else if (p.a == "r1" && p.b == "r3") {
       EXPECT_NEAR(p.width_m, 1.2, 0.03);
       EXPECT_NEAR(p.Midpoint().x(), 7.6, 0.03);
+      EXPECT_EQ(p.kind, KindOf(kinds[1])) << p.id;
     } else if (p.a == "r2" && p.b == "r3") {
       EXPECT_NEAR(p.width_m, door_ab_y1 - door_ab_y0, 0.03);
       EXPECT_NEAR(p.Midpoint().x(), 5.0, 0.03);
       EXPECT_NEAR(p.Midpoint().y(), 0.5 * (door_ab_y0 + door_ab_y1), 0.03);
+      EXPECT_EQ(p.kind, KindOf(kinds[2])) << p.id;
     } else {
       ADD_FAILURE() << "unexpected portal " << p.id << " " << p.a << "-" << p.b;
     }
-    EXPECT_EQ(p.kind, graph::PortalKind::kDoor);
   }
   ExpectValid(g);
 }
@@ -146,7 +154,7 @@ TEST(IsDxfPathTest, ByExtension) {
   EXPECT_FALSE(IsDxfPath("dxf"));
 }
 
-TEST(DxfHandWrittenTest, TwoRoomsAndADoorGap) {
+TEST(DxfHandWrittenTest, TwoRoomsAndAnOpening) {
   const std::string path = DataDxf("two_rooms.dxf");
   auto result = DxfToGraph(path, DxfOptions());
   ASSERT_TRUE(result.ok()) << result.status().ToString();
@@ -173,7 +181,7 @@ TEST(DxfHandWrittenTest, TwoRoomsAndADoorGap) {
   EXPECT_EQ(d.id, "d1");
   EXPECT_EQ(d.a, "r1");
   EXPECT_EQ(d.b, "r2");
-  EXPECT_EQ(d.kind, graph::PortalKind::kDoor);
+  EXPECT_EQ(d.kind, graph::PortalKind::kOpening);  // a bare gap: no door symbol
   EXPECT_NEAR(d.width_m, 1.0, 1e-9);
   ExpectSegment(d, Vec2(4, 1), Vec2(4, 2), 1e-9);
   EXPECT_THAT(d.floors, ElementsAre("f0"));
@@ -181,6 +189,39 @@ TEST(DxfHandWrittenTest, TwoRoomsAndADoorGap) {
   EXPECT_TRUE(result->warnings.empty());
   EXPECT_EQ(result->stats.entities, 7);
   ExpectValid(g);
+}
+
+// Two 4 x 4 m rooms side by side with a 1 m gap at y 1..2 in the wall x = 4, plus `extra`
+// entities; converted from a file in `dir`.
+core::Result<SketchResult> TwoRoomsWith(const TempDir& dir, const std::string& extra,
+                                        const DxfOptions& o = {}) {
+  const std::string path =
+      dir.Write("plan.dxf", Entities(Line("A-WALL", 0, 0, 8, 0) + Line("A-WALL", 8, 0, 8, 4) +
+                                     Line("A-WALL", 8, 4, 0, 4) + Line("A-WALL", 0, 4, 0, 0) +
+                                     Line("A-WALL", 4, 0, 4, 1) + Line("A-WALL", 4, 2, 4, 4) +
+                                     extra));
+  return DxfToGraph(path, o);
+}
+
+TEST(DxfHandWrittenTest, DoorSymbolsMakeDoorsBareGapsOpenings) {
+  // Entities placed by the cases below: nothing, a closed leaf across the gap, an open leaf
+  // hinged at the lower jamb, a door-layer arc; and a leaf far from the gap (no door).
+  const std::pair<std::string, graph::PortalKind> cases[] = {
+      {"", graph::PortalKind::kOpening},
+      {Line("A-DOOR", 4, 1, 4, 2), graph::PortalKind::kDoor},
+      {Line("A-DOOR", 4, 1, 5, 1), graph::PortalKind::kDoor},
+      {"0\nARC\n8\nDoors\n10\n4\n20\n1\n40\n1\n50\n0\n51\n90\n",
+       graph::PortalKind::kDoor},
+      {Line("A-DOOR", 6, 3, 7, 3), graph::PortalKind::kOpening},
+  };
+  const TempDir dir;
+  for (const auto& [extra, kind] : cases) {
+    auto r = TwoRoomsWith(dir, extra);
+    ASSERT_TRUE(r.ok()) << r.status().ToString();
+    ASSERT_EQ(r->graph.portals.size(), 1u) << extra;
+    EXPECT_EQ(r->graph.portals[0].kind, kind) << extra;
+    EXPECT_NEAR(r->graph.portals[0].width_m, 1.0, 1e-9);
+  }
 }
 
 TEST(DxfHandWrittenTest, SameFileTwiceGivesTheSameGraph) {
@@ -218,6 +259,30 @@ TEST_F(GeneratedDxf, WallLinePairsOpenAtTheJambs) {
   ExpectThreeSpacePlan(r.graph, 1.0, 1.9);
 }
 
+// Walls 0.2, 0.4 and 0.6 m thick (max_wall_thickness_m), drawn as closed outlines with end caps
+// at the jambs and as two face lines open at the jambs: the portal runs jamb to jamb along the
+// wall's centre line (x = 5 for A-B), on the shared boundary of the two rooms, which reach into
+// their halves of the door slot; the graph validates (portal tolerance 0.15 m).
+TEST_F(GeneratedDxf, ThickWallsGivePortalsOnTheSharedBoundary) {
+  for (int cm : {20, 40, 60}) {
+    for (const char* kind : {"wall_solids_", "wall_lines_"}) {
+      const std::string name = kind + std::to_string(cm) + ".dxf";
+      SCOPED_TRACE(name);
+      const SketchResult r = Convert(name);
+      ExpectThreeSpacePlan(r.graph, 1.0, 1.9);
+      if (r.graph.regions.size() != 3) continue;
+      const double h = 0.005 * cm;
+      // Room A: 0+h..5-h x 0+h..4-h, plus half of the A-B slot (h x 0.9) and of the corridor
+      // door slot (1.0 x h).
+      EXPECT_NEAR(RegionById(r.graph, "r2").area_m2,
+                  (5 - 2 * h) * (4 - 2 * h) + h * 0.9 + 1.0 * h, 1e-6);
+      for (const graph::Portal& p : r.graph.portals) {
+        if (p.a == "r2" && p.b == "r3") ExpectSegment(p, Vec2(5, 1), Vec2(5, 1.9), 1e-6);
+      }
+    }
+  }
+}
+
 TEST_F(GeneratedDxf, PolylineBulgesBecomeArcs) {
   const SketchResult r = Convert("bulges.dxf");
   ASSERT_EQ(r.graph.regions.size(), 1u);
@@ -247,12 +312,13 @@ TEST_F(GeneratedDxf, NestedInsertsWithScaleRotationAndMirroring) {
 
 TEST_F(GeneratedDxf, DoorSwingArcClosesAnOpeningAgainstAWall) {
   const SketchResult r = Convert("swing_arcs.dxf");
-  ExpectThreeSpacePlan(r.graph, 3.0, 4.0);
+  // A-B and A-corridor carry swing arcs; B-corridor is a bare gap.
+  ExpectThreeSpacePlan(r.graph, 3.0, 4.0, "dod");
 }
 
 TEST_F(GeneratedDxf, DoorBlocks) {
   const SketchResult r = Convert("door_blocks.dxf");
-  ExpectThreeSpacePlan(r.graph, 3.0, 4.0);
+  ExpectThreeSpacePlan(r.graph, 3.0, 4.0, "ood");
 }
 
 TEST_F(GeneratedDxf, WithoutTheDoorSymbolTheRoomsMerge) {

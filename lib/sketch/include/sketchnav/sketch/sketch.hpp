@@ -114,16 +114,21 @@ struct DxfOptions {
   double max_wall_gap_m = 0.05;
   /// Door widths recognised (m, 0 < min < max): gaps between facing collinear wall ends (or wall
   /// solid end caps) of these widths become door chords, door swing arcs of these radii become
-  /// doors. Portals wider than `max_door_width_m` are of kind "opening".
+  /// doors. A portal is of kind "door" when a door symbol marks its gap (a swing arc, a door
+  /// block, or any geometry on a door layer within a quarter width plus half a wall of the gap's
+  /// middle); a bare gap, or a portal wider than `max_door_width_m`, is of kind "opening".
   double min_door_width_m = 0.5;
   double max_door_width_m = 2.5;
   /// Gaps between facing collinear wall ends wider than max_door_width_m and up to this (m, >=
   /// max_door_width_m) are closed by an "opening" chord (a passage between two spaces). Set it
   /// equal to max_door_width_m to leave wide gaps open (the spaces then merge). Default 4.0.
   double max_opening_width_m = 4.0;
-  /// Walls drawn as closed outlines (two lines per wall) are at most this thick (m, > 0): faces
-  /// whose largest inscribed circle is narrower than this lie inside a wall and are not regions;
-  /// end caps up to this long are door jambs. Default 0.6.
+  /// Walls drawn as closed outlines or as two face lines are at most this thick (m, > 0): faces
+  /// narrower than this plus 5 cm (largest inscribed circle) lie inside a wall and are not
+  /// regions; end caps up to this long are door jambs; the same gap in both face lines of a wall
+  /// up to this thick is closed at its jambs and gets one portal along the wall's centre line, on
+  /// the shared boundary of the two rooms. Default 0.6 (tested at 0.2, 0.4 and 0.6); raise it for
+  /// thicker exterior walls, at the cost of dropping spaces narrower than it.
   double max_wall_thickness_m = 0.6;
   /// Faces smaller than this (m^2, >= 0) are not regions (wall solids, shafts).
   double min_region_area_m2 = 1.0;
@@ -171,9 +176,9 @@ core::Result<SketchResult> RasterToGraph(const std::string& path, const RasterOp
 /// <= 1 cm. Wall-layer geometry (centre lines or closed wall outlines) plus door chords (facing
 /// wall ends or end caps of door width, door swing arcs and door blocks) form a planar
 /// arrangement (CGAL, exact); its bounded faces that are large enough and not inside a wall are
-/// the regions (outer ring CCW, holes CW, metres); a chord between two regions is a portal (door,
-/// or opening when wider than max_door_width_m). TEXT/MTEXT inside a region, joined in reading
-/// order, name it; closed stair / elevator outlines set the kind, else ClassifyByShape. Ids by
+/// the regions (outer ring CCW, holes CW, metres); a chord between two regions is a portal (door
+/// when a door symbol marks it, else opening; opening too when wider than max_door_width_m).
+/// TEXT/MTEXT inside a region, joined in reading order, name it; closed stair / elevator outlines set the kind, else ClassifyByShape. Ids by
 /// graph::AssignStableIds. Warnings: implausible room areas for the unit, undefined blocks.
 /// Errors (kBadInput, naming the file and where known the line): unreadable file, not DXF (binary
 /// data, other file types, no leading 0 / SECTION, non-integer group codes, over-long lines),
