@@ -198,18 +198,42 @@ core::Result<AStarResult> AStarPlanner::Plan(const map::CostGrid& costs, const m
   constexpr std::uint8_t kBlocked = 3;
   constexpr std::uint8_t kStateMask = 3;
   std::vector<std::uint8_t>& state = state_;
-  state.assign(np, kBlocked);
-  // The smallest step cost per metre keeps the octile heuristic admissible and consistent.
-  float min_cost = std::numeric_limits<float>::infinity();
+  state.resize(np);
+  // The smallest step cost per metre keeps the octile heuristic admissible and consistent. The
+  // set-up is the only O(cells) work of a search (all of it on an open grid), so it is written to
+  // vectorise: branch-free, with kLanes independent minima (min is exact, so the order in which
+  // the lanes are combined does not matter).
+  constexpr float kInfF = std::numeric_limits<float>::infinity();
+  constexpr int kLanes = 16;
+  float lane_min[kLanes];
+  std::fill(lane_min, lane_min + kLanes, kInfF);
+  std::fill(state.begin(), state.begin() + pw, kBlocked);
+  std::fill(state.end() - pw, state.end(), kBlocked);
   for (int y = 0; y < h; ++y) {
     const float* row = &costs[static_cast<std::size_t>(y) * static_cast<std::size_t>(w)];
     std::uint8_t* srow = &state[static_cast<std::size_t>(y + 1) * static_cast<std::size_t>(pw) + 1];
-    for (int x = 0; x < w; ++x) {
-      const bool free = row[x] < lethal;
+    srow[-1] = kBlocked;
+    srow[w] = kBlocked;
+    int x = 0;
+    for (; x + kLanes <= w; x += kLanes) {
+      for (int l = 0; l < kLanes; ++l) {
+        const float c = row[x + l];
+        const bool free = c < lethal;
+        srow[x + l] = free ? kUnseen : kBlocked;
+        const float m = free ? c : kInfF;
+        lane_min[l] = m < lane_min[l] ? m : lane_min[l];
+      }
+    }
+    for (; x < w; ++x) {
+      const float c = row[x];
+      const bool free = c < lethal;
       srow[x] = free ? kUnseen : kBlocked;
-      min_cost = std::min(min_cost, free ? row[x] : min_cost);
+      const float m = free ? c : kInfF;
+      lane_min[0] = m < lane_min[0] ? m : lane_min[0];
     }
   }
+  float min_cost = kInfF;
+  for (float m : lane_min) min_cost = std::min(min_cost, m);
   const double h_scale = res * std::max(0.0, static_cast<double>(min_cost));
   const double eps = options.eps;
   const int gx = goal.x;
