@@ -3,6 +3,12 @@
 sketchnav_add_module(align
   SOURCES
     src/align_mode.cpp
+    src/align.cpp
+    src/model.cpp
+    src/preprocess.cpp
+    src/global_search.cpp
+    src/icp_pcl.cpp
+    src/refine.cpp
   PUBLIC_DEPS sketchnav::core sketchnav::graph
   PRIVATE_DEPS pcl_common pcl_kdtree pcl_search pcl_filters pcl_features pcl_registration
     pcl_segmentation Ceres::ceres)

@@ -152,8 +152,8 @@ struct FitScore {
 FitScore ScoreEstimate(const WallModel& model, const std::vector<Vec2>& points_cloud,
                        const AlignmentEstimate& estimate, const AlignOptions& options);
 
-/// An evenly spaced subset of at most `max_points` of `points` (every k-th, k = ceil(n / max)),
-/// in order. Deterministic.
+/// An evenly spaced subset of at most `max_points` of `points` (indices floor(i n / max_points)),
+/// in order; all of them when there are no more than max_points. Deterministic.
 std::vector<Vec2> Subsample(const std::vector<Vec2>& points, int max_points);
 
 }  // namespace sketchnav::align

@@ -1,0 +1,224 @@
+// Align(): validation, the stage pipeline, scoring, deduplication, ambiguity and degeneracy.
+
+#include "sketchnav/align/align.hpp"
+
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <cmath>
+#include <tuple>
+
+#include "sketchnav/align/stages.hpp"
+#include "sketchnav/core/format.hpp"
+#include "stages_internal.hpp"
+
+namespace sketchnav::align {
+namespace internal {
+
+std::string FieldMessage(const std::string& field, double value, const std::string& rule) {
+  return field + " = " + core::FormatNumber(value) + ": " + rule;
+}
+
+}  // namespace internal
+
+namespace {
+
+using internal::FieldMessage;
+
+bool Positive(double v) { return v > 0.0 && std::isfinite(v); }
+
+core::Status Bad(const std::string& field, double value, const std::string& rule) {
+  return core::BadInput(FieldMessage(field, value, rule));
+}
+
+bool Apart(const AlignmentEstimate& a, const AlignmentEstimate& b, const AlignOptions& options) {
+  return std::hypot(a.x_m - b.x_m, a.y_m - b.y_m) > options.ambiguity_min_distance_m ||
+         std::abs(core::WrapAngle(a.yaw_rad - b.yaw_rad)) > options.ambiguity_min_angle_rad;
+}
+
+struct Candidate {
+  AlignmentEstimate estimate;
+  int index = 0;  // hypothesis order: the tie-breaker
+  int icp_iterations = 0;
+  int refine_iterations = 0;
+  Eigen::Matrix2d translation_information = Eigen::Matrix2d::Zero();
+};
+
+}  // namespace
+
+core::Status AlignOptions::Validate() const {
+  if (init.has_value() && !(std::isfinite(init->x_m) && std::isfinite(init->y_m) &&
+                            std::isfinite(init->yaw_rad))) {
+    return core::BadInput("init = (" + core::FormatNumber(init->x_m) + ", " +
+                          core::FormatNumber(init->y_m) + ", " +
+                          core::FormatNumber(init->yaw_rad) + "): must be finite");
+  }
+  if (band_half_m.has_value() && !Positive(*band_half_m)) {
+    return Bad("band_half_m", *band_half_m, "must be > 0 and finite when set");
+  }
+  if (!(voxel_m >= 1e-3) || !std::isfinite(voxel_m)) {
+    return Bad("voxel_m", voxel_m, "must be >= 0.001 and finite");
+  }
+  if (!Positive(inlier_dist_m)) return Bad("inlier_dist_m", inlier_dist_m, "must be > 0 and finite");
+  if (!(model_spacing_m >= 1e-3) || !std::isfinite(model_spacing_m)) {
+    return Bad("model_spacing_m", model_spacing_m, "must be >= 0.001 and finite");
+  }
+  if (max_hypotheses < 1) return Bad("max_hypotheses", max_hypotheses, "must be >= 1");
+  if (!(ambiguity_score_margin >= 0.0 && ambiguity_score_margin < 1.0)) {
+    return Bad("ambiguity_score_margin", ambiguity_score_margin, "must be in [0, 1)");
+  }
+  if (!Positive(ambiguity_min_distance_m)) {
+    return Bad("ambiguity_min_distance_m", ambiguity_min_distance_m, "must be > 0 and finite");
+  }
+  if (!Positive(ambiguity_min_angle_rad)) {
+    return Bad("ambiguity_min_angle_rad", ambiguity_min_angle_rad, "must be > 0 and finite");
+  }
+  if (!Positive(min_scale)) return Bad("min_scale", min_scale, "must be > 0 and finite");
+  if (!(max_scale > min_scale) || !std::isfinite(max_scale)) {
+    return Bad("max_scale", max_scale,
+               "must be > min_scale (" + core::FormatNumber(min_scale) + ") and finite");
+  }
+  if (!(min_scale <= 1.0 && max_scale >= 1.0)) {
+    return Bad("min_scale", min_scale,
+               "[min_scale, max_scale] = [" + core::FormatNumber(min_scale) + ", " +
+                   core::FormatNumber(max_scale) + "] must contain 1");
+  }
+  if (!(field_resolution_m >= 1e-3) || !std::isfinite(field_resolution_m)) {
+    return Bad("field_resolution_m", field_resolution_m, "must be >= 0.001 and finite");
+  }
+  if (!(field_max_distance_m >= inlier_dist_m) || !std::isfinite(field_max_distance_m)) {
+    return Bad("field_max_distance_m", field_max_distance_m,
+               "must be >= inlier_dist_m (" + core::FormatNumber(inlier_dist_m) + ") and finite");
+  }
+  if (!(field_max_distance_m >= refine_gate_m)) {
+    return Bad("field_max_distance_m", field_max_distance_m,
+               "must be >= refine_gate_m (" + core::FormatNumber(refine_gate_m) + ")");
+  }
+  if (!(search_resolution_m >= 1e-2) || !std::isfinite(search_resolution_m)) {
+    return Bad("search_resolution_m", search_resolution_m, "must be >= 0.01 and finite");
+  }
+  if (!Positive(search_sigma_m)) return Bad("search_sigma_m", search_sigma_m, "must be > 0 and finite");
+  if (search_max_points < 10) return Bad("search_max_points", search_max_points, "must be >= 10");
+  if (!(search_angle_bin_rad > 0.0 && search_angle_bin_rad <= 0.1)) {
+    return Bad("search_angle_bin_rad", search_angle_bin_rad, "must be in (0, 0.1]");
+  }
+  if (search_max_rotation_peaks < 1) {
+    return Bad("search_max_rotation_peaks", search_max_rotation_peaks, "must be >= 1");
+  }
+  if (icp_max_iterations < 1) return Bad("icp_max_iterations", icp_max_iterations, "must be >= 1");
+  if (!Positive(icp_max_correspondence_m)) {
+    return Bad("icp_max_correspondence_m", icp_max_correspondence_m, "must be > 0 and finite");
+  }
+  if (icp_max_points < 10) return Bad("icp_max_points", icp_max_points, "must be >= 10");
+  if (!Positive(refine_loss_scale_m)) {
+    return Bad("refine_loss_scale_m", refine_loss_scale_m, "must be > 0 and finite");
+  }
+  if (!Positive(refine_gate_m)) return Bad("refine_gate_m", refine_gate_m, "must be > 0 and finite");
+  if (refine_max_points < 10) return Bad("refine_max_points", refine_max_points, "must be >= 10");
+  if (refine_rounds < 1) return Bad("refine_rounds", refine_rounds, "must be >= 1");
+  if (refine_max_iterations < 1) {
+    return Bad("refine_max_iterations", refine_max_iterations, "must be >= 1");
+  }
+  if (!(degeneracy_ratio >= 0.0 && degeneracy_ratio < 1.0)) {
+    return Bad("degeneracy_ratio", degeneracy_ratio, "must be in [0, 1)");
+  }
+  return core::Status::Ok();
+}
+
+core::Result<AlignmentResult> Align(const graph::RegionGraph& graph, const std::string& floor_id,
+                                    const Cloud& cloud, const AlignOptions& options) {
+  SKETCHNAV_RETURN_IF_ERROR(options.Validate());
+  SKETCHNAV_ASSIGN_OR_RETURN(const WallModel model, BuildWallModel(graph, floor_id, options));
+  const graph::Floor* floor = graph.FindFloor(floor_id);
+  SKETCHNAV_CHECK(floor != nullptr);
+  SKETCHNAV_ASSIGN_OR_RETURN(const PreprocessedCloud pre, PreprocessCloud(cloud, *floor, options));
+
+  AlignmentResult result;
+  result.mode = options.mode;
+  result.floor = floor_id;
+  result.points_input = pre.points_input;
+  result.points_in_band = pre.points_in_band;
+  result.points_used = pre.points.size();
+
+  std::vector<PoseHypothesis> hypotheses;
+  if (options.init.has_value()) {
+    hypotheses.push_back({*options.init, 0.0});
+  } else {
+    result.global_search = true;
+    hypotheses = GlobalSearch(model, pre, options);
+    if (hypotheses.empty()) {
+      return core::Infeasible("global search: no pose of the " + std::to_string(pre.points.size()) +
+                              " scan points matches the sketch of floor '" + floor_id + "'");
+    }
+  }
+  result.hypotheses_tried = static_cast<int>(hypotheses.size());
+
+  std::vector<Candidate> candidates;
+  double diverged_scale = 0.0;
+  bool any_diverged = false;
+  for (std::size_t i = 0; i < hypotheses.size(); ++i) {
+    const IcpResult icp = RunIcp(model, pre.points, hypotheses[i].T_sketch_cloud, options);
+    const core::Pose2 start = icp.converged ? icp.T_sketch_cloud : hypotheses[i].T_sketch_cloud;
+    RefineResult refined = RefineCeres(model, pre, start, options);
+    if (!refined.converged) continue;
+    if (options.mode == AlignMode::kSim2 && (refined.estimate.scale < options.min_scale ||
+                                             refined.estimate.scale > options.max_scale)) {
+      if (!any_diverged) diverged_scale = refined.estimate.scale;
+      any_diverged = true;
+      continue;
+    }
+    Candidate c;
+    c.estimate = std::move(refined.estimate);
+    const FitScore fit = ScoreEstimate(model, pre.points, c.estimate, options);
+    c.estimate.fitness = fit.fitness;
+    c.estimate.inlier_rmse_m = fit.inlier_rmse_m;
+    c.index = static_cast<int>(i);
+    c.icp_iterations = icp.iterations;
+    c.refine_iterations = refined.iterations;
+    c.translation_information = refined.translation_information;
+    candidates.push_back(std::move(c));
+  }
+  if (candidates.empty()) {
+    if (any_diverged) {
+      return core::Infeasible("sim2 scale diverged to " + core::FormatNumber(diverged_scale) +
+                              ", outside [min_scale, max_scale] = [" +
+                              core::FormatNumber(options.min_scale) + ", " +
+                              core::FormatNumber(options.max_scale) + "]");
+    }
+    return core::Infeasible("refinement did not converge from any of the " +
+                            std::to_string(hypotheses.size()) + " hypotheses");
+  }
+  std::sort(candidates.begin(), candidates.end(), [](const Candidate& a, const Candidate& b) {
+    return std::make_tuple(-a.estimate.fitness, a.estimate.inlier_rmse_m, a.index) <
+           std::make_tuple(-b.estimate.fitness, b.estimate.inlier_rmse_m, b.index);
+  });
+  // Hypotheses that converged to the same pose count once (the better copy).
+  std::vector<Candidate> distinct;
+  for (Candidate& c : candidates) {
+    bool apart = true;
+    for (const Candidate& d : distinct) apart = apart && Apart(d.estimate, c.estimate, options);
+    if (apart) distinct.push_back(std::move(c));
+  }
+  const Candidate& best = distinct.front();
+  result.best = best.estimate;
+  result.icp_iterations = best.icp_iterations;
+  result.refine_iterations = best.refine_iterations;
+  for (std::size_t i = 1; i < distinct.size(); ++i) result.alternatives.push_back(distinct[i].estimate);
+  result.ambiguous = !result.alternatives.empty() &&
+                     result.alternatives.front().fitness >=
+                         (1.0 - options.ambiguity_score_margin) * result.best.fitness;
+
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eig(best.translation_information);
+  const double lmin = eig.eigenvalues()(0);
+  const double lmax = eig.eigenvalues()(1);
+  if (!(lmax > 0.0) || lmin < options.degeneracy_ratio * lmax) {
+    result.degenerate = true;
+    Eigen::Vector2d w = eig.eigenvectors().col(0).normalized();
+    // One sign for the same line: the larger component positive, x on a tie.
+    const int major = std::abs(w.x()) >= std::abs(w.y()) ? 0 : 1;
+    if (w(major) < 0.0) w = -w;
+    result.weak_direction = Eigen::Vector3d(w.x(), w.y(), 0.0);
+  }
+  return result;
+}
+
+}  // namespace sketchnav::align

@@ -1,0 +1,203 @@
+// Cloud preprocessing: floor / ceiling planes, height band, 2D voxel grid, normals. All loops run
+// over sorted keys, so the output does not depend on anything but the input.
+
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <utility>
+
+#include "sketchnav/align/stages.hpp"
+#include "sketchnav/core/format.hpp"
+#include "stages_internal.hpp"
+
+namespace sketchnav::align {
+namespace {
+
+constexpr double kMaxAbsCoordinate = 1e6;  // metres; beyond this a cloud is not a building scan
+constexpr double kSlabBin = 0.025;         // z histogram bin; a plane is two adjacent bins (5 cm)
+constexpr double kPlaneShare = 0.05;       // share of points a slab needs to count as a plane
+constexpr double kMinVerticalExtent = 0.5; // clouds flatter than this are 2D scans: no planes
+constexpr std::size_t kMaxZSamples = 2000;
+
+struct Planes {
+  bool has_floor = false;
+  bool has_ceiling = false;
+  double floor_z = 0.0;
+  double ceiling_z = 0.0;
+  double floor_lo = 0.0, floor_hi = 0.0, ceiling_lo = 0.0, ceiling_hi = 0.0;
+};
+
+Planes DetectPlanes(const std::vector<Eigen::Vector3d>& pts) {
+  Planes planes;
+  double zmin = std::numeric_limits<double>::infinity();
+  double zmax = -zmin;
+  for (const auto& p : pts) {
+    zmin = std::min(zmin, p.z());
+    zmax = std::max(zmax, p.z());
+  }
+  if (!(zmax - zmin > kMinVerticalExtent) || zmax - zmin > 1000.0) return planes;
+  const int bins = static_cast<int>((zmax - zmin) / kSlabBin) + 2;
+  std::vector<std::size_t> hist(static_cast<std::size_t>(bins), 0);
+  for (const auto& p : pts) ++hist[static_cast<std::size_t>((p.z() - zmin) / kSlabBin)];
+  const double need = kPlaneShare * static_cast<double>(pts.size());
+  int lowest = -1;
+  int highest = -1;
+  for (int b = 0; b + 1 < bins; ++b) {
+    if (static_cast<double>(hist[b] + hist[b + 1]) >= need) {
+      if (lowest < 0) lowest = b;
+      highest = b;
+    }
+  }
+  if (lowest < 0) return planes;
+  auto slab_mean = [&](int b, double* lo, double* hi) {
+    *lo = zmin + b * kSlabBin;
+    *hi = *lo + 2 * kSlabBin;
+    double sum = 0.0;
+    std::size_t n = 0;
+    for (const auto& p : pts) {
+      if (p.z() >= *lo && p.z() < *hi) {
+        sum += p.z();
+        ++n;
+      }
+    }
+    return n > 0 ? sum / static_cast<double>(n) : *lo + kSlabBin;
+  };
+  planes.has_floor = true;
+  planes.floor_z = slab_mean(lowest, &planes.floor_lo, &planes.floor_hi);
+  if (zmin + highest * kSlabBin > planes.floor_hi + 1.0) {
+    planes.has_ceiling = true;
+    planes.ceiling_z = slab_mean(highest, &planes.ceiling_lo, &planes.ceiling_hi);
+  }
+  return planes;
+}
+
+std::vector<double> ZSamples(const std::vector<Eigen::Vector3d>& pts, double lo, double hi) {
+  std::vector<double> z;
+  for (const auto& p : pts) {
+    if (p.z() >= lo && p.z() < hi) z.push_back(p.z());
+  }
+  if (z.size() <= kMaxZSamples) return z;
+  std::vector<double> out;
+  for (std::size_t i = 0; i < kMaxZSamples; ++i) out.push_back(z[i * z.size() / kMaxZSamples]);
+  return out;
+}
+
+}  // namespace
+
+core::Result<PreprocessedCloud> PreprocessCloud(const Cloud& cloud, const graph::Floor& floor,
+                                                const AlignOptions& options) {
+  SKETCHNAV_RETURN_IF_ERROR(options.Validate());
+  PreprocessedCloud out;
+  std::vector<Eigen::Vector3d> pts;
+  pts.reserve(cloud.points.size());
+  for (std::size_t i = 0; i < cloud.points.size(); ++i) {
+    const Eigen::Vector3d& p = cloud.points[i];
+    if (!p.allFinite()) continue;
+    if (p.cwiseAbs().maxCoeff() > kMaxAbsCoordinate) {
+      return core::BadInput("cloud point " + std::to_string(i) + " (" + core::FormatNumber(p.x()) +
+                            ", " + core::FormatNumber(p.y()) + ", " + core::FormatNumber(p.z()) +
+                            "): coordinate beyond 1e+06 m");
+    }
+    pts.push_back(p);
+  }
+  out.points_input = pts.size();
+  if (pts.empty()) {
+    return core::BadInput(cloud.points.empty() ? "empty cloud" : "no finite points in the cloud");
+  }
+  const Planes planes = DetectPlanes(pts);
+  out.has_floor = planes.has_floor;
+  out.has_ceiling = planes.has_ceiling;
+  out.floor_z_m = planes.floor_z;
+  out.ceiling_z_m = planes.ceiling_z;
+  if (planes.has_floor) out.floor_z_samples = ZSamples(pts, planes.floor_lo, planes.floor_hi);
+  if (planes.has_ceiling) {
+    out.ceiling_z_samples = ZSamples(pts, planes.ceiling_lo, planes.ceiling_hi);
+  }
+
+  // Height band. In xyz-yaw the cloud's z offset is unknown: measure from its floor plane.
+  std::vector<Vec2> band;
+  band.reserve(pts.size());
+  if (options.band_half_m.has_value()) {
+    const double z0 = options.mode == AlignMode::kXyzYaw && planes.has_floor ? planes.floor_z
+                                                                              : floor.elevation_m;
+    const double lo = z0 + floor.flight_height_m - *options.band_half_m;
+    const double hi = z0 + floor.flight_height_m + *options.band_half_m;
+    for (const auto& p : pts) {
+      if (p.z() >= lo && p.z() <= hi) band.emplace_back(p.x(), p.y());
+    }
+    if (band.empty()) {
+      double zmin = pts[0].z(), zmax = pts[0].z();
+      for (const auto& p : pts) {
+        zmin = std::min(zmin, p.z());
+        zmax = std::max(zmax, p.z());
+      }
+      return core::BadInput("no cloud points in the height band z = [" + core::FormatNumber(lo) +
+                            ", " + core::FormatNumber(hi) + "] m (the cloud spans z = [" +
+                            core::FormatNumber(zmin) + ", " + core::FormatNumber(zmax) + "] m)");
+    }
+  } else {
+    for (const auto& p : pts) band.emplace_back(p.x(), p.y());
+  }
+  out.points_in_band = band.size();
+
+  // 2D voxel grid: centroids per cell, cells in key order, points summed in input order.
+  const double v = options.voxel_m;
+  std::vector<std::pair<std::uint64_t, std::uint32_t>> keys(band.size());
+  constexpr std::int64_t kSpan = std::int64_t{1} << 31;
+  // |x| / v < 2^31 holds (|x| <= 1e6 m, voxel_m >= 1e-3 m): the key fits 64 unsigned bits.
+  auto key_of = [&](std::int64_t kx, std::int64_t ky) {
+    return static_cast<std::uint64_t>(kx + kSpan) * static_cast<std::uint64_t>(2 * kSpan) +
+           static_cast<std::uint64_t>(ky + kSpan);
+  };
+  for (std::size_t i = 0; i < band.size(); ++i) {
+    const auto kx = static_cast<std::int64_t>(std::floor(band[i].x() / v));
+    const auto ky = static_cast<std::int64_t>(std::floor(band[i].y() / v));
+    keys[i] = {key_of(kx, ky), static_cast<std::uint32_t>(i)};
+  }
+  std::sort(keys.begin(), keys.end());
+  std::vector<std::uint64_t> voxel_keys;
+  for (std::size_t i = 0; i < keys.size();) {
+    std::size_t j = i;
+    Vec2 sum = Vec2::Zero();
+    while (j < keys.size() && keys[j].first == keys[i].first) sum += band[keys[j++].second];
+    out.points.push_back(sum / static_cast<double>(j - i));
+    voxel_keys.push_back(keys[i].first);
+    i = j;
+  }
+
+  // Normals: PCA of the voxel centroids in the 5 x 5 voxel neighbourhood.
+  out.normals.assign(out.points.size(), Vec2::Zero());
+  for (std::size_t i = 0; i < out.points.size(); ++i) {
+    const auto span2 = static_cast<std::uint64_t>(2 * kSpan);
+    const std::int64_t kx = static_cast<std::int64_t>(voxel_keys[i] / span2) - kSpan;
+    const std::int64_t ky = static_cast<std::int64_t>(voxel_keys[i] % span2) - kSpan;
+    Vec2 mean = Vec2::Zero();
+    Eigen::Matrix2d second = Eigen::Matrix2d::Zero();
+    int n = 0;
+    for (std::int64_t dx = -2; dx <= 2; ++dx) {
+      // Keys of one column are contiguous: one range search per dx.
+      const auto lo =
+          std::lower_bound(voxel_keys.begin(), voxel_keys.end(), key_of(kx + dx, ky - 2));
+      for (auto it = lo; it != voxel_keys.end() && *it <= key_of(kx + dx, ky + 2); ++it) {
+        const Vec2& q = out.points[static_cast<std::size_t>(it - voxel_keys.begin())];
+        mean += q;
+        second += q * q.transpose();
+        ++n;
+      }
+    }
+    if (n < 3) continue;
+    mean /= n;
+    const Eigen::Matrix2d cov = second / n - mean * mean.transpose();
+    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eig(cov);
+    const Eigen::Vector2d ev = eig.eigenvalues();
+    if (!(ev(1) > 0.0) || ev(0) > 0.3 * ev(1)) continue;  // not a line: corner or clutter
+    Vec2 normal = eig.eigenvectors().col(0).normalized();
+    if (normal.dot(-out.points[i]) < 0.0) normal = -normal;
+    out.normals[i] = normal;
+  }
+  return out;
+}
+
+}  // namespace sketchnav::align

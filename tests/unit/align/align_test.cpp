@@ -1,0 +1,417 @@
+#include "sketchnav/align/align.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "sketchnav/align/stages.hpp"
+#include "sketchnav/core/rng.hpp"
+#include "sketchnav/graph/walls.hpp"
+
+namespace sketchnav::align {
+namespace {
+
+using core::Pose2;
+using core::Vec2;
+using graph::RegionGraph;
+
+constexpr double kDeg = 3.14159265358979323846 / 180.0;
+
+core::Ring Rect(double x0, double y0, double x1, double y1) {
+  return {{x0, y0}, {x1, y0}, {x1, y1}, {x0, y1}};
+}
+
+graph::Region Room(const std::string& id, const core::Ring& ring,
+                   graph::RegionKind kind = graph::RegionKind::kRoom) {
+  graph::Region r;
+  r.id = id;
+  r.name = id;
+  r.kind = kind;
+  r.floor = "f0";
+  r.polygon.outer = ring;
+  r.area_m2 = core::Area(r.polygon);
+  return r;
+}
+
+graph::Portal Door(const std::string& id, const std::string& a, const std::string& b, Vec2 p0,
+                   Vec2 p1) {
+  graph::Portal p;
+  p.id = id;
+  p.a = a;
+  p.b = b;
+  p.p0 = p0;
+  p.p1 = p1;
+  p.width_m = (p1 - p0).norm();
+  p.floors = {"f0"};
+  return p;
+}
+
+RegionGraph WithFloor() {
+  RegionGraph g;
+  graph::Floor f;
+  f.id = "f0";
+  f.name = "ground";
+  g.floors.push_back(f);
+  return g;
+}
+
+// An asymmetric office floor, 10 x 10 m:
+//   r4 [0,3]x[6,10]   r5 [3,10]x[6,9]
+//   r3 [0,10]x[4,6] (corridor)
+//   r1 [0,6]x[0,4]    r2 [6,10]x[0,4]
+RegionGraph Office() {
+  RegionGraph g = WithFloor();
+  g.regions.push_back(Room("r1", Rect(0, 0, 6, 4)));
+  g.regions.push_back(Room("r2", Rect(6, 0, 10, 4)));
+  g.regions.push_back(Room("r3", Rect(0, 4, 10, 6), graph::RegionKind::kCorridor));
+  g.regions.push_back(Room("r4", Rect(0, 6, 3, 10)));
+  g.regions.push_back(Room("r5", Rect(3, 6, 10, 9)));
+  g.portals.push_back(Door("d1", "r1", "r3", {1.0, 4}, {2.0, 4}));
+  g.portals.push_back(Door("d2", "r2", "r3", {8.0, 4}, {9.0, 4}));
+  g.portals.push_back(Door("d3", "r4", "r3", {1.2, 6}, {2.0, 6}));
+  g.portals.push_back(Door("d4", "r5", "r3", {6.0, 6}, {7.2, 6}));
+  g.portals.push_back(Door("d5", "r1", "r2", {6, 2.5}, {6, 3.4}));
+  return g;
+}
+
+// Two equal rooms with a central door: the same under a 180 deg turn about (4, 2).
+RegionGraph Symmetric() {
+  RegionGraph g = WithFloor();
+  g.regions.push_back(Room("r1", Rect(0, 0, 4, 4)));
+  g.regions.push_back(Room("r2", Rect(4, 0, 8, 4)));
+  g.portals.push_back(Door("d1", "r1", "r2", {4, 1.5}, {4, 2.5}));
+  return g;
+}
+
+RegionGraph Corridor() {
+  RegionGraph g = WithFloor();
+  g.regions.push_back(Room("r1", Rect(0, 0, 40, 2), graph::RegionKind::kCorridor));
+  return g;
+}
+
+struct ScanSpec {
+  Pose2 T_sketch_cloud;
+  double scale = 1.0;
+  double noise_m = 0.02;
+  double outlier_share = 0.1;
+  double spacing_m = 0.02;
+  core::Box2 visible;  ///< Sketch-frame box of the walls the scanner saw; empty = everything.
+  std::uint64_t seed = 7;
+};
+
+// Points on the sketch's walls (noisy), plus uniform outliers, mapped into the cloud frame by
+// the inverse of T_sketch_cloud (and 1 / scale).
+Cloud MakeScan(const RegionGraph& g, const ScanSpec& spec) {
+  core::Rng rng(spec.seed);
+  const auto walls = graph::FloorWallSegments(g, "f0");
+  EXPECT_TRUE(walls.ok());
+  std::vector<Vec2> sketch_pts;
+  core::Box2 all;
+  for (const graph::WallSegment& s : *walls) {
+    const double len = (s.b - s.a).norm();
+    const int n = static_cast<int>(len / spec.spacing_m);
+    const Vec2 normal = Vec2(-(s.b - s.a).y(), (s.b - s.a).x()) / len;
+    for (int i = 0; i < n; ++i) {
+      const Vec2 q = s.a + (s.b - s.a) * ((i + 0.5) / n);
+      all.Extend(q);
+      if (!spec.visible.Empty() && !spec.visible.Contains(q)) continue;
+      sketch_pts.push_back(q + normal * rng.Normal(0.0, spec.noise_m));
+    }
+  }
+  const core::Box2 box = spec.visible.Empty() ? all : spec.visible;
+  const auto outliers = static_cast<std::size_t>(spec.outlier_share * sketch_pts.size());
+  for (std::size_t i = 0; i < outliers; ++i) {
+    sketch_pts.emplace_back(rng.Uniform(box.min.x(), box.max.x()),
+                            rng.Uniform(box.min.y(), box.max.y()));
+  }
+  Cloud cloud;
+  const Pose2 inv = spec.T_sketch_cloud.Inverse();
+  for (const Vec2& q : sketch_pts) {
+    const Vec2 p = inv * q / spec.scale;
+    cloud.points.emplace_back(p.x(), p.y(), 0.0);
+  }
+  return cloud;
+}
+
+double TranslationError(const AlignmentEstimate& e, const Pose2& truth) {
+  return std::hypot(e.x_m - truth.x_m, e.y_m - truth.y_m);
+}
+double YawError(const AlignmentEstimate& e, const Pose2& truth) {
+  return std::abs(core::WrapAngle(e.yaw_rad - truth.yaw_rad));
+}
+
+TEST(AlignTest, DefaultOptionsAreValid) { EXPECT_TRUE(AlignOptions{}.Validate().ok()); }
+
+TEST(AlignTest, ValidateNamesFieldValueAndRule) {
+  AlignOptions o;
+  o.voxel_m = 0.0;
+  EXPECT_EQ(o.Validate().message(), "voxel_m = 0: must be >= 0.001 and finite");
+  o = AlignOptions{};
+  o.band_half_m = -0.2;
+  EXPECT_EQ(o.Validate().message(), "band_half_m = -0.2: must be > 0 and finite when set");
+  o = AlignOptions{};
+  o.max_hypotheses = 0;
+  EXPECT_EQ(o.Validate().message(), "max_hypotheses = 0: must be >= 1");
+  o = AlignOptions{};
+  o.ambiguity_score_margin = 1.0;
+  EXPECT_EQ(o.Validate().message(), "ambiguity_score_margin = 1: must be in [0, 1)");
+  o = AlignOptions{};
+  o.max_scale = 0.4;
+  EXPECT_EQ(o.Validate().message(), "max_scale = 0.4: must be > min_scale (0.5) and finite");
+  o = AlignOptions{};
+  o.field_max_distance_m = 0.05;
+  EXPECT_EQ(o.Validate().message(),
+            "field_max_distance_m = 0.05: must be >= inlier_dist_m (0.1) and finite");
+  o = AlignOptions{};
+  o.init = Pose2{NAN, 0.0, 0.0};
+  EXPECT_EQ(o.Validate().message(), "init = (nan, 0, 0): must be finite");
+  o = AlignOptions{};
+  o.search_angle_bin_rad = 0.5;
+  EXPECT_EQ(o.Validate().message(), "search_angle_bin_rad = 0.5: must be in (0, 0.1]");
+}
+
+TEST(AlignTest, ModeStrings) {
+  EXPECT_EQ(ParseAlignMode("xyz-yaw"), AlignMode::kXyzYaw);
+  EXPECT_STREQ(ToString(AlignMode::kSim2), "sim2");
+  EXPECT_FALSE(ParseAlignMode("se3").has_value());
+}
+
+TEST(AlignTest, RecoversPoseFromInitialGuess) {
+  ScanSpec spec;
+  spec.T_sketch_cloud = {3.1, -2.4, 0.6};
+  const Cloud cloud = MakeScan(Office(), spec);
+  AlignOptions o;
+  o.init = Pose2{3.4, -2.6, 0.6 + 3.0 * kDeg};
+  const auto r = Align(Office(), "f0", cloud, o);
+  ASSERT_TRUE(r.ok()) << r.status().ToString();
+  EXPECT_FALSE(r->global_search);
+  EXPECT_EQ(r->hypotheses_tried, 1);
+  // sigma 2 cm noise over ~1800 wall points: the estimate is good to millimetres.
+  EXPECT_LT(TranslationError(r->best, spec.T_sketch_cloud), 0.01);
+  EXPECT_LT(YawError(r->best, spec.T_sketch_cloud), 0.1 * kDeg);
+  EXPECT_GT(r->best.fitness, 0.85);  // 10 % outliers
+  EXPECT_LT(r->best.inlier_rmse_m, 0.03);
+  EXPECT_FALSE(r->ambiguous);
+  EXPECT_FALSE(r->degenerate);
+  ASSERT_EQ(r->best.covariance.rows(), 3);
+  EXPECT_GT(r->best.covariance(0, 0), 0.0);
+  EXPECT_LT(std::sqrt(r->best.covariance(0, 0)), 0.01);
+  EXPECT_NEAR(r->best.T_sketch_cloud(0, 3), r->best.x_m, 1e-12);
+  EXPECT_NEAR(r->best.T_sketch_cloud(1, 0), std::sin(r->best.yaw_rad), 1e-12);
+}
+
+TEST(AlignTest, RecoversPoseWithoutInitialGuess) {
+  for (const Pose2& truth : {Pose2{3.1, -2.4, 0.6}, Pose2{-20.0, 7.5, -2.9}, Pose2{0.2, 0.1, 1.7}}) {
+    ScanSpec spec;
+    spec.T_sketch_cloud = truth;
+    const Cloud cloud = MakeScan(Office(), spec);
+    const auto r = Align(Office(), "f0", cloud, AlignOptions{});
+    ASSERT_TRUE(r.ok()) << r.status().ToString();
+    EXPECT_TRUE(r->global_search);
+    EXPECT_LT(TranslationError(r->best, truth), 0.01) << truth.yaw_rad;
+    EXPECT_LT(YawError(r->best, truth), 0.1 * kDeg) << truth.yaw_rad;
+    EXPECT_FALSE(r->ambiguous) << truth.yaw_rad;
+  }
+}
+
+TEST(AlignTest, TwoRoomPartialScanWithoutInitialGuess) {
+  ScanSpec spec;
+  spec.T_sketch_cloud = {1.5, 4.0, -1.1};
+  spec.visible.Extend({-0.1, -0.1});
+  spec.visible.Extend({10.1, 6.1});  // r1, r2 and the corridor
+  const Cloud cloud = MakeScan(Office(), spec);
+  const auto r = Align(Office(), "f0", cloud, AlignOptions{});
+  ASSERT_TRUE(r.ok()) << r.status().ToString();
+  EXPECT_LT(TranslationError(r->best, spec.T_sketch_cloud), 0.02);
+  EXPECT_LT(YawError(r->best, spec.T_sketch_cloud), 0.2 * kDeg);
+}
+
+TEST(AlignTest, SymmetricBuildingIsAmbiguous) {
+  ScanSpec spec;
+  spec.T_sketch_cloud = {2.0, 1.0, 0.3};
+  const Cloud cloud = MakeScan(Symmetric(), spec);
+  const auto r = Align(Symmetric(), "f0", cloud, AlignOptions{});
+  ASSERT_TRUE(r.ok()) << r.status().ToString();
+  EXPECT_TRUE(r->ambiguous);
+  ASSERT_FALSE(r->alternatives.empty());
+  // The truth and its 180 deg twin about (4, 2) are the two answers, in some order.
+  const Pose2 twin = Pose2{8.0, 4.0, 3.14159265358979323846} * spec.T_sketch_cloud;
+  const AlignmentEstimate& a = r->best;
+  const AlignmentEstimate& b = r->alternatives.front();
+  const bool best_is_truth = TranslationError(a, spec.T_sketch_cloud) < 0.02;
+  EXPECT_TRUE(best_is_truth || TranslationError(a, twin) < 0.02);
+  EXPECT_LT(TranslationError(b, best_is_truth ? twin : spec.T_sketch_cloud), 0.02);
+}
+
+TEST(AlignTest, CorridorIsDegenerateAlongItsAxis) {
+  ScanSpec spec;
+  spec.T_sketch_cloud = {12.0, 0.5, 0.2};
+  spec.visible.Extend({15.0, -1.0});
+  spec.visible.Extend({25.0, 3.0});  // side walls only, no end wall
+  spec.outlier_share = 0.0;
+  const Cloud cloud = MakeScan(Corridor(), spec);
+  AlignOptions o;
+  o.init = Pose2{12.1, 0.55, 0.2 + 1.0 * kDeg};
+  const auto r = Align(Corridor(), "f0", cloud, o);
+  ASSERT_TRUE(r.ok()) << r.status().ToString();
+  EXPECT_TRUE(r->degenerate);
+  EXPECT_NEAR(std::abs(r->weak_direction.x()), 1.0, 1e-3);
+  EXPECT_NEAR(r->weak_direction.y(), 0.0, 1e-3);
+  // Across the corridor and in yaw it is still well determined.
+  EXPECT_NEAR(r->best.y_m, 0.5, 0.01);
+  EXPECT_LT(YawError(r->best, spec.T_sketch_cloud), 0.1 * kDeg);
+}
+
+TEST(AlignTest, Sim2RecoversThreePercentScale) {
+  ScanSpec spec;
+  spec.T_sketch_cloud = {1.0, 2.0, 0.4};
+  spec.scale = 1.03;
+  const Cloud cloud = MakeScan(Office(), spec);
+  AlignOptions o;
+  o.mode = AlignMode::kSim2;
+  o.init = Pose2{1.2, 1.8, 0.4 + 2.0 * kDeg};
+  const auto r = Align(Office(), "f0", cloud, o);
+  ASSERT_TRUE(r.ok()) << r.status().ToString();
+  EXPECT_NEAR(r->best.scale, 1.03, 0.002);
+  EXPECT_LT(TranslationError(r->best, spec.T_sketch_cloud), 0.02);
+  ASSERT_EQ(r->best.covariance.rows(), 4);
+  EXPECT_NEAR(r->best.T_sketch_cloud(0, 0), 1.03 * std::cos(0.4), 0.003);
+  // Without the scale the same cloud fits worse.
+  o.mode = AlignMode::kSe2;
+  const auto rigid = Align(Office(), "f0", cloud, o);
+  ASSERT_TRUE(rigid.ok());
+  EXPECT_GT(rigid->best.inlier_rmse_m, r->best.inlier_rmse_m);
+}
+
+TEST(AlignTest, DivergingScaleIsInfeasible) {
+  ScanSpec spec;
+  spec.T_sketch_cloud = {1.0, 2.0, 0.4};
+  spec.scale = 1.05;  // the sketch is 5 % off, but only 2 % are allowed
+  const Cloud cloud = MakeScan(Office(), spec);
+  AlignOptions o;
+  o.mode = AlignMode::kSim2;
+  o.init = spec.T_sketch_cloud;
+  o.max_scale = 1.02;
+  const auto r = Align(Office(), "f0", cloud, o);
+  ASSERT_FALSE(r.ok());
+  EXPECT_EQ(r.status().code(), core::ErrorCode::kInfeasible);
+  EXPECT_EQ(r.status().message().rfind("sim2 scale diverged to 1.", 0), 0u) << r.status().message();
+  EXPECT_NE(r.status().message().find(", outside [min_scale, max_scale] = [0.5, 1.02]"),
+            std::string::npos);
+}
+
+TEST(AlignTest, XyzYawFindsHeightFromFloorAndCeiling) {
+  const RegionGraph g = Office();
+  ScanSpec spec;
+  spec.T_sketch_cloud = {2.0, 1.0, 0.3};
+  spec.outlier_share = 0.0;
+  spec.spacing_m = 0.1;
+  const Cloud flat = MakeScan(g, spec);
+  const double z_truth = 1.2;  // cloud z = sketch z - 1.2
+  Cloud cloud;
+  core::Rng rng(3);
+  for (const Eigen::Vector3d& p : flat.points) {
+    for (double h = 0.1; h < 2.95; h += 0.2) cloud.points.emplace_back(p.x(), p.y(), h - z_truth);
+  }
+  // Floor and ceiling returns under the whole building.
+  const Pose2 inv = spec.T_sketch_cloud.Inverse();
+  for (double x = 0.2; x < 9.8; x += 0.25) {
+    for (double y = 0.2; y < 8.8; y += 0.25) {
+      const Vec2 p = inv * Vec2(x, y);
+      cloud.points.emplace_back(p.x(), p.y(), -z_truth + rng.Normal(0.0, 0.01));
+      cloud.points.emplace_back(p.x(), p.y(), 3.0 - z_truth + rng.Normal(0.0, 0.01));
+    }
+  }
+  AlignOptions o;
+  o.mode = AlignMode::kXyzYaw;
+  o.band_half_m = 0.5;
+  o.init = Pose2{2.2, 0.9, 0.32};
+  const auto r = Align(g, "f0", cloud, o);
+  ASSERT_TRUE(r.ok()) << r.status().ToString();
+  EXPECT_NEAR(r->best.z_m, z_truth, 0.01);
+  EXPECT_NEAR(r->best.T_sketch_cloud(2, 3), z_truth, 0.01);
+  EXPECT_LT(TranslationError(r->best, spec.T_sketch_cloud), 0.02);
+  ASSERT_EQ(r->best.covariance.rows(), 4);
+  EXPECT_GT(r->best.covariance(2, 2), 0.0);
+  EXPECT_LT(r->points_in_band, r->points_input);
+}
+
+TEST(AlignTest, SameInputSameOutput) {
+  ScanSpec spec;
+  spec.T_sketch_cloud = {-3.0, 2.0, 2.2};
+  const Cloud cloud = MakeScan(Office(), spec);
+  const auto a = Align(Office(), "f0", cloud, AlignOptions{});
+  const auto b = Align(Office(), "f0", cloud, AlignOptions{});
+  ASSERT_TRUE(a.ok() && b.ok());
+  EXPECT_EQ(a->best.T_sketch_cloud, b->best.T_sketch_cloud);  // bit for bit
+  EXPECT_EQ(a->best.covariance, b->best.covariance);
+  EXPECT_EQ(a->alternatives.size(), b->alternatives.size());
+}
+
+TEST(AlignTest, GlobalSearchProposesTheTruthFirst) {
+  const RegionGraph g = Office();
+  ScanSpec spec;
+  spec.T_sketch_cloud = {4.0, -1.0, -0.7};
+  const Cloud cloud = MakeScan(g, spec);
+  AlignOptions o;
+  const auto model = BuildWallModel(g, "f0", o);
+  ASSERT_TRUE(model.ok());
+  const auto pre = PreprocessCloud(cloud, g.floors[0], o);
+  ASSERT_TRUE(pre.ok());
+  const auto hyps = GlobalSearch(*model, *pre, o);
+  ASSERT_FALSE(hyps.empty());
+  EXPECT_LE(static_cast<int>(hyps.size()), o.max_hypotheses);
+  // Within the search's step (0.1 m) and the rotation histogram's bin.
+  EXPECT_LT((hyps[0].T_sketch_cloud.Translation() - spec.T_sketch_cloud.Translation()).norm(), 0.25);
+  EXPECT_LT(std::abs(core::WrapAngle(hyps[0].T_sketch_cloud.yaw_rad - spec.T_sketch_cloud.yaw_rad)),
+            1.0 * kDeg);
+  for (std::size_t i = 1; i < hyps.size(); ++i) EXPECT_LE(hyps[i].score, hyps[i - 1].score);
+  // Plain ICP from identity does not get there from a 40 deg, 4 m offset.
+  const IcpResult from_identity = RunIcp(*model, pre->points, Pose2::Identity(), o);
+  EXPECT_GT((from_identity.T_sketch_cloud.Translation() - spec.T_sketch_cloud.Translation()).norm(),
+            0.5);
+}
+
+TEST(AlignTest, BadInputNamesTheProblem) {
+  const RegionGraph g = Office();
+  Cloud empty;
+  auto r = Align(g, "f0", empty, AlignOptions{});
+  ASSERT_FALSE(r.ok());
+  EXPECT_EQ(r.status().code(), core::ErrorCode::kBadInput);
+  EXPECT_EQ(r.status().message(), "empty cloud");
+
+  Cloud nan_cloud;
+  nan_cloud.points.emplace_back(NAN, 0.0, 0.0);
+  r = Align(g, "f0", nan_cloud, AlignOptions{});
+  ASSERT_FALSE(r.ok());
+  EXPECT_EQ(r.status().message(), "no finite points in the cloud");
+
+  Cloud low;
+  low.points.emplace_back(1.0, 1.0, 0.0);
+  low.points.emplace_back(2.0, 1.0, 0.2);
+  AlignOptions band;
+  band.band_half_m = 0.5;
+  r = Align(g, "f0", low, band);
+  ASSERT_FALSE(r.ok());
+  EXPECT_EQ(r.status().message(),
+            "no cloud points in the height band z = [1, 2] m (the cloud spans z = [0, 0.2] m)");
+
+  r = Align(g, "f9", low, AlignOptions{});
+  ASSERT_FALSE(r.ok());
+  EXPECT_EQ(r.status().code(), core::ErrorCode::kBadInput);
+  EXPECT_EQ(r.status().message(), "floor 'f9': not in the region graph (floors: f0)");
+
+  RegionGraph no_walls = WithFloor();
+  r = Align(no_walls, "f0", low, AlignOptions{});
+  ASSERT_FALSE(r.ok());
+  EXPECT_EQ(r.status().message(), "floor 'f0': the sketch has no walls to align to");
+
+  AlignOptions bad;
+  bad.refine_rounds = 0;
+  r = Align(g, "f0", low, bad);
+  ASSERT_FALSE(r.ok());
+  EXPECT_EQ(r.status().message(), "refine_rounds = 0: must be >= 1");
+}
+
+}  // namespace
+}  // namespace sketchnav::align
