@@ -9,6 +9,9 @@ sketchnav_add_module(align
     src/global_search.cpp
     src/icp_pcl.cpp
     src/refine.cpp
+    src/alignment_io.cpp
+    src/changes.cpp
+    src/locate.cpp
   PUBLIC_DEPS sketchnav::core sketchnav::graph
   PRIVATE_DEPS pcl_common pcl_kdtree pcl_search pcl_filters pcl_features pcl_registration
     pcl_segmentation Ceres::ceres)

@@ -1,0 +1,329 @@
+// The one translation unit of the changes detector; PCL (Euclidean clustering) stays here.
+#include "sketchnav/align/changes.hpp"
+
+#include <pcl/point_cloud.h>
+#include <pcl/point_types.h>
+#include <pcl/search/kdtree.h>
+#include <pcl/segmentation/extract_clusters.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "sketchnav/core/format.hpp"
+#include "sketchnav/graph/io.hpp"
+#include "sketchnav/graph/query.hpp"
+
+namespace sketchnav::align {
+
+using core::Json;
+using core::Result;
+using core::Status;
+using core::Vec2;
+
+Cloud SelectBand(const Cloud& cloud, const graph::Floor& floor,
+                 const std::optional<double>& band_half_m) {
+  if (!band_half_m) return cloud;
+  Cloud out;
+  const double lo = floor.flight_height_m - *band_half_m;
+  const double hi = floor.flight_height_m + *band_half_m;
+  for (const Eigen::Vector3d& p : cloud.points) {
+    const double h = p.z() - floor.elevation_m;
+    if (h >= lo && h <= hi) out.points.push_back(p);
+  }
+  return out;
+}
+
+Cloud TransformCloud(const Cloud& cloud, const Eigen::Matrix4d& T_sketch_cloud) {
+  Cloud out;
+  out.points.reserve(cloud.points.size());
+  const Eigen::Matrix3d A = T_sketch_cloud.topLeftCorner<3, 3>();
+  const Eigen::Vector3d t = T_sketch_cloud.topRightCorner<3, 1>();
+  for (const Eigen::Vector3d& p : cloud.points) out.points.push_back(A * p + t);
+  return out;
+}
+
+double DistanceToWalls(const Vec2& p, const std::vector<graph::WallSegment>& walls) {
+  double best = std::numeric_limits<double>::infinity();
+  for (const graph::WallSegment& w : walls) {
+    best = std::min(best, core::PointSegmentDistance(p, w.a, w.b));
+  }
+  return best;
+}
+
+std::vector<bool> InlierFlags(const std::vector<Eigen::Vector3d>& points,
+                              const std::vector<graph::WallSegment>& walls, double inlier_dist_m) {
+  std::vector<bool> flags(points.size());
+  for (size_t i = 0; i < points.size(); ++i) {
+    flags[i] = DistanceToWalls(points[i].head<2>(), walls) <= inlier_dist_m;
+  }
+  return flags;
+}
+
+namespace {
+
+Status Positive(const char* name, double v) {
+  if (v > 0.0 && std::isfinite(v)) return Status::Ok();
+  return core::UsageError(std::string(name) + " = " + core::FormatNumber(v) +
+                          ": must be > 0 and finite");
+}
+
+}  // namespace
+
+Status ChangeOptions::Validate() const {
+  SKETCHNAV_RETURN_IF_ERROR(Positive("wall_clearance_m", wall_clearance_m));
+  SKETCHNAV_RETURN_IF_ERROR(Positive("cluster_tolerance_m", cluster_tolerance_m));
+  if (min_cluster_points < 1) {
+    return core::UsageError("min_cluster_points = " + std::to_string(min_cluster_points) +
+                            ": must be >= 1");
+  }
+  SKETCHNAV_RETURN_IF_ERROR(Positive("wall_piece_m", wall_piece_m));
+  SKETCHNAV_RETURN_IF_ERROR(Positive("wall_support_m", wall_support_m));
+  if (min_rays_through < 1) {
+    return core::UsageError("min_rays_through = " + std::to_string(min_rays_through) +
+                            ": must be >= 1");
+  }
+  if (!(min_removed_length_m >= 0.0 && std::isfinite(min_removed_length_m))) {
+    return core::UsageError("min_removed_length_m = " + core::FormatNumber(min_removed_length_m) +
+                            ": must be >= 0 and finite");
+  }
+  SKETCHNAV_RETURN_IF_ERROR(Positive("portal_band_m", portal_band_m));
+  SKETCHNAV_RETURN_IF_ERROR(Positive("portal_bin_m", portal_bin_m));
+  if (!(portal_blocked_fraction > 0.0 && portal_blocked_fraction <= 1.0)) {
+    return core::UsageError("portal_blocked_fraction = " +
+                            core::FormatNumber(portal_blocked_fraction) + ": must be in (0, 1]");
+  }
+  return Status::Ok();
+}
+
+namespace {
+
+// Position along a->b (m, unclamped) and distance from the segment of p.
+struct Projection {
+  double u = 0.0;
+  double dist = 0.0;
+};
+Projection Project(const Vec2& p, const Vec2& a, const Vec2& b) {
+  const Vec2 d = b - a;
+  const double len = d.norm();
+  Projection pr;
+  pr.u = len > 0.0 ? (p - a).dot(d) / len : 0.0;
+  pr.dist = core::PointSegmentDistance(p, a, b);
+  return pr;
+}
+
+// Clusters of `points` (indices into it) by PCL Euclidean clustering, each sorted, and sorted by
+// their smallest index: PCL returns them by size with kd-tree-dependent ties, which must not
+// reach an output.
+std::vector<std::vector<int>> Clusters(const std::vector<Eigen::Vector3d>& points,
+                                       const ChangeOptions& options) {
+  std::vector<std::vector<int>> out;
+  if (points.size() < static_cast<size_t>(options.min_cluster_points)) return out;
+  pcl::PointCloud<pcl::PointXYZ>::Ptr pc(new pcl::PointCloud<pcl::PointXYZ>);
+  pc->reserve(points.size());
+  for (const Eigen::Vector3d& p : points) {
+    pc->push_back(pcl::PointXYZ(static_cast<float>(p.x()), static_cast<float>(p.y()),
+                                static_cast<float>(p.z())));
+  }
+  pcl::search::KdTree<pcl::PointXYZ>::Ptr tree(new pcl::search::KdTree<pcl::PointXYZ>);
+  tree->setInputCloud(pc);
+  pcl::EuclideanClusterExtraction<pcl::PointXYZ> ec;
+  ec.setClusterTolerance(options.cluster_tolerance_m);
+  ec.setMinClusterSize(options.min_cluster_points);
+  ec.setMaxClusterSize(std::numeric_limits<int>::max());
+  ec.setSearchMethod(tree);
+  ec.setInputCloud(pc);
+  std::vector<pcl::PointIndices> found;
+  ec.extract(found);
+  for (const pcl::PointIndices& c : found) {
+    std::vector<int> idx(c.indices.begin(), c.indices.end());
+    std::sort(idx.begin(), idx.end());
+    out.push_back(std::move(idx));
+  }
+  std::sort(out.begin(), out.end(),
+            [](const std::vector<int>& a, const std::vector<int>& b) { return a.front() < b.front(); });
+  return out;
+}
+
+}  // namespace
+
+Result<ChangeReport> DetectChanges(const graph::RegionGraph& graph, const std::string& floor_id,
+                                   const std::vector<graph::WallSegment>& walls,
+                                   const Cloud& cloud_sketch, const Vec2& scan_origin_m,
+                                   const ChangeOptions& options) {
+  SKETCHNAV_RETURN_IF_ERROR(options.Validate());
+  if (graph.FindFloor(floor_id) == nullptr) {
+    return core::BadInput("floor \"" + floor_id + "\" does not exist");
+  }
+  const std::vector<Eigen::Vector3d>& pts = cloud_sketch.points;
+  ChangeReport report;
+  report.points_analysed = pts.size();
+  report.scan_origin_m = scan_origin_m;
+
+  // Blocked portals; points in a portal opening are explained by it, not obstacles.
+  std::vector<bool> in_portal(pts.size(), false);
+  for (const graph::Portal& portal : graph.portals) {
+    if (graph::IsVertical(portal.kind)) continue;
+    if (std::find(portal.floors.begin(), portal.floors.end(), floor_id) == portal.floors.end()) {
+      continue;
+    }
+    const double len = (portal.p1 - portal.p0).norm();
+    const int bins = std::max(1, static_cast<int>(std::ceil(len / options.portal_bin_m)));
+    std::vector<bool> covered(static_cast<size_t>(bins), false);
+    size_t near = 0;
+    for (size_t i = 0; i < pts.size(); ++i) {
+      const Projection pr = Project(pts[i].head<2>(), portal.p0, portal.p1);
+      if (pr.dist > options.portal_band_m || pr.u < 0.0 || pr.u > len) continue;
+      in_portal[i] = true;
+      ++near;
+      const int bin = std::min(bins - 1, static_cast<int>(pr.u / options.portal_bin_m));
+      covered[static_cast<size_t>(bin)] = true;
+    }
+    const double fraction =
+        static_cast<double>(std::count(covered.begin(), covered.end(), true)) / bins;
+    if (near > 0 && fraction >= options.portal_blocked_fraction) {
+      report.blocked_portals.push_back(BlockedPortal{portal.id, fraction, near});
+    }
+  }
+
+  // Obstacles: free-space points far from every wall, clustered.
+  const graph::GraphIndex index(graph);
+  std::vector<Eigen::Vector3d> free_pts;
+  std::vector<size_t> free_src;
+  for (size_t i = 0; i < pts.size(); ++i) {
+    if (in_portal[i]) continue;
+    const Vec2 p = pts[i].head<2>();
+    if (index.RegionAt(p, floor_id) == nullptr) continue;
+    if (DistanceToWalls(p, walls) <= options.wall_clearance_m) continue;
+    free_pts.push_back(pts[i]);
+    free_src.push_back(i);
+  }
+  report.points_free = free_pts.size();
+  for (const std::vector<int>& c : Clusters(free_pts, options)) {
+    Obstacle o;
+    o.points = c.size();
+    o.min_m = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity());
+    o.max_m = -o.min_m;
+    Eigen::Vector2d sum = Eigen::Vector2d::Zero();
+    for (int k : c) {
+      const Eigen::Vector3d& p = free_pts[static_cast<size_t>(k)];
+      o.min_m = o.min_m.cwiseMin(p);
+      o.max_m = o.max_m.cwiseMax(p);
+      sum += p.head<2>();
+    }
+    o.centroid_m = sum / static_cast<double>(c.size());
+    const graph::Region* r = index.RegionAt(o.centroid_m, floor_id);
+    o.region = r == nullptr ? "" : r->id;
+    o.first_index = free_src[static_cast<size_t>(c.front())];
+    report.obstacles.push_back(o);
+  }
+
+  // Removed walls: pieces without support that rays from the scan origin passed through.
+  for (size_t w = 0; w < walls.size(); ++w) {
+    const Vec2 a = walls[w].a;
+    const Vec2 b = walls[w].b;
+    const double len = (b - a).norm();
+    const int pieces = std::max(1, static_cast<int>(std::lround(len / options.wall_piece_m)));
+    bool open = false;
+    RemovedWall run;
+    auto close = [&]() {
+      if (open && run.length_m >= options.min_removed_length_m) report.removed_walls.push_back(run);
+      open = false;
+    };
+    for (int k = 0; k < pieces; ++k) {
+      const Vec2 pa = a + (b - a) * (static_cast<double>(k) / pieces);
+      const Vec2 pb = a + (b - a) * (static_cast<double>(k + 1) / pieces);
+      bool supported = false;
+      size_t rays = 0;
+      for (const Eigen::Vector3d& q3 : pts) {
+        const Vec2 q = q3.head<2>();
+        const double d = core::PointSegmentDistance(q, pa, pb);
+        if (d <= options.wall_support_m) {
+          supported = true;
+          break;
+        }
+        if (core::SegmentsIntersect(scan_origin_m, q, pa, pb)) ++rays;
+      }
+      const bool removed = !supported && rays >= static_cast<size_t>(options.min_rays_through) &&
+                           core::PointSegmentDistance(scan_origin_m, pa, pb) > options.wall_support_m;
+      if (!removed) {
+        close();
+        continue;
+      }
+      if (!open) {
+        run = RemovedWall{pa, pb, 0.0, w, 0};
+        open = true;
+      }
+      run.b = pb;
+      run.length_m = (run.b - run.a).norm();
+      run.rays_through += rays;
+    }
+    close();
+  }
+  return report;
+}
+
+namespace {
+
+using graph::RoundMetres;
+
+Json P2(const Vec2& p) { return Json::array({RoundMetres(p.x()), RoundMetres(p.y())}); }
+Json P3(const Eigen::Vector3d& p) {
+  return Json::array({RoundMetres(p.x()), RoundMetres(p.y()), RoundMetres(p.z())});
+}
+
+}  // namespace
+
+Json ChangesToJson(const ChangeReport& report, const SourceFile& graph_file,
+                   const SourceFile& cloud_file, const std::string& floor_id,
+                   const ChangeOptions& options) {
+  Json j;
+  j["format"] = "sketchnav.changes";
+  j["version"] = 1;
+  j["graph"] = Json{{"file", graph_file.file}, {"sha256", graph_file.sha256}};
+  j["cloud"] = Json{{"file", cloud_file.file}, {"sha256", cloud_file.sha256}};
+  j["floor"] = floor_id;
+  j["options"] = Json{{"wall_clearance_m", RoundMetres(options.wall_clearance_m)},
+                      {"cluster_tolerance_m", RoundMetres(options.cluster_tolerance_m)},
+                      {"min_cluster_points", options.min_cluster_points},
+                      {"wall_piece_m", RoundMetres(options.wall_piece_m)},
+                      {"wall_support_m", RoundMetres(options.wall_support_m)},
+                      {"min_rays_through", options.min_rays_through},
+                      {"min_removed_length_m", RoundMetres(options.min_removed_length_m)},
+                      {"portal_band_m", RoundMetres(options.portal_band_m)},
+                      {"portal_bin_m", RoundMetres(options.portal_bin_m)},
+                      {"portal_blocked_fraction", RoundMetres(options.portal_blocked_fraction)}};
+  j["points_analysed"] = report.points_analysed;
+  j["points_free"] = report.points_free;
+  j["scan_origin_m"] = P2(report.scan_origin_m);
+  Json obstacles = Json::array();
+  for (size_t i = 0; i < report.obstacles.size(); ++i) {
+    const Obstacle& o = report.obstacles[i];
+    obstacles.push_back(
+        Json{{"id", "o" + std::to_string(i + 1)},
+             {"points", o.points},
+             {"region", o.region.empty() ? Json() : Json(o.region)},
+             {"centroid_m", P2(o.centroid_m)},
+             {"box2_m", Json{{"min", P2(o.min_m.head<2>())}, {"max", P2(o.max_m.head<2>())}}},
+             {"box3_m", Json{{"min", P3(o.min_m)}, {"max", P3(o.max_m)}}}});
+  }
+  j["obstacles"] = obstacles;
+  Json removed = Json::array();
+  for (const RemovedWall& w : report.removed_walls) {
+    removed.push_back(Json{{"a", P2(w.a)},
+                           {"b", P2(w.b)},
+                           {"length_m", RoundMetres(w.length_m)},
+                           {"rays_through", w.rays_through}});
+  }
+  j["removed_walls"] = removed;
+  Json blocked = Json::array();
+  for (const BlockedPortal& b : report.blocked_portals) {
+    blocked.push_back(Json{{"portal", b.portal},
+                           {"covered_fraction", RoundMetres(b.covered_fraction)},
+                           {"points", b.points}});
+  }
+  j["blocked_portals"] = blocked;
+  return j;
+}
+
+}  // namespace sketchnav::align
