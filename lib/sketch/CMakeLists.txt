@@ -16,6 +16,7 @@ sketchnav_add_module(sketch
     src/dxf_to_graph.cpp
     # rendering
     src/render.cpp
+    src/overlay.cpp
     # synthetic plans and scoring
     src/dxf_writer.cpp
     src/score.cpp

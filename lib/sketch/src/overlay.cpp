@@ -1,0 +1,105 @@
+#include "sketchnav/sketch/overlay.hpp"
+
+#include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include <cmath>
+
+
+namespace sketchnav::sketch {
+
+using core::Result;
+using core::Status;
+using core::Vec2;
+
+Status OverlayOptions::Validate() const {
+  SKETCHNAV_RETURN_IF_ERROR(render.Validate());
+  if (point_radius_px < 0 || point_radius_px > 20) {
+    return core::BadInput("point_radius_px = " + std::to_string(point_radius_px) +
+                          ": must be in [0, 20]");
+  }
+  if (inlier_rgb > 0xffffffu) {
+    return core::BadInput("inlier_rgb = " + std::to_string(inlier_rgb) + ": must be <= 0xffffff");
+  }
+  if (outlier_rgb > 0xffffffu) {
+    return core::BadInput("outlier_rgb = " + std::to_string(outlier_rgb) +
+                          ": must be <= 0xffffff");
+  }
+  return Status::Ok();
+}
+
+namespace {
+
+// The extent RenderGraphPng covers: the floor's region outer rings and walls (render.cpp's
+// layout, kept in step with it: the picture's size is checked against it below).
+core::Box2 FloorBox(const graph::RegionGraph& g, const std::string& floor) {
+  core::Box2 box;
+  for (const graph::Region& r : g.regions) {
+    if (r.floor != floor) continue;
+    for (const Vec2& p : r.polygon.outer) {
+      if (p.allFinite()) box.Extend(p);
+    }
+  }
+  for (const graph::Wall& w : g.walls) {
+    if (w.floor != floor) continue;
+    for (const Vec2& p : w.points) {
+      if (p.allFinite()) box.Extend(p);
+    }
+  }
+  return box;
+}
+
+cv::Scalar Bgr(uint32_t rgb) {
+  return cv::Scalar(rgb & 0xff, (rgb >> 8) & 0xff, (rgb >> 16) & 0xff);
+}
+
+}  // namespace
+
+Result<std::string> RenderAlignmentOverlayPng(const graph::RegionGraph& graph,
+                                              const std::vector<Vec2>& points_sketch,
+                                              const std::vector<bool>& inlier,
+                                              const OverlayOptions& options) {
+  SKETCHNAV_CHECK(inlier.size() == points_sketch.size());
+  SKETCHNAV_RETURN_IF_ERROR(options.Validate());
+  SKETCHNAV_ASSIGN_OR_RETURN(const std::string base, RenderGraphPng(graph, options.render));
+  const std::string floor =
+      options.render.floor.empty() ? graph.floors.front().id : options.render.floor;
+  const core::Box2 box = FloorBox(graph, floor);
+  const double ppm = options.render.pixels_per_metre;
+  const int margin = options.render.margin_px;
+  try {
+    const std::vector<uchar> bytes(base.begin(), base.end());
+    cv::Mat img = cv::imdecode(bytes, cv::IMREAD_COLOR);
+    if (img.empty()) return core::InternalError("overlay: the floor picture does not decode");
+    const Vec2 ext = box.max - box.min;
+    SKETCHNAV_CHECK(img.cols == static_cast<int>(std::ceil(ext.x() * ppm) + 2.0 * margin + 1.0));
+    for (int pass = 0; pass < 2; ++pass) {
+      const bool want_inliers = pass == 0;
+      const cv::Scalar colour = Bgr(want_inliers ? options.inlier_rgb : options.outlier_rgb);
+      for (size_t i = 0; i < points_sketch.size(); ++i) {
+        if (inlier[i] != want_inliers) continue;
+        const Vec2& p = points_sketch[i];
+        if (!p.allFinite()) continue;
+        const double u = margin + (p.x() - box.min.x()) * ppm;
+        const double v = margin + (box.max.y() - p.y()) * ppm;
+        if (!(u >= 0.0 && v >= 0.0 && u < img.cols && v < img.rows)) continue;
+        const cv::Point px(static_cast<int>(u), static_cast<int>(v));
+        if (options.point_radius_px == 0) {
+          img.at<cv::Vec3b>(px) = cv::Vec3b(static_cast<uchar>(colour[0]),
+                                            static_cast<uchar>(colour[1]),
+                                            static_cast<uchar>(colour[2]));
+        } else {
+          cv::circle(img, px, options.point_radius_px, colour, cv::FILLED, cv::LINE_8);
+        }
+      }
+    }
+    std::vector<uchar> out;
+    if (!cv::imencode(".png", img, out)) return core::InternalError("PNG encoding failed");
+    return std::string(out.begin(), out.end());
+  } catch (const cv::Exception& e) {
+    return core::InternalError(std::string("overlay rendering failed: ") + e.what());
+  }
+}
+
+}  // namespace sketchnav::sketch
