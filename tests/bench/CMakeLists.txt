@@ -19,3 +19,10 @@ if(TARGET sketchnav_plan)
   target_link_libraries(plan_bench PRIVATE sketchnav::plan benchmark::benchmark)
   sketchnav_set_warnings(plan_bench)
 endif()
+
+# Dynamic-layer update, distance transforms, base cost and the 3D distance field (lib/map).
+if(TARGET sketchnav_map)
+  add_executable(map_bench map_bench.cpp)
+  target_link_libraries(map_bench PRIVATE sketchnav::map benchmark::benchmark)
+  sketchnav_set_warnings(map_bench)
+endif()

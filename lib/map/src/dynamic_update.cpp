@@ -25,7 +25,7 @@ void Extend(CellWindow* w, const Cell& c) {
 
 // Cell of a world point, not clipped to the grid (rays start and end outside it), but clamped to
 // +-2^30 so the int conversion is defined for any finite point.
-Cell RawCell(const GridGeometry& g, const core::Vec2& p) {
+inline Cell RawCell(const GridGeometry& g, const core::Vec2& p) {
   auto to_int = [](double v) {
     return static_cast<int>(std::clamp(std::floor(v), -1073741824.0, 1073741824.0));
   };
@@ -59,10 +59,12 @@ core::Status DynamicUpdateOptions::Validate() const {
   return core::Status::Ok();
 }
 
-void TraverseCells(const GridGeometry& g, const core::Vec2& a, const core::Vec2& b,
-                   std::vector<Cell>* cells) {
-  cells->clear();
-  // Amanatides-Woo in cell units: step to the next x or y cell boundary, whichever is nearer.
+namespace {
+
+// Amanatides-Woo in cell units from a's cell to b's cell: step to the next x or y cell boundary,
+// whichever is nearer; fn(cell, last) for every in-grid cell, `last` on b's cell.
+template <typename Fn>
+void WalkRay(const GridGeometry& g, const core::Vec2& a, const core::Vec2& b, Fn&& fn) {
   const double res = g.resolution_m;
   const core::Vec2 s = (a - g.origin_m) / res;
   const core::Vec2 e = (b - g.origin_m) / res;
@@ -77,8 +79,26 @@ void TraverseCells(const GridGeometry& g, const core::Vec2& a, const core::Vec2&
   double t_x = step_x > 0 ? (c.x + 1 - s.x()) * dt_x : step_x < 0 ? (s.x() - c.x) * dt_x : kInf;
   double t_y = step_y > 0 ? (c.y + 1 - s.y()) * dt_y : step_y < 0 ? (s.y() - c.y) * dt_y : kInf;
   const int n = std::abs(end.x - c.x) + std::abs(end.y - c.y);
-  if (g.InBounds(c)) cells->push_back(c);
-  for (int k = 0; k < n; ++k) {
+  if (g.InBounds(c) && g.InBounds(end)) {
+    // Both ends in the grid, so is every cell between them (the walk is monotone in x and y):
+    // the same steps without bounds checks, the x-or-y choice branch-free (it is unpredictable).
+    int rem_x = std::abs(end.x - c.x);
+    int rem_y = std::abs(end.y - c.y);
+    fn(c, n == 0);
+    for (int k = 1; k <= n; ++k) {
+      const bool go_x = (t_x <= t_y && rem_x != 0) || rem_y == 0;
+      c.x += go_x ? step_x : 0;
+      c.y += go_x ? 0 : step_y;
+      rem_x -= go_x ? 1 : 0;
+      rem_y -= go_x ? 0 : 1;
+      t_x += go_x ? dt_x : 0.0;
+      t_y += go_x ? 0.0 : dt_y;
+      fn(c, k == n);
+    }
+    return;
+  }
+  if (g.InBounds(c)) fn(c, n == 0);
+  for (int k = 1; k <= n; ++k) {
     // Ties step x first (deterministic); the step count keeps the walk ending in b's cell.
     if ((t_x <= t_y && c.x != end.x) || c.y == end.y) {
       c.x += step_x;
@@ -87,8 +107,16 @@ void TraverseCells(const GridGeometry& g, const core::Vec2& a, const core::Vec2&
       c.y += step_y;
       t_y += dt_y;
     }
-    if (g.InBounds(c)) cells->push_back(c);
+    if (g.InBounds(c)) fn(c, k == n);
   }
+}
+
+}  // namespace
+
+void TraverseCells(const GridGeometry& g, const core::Vec2& a, const core::Vec2& b,
+                   std::vector<Cell>* cells) {
+  cells->clear();
+  WalkRay(g, a, b, [cells](const Cell& c, bool) { cells->push_back(c); });
 }
 
 DynamicMapUpdater::DynamicMapUpdater(const GridGeometry& geometry, DynamicLayer layer,
@@ -97,6 +125,8 @@ DynamicMapUpdater::DynamicMapUpdater(const GridGeometry& geometry, DynamicLayer 
       sensed_(geometry, 0),
       occupancy_(geometry, 0),
       last_seen_s_(geometry.Size(), 0.0),
+      listed_(options.decay_s > 0.0 ? geometry.Size() : 0, 0),
+      ray_stamp_(geometry.Size(), 0),
       layer_(std::move(layer)) {}
 
 core::Result<DynamicMapUpdater> DynamicMapUpdater::Create(const GridGeometry& geometry,
@@ -120,35 +150,50 @@ core::Result<DynamicUpdateStats> DynamicMapUpdater::Update(const DynamicObservat
   const GridGeometry& g = occupancy_.geometry();
   DynamicUpdateStats st;
   CellWindow bounds;
+  CellWindow changed;
 
-  // (1) Bounds. Decay first: stale sensed cells, in index order.
-  std::vector<std::size_t> decayed;
+  // (1) Bounds. Decay first: stale sensed cells (the list also holds cells cleared since they
+  // were marked; they leave it here).
+  std::vector<std::size_t>& decayed = decayed_;
+  decayed.clear();
   if (options_.decay_s > 0.0) {
-    for (std::size_t i : occupied_) {
+    std::size_t kept = 0;
+    for (const std::uint32_t i : sensed_list_) {
+      if (sensed_[i] == 0) {
+        listed_[i] = 0;
+        continue;
+      }
+      sensed_list_[kept++] = i;
       if (obs.t_s - last_seen_s_[i] > options_.decay_s) {
         decayed.push_back(i);
         Extend(&bounds, g.CellOf(i));
+        Extend(&changed, g.CellOf(i));
       }
     }
+    sensed_list_.resize(kept);
   }
   const core::Vec2 origin = obs.sensor_origin_m.head<2>();
   const double z_lo = options_.flight_height_m - options_.band_below_m;
   const double z_hi = options_.flight_height_m + options_.band_above_m;
-  std::vector<core::Vec2> used;
-  used.reserve(obs.points_m.size());
+  std::vector<core::Vec2>& used = used_;
+  std::vector<Cell>& used_cells = used_cells_;  // RawCell of each used point
+  used.clear();
+  used_cells.clear();
   for (const Eigen::Vector3d& p : obs.points_m) {
     if (!p.allFinite() || p.z() < z_lo || p.z() > z_hi) continue;
     const core::Vec2 q = p.head<2>();
     if ((q - origin).norm() > options_.max_range_m) continue;
     used.push_back(q);
+    used_cells.push_back(RawCell(g, q));
   }
   if (!used.empty()) {
     const Cell oc = RawCell(g, origin);
     Extend(&bounds, oc);
-    for (const core::Vec2& q : used) Extend(&bounds, RawCell(g, q));
+    for (const Cell& c : used_cells) Extend(&bounds, c);
   }
   for (std::size_t i : neighbour_cells_) Extend(&bounds, g.CellOf(i));
-  std::vector<std::size_t> discs;
+  std::vector<std::size_t>& discs = discs_;
+  discs.clear();
   const double r = options_.neighbour_radius_m;
   for (const core::Vec2& n : obs.neighbours_m) {
     const CellWindow w = g.WindowOf(n - core::Vec2(r, r), n + core::Vec2(r, r));
@@ -163,63 +208,94 @@ core::Result<DynamicUpdateStats> DynamicMapUpdater::Update(const DynamicObservat
   std::sort(discs.begin(), discs.end());
   discs.erase(std::unique(discs.begin(), discs.end()), discs.end());
   for (std::size_t i : discs) Extend(&bounds, g.CellOf(i));
+  if (discs != neighbour_cells_) {
+    for (std::size_t i : neighbour_cells_) Extend(&changed, g.CellOf(i));
+    for (std::size_t i : discs) Extend(&changed, g.CellOf(i));
+  }
   st.bounds = g.Clip(bounds);
 
   // (2) Occupancy: decay, clear along rays, mark hits, neighbour discs.
   for (std::size_t i : decayed) {
     sensed_[i] = 0;
-    occupied_.erase(i);
     ++st.cells_decayed;
   }
-  std::vector<Cell> ray;
-  if (options_.clear_by_raycast) {
-    // One ray per hit cell (to its first point in input order): dense clouds put many points in
-    // a cell, and rays to the same cell clear almost the same cells.
-    std::vector<std::pair<std::pair<int, int>, std::size_t>> ends;
-    ends.reserve(used.size());
-    for (std::size_t k = 0; k < used.size(); ++k) {
-      const Cell c = RawCell(g, used[k]);
-      ends.push_back({{c.y, c.x}, k});
+  if (options_.clear_by_raycast && !used.empty()) {
+    // One ray per hit cell, to its first point in input order: dense clouds put many points in a
+    // cell, and rays to the same cell clear almost the same cells. Clearing is idempotent, so the
+    // order of the rays does not matter. In-grid hit cells are recognised by a per-cell stamp;
+    // the (rare) hits outside the grid are sorted.
+    if (++stamp_ == 0) {  // wrapped: forget every old stamp
+      std::fill(ray_stamp_.begin(), ray_stamp_.end(), 0);
+      stamp_ = 1;
     }
-    std::sort(ends.begin(), ends.end());
-    for (std::size_t e = 0; e < ends.size(); ++e) {
-      if (e > 0 && ends[e].first == ends[e - 1].first) continue;
-      const core::Vec2& q = used[ends[e].second];
-      TraverseCells(g, origin, q, &ray);
-      const Cell hit = RawCell(g, q);
-      for (const Cell& c : ray) {
-        if (c == hit) continue;
-        const std::size_t i = g.Index(c);
-        if (sensed_[i] == 0) continue;
+    std::vector<std::size_t>& outside = ray_ends_;
+    outside.clear();
+    const int width = g.width;
+    auto cast = [&](const core::Vec2& q) {
+      WalkRay(g, origin, q, [&](const Cell& c, bool last) {
+        if (last) return;
+        const std::size_t i = static_cast<std::size_t>(c.y) * static_cast<std::size_t>(width) +
+                              static_cast<std::size_t>(c.x);
+        if (sensed_[i] == 0) return;
         sensed_[i] = 0;
-        occupied_.erase(i);
+        Extend(&changed, c);
         ++st.cells_cleared;
+      });
+    };
+    for (std::size_t k = 0; k < used.size(); ++k) {
+      const Cell c = used_cells[k];
+      if (!g.InBounds(c)) {
+        outside.push_back(k);
+        continue;
       }
+      const std::size_t i = g.Index(c);
+      if (ray_stamp_[i] == stamp_) continue;
+      ray_stamp_[i] = stamp_;
+      cast(used[k]);
+    }
+    std::stable_sort(outside.begin(), outside.end(), [&](std::size_t a, std::size_t b) {
+      const Cell ca = used_cells[a];
+      const Cell cb = used_cells[b];
+      return ca.y != cb.y ? ca.y < cb.y : ca.x < cb.x;
+    });
+    for (std::size_t e = 0; e < outside.size(); ++e) {
+      if (e > 0 && used_cells[outside[e]] == used_cells[outside[e - 1]]) continue;
+      cast(used[outside[e]]);
     }
   }
-  for (const core::Vec2& q : used) {
-    const Cell c = RawCell(g, q);
+  const bool keep_list = options_.decay_s > 0.0;
+  for (const Cell& c : used_cells) {
     if (!g.InBounds(c)) continue;
     const std::size_t i = g.Index(c);
-    if (sensed_[i] == 0) ++st.cells_marked;
-    sensed_[i] = 1;
+    if (sensed_[i] == 0) {
+      ++st.cells_marked;
+      Extend(&changed, c);
+      sensed_[i] = 1;
+      if (keep_list && listed_[i] == 0) {
+        listed_[i] = 1;
+        sensed_list_.push_back(static_cast<std::uint32_t>(i));
+      }
+    }
     last_seen_s_[i] = obs.t_s;
-    occupied_.insert(i);
     ++st.points_used;
   }
   const CellWindow b = st.bounds;
+  const std::size_t width = static_cast<std::size_t>(g.width);
   for (int y = b.y_min; y < b.y_max; ++y) {
-    for (int x = b.x_min; x < b.x_max; ++x) occupancy_.at(x, y) = sensed_.at(x, y);
+    const std::size_t row = static_cast<std::size_t>(y) * width;
+    std::copy(&sensed_[row + static_cast<std::size_t>(b.x_min)],
+              &sensed_[row + static_cast<std::size_t>(b.x_max - 1)] + 1,
+              &occupancy_[row + static_cast<std::size_t>(b.x_min)]);
   }
   for (std::size_t i : discs) occupancy_[i] = 2;
-  neighbour_cells_ = std::move(discs);
+  neighbour_cells_.swap(discs);
+  st.changed = g.Clip(changed);
 
-  // (3) Costs inside the bounds grown by the inflation radius (METHOD.md sec. 2 via
-  // DynamicLayer): cells farther than r_inf from every changed cell keep their cost.
+  // (3) Costs: one time step of the layer over the bounds grown by the inflation margin, C_base
+  // recomputed only near the changes (METHOD.md sec. 2 via DynamicLayer).
   if (b.Empty()) return st;
-  const int margin = static_cast<int>(std::ceil(layer_.options().r_inf_m / g.resolution_m)) + 1;
-  st.cost_window = g.Clip(b.Inflated(margin));
-  SKETCHNAV_RETURN_IF_ERROR(layer_.Update(occupancy_, st.cost_window));
+  st.cost_window = g.Clip(b.Inflated(InflationMarginCells(g, layer_.options())));
+  SKETCHNAV_RETURN_IF_ERROR(layer_.Update(occupancy_, st.cost_window, st.changed));
   return st;
 }
 

@@ -2,6 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <limits>
+#include <vector>
 
 #include "edt1d.hpp"
 #include "format.hpp"
@@ -89,6 +92,113 @@ core::Status DynamicLayerOptions::Validate() const {
   return core::Status::Ok();
 }
 
+namespace {
+
+// `a` intersected with `b` (empty as {0, 0, 0, 0}).
+CellWindow Intersect(const CellWindow& a, const CellWindow& b) {
+  const CellWindow c{std::max(a.x_min, b.x_min), std::max(a.y_min, b.y_min),
+                     std::min(a.x_max, b.x_max), std::min(a.y_max, b.y_max)};
+  if (c.Empty()) return {0, 0, 0, 0};
+  return c;
+}
+
+// Buffers of SquaredDistances, grown on demand and reused.
+struct EdtScratch {
+  std::vector<std::int32_t>& column;
+  std::vector<double>& f;
+  std::vector<double>& d;
+  std::vector<double>& z;
+  std::vector<int>& v;
+};
+
+// Squared distances, in cells, from every cell of `out` to the nearest occupied cell of `edt`
+// (out inside edt, both clipped and non-empty), exact whenever they are <= cap^2; larger ones come
+// out as some value > cap^2 or +infinity. emit(x, y, d2) receives them row by row (grid cells).
+//
+// Pass 1 runs down and up the columns with a running count (the 1D distance along a column is a
+// plain scan, and row by row it vectorises), capped at cap + 1. Pass 2 is the Felzenszwalb-
+// Huttenlocher lower envelope along each row of `out`, over the columns whose vertical distance
+// is <= cap: an obstacle within cap cells of a cell is within cap rows of it, so it is among them.
+// With cap >= the height of `edt` nothing is capped and the transform is the exact one.
+template <typename Emit>
+void SquaredDistances(const OccupancyGrid& occupancy, const CellWindow& edt, const CellWindow& out,
+                      int cap, EdtScratch& s, Emit emit) {
+  const int nx = edt.x_max - edt.x_min;
+  const int rows = out.y_max - out.y_min;
+  const std::int32_t far = cap + 1;
+  const std::size_t row_len = static_cast<std::size_t>(nx);
+  const std::size_t need = row_len * (static_cast<std::size_t>(rows) + 1);
+  if (s.column.size() < need) s.column.resize(need);
+  std::int32_t* col = s.column.data();
+  std::int32_t* cur = col + row_len * static_cast<std::size_t>(rows);  // the running row
+  const std::size_t width = static_cast<std::size_t>(occupancy.width());
+  const std::uint8_t* occ = occupancy.data().data();
+  auto occ_row = [&](int y) {
+    return occ + static_cast<std::size_t>(y) * width + static_cast<std::size_t>(edt.x_min);
+  };
+  std::fill(cur, cur + nx, far);
+  for (int y = edt.y_min; y < out.y_max; ++y) {
+    const std::uint8_t* o = occ_row(y);
+    for (int x = 0; x < nx; ++x) cur[x] = o[x] != 0 ? 0 : std::min(cur[x] + 1, far);
+    if (y >= out.y_min) {
+      std::copy(cur, cur + nx, col + row_len * static_cast<std::size_t>(y - out.y_min));
+    }
+  }
+  std::fill(cur, cur + nx, far);
+  for (int y = edt.y_max - 1; y >= out.y_min; --y) {
+    const std::uint8_t* o = occ_row(y);
+    for (int x = 0; x < nx; ++x) cur[x] = o[x] != 0 ? 0 : std::min(cur[x] + 1, far);
+    if (y < out.y_max) {
+      std::int32_t* g = col + row_len * static_cast<std::size_t>(y - out.y_min);
+      for (int x = 0; x < nx; ++x) g[x] = std::min(g[x], cur[x]);
+    }
+  }
+  if (s.f.size() < row_len) {
+    s.f.resize(row_len);
+    s.d.resize(row_len);
+    s.v.resize(row_len);
+    s.z.resize(row_len + 1);
+  }
+  const int x0 = out.x_min - edt.x_min;
+  const int x1 = out.x_max - edt.x_min;
+  for (int r = 0; r < rows; ++r) {
+    const std::int32_t* g = col + row_len * static_cast<std::size_t>(r);
+    bool any = false;
+    for (int x = 0; x < nx; ++x) {
+      const bool root = g[x] <= cap;
+      any = any || root;
+      s.f[static_cast<std::size_t>(x)] =
+          root ? static_cast<double>(g[x]) * static_cast<double>(g[x]) : kInf;
+    }
+    const int y = out.y_min + r;
+    if (!any) {
+      for (int x = x0; x < x1; ++x) emit(edt.x_min + x, y, kInf);
+      continue;
+    }
+    SquaredDistance1D(s.f.data(), nx, s.d.data(), s.v.data(), s.z.data());
+    for (int x = x0; x < x1; ++x) emit(edt.x_min + x, y, s.d[static_cast<std::size_t>(x)]);
+  }
+}
+
+// C_base by squared distance in cells k = 0..margin^2: k = 0 is an occupied cell; the distance is
+// rounded to float first, exactly as the whole-grid transform stores it.
+std::vector<float> BaseCostTable(double resolution_m, int margin, const DynamicLayerOptions& o) {
+  const std::size_t n = static_cast<std::size_t>(margin) * static_cast<std::size_t>(margin) + 1;
+  std::vector<float> table(n);
+  table[0] = static_cast<float>(BaseCost(true, 0.0, o));
+  for (std::size_t k = 1; k < n; ++k) {
+    const float d_m = static_cast<float>(std::sqrt(static_cast<double>(k)) * resolution_m);
+    table[k] = static_cast<float>(BaseCost(false, d_m, o));
+  }
+  return table;
+}
+
+}  // namespace
+
+int InflationMarginCells(const GridGeometry& geometry, const DynamicLayerOptions& options) {
+  return static_cast<int>(std::ceil(options.r_inf_m / geometry.resolution_m)) + 1;
+}
+
 Grid2D<float> DistanceTransform(const OccupancyGrid& occupancy) {
   return DistanceTransform(occupancy, occupancy.geometry().Full());
 }
@@ -98,32 +208,18 @@ Grid2D<float> DistanceTransform(const OccupancyGrid& occupancy, const CellWindow
   Grid2D<float> out(g, std::numeric_limits<float>::infinity());
   const CellWindow w = g.Clip(window);
   if (w.Empty()) return out;
-  const int nx = w.x_max - w.x_min;
-  const int ny = w.y_max - w.y_min;
-  const int n = std::max(nx, ny);
-  std::vector<double> f(static_cast<std::size_t>(n)), d(static_cast<std::size_t>(n));
-  std::vector<int> v(static_cast<std::size_t>(n));
-  std::vector<double> z(static_cast<std::size_t>(n) + 1);
-  // Squared distances in cell units, window-local, row-major.
-  std::vector<double> sq(static_cast<std::size_t>(nx) * ny);
-  // Pass 1: along x in every row.
-  for (int y = 0; y < ny; ++y) {
-    for (int x = 0; x < nx; ++x) {
-      f[x] = occupancy.at(w.x_min + x, w.y_min + y) != 0 ? 0.0 : kInf;
-    }
-    SquaredDistance1D(f.data(), nx, d.data(), v.data(), z.data());
-    std::copy(d.begin(), d.begin() + nx, sq.begin() + static_cast<std::ptrdiff_t>(y) * nx);
-  }
-  // Pass 2: along y in every column.
+  std::vector<std::int32_t> column;
+  std::vector<double> f, d, z;
+  std::vector<int> v;
+  EdtScratch scratch{column, f, d, z, v};
   const double res = g.resolution_m;
-  for (int x = 0; x < nx; ++x) {
-    for (int y = 0; y < ny; ++y) f[y] = sq[static_cast<std::size_t>(y) * nx + x];
-    SquaredDistance1D(f.data(), ny, d.data(), v.data(), z.data());
-    for (int y = 0; y < ny; ++y) {
-      out.at(w.x_min + x, w.y_min + y) = d[y] == kInf ? std::numeric_limits<float>::infinity()
-                                                      : static_cast<float>(std::sqrt(d[y]) * res);
-    }
-  }
+  float* o = out.data().data();
+  const std::size_t width = static_cast<std::size_t>(g.width);
+  SquaredDistances(occupancy, w, w, w.y_max - w.y_min, scratch, [&](int x, int y, double d2) {
+    o[static_cast<std::size_t>(y) * width + static_cast<std::size_t>(x)] =
+        d2 == kInf ? std::numeric_limits<float>::infinity()
+                   : static_cast<float>(std::sqrt(d2) * res);
+  });
   return out;
 }
 
@@ -146,13 +242,20 @@ CostGrid ComputeBaseCost(const OccupancyGrid& occupancy, const CellWindow& windo
   CostGrid base(g, 0.0f);
   const CellWindow w = g.Clip(window);
   if (w.Empty()) return base;
-  const int margin = static_cast<int>(std::ceil(options.r_inf_m / g.resolution_m)) + 1;
-  const Grid2D<float> dist = DistanceTransform(occupancy, w.Inflated(margin));
-  for (int y = w.y_min; y < w.y_max; ++y) {
-    for (int x = w.x_min; x < w.x_max; ++x) {
-      base.at(x, y) = static_cast<float>(BaseCost(occupancy.at(x, y) != 0, dist.at(x, y), options));
-    }
-  }
+  const int margin = InflationMarginCells(g, options);
+  const std::vector<float> table = BaseCostTable(g.resolution_m, margin, options);
+  const double max_d2 = static_cast<double>(table.size() - 1);
+  std::vector<std::int32_t> column;
+  std::vector<double> f, d, z;
+  std::vector<int> v;
+  EdtScratch scratch{column, f, d, z, v};
+  float* b = base.data().data();
+  const std::size_t width = static_cast<std::size_t>(g.width);
+  SquaredDistances(occupancy, g.Clip(w.Inflated(margin)), w, margin, scratch,
+                   [&](int x, int y, double d2) {
+                     b[static_cast<std::size_t>(y) * width + static_cast<std::size_t>(x)] =
+                         d2 <= max_d2 ? table[static_cast<std::size_t>(d2)] : 0.0f;
+                   });
   return base;
 }
 
@@ -164,7 +267,10 @@ DynamicLayer::DynamicLayer(const GridGeometry& geometry, const DynamicLayerOptio
       observed_(geometry.Size(), 0),
       scores_(geometry.Size() * static_cast<std::size_t>(options.window), 0.0f),
       valid_(geometry.Size(), 0),
-      head_(geometry.Size(), 0) {}
+      head_(geometry.Size(), 0),
+      nonzero_(geometry.Size(), 0),
+      margin_(InflationMarginCells(geometry, options)),
+      base_table_(BaseCostTable(geometry.resolution_m, margin_, options)) {}
 
 core::Result<DynamicLayer> DynamicLayer::Create(const GridGeometry& geometry,
                                                 const DynamicLayerOptions& options) {
@@ -174,12 +280,41 @@ core::Result<DynamicLayer> DynamicLayer::Create(const GridGeometry& geometry,
 }
 
 core::Status DynamicLayer::Update(const OccupancyGrid& occupancy, const CellWindow& window) {
+  return Update(occupancy, window, window);
+}
+
+core::Status DynamicLayer::Update(const OccupancyGrid& occupancy, const CellWindow& window,
+                                  const CellWindow& changed) {
   const GridGeometry& a = occupancy.geometry();
   const GridGeometry& b = geometry();
   if (a != b) {
     return core::BadInput("occupancy grid: geometry differs from the dynamic layer's");
   }
-  return UpdateFromBase(ComputeBaseCost(occupancy, window, options_), window);
+  const CellWindow w = b.Clip(window);
+  if (w.Empty()) return core::Status::Ok();
+  const CellWindow region =
+      changed.Empty() ? CellWindow{0, 0, 0, 0} : Intersect(w, changed.Inflated(margin_));
+  if (!region.Empty()) ComputeRegionBase(occupancy, region);
+  Step(w, region, region_base_.data());
+  return core::Status::Ok();
+}
+
+void DynamicLayer::ComputeRegionBase(const OccupancyGrid& occupancy, const CellWindow& region) {
+  const GridGeometry& g = geometry();
+  const int nx = region.x_max - region.x_min;
+  const std::size_t n = static_cast<std::size_t>(nx) * static_cast<std::size_t>(region.y_max -
+                                                                               region.y_min);
+  if (region_base_.size() < n) region_base_.resize(n);
+  float* out = region_base_.data();
+  const float* table = base_table_.data();
+  const double max_d2 = static_cast<double>(base_table_.size() - 1);
+  EdtScratch scratch{column_, f_, d_, z_, v_};
+  SquaredDistances(occupancy, g.Clip(region.Inflated(margin_)), region, margin_, scratch,
+                   [&](int x, int y, double d2) {
+                     out[static_cast<std::size_t>(y - region.y_min) * static_cast<std::size_t>(nx) +
+                         static_cast<std::size_t>(x - region.x_min)] =
+                         d2 <= max_d2 ? table[static_cast<std::size_t>(d2)] : 0.0f;
+                   });
 }
 
 core::Status DynamicLayer::UpdateFromBase(const CostGrid& base, const CellWindow& window) {
@@ -189,40 +324,84 @@ core::Status DynamicLayer::UpdateFromBase(const CostGrid& base, const CellWindow
     return core::BadInput("base cost grid: geometry differs from the dynamic layer's");
   }
   const CellWindow w = b.Clip(window);
-  const int W = options_.window;
+  if (w.Empty()) return core::Status::Ok();
+  // The whole window is the recomputed region, its C_base read straight from `base`.
   for (int y = w.y_min; y < w.y_max; ++y) {
-    for (int x = w.x_min; x < w.x_max; ++x) {
-      const std::size_t i = b.Index({x, y});
-      const double c_base = base[i];
-      // METHOD.md sec. 2, dC and its score k_d * dC (invalid on a cell's first observation).
-      const std::uint32_t slot_bit = 1u << head_[i];
-      float* ring = &scores_[i * static_cast<std::size_t>(W)];
-      if (observed_[i] != 0) {
-        ring[head_[i]] = static_cast<float>(options_.k_d * (c_base - base_[i]));
-        valid_[i] |= slot_bit;
-      } else {
-        ring[head_[i]] = 0.0f;
-        valid_[i] &= ~slot_bit;
-      }
-      head_[i] = static_cast<std::uint8_t>((head_[i] + 1) % W);
-      observed_[i] = 1;
-      base_[i] = static_cast<float>(c_base);
-      // METHOD.md sec. 2, S, Sbar (mean of the valid scores), C_trend, C_dyn.
-      double s = 0.0;
-      int n_valid = 0;
-      for (int k = 0; k < W; ++k) {
-        if ((valid_[i] >> k) & 1u) {
-          s += ring[k];
-          ++n_valid;
-        }
-      }
-      const double s_bar = n_valid > 0 ? s / n_valid : 0.0;
-      const double c_trend = std::max(0.0, options_.k_t * s_bar);
-      trend_[i] = static_cast<float>(c_trend);
-      dyn_[i] = static_cast<float>(std::min(options_.c_lethal, c_base + c_trend));
-    }
+    const CellWindow row{w.x_min, y, w.x_max, y + 1};
+    Step(row, row, &base[b.Index({w.x_min, y})]);
   }
   return core::Status::Ok();
+}
+
+void DynamicLayer::Step(const CellWindow& window, const CellWindow& region,
+                        const float* region_base) {
+  const std::size_t width = static_cast<std::size_t>(geometry().width);
+  const int W = options_.window;
+  const double k_d = options_.k_d;
+  const double k_t = options_.k_t;
+  const double c_lethal = options_.c_lethal;
+  // One time step of cell i with C_base c (METHOD.md sec. 2). Scores of exactly 0 (a cell whose
+  // C_base did not change: almost every cell of a typical update) are not stored; only the
+  // `nonzero_` bit says so. Summing only the non-zero valid scores gives the same bits as summing
+  // all of them (the sum starts at +0 and adding +-0 to it changes nothing).
+  auto step_cell = [&](std::size_t i, float c) {
+    const std::uint8_t slot = head_[i];
+    const std::uint32_t bit = 1u << slot;
+    float* ring = &scores_[i * static_cast<std::size_t>(W)];
+    if (observed_[i] != 0) {
+      // METHOD.md sec. 2, dC and its score k_d * dC.
+      const float score = static_cast<float>(k_d * (static_cast<double>(c) - base_[i]));
+      valid_[i] |= bit;
+      if (score != 0.0f) {
+        ring[slot] = score;
+        nonzero_[i] |= bit;
+      } else {
+        nonzero_[i] &= ~bit;
+      }
+    } else {
+      valid_[i] &= ~bit;  // a cell's first observation has no score
+      nonzero_[i] &= ~bit;
+    }
+    head_[i] = static_cast<std::uint8_t>(slot + 1 == W ? 0 : slot + 1);
+    observed_[i] = 1;
+    base_[i] = c;
+    // METHOD.md sec. 2, S, Sbar (mean of the valid scores), C_trend, C_dyn.
+    double c_trend = 0.0;
+    const std::uint32_t nz = nonzero_[i];
+    if (nz != 0) {
+      double s = 0.0;
+      for (int k = 0; k < W; ++k) {
+        if ((nz >> k) & 1u) s += ring[k];
+      }
+      int n_valid = 0;
+      for (std::uint32_t v = valid_[i]; v != 0; v &= v - 1) ++n_valid;
+      c_trend = std::max(0.0, k_t * (s / n_valid));
+    }
+    trend_[i] = static_cast<float>(c_trend);
+    dyn_[i] = static_cast<float>(std::min(c_lethal, static_cast<double>(c) + c_trend));
+  };
+  const int rnx = region.x_max - region.x_min;
+  for (int y = window.y_min; y < window.y_max; ++y) {
+    const std::size_t row = static_cast<std::size_t>(y) * width;
+    const bool in_rows = y >= region.y_min && y < region.y_max && rnx > 0;
+    const int rx0 = in_rows ? std::max(region.x_min, window.x_min) : window.x_max;
+    const int rx1 = in_rows ? std::min(region.x_max, window.x_max) : window.x_max;
+    for (int x = window.x_min; x < rx0; ++x) {
+      const std::size_t i = row + static_cast<std::size_t>(x);
+      step_cell(i, base_[i]);
+    }
+    if (in_rows) {
+      const float* rb = region_base + static_cast<std::size_t>(y - region.y_min) *
+                                          static_cast<std::size_t>(rnx);
+      for (int x = rx0; x < rx1; ++x) {
+        step_cell(row + static_cast<std::size_t>(x), rb[x - region.x_min]);
+      }
+    }
+    for (int x = std::max(rx1, window.x_min); x < window.x_max; ++x) {
+      const std::size_t i = row + static_cast<std::size_t>(x);
+      step_cell(i, base_[i]);
+    }
+  }
 }
 
 double DynamicLayer::Score(const Cell& c) const {
@@ -230,7 +409,7 @@ double DynamicLayer::Score(const Cell& c) const {
   const float* ring = &scores_[i * static_cast<std::size_t>(options_.window)];
   double s = 0.0;
   for (int k = 0; k < options_.window; ++k) {
-    if ((valid_[i] >> k) & 1u) s += ring[k];
+    if ((nonzero_[i] >> k) & 1u) s += ring[k];  // zero scores are not stored (see Step)
   }
   return s;
 }

@@ -4,6 +4,8 @@
 
 #include <cstring>
 
+#include "sketchnav/core/rng.hpp"
+
 namespace sketchnav::map {
 namespace {
 
@@ -206,6 +208,87 @@ TEST(DynamicUpdateTest, NeighbourDiscsMoveWithTheNeighbour) {
   EXPECT_EQ(u.occupancy().at(20, 20), 0);
   EXPECT_EQ(u.occupancy().at(50, 30), 2);
   EXPECT_LT(u.layer().base().at(20, 20), 254.0f);
+}
+
+// Random obstacles (a few static posts seen with noise, a moving blob, a neighbour UAV that
+// comes and goes, decay on) from sensor origins that wander: after every update the layer's
+// C_base equals the whole grid's recomputation cell for cell, and C_trend / C_dyn equal those of
+// a reference layer that recomputes C_base over the whole cost window at every update (the
+// windowed EDT and the change window are exact, also at the window borders).
+TEST(DynamicUpdateTest, WindowedUpdatesEqualFullRecomputationOnRandomSequences) {
+  for (int seed = 0; seed < 6; ++seed) {
+    DynamicUpdateOptions o;
+    o.decay_s = seed % 2 == 0 ? 0.35 : 0.0;
+    o.max_range_m = 3.0;  // small views: windows move and overlap
+    DynamicLayerOptions lo = LayerOptions();
+    lo.window = 1 + seed % 4;
+    lo.k_d = seed == 3 ? -0.5 : 1.0;
+    auto made = DynamicMapUpdater::Create(Geometry8x4(), lo, o);
+    auto ref = DynamicLayer::Create(Geometry8x4(), lo);
+    ASSERT_TRUE(made.ok() && ref.ok());
+    DynamicMapUpdater& u = *made;
+    core::Rng rng(17, static_cast<std::uint64_t>(seed));
+    int recomputed = 0;
+    for (int t = 0; t < 40; ++t) {
+      DynamicObservation obs;
+      obs.t_s = 0.1 * t;
+      obs.sensor_origin_m = {rng.Uniform(0.0, 8.0), rng.Uniform(0.0, 4.0), 1.5};
+      const int n = static_cast<int>(rng.UniformInt(0, 60));
+      for (int k = 0; k < n; ++k) {
+        const int which = static_cast<int>(rng.UniformInt(0, 3));
+        const double cx = which == 0 ? 2.0 : which == 1 ? 5.5 : 1.0 + 0.15 * t;
+        const double cy = which == 0 ? 1.0 : which == 1 ? 3.0 : 2.0;
+        obs.points_m.emplace_back(cx + rng.Uniform(-0.3, 0.3), cy + rng.Uniform(-0.3, 0.3),
+                                  rng.Uniform(1.0, 2.0));
+      }
+      if (rng.Bernoulli(0.5)) obs.neighbours_m.push_back({rng.Uniform(0.0, 8.0), 0.5});
+      auto st = u.Update(obs);
+      ASSERT_TRUE(st.ok()) << st.status().message();
+      if (!st->cost_window.Empty()) {
+        ASSERT_TRUE(ref->Update(u.occupancy(), st->cost_window).ok());
+      }
+      if (!st->changed.Empty()) ++recomputed;
+      const CostGrid full = ComputeBaseCost(u.occupancy(), u.occupancy().geometry().Full(), lo);
+      for (std::size_t i = 0; i < full.size(); ++i) {
+        ASSERT_TRUE(SameBits(u.layer().base()[i], full[i]))
+            << "seed " << seed << " t " << t << " cell " << i << ": " << u.layer().base()[i]
+            << " vs " << full[i];
+        ASSERT_TRUE(SameBits(u.layer().base()[i], ref->base()[i])) << seed << " " << t << " " << i;
+        ASSERT_TRUE(SameBits(u.layer().trend()[i], ref->trend()[i])) << seed << " " << t << " " << i;
+        ASSERT_TRUE(SameBits(u.layer().dyn()[i], ref->dyn()[i])) << seed << " " << t << " " << i;
+      }
+    }
+    EXPECT_GT(recomputed, 10) << "seed " << seed << ": the sequence must change the map";
+  }
+}
+
+// The change window: an update that sees only cells already occupied changes nothing, so its
+// `changed` is empty while its cost window still takes a time step (the trend decays).
+TEST(DynamicUpdateTest, RepeatedScanChangesNothingButStepsTheTrend) {
+  DynamicLayerOptions lo = LayerOptions();
+  lo.window = 2;
+  auto made = DynamicMapUpdater::Create(Geometry8x4(), lo, {});
+  ASSERT_TRUE(made.ok());
+  DynamicMapUpdater& u = *made;
+  DynamicObservation s;
+  s.sensor_origin_m = {0.55, 2.05, 1.5};
+  s.points_m = Line(3.05, 1.05, 20);
+  auto st = u.Update(s);  // first observation of every cell: no score yet
+  ASSERT_TRUE(st.ok());
+  EXPECT_EQ(st->changed.x_min, 30);
+  EXPECT_EQ(st->changed.x_max, 31);
+  EXPECT_EQ(st->changed.y_min, 10);
+  EXPECT_EQ(st->changed.y_max, 30);
+  EXPECT_FLOAT_EQ(u.layer().trend().at(30, 20), 0.0f);
+  s.t_s = 0.1;
+  st = u.Update(s);
+  ASSERT_TRUE(st.ok());
+  EXPECT_TRUE(st->changed.Empty());
+  EXPECT_EQ(st->cells_marked + st->cells_cleared, 0);
+  EXPECT_FALSE(st->cost_window.Empty());
+  EXPECT_EQ(u.layer().ValidScores({30, 20}), 1);
+  EXPECT_DOUBLE_EQ(u.layer().Score({30, 20}), 0.0);
+  EXPECT_FLOAT_EQ(u.layer().dyn().at(30, 20), 254.0f);
 }
 
 }  // namespace

@@ -233,5 +233,78 @@ TEST(DynamicLayerTest, RefusesBadOptionsAndMismatchedGrids) {
             "occupancy grid: geometry differs from the dynamic layer's");
 }
 
+// ComputeBaseCost of a window (bounded transform, table of C_base by squared distance) against
+// brute-force distances over the whole grid, bit for bit, on random grids and windows that touch
+// the grid's borders.
+TEST(InflationTest, ComputeBaseCostWindowMatchesBruteForceBitForBit) {
+  core::Rng rng(23, 0);
+  DynamicLayerOptions o;
+  o.r_ins_m = 0.1;
+  o.r_inf_m = 0.7;
+  for (int trial = 0; trial < 20; ++trial) {
+    const int w = static_cast<int>(rng.UniformInt(1, 40));
+    const int h = static_cast<int>(rng.UniformInt(1, 40));
+    OccupancyGrid occ(Geometry(w, h, 0.1), 0);
+    const double p = rng.Uniform(0.0, 0.08);
+    for (std::size_t i = 0; i < occ.size(); ++i) occ[i] = rng.Bernoulli(p) ? 1 : 0;
+    const int x0 = static_cast<int>(rng.UniformInt(-5, w));
+    const int y0 = static_cast<int>(rng.UniformInt(-5, h));
+    const CellWindow win{x0, y0, x0 + static_cast<int>(rng.UniformInt(1, 30)),
+                         y0 + static_cast<int>(rng.UniformInt(1, 30))};
+    const CostGrid base = ComputeBaseCost(occ, win, o);
+    const CellWindow c = occ.geometry().Clip(win);
+    for (int y = 0; y < h; ++y) {
+      for (int x = 0; x < w; ++x) {
+        float expected = 0.0f;
+        if (x >= c.x_min && x < c.x_max && y >= c.y_min && y < c.y_max) {
+          double best = std::numeric_limits<double>::infinity();
+          for (int yy = 0; yy < h; ++yy) {
+            for (int xx = 0; xx < w; ++xx) {
+              if (occ.at(xx, yy) == 0) continue;
+              best = std::min(best, static_cast<double>((x - xx) * (x - xx) + (y - yy) * (y - yy)));
+            }
+          }
+          const float d = best == std::numeric_limits<double>::infinity()
+                              ? std::numeric_limits<float>::infinity()
+                              : static_cast<float>(std::sqrt(best) * 0.1);
+          expected = static_cast<float>(BaseCost(occ.at(x, y) != 0, d, o));
+        }
+        ASSERT_EQ(base.at(x, y), expected) << "trial " << trial << " cell " << x << ", " << y;
+      }
+    }
+  }
+}
+
+TEST(InflationTest, InflationMarginCells) {
+  DynamicLayerOptions o;
+  o.r_inf_m = 1.0;
+  EXPECT_EQ(InflationMarginCells(Geometry(2, 2, 0.05), o), 21);
+  o.r_inf_m = 0.45;
+  EXPECT_EQ(InflationMarginCells(Geometry(2, 2, 0.1), o), 6);
+}
+
+// An empty change window recomputes no C_base: the cells step with dC = 0, so a rise in C_base
+// leaves the trend after W further steps.
+TEST(DynamicLayerTest, EmptyChangeWindowStepsWithUnchangedBase) {
+  DynamicLayerOptions o = HandOptions();
+  o.window = 2;
+  auto layer = DynamicLayer::Create(Geometry(3, 1, 0.5), o);
+  ASSERT_TRUE(layer.ok());
+  OccupancyGrid occ(layer->geometry(), 0);
+  const CellWindow all = occ.geometry().Full();
+  ASSERT_TRUE(layer->Update(occ, all).ok());  // C_base 0 everywhere, first observation
+  occ.at(0, 0) = 1;
+  ASSERT_TRUE(layer->Update(occ, all, {0, 0, 1, 1}).ok());
+  EXPECT_NEAR(layer->base().at(1, 0), 100.0, kFloatCostTol);
+  EXPECT_NEAR(layer->trend().at(1, 0), 100.0, kFloatCostTol);  // scores {100}: Sbar 100
+  ASSERT_TRUE(layer->Update(occ, all, CellWindow{}).ok());
+  EXPECT_NEAR(layer->trend().at(1, 0), 50.0, kFloatCostTol);  // scores {100, 0}
+  EXPECT_EQ(layer->ValidScores({1, 0}), 2);
+  ASSERT_TRUE(layer->Update(occ, all, CellWindow{}).ok());
+  EXPECT_FLOAT_EQ(layer->trend().at(1, 0), 0.0f);  // scores {0, 0}
+  EXPECT_NEAR(layer->dyn().at(1, 0), 100.0, kFloatCostTol);
+  EXPECT_FLOAT_EQ(layer->dyn().at(0, 0), 254.0f);
+}
+
 }  // namespace
 }  // namespace sketchnav::map

@@ -10,7 +10,6 @@
 
 #include <Eigen/Core>
 #include <cstdint>
-#include <set>
 #include <vector>
 
 #include "sketchnav/core/geometry.hpp"
@@ -63,8 +62,14 @@ struct DynamicUpdateStats {
   /// and new neighbour discs. Every cell whose occupancy changed lies inside. Empty when the
   /// update observed nothing and changed nothing.
   CellWindow bounds;
-  /// `bounds` grown by the inflation radius, clipped: the cells whose costs were recomputed.
+  /// `bounds` grown by the inflation margin, clipped: the cells that took a time step of the
+  /// dynamic layer (C_trend, C_dyn).
   CellWindow cost_window;
+  /// The bounding box of the cells whose occupancy may have changed (marked, cleared, decayed,
+  /// old and new neighbour discs when those moved); empty when nothing changed. C_base was
+  /// recomputed only within the inflation margin of it (inside cost_window): elsewhere it cannot
+  /// have changed.
+  CellWindow changed;
   int points_used = 0;    ///< Points in the band, range and grid that marked a cell.
   int cells_marked = 0;   ///< Free cells that became occupied.
   int cells_cleared = 0;  ///< Occupied cells freed by ray casting.
@@ -90,7 +95,10 @@ class DynamicMapUpdater {
   /// the ray cells before their hits (one ray per hit cell, to its first point in input order),
   /// then mark the hits and rewrite the neighbour discs; (3) costs: one DynamicLayer::Update over
   /// `bounds` grown by ceil(r_inf / resolution) + 1 cells. Cells outside that window are not
-  /// touched. BadInput when t_s is not finite or goes back in time, or the origin is not finite.
+  /// touched. C_base is recomputed only near `changed` (DynamicLayer::Update with a change
+  /// window), which gives the same layer as recomputing it over the whole cost window. Buffers are
+  /// reused across updates: no grid-sized allocation per update. BadInput when t_s is not finite
+  /// or goes back in time, or the origin is not finite.
   core::Result<DynamicUpdateStats> Update(const DynamicObservation& observation);
 
   /// Sensed obstacles (1) and neighbour discs (2); 0 free.
@@ -106,8 +114,20 @@ class DynamicMapUpdater {
   OccupancyGrid sensed_;     // 1 where a point was last seen
   OccupancyGrid occupancy_;  // sensed | neighbour discs (value 2)
   std::vector<double> last_seen_s_;
-  std::set<std::size_t> occupied_;  // sensed cells, ordered (for decay)
+  // Cells marked since the last decay pass (a superset of the sensed cells; only kept when decay
+  // is on), and a per-cell flag saying a cell is in that list.
+  std::vector<std::uint32_t> sensed_list_;
+  std::vector<std::uint8_t> listed_;
+  // Per-cell stamp of the update that cast a ray to the cell (one ray per hit cell).
+  std::vector<std::uint32_t> ray_stamp_;
+  std::uint32_t stamp_ = 0;
   std::vector<std::size_t> neighbour_cells_;
+  // Scratch reused across updates.
+  std::vector<core::Vec2> used_;
+  std::vector<Cell> used_cells_;
+  std::vector<std::size_t> discs_;
+  std::vector<std::size_t> decayed_;
+  std::vector<std::size_t> ray_ends_;
   DynamicLayer layer_;
   double last_t_s_ = -1e300;
 };

@@ -50,6 +50,11 @@ Grid2D<float> DistanceTransform(const OccupancyGrid& occupancy);
 /// window are exact up to r_inf.
 Grid2D<float> DistanceTransform(const OccupancyGrid& occupancy, const CellWindow& window);
 
+/// The inflation margin of `options` on `geometry`, in cells: ceil(r_inf / resolution) + 1. Every
+/// cell farther than this from an occupied cell has C_inf = 0, so an occupancy change moves C_base
+/// only within this many cells of it. Precondition: both valid (not re-checked).
+int InflationMarginCells(const GridGeometry& geometry, const DynamicLayerOptions& options);
+
 /// METHOD.md sec. 2, C_inf(d) = beta * exp(-alpha * (d - r_ins)) for d <= r_inf, else 0.
 /// `d_m` in metres (may be +infinity). Precondition: options valid (not re-checked).
 double InflationCost(double d_m, const DynamicLayerOptions& options);
@@ -59,8 +64,9 @@ double InflationCost(double d_m, const DynamicLayerOptions& options);
 double BaseCost(bool occupied, double d_m, const DynamicLayerOptions& options);
 
 /// C_base of every cell of `window` (clipped) of `occupancy`; cells outside the window are 0.
-/// Distances come from the window inflated by the inflation radius, so values inside `window` are
-/// exact. Precondition: options valid (checked).
+/// Distances come from the window inflated by the inflation margin, so values inside `window` are
+/// exact (bit for bit those of the whole grid's transform). Precondition: options valid (checked).
+/// Allocates a whole grid: DynamicLayer::Update computes the same values into reused buffers.
 CostGrid ComputeBaseCost(const OccupancyGrid& occupancy, const CellWindow& window,
                          const DynamicLayerOptions& options);
 
@@ -77,8 +83,20 @@ class DynamicLayer {
                                            const DynamicLayerOptions& options);
 
   /// One time step over `window` (clipped): C_base from `occupancy` (same geometry, checked),
-  /// then the trend. Returns BadInput if the occupancy grid's geometry differs.
+  /// then the trend. Returns BadInput if the occupancy grid's geometry differs. No allocation once
+  /// the layer's buffers have grown to the window's size.
   core::Status Update(const OccupancyGrid& occupancy, const CellWindow& window);
+
+  /// As Update(occupancy, window), but C_base is recomputed only for the cells of `window` within
+  /// InflationMarginCells() of `changed`; the other cells of `window` take their time step with
+  /// their previous C_base (dC = 0). The result equals Update(occupancy, window) when the caller
+  /// keeps the promise: every cell whose C_base is stale (its occupancy, or an occupancy within the
+  /// margin, changed since the layer last computed it) lies within the margin of `changed`. That
+  /// holds when `changed` contains every cell whose occupancy changed since the previous update and
+  /// every update's window covers its own changes grown by the margin, as DynamicMapUpdater does.
+  /// An empty `changed` recomputes nothing. Same errors as Update.
+  core::Status Update(const OccupancyGrid& occupancy, const CellWindow& window,
+                      const CellWindow& changed);
 
   /// One time step over `window` (clipped) from given C_base values (same geometry, checked):
   ///   dC = C_base(t) - C_base(t-1);  score = k_d * dC;  S = sum of the valid scores of the last W;
@@ -101,6 +119,12 @@ class DynamicLayer {
 
  private:
   DynamicLayer(const GridGeometry& geometry, const DynamicLayerOptions& options);
+  // C_base from `occupancy` over `region` (clipped, non-empty) into region_base_ (row-major over
+  // the region), through the bounded transform and base_table_.
+  void ComputeRegionBase(const OccupancyGrid& occupancy, const CellWindow& region);
+  // The time step of every cell of `window`; cells inside `region` take C_base from `region_base`
+  // (row-major over `region`), the others keep theirs.
+  void Step(const CellWindow& window, const CellWindow& region, const float* region_base);
 
   DynamicLayerOptions options_;
   CostGrid base_;
@@ -110,6 +134,13 @@ class DynamicLayer {
   std::vector<float> scores_;           // W per cell, ring
   std::vector<std::uint32_t> valid_;    // bit k: ring slot k holds a valid score
   std::vector<std::uint8_t> head_;      // next ring slot per cell
+  std::vector<std::uint32_t> nonzero_;  // bit k: ring slot k holds a valid non-zero score
+  int margin_ = 0;                      // InflationMarginCells
+  std::vector<float> base_table_;       // C_base by squared distance in cells, 0..margin^2
+  std::vector<float> region_base_;      // scratch, reused across updates
+  std::vector<std::int32_t> column_;    // scratch: capped vertical distances
+  std::vector<double> f_, d_, z_;       // scratch of the 1D transform
+  std::vector<int> v_;
 };
 
 }  // namespace sketchnav::map
