@@ -26,3 +26,12 @@ if(TARGET sketchnav_map)
   target_link_libraries(map_bench PRIVATE sketchnav::map benchmark::benchmark)
   sketchnav_set_warnings(map_bench)
 endif()
+
+# Agent::Step and the replanning cycle on the six-rooms sample (lib/agent).
+if(TARGET sketchnav_agent)
+  add_executable(agent_bench agent_bench.cpp)
+  target_link_libraries(agent_bench PRIVATE sketchnav::agent benchmark::benchmark)
+  target_compile_definitions(agent_bench PRIVATE
+    SKETCHNAV_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data")
+  sketchnav_set_warnings(agent_bench)
+endif()

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 #include <map>
+#include <memory>
 #include <utility>
 
 #include "sketchnav/core/format.hpp"
@@ -21,39 +22,6 @@ std::string Pt(const Vec2& p) {
 }
 
 bool Finite(const Vec3& v) { return v.allFinite(); }
-
-// Bilinear interpolation of a distance grid at cell centres, with its gradient (metres, 1).
-// Outside the outermost centres the value is clamped, as LocalMap3D::Distance does.
-double Bilinear(const map::Grid2D<float>& grid, const Vec2& p, Vec2* gradient) {
-  const map::GridGeometry& g = grid.geometry();
-  const double gx = (p.x() - g.origin_m.x()) / g.resolution_m - 0.5;
-  const double gy = (p.y() - g.origin_m.y()) / g.resolution_m - 0.5;
-  const double cx = std::clamp(gx, 0.0, static_cast<double>(g.width - 1));
-  const double cy = std::clamp(gy, 0.0, static_cast<double>(g.height - 1));
-  const int x0 = std::min(static_cast<int>(std::floor(cx)), std::max(0, g.width - 2));
-  const int y0 = std::min(static_cast<int>(std::floor(cy)), std::max(0, g.height - 2));
-  const int x1 = std::min(x0 + 1, g.width - 1);
-  const int y1 = std::min(y0 + 1, g.height - 1);
-  const double fx = cx - x0;
-  const double fy = cy - y0;
-  const double d00 = grid.at(x0, y0), d10 = grid.at(x1, y0);
-  const double d01 = grid.at(x0, y1), d11 = grid.at(x1, y1);
-  const double value =
-      (1 - fy) * ((1 - fx) * d00 + fx * d10) + fy * ((1 - fx) * d01 + fx * d11);
-  const bool inside_x = gx > 0.0 && gx < g.width - 1;
-  const bool inside_y = gy > 0.0 && gy < g.height - 1;
-  const double ddx = inside_x ? ((1 - fy) * (d10 - d00) + fy * (d11 - d01)) / g.resolution_m : 0.0;
-  const double ddy = inside_y ? ((1 - fx) * (d01 - d00) + fx * (d11 - d10)) / g.resolution_m : 0.0;
-  *gradient = Vec2(ddx, ddy);
-  return value;
-}
-
-// Length of a polyline.
-double PolylineLength(const std::vector<Vec2>& p) {
-  double l = 0.0;
-  for (std::size_t i = 1; i < p.size(); ++i) l += (p[i] - p[i - 1]).norm();
-  return l;
-}
 
 // The point on `guide` nearest to `q`: segment index and parameter. First of equally near ones.
 std::pair<std::size_t, double> NearestOnGuide(const std::vector<Vec2>& guide, const Vec2& q) {
@@ -95,29 +63,6 @@ std::vector<Vec2> LocalSegment(const std::vector<Vec2>& guide, const Vec2& q, do
     cur = guide[i];
     out.push_back(cur);
   }
-  return out;
-}
-
-// Points every `spacing` along `poly` (arc length), excluding the start, ending exactly at its
-// end; the last interior sample is dropped when it lies within half a spacing of the end.
-std::vector<Vec2> Resample(const std::vector<Vec2>& poly, double spacing) {
-  std::vector<Vec2> out;
-  const double total = PolylineLength(poly);
-  if (poly.size() < 2 || total <= 0.0) return out;
-  std::size_t seg = 0;
-  double seg_start = 0.0;
-  for (int k = 1;; ++k) {
-    const double s = k * spacing;
-    if (s > total - 0.5 * spacing) break;
-    while (seg + 1 < poly.size() - 1 && seg_start + (poly[seg + 1] - poly[seg]).norm() < s) {
-      seg_start += (poly[seg + 1] - poly[seg]).norm();
-      ++seg;
-    }
-    const double l = (poly[seg + 1] - poly[seg]).norm();
-    const double u = l > 0.0 ? std::clamp((s - seg_start) / l, 0.0, 1.0) : 0.0;
-    out.push_back(poly[seg] + u * (poly[seg + 1] - poly[seg]));
-  }
-  out.push_back(poly.back());
   return out;
 }
 
@@ -164,17 +109,20 @@ struct Agent::State {
   AgentOptions options;
   AgentMission mission;
   plan::SafetyOptions safety;  // options.safety with the agent's velocity thresholds
+  plan::GuideOptions guide_opts;
+  plan::TrajectoryOptions traj_opts;
   double flight_z = 1.5;
   std::vector<std::string> region_ids;    // graph order (the structural layer's region index)
   std::vector<core::Polygon> step_polys;  // per mission step, world frame
   map::StructuralLayer structural;
-  map::CostGrid struct_cost;     // C_struct + C_inf of the walls, saturated
-  map::Grid2D<float> wall_dist;  // distance to the nearest lethal structural cell, m (capped)
+  map::CostGrid struct_cost;  // C_struct + the walls' inflation, saturated
+  std::shared_ptr<const map::Grid2D<float>> wall_dist;  // to the nearest wall cell's edge, m
+  plan::DistanceField static_field;                     // wall_dist extruded floor..ceiling
+  std::vector<plan::GuideCrossing> crossings;           // the floor's portals, world frame
   std::optional<map::DynamicMapUpdater> updater;
   std::optional<map::LocalMap3D> local;
   std::optional<map::RegionStateTracker> tracker;
   map::CostGrid cplan;
-  plan::AStarPlanner astar;
   plan::DistanceField field;
 
   // Dynamic state.
@@ -183,6 +131,9 @@ struct Agent::State {
   int last_target = -1;
   plan::GoalKind last_kind = plan::GoalKind::kTask;
   std::vector<Vec2> guide;
+  double guide_t = -kInf;            // when the guide was planned
+  double guide_cost_per_m = 0.0;     // mean C_plan of the guide ahead when it was planned
+  bool guide_for_target = false;     // the guide leads to the current target's goal
   std::vector<Vec3> reference;
   plan::MincoS3 traj;
   double traj_t0 = 0.0;
@@ -197,14 +148,24 @@ struct Agent::State {
   double c_front = 0.0;
   plan::VelocityLimits limits;
 
+  // The field of the optimiser and the safety check: the nearer of the walls (2D, extruded
+  // between floor and ceiling) and the local 3D map's obstacles, minus the UAV radius (so 0 is
+  // contact).
   plan::DistanceSample SampleField(const Vec3& p) const {
-    Vec2 g2;
-    const double d2 = Bilinear(wall_dist, p.head<2>(), &g2);
+    plan::DistanceSample d = static_field(p);
     Eigen::Vector3d g3;
     const double d3 = local->Distance(p, &g3);
-    const double r = options.local_map.uav_radius_m;
-    if (d2 <= d3) return {d2 - r, Vec3(g2.x(), g2.y(), 0.0)};
-    return {d3 - r, g3};
+    if (d3 < d.distance_m) d = {d3, g3};
+    d.distance_m -= options.local_map.uav_radius_m;
+    return d;
+  }
+
+  // Mean C_plan per metre of `path` (+infinity when blocked or shorter than a cell).
+  double CostPerMetre(const std::vector<Vec2>& path) const {
+    const double length = plan::PolylineLength(path);
+    if (length < cplan.resolution_m()) return 0.0;
+    const plan::PathCost c = plan::PolylineCost(cplan, path, options.plan_cost.c_lethal);
+    return c.clear ? c.cost / length : kInf;
   }
 
   void StartHover(const Vec3& p, double t, bool latch) {
@@ -345,6 +306,12 @@ core::Result<Agent> Agent::Create(const graph::RegionGraph& graph,
   s->flight_z = floor->elevation_m + floor->flight_height_m;
   s->safety = options.safety;
   s->safety.velocity = options.velocity;
+  s->guide_opts.astar = options.astar;
+  s->guide_opts.prune = options.prune;
+  s->guide_opts.smooth = options.smooth;
+  s->traj_opts.waypoint_spacing_m = options.waypoint_spacing_m;
+  s->traj_opts.optimizer = options.optimizer;
+  s->traj_opts.safety = s->safety;
   for (const graph::Region& r : graph.regions) s->region_ids.push_back(r.id);
 
   SKETCHNAV_ASSIGN_OR_RETURN(
@@ -354,19 +321,36 @@ core::Result<Agent> Agent::Create(const graph::RegionGraph& graph,
   const double lethal = options.plan_cost.c_lethal;
 
   // The walls' inflation, computed once: nav2's inflation layer over the static map.
-  map::OccupancyGrid walls(geo, 0);
-  for (std::size_t i = 0; i < walls.size(); ++i) {
-    walls[i] = s->structural.cost[i] >= lethal ? 1 : 0;
-  }
-  s->wall_dist = map::DistanceTransform(walls);
-  const float cap = static_cast<float>(options.local_map.max_distance_m);
+  auto wall_dist = std::make_shared<map::Grid2D<float>>(
+      plan::LethalDistance(s->structural.cost, lethal));
   s->struct_cost = map::CostGrid(geo, 0.0f);
-  for (std::size_t i = 0; i < walls.size(); ++i) {
-    s->wall_dist[i] = std::min(s->wall_dist[i], cap);
-    const double c = walls[i] != 0 ? lethal
-                                    : s->structural.cost[i] +
-                                          map::InflationCost(s->wall_dist[i], options.dynamic_layer);
+  const double r_ins = options.dynamic_layer.r_ins_m;
+  for (std::size_t i = 0; i < s->struct_cost.size(); ++i) {
+    const double c0 = s->structural.cost[i];
+    const double d = (*wall_dist)[i];
+    double c = lethal;
+    if (c0 < lethal && d >= r_ins) {
+      c = c0 + (d <= options.wall_r_inf_m
+                    ? options.wall_beta * std::exp(-options.wall_alpha * (d - r_ins))
+                    : 0.0);
+    }
     s->struct_cost[i] = static_cast<float>(std::min(c, lethal));
+  }
+  s->wall_dist = wall_dist;
+  s->static_field = plan::MakeExtrudedDistanceField(wall_dist, floor->elevation_m,
+                                                    floor->elevation_m + floor->ceiling_m);
+  for (const graph::Portal& portal : graph.portals) {
+    if (portal.kind == graph::PortalKind::kStair || portal.kind == graph::PortalKind::kElevator ||
+        portal.kind == graph::PortalKind::kShaft) {
+      continue;
+    }
+    const graph::Region* a = graph.FindRegion(portal.a);
+    const graph::Region* b = graph.FindRegion(portal.b);
+    if (a == nullptr || b == nullptr || a->floor != s->mission.floor ||
+        b->floor != s->mission.floor) {
+      continue;
+    }
+    s->crossings.push_back({portal.id, T_world_sketch * portal.p0, T_world_sketch * portal.p1});
   }
 
   map::DynamicUpdateOptions du = options.dynamic_update;
@@ -548,7 +532,12 @@ core::Result<AgentOutputs> Agent::Step(const AgentInputs& in) {
       core::PolygonContains(s.step_polys[static_cast<std::size_t>(target)], p2);
   tr.goal_kind = inside ? plan::GoalKind::kTask : plan::GoalKind::kEntrance;
   const std::optional<map::Cell> goal_cell = s.TaskGoal(target);
-  if (goal_cell) tr.goal_m = geo.CellCenter(*goal_cell);
+  Vec2 goal_m = Vec2::Zero();
+  if (goal_cell) {
+    const Vec2 tp = s.tracker->TaskPoint(target);
+    goal_m = geo.WorldToCell(tp) == *goal_cell ? tp : geo.CellCenter(*goal_cell);
+    tr.goal_m = goal_m;
+  }
   const bool goal_changed = target != s.last_target;
   s.last_target = target;
   s.last_kind = tr.goal_kind;
@@ -558,16 +547,19 @@ core::Result<AgentOutputs> Agent::Step(const AgentInputs& in) {
   std::vector<ReplanReason>& why = tr.replan_reasons;
   if (!s.have_traj) why.push_back(ReplanReason::kFirstPlan);
   const map::DynamicUpdateStats& mu = tr.map_update;
+  bool new_data = false;
   if (mu.cells_marked + mu.cells_cleared + mu.cells_decayed > 0 && !s.guide.empty()) {
+    const std::vector<Vec2> ahead =
+        LocalSegment(s.guide, p2, o.velocity.lookahead_m + o.horizon_m);
     core::Box2 box;
-    for (const Vec2& q : LocalSegment(s.guide, p2, o.velocity.lookahead_m + o.horizon_m)) {
-      box.Extend(q);
-    }
+    for (const Vec2& q : ahead) box.Extend(q);
     const Vec2 m(o.new_data_margin_m, o.new_data_margin_m);
     if (WindowsIntersect(geo.WindowOf(box.min - m, box.max + m), mu.cost_window)) {
-      why.push_back(ReplanReason::kNewData);
+      const double c = s.CostPerMetre(ahead);
+      new_data = c > (1.0 + o.new_data_cost_increase) * s.guide_cost_per_m;
     }
   }
+  if (new_data) why.push_back(ReplanReason::kNewData);
   if (s.have_traj && in.cloud) {
     SKETCHNAV_ASSIGN_OR_RETURN(plan::SafetyCheckResult check,
                                plan::CheckTrajectoryClearance(s.traj, s.field, s.safety,
@@ -595,14 +587,16 @@ core::Result<AgentOutputs> Agent::Step(const AgentInputs& in) {
   // ---- 5. Replan: guide, forward risk, limits, local segment, optimisation, safety.
   tr.replanned = true;
   s.last_replan_t = t;
-  if (!goal_cell) {
-    s.StartHover(p3, t, false);
-    s.guide.clear();
+  auto hover = [&](bool latch, std::string reason) {
+    s.StartHover(p3, t, latch);
     s.reference.clear();
-    return finish(AgentMode::kHover, "region " + tr.target_region +
-                                         ": no free cell at its task point " +
-                                         Pt(s.tracker->TaskPoint(target)) + " within " +
-                                         core::FormatNumber(o.goal.task_search_radius_m) + " m");
+    return finish(AgentMode::kHover, std::move(reason));
+  };
+  if (!goal_cell) {
+    s.guide.clear();
+    return hover(false, "region " + tr.target_region + ": no free cell at its task point " +
+                            Pt(s.tracker->TaskPoint(target)) + " within " +
+                            core::FormatNumber(o.goal.task_search_radius_m) + " m");
   }
   // Planning start: on the active trajectory when tracking well, else the measured state.
   plan::BoundaryState head;
@@ -619,74 +613,81 @@ core::Result<AgentOutputs> Agent::Step(const AgentInputs& in) {
     }
   }
   const Vec2 start2 = head.p_m.head<2>();
-  std::string start_why;
-  const std::optional<map::Cell> start_cell = s.StartCell(start2, &start_why);
-  if (!start_cell) {
-    s.StartHover(p3, t, false);
-    s.guide.clear();
-    s.reference.clear();
-    tr.astar_termination = plan::AStarTermination::kStartBlocked;
-    return finish(AgentMode::kHover, start_why);
+
+  // The guide (METHOD.md sec. 4) by plan::PlanGuide: A*, pruning, smoothing through the portal
+  // crossings. Replanned when due or when something invalidated it; otherwise the local
+  // trajectory is re-optimised on the current guide.
+  const bool guide_due = s.guide.empty() || !s.have_traj || goal_changed || new_data ||
+                         !s.guide_for_target || t - s.guide_t >= o.guide_period_s ||
+                         std::find(why.begin(), why.end(), ReplanReason::kTrajectoryUnsafe) !=
+                             why.end();
+  if (guide_due) {
+    tr.guide_replanned = true;
+    std::string start_why;
+    const std::optional<map::Cell> start_cell = s.StartCell(start2, &start_why);
+    if (!start_cell) {
+      s.guide.clear();
+      tr.guide_termination = plan::GuideTermination::kStartBlocked;
+      return hover(false, start_why);
+    }
+    const bool shifted = geo.WorldToCell(start2) != *start_cell;
+    const Vec2 from = shifted ? geo.CellCenter(*start_cell) : start2;
+    SKETCHNAV_ASSIGN_OR_RETURN(plan::GuideResult g,
+                               plan::PlanGuide(s.cplan, from, goal_m, s.crossings, s.guide_opts));
+    tr.guide_termination = g.termination;
+    tr.astar_expansions = g.expansions;
+    tr.astar_cost = g.astar_cost;
+    if (!g.found()) {
+      s.guide.clear();
+      s.guide_for_target = false;
+      const std::string what =
+          g.termination == plan::GuideTermination::kUnreachable ? " unreachable from " : " from ";
+      return hover(false, "region " + tr.target_region + what + Pt(start2) + ": " + g.message);
+    }
+    s.guide = std::move(g.guide_m);
+    if (shifted) s.guide.insert(s.guide.begin(), start2);
+    s.guide_t = t;
+    s.guide_for_target = true;
+    s.guide_cost_per_m =
+        s.CostPerMetre(LocalSegment(s.guide, start2, o.velocity.lookahead_m + o.horizon_m));
   }
-  SKETCHNAV_ASSIGN_OR_RETURN(plan::AStarResult path,
-                             s.astar.Plan(s.cplan, *start_cell, *goal_cell, o.astar));
-  tr.astar_termination = path.termination;
-  tr.astar_expansions = path.expansions;
-  tr.astar_cost = path.cost;
-  if (!path.found()) {
-    s.StartHover(p3, t, false);
-    s.guide.clear();
-    s.reference.clear();
-    return finish(AgentMode::kHover, "region " + tr.target_region + " unreachable from " +
-                                         Pt(start2) + ": " + path.message);
-  }
-  std::vector<Vec2> raw = path.path_m;
-  if (geo.WorldToCell(start2) == *start_cell) raw.front() = start2;
-  if (raw.size() >= 2) {
-    SKETCHNAV_ASSIGN_OR_RETURN(raw, plan::PruneByLineOfSight(s.cplan, raw, {}, o.prune));
-    auto smoothed = plan::SmoothPath(s.cplan, raw, {}, o.smooth);
-    if (smoothed.ok()) raw = std::move(smoothed).value();  // else keep the (clear) pruned path
-  }
-  s.guide = raw;
+
+  // Forward risk -> adaptive limits and the hover condition (METHOD.md sec. 5).
   SKETCHNAV_ASSIGN_OR_RETURN(plan::ForwardRisk risk,
                              plan::ForwardCost(s.updater->layer().dyn(), s.guide, start2,
                                                o.velocity));
   s.c_front = risk.c_front;
   s.limits = plan::AdaptLimits(risk.c_front, o.velocity);
   if (s.limits.hover) {
-    s.StartHover(p3, t, true);
-    s.reference.clear();
-    return finish(AgentMode::kHover, "forward risk C_front = " + core::FormatNumber(risk.c_front) +
-                                         " >= C_stop = " + core::FormatNumber(o.velocity.c_stop) +
-                                         " at " + Pt(risk.worst_m));
+    return hover(true, "forward risk C_front = " + core::FormatNumber(risk.c_front) +
+                           " >= C_stop = " + core::FormatNumber(o.velocity.c_stop) + " at " +
+                           Pt(risk.worst_m));
   }
 
+  // The local guide segment lifted to flight height -> optimised MINCO (METHOD.md sec. 6).
   const std::vector<Vec2> segment = LocalSegment(s.guide, start2, o.horizon_m);
-  const std::vector<Vec2> samples = Resample(segment, o.waypoint_spacing_m);
-  if (samples.empty()) {
+  if (segment.size() < 2 || plan::PolylineLength(segment) < 0.5 * geo.resolution_m) {
     // At the goal already: hold here until the visit rule or the team moves the target on.
-    s.StartHover(p3, t, false);
-    s.reference.clear();
-    return finish(AgentMode::kHover, "at the goal of " + tr.target_region);
+    return hover(false, "at the goal of " + tr.target_region);
   }
-  s.reference.clear();
-  for (const Vec2& q : samples) s.reference.emplace_back(q.x(), q.y(), s.flight_z);
-  Eigen::Matrix3Xd ref(3, static_cast<Eigen::Index>(samples.size()) - 1);
-  for (Eigen::Index k = 0; k < ref.cols(); ++k) ref.col(k) = s.reference[static_cast<size_t>(k)];
   plan::BoundaryState tail;
-  tail.p_m = s.reference.back();
-  plan::OptimizerOptions oo = o.optimizer;
-  oo.v_max_mps = s.limits.v_max_mps;
-  oo.a_max_mps2 = s.limits.a_max_mps2;
-  SKETCHNAV_ASSIGN_OR_RETURN(plan::OptimizerResult opt,
-                             plan::OptimizeTrajectory(head, tail, ref, s.field, oo));
+  tail.p_m = Vec3(segment.back().x(), segment.back().y(), s.flight_z);
+  SKETCHNAV_ASSIGN_OR_RETURN(plan::TrajectoryResult planned,
+                             plan::PlanTrajectory(segment, s.flight_z, head, tail, s.field,
+                                                  s.limits, s.c_front, s.traj_opts));
+  s.reference.clear();
+  s.reference.push_back(head.p_m);
+  for (Eigen::Index k = 0; k < planned.reference.cols(); ++k) {
+    s.reference.push_back(planned.reference.col(k));
+  }
+  s.reference.push_back(tail.p_m);
+  const plan::OptimizerResult& opt = planned.optimizer;
   tr.optimized = true;
   tr.optimizer_termination = opt.termination;
   tr.optimizer_iterations = opt.iterations;
+  tr.optimizer_evaluations = opt.evaluations;
   tr.optimizer_costs = opt.final;
-  SKETCHNAV_ASSIGN_OR_RETURN(
-      plan::SafetyCheckResult check,
-      plan::CheckTrajectoryClearance(opt.trajectory, s.field, s.safety, s.c_front));
+  const plan::SafetyCheckResult& check = planned.safety;
   tr.safety_checked = true;
   tr.safety_verdict = check.verdict;
   tr.safety_action = check.action;
@@ -701,17 +702,17 @@ core::Result<AgentOutputs> Agent::Step(const AgentInputs& in) {
   }
   // Rejected (METHOD.md sec. 6): replan next step, or hover on high forward risk. Until then the
   // UAV keeps the active trajectory if it is still safe (not unsafe on this step's map), else
-  // holds where it is.
-  const bool old_ok = s.have_traj && !(tr.replan_reasons.end() !=
-                                       std::find(tr.replan_reasons.begin(), tr.replan_reasons.end(),
-                                                 ReplanReason::kTrajectoryUnsafe));
+  // holds where it is. The next replan plans a new guide.
+  s.guide_for_target = false;
+  const bool old_ok =
+      s.have_traj && std::find(why.begin(), why.end(), ReplanReason::kTrajectoryUnsafe) == why.end();
   if (old_ok && check.action == plan::SafetyAction::kReplan) {
     return finish(AgentMode::kFlying,
                   "new trajectory rejected, keeping the active one: " + check.message);
   }
-  s.StartHover(p3, t, check.action == plan::SafetyAction::kHover);
-  return finish(AgentMode::kHover, std::string("trajectory rejected (") +
-                                       plan::ToString(check.action) + "): " + check.message);
+  return hover(check.action == plan::SafetyAction::kHover,
+               std::string("trajectory rejected (") + plan::ToString(check.action) +
+                   "): " + check.message);
 }
 
 }  // namespace sketchnav::agent

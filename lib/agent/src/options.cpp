@@ -271,6 +271,24 @@ core::Status AgentOptions::Validate() const {
   if (!PositiveFinite(replan_period_s)) {
     return core::BadInput(Field("replan_period_s", replan_period_s, "must be > 0 and finite"));
   }
+  if (!NonNegativeFinite(wall_beta)) {
+    return core::BadInput(Field("wall_beta", wall_beta, "must be >= 0 and finite"));
+  }
+  if (!NonNegativeFinite(wall_alpha)) {
+    return core::BadInput(Field("wall_alpha", wall_alpha, "must be >= 0 and finite"));
+  }
+  if (!(wall_r_inf_m >= dynamic_layer.r_ins_m) || !std::isfinite(wall_r_inf_m)) {
+    return core::BadInput(Field("wall_r_inf_m", wall_r_inf_m,
+                                "must be >= dynamic_layer.r_ins_m (" +
+                                    core::FormatNumber(dynamic_layer.r_ins_m) + ") and finite"));
+  }
+  if (!NonNegativeFinite(guide_period_s)) {
+    return core::BadInput(Field("guide_period_s", guide_period_s, "must be >= 0 and finite"));
+  }
+  if (!NonNegativeFinite(new_data_cost_increase)) {
+    return core::BadInput(
+        Field("new_data_cost_increase", new_data_cost_increase, "must be >= 0 and finite"));
+  }
   if (!PositiveFinite(horizon_m)) {
     return core::BadInput(Field("horizon_m", horizon_m, "must be > 0 and finite"));
   }
@@ -314,7 +332,12 @@ core::Result<AgentOptions> LoadAgentOptions(const YAML::Node& node, const std::s
   r.Section("velocity", [&](Reader& s) { ReadVelocity(s, &o.velocity); });
   r.Section("optimizer", [&](Reader& s) { ReadOptimizer(s, &o.optimizer); });
   r.Section("safety", [&](Reader& s) { ReadSafety(s, &o.safety); });
+  r.Num("wall_beta", &o.wall_beta);
+  r.Num("wall_alpha", &o.wall_alpha);
+  r.Num("wall_r_inf_m", &o.wall_r_inf_m);
   r.Num("replan_period_s", &o.replan_period_s);
+  r.Num("guide_period_s", &o.guide_period_s);
+  r.Num("new_data_cost_increase", &o.new_data_cost_increase);
   r.Num("horizon_m", &o.horizon_m);
   r.Num("waypoint_spacing_m", &o.waypoint_spacing_m);
   r.Num("max_tracking_error_m", &o.max_tracking_error_m);

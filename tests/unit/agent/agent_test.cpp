@@ -417,7 +417,7 @@ TEST(AgentTest, StartInAWallIsAnOutcomeWithAReason) {
   auto out = agent.Step(in);
   ASSERT_TRUE(out.ok()) << out.status().ToString();
   EXPECT_TRUE(out->hover);
-  EXPECT_EQ(out->trace.astar_termination, plan::AStarTermination::kStartBlocked);
+  EXPECT_EQ(out->trace.guide_termination, plan::GuideTermination::kStartBlocked);
   EXPECT_EQ(out->trace.reason,
             "start (5.00, 4.90) is in a wall or outside every region (cell (" +
                 std::to_string(agent.plan_cost().geometry().WorldToCell(Vec2(5.0, 4.9)).x) +
@@ -438,7 +438,7 @@ TEST(AgentTest, UnreachableRegionIsAnOutcomeWithAReason) {
   auto out = agent.Step(in);
   ASSERT_TRUE(out.ok()) << out.status().ToString();
   EXPECT_TRUE(out->hover);
-  EXPECT_EQ(out->trace.astar_termination, plan::AStarTermination::kNoPath);
+  EXPECT_EQ(out->trace.guide_termination, plan::GuideTermination::kUnreachable);
   EXPECT_EQ(out->trace.reason.rfind("region r6 unreachable from (16.48, 7.42): ", 0), 0u)
       << out->trace.reason;
 }

@@ -39,6 +39,7 @@
 #include "sketchnav/plan/guide.hpp"
 #include "sketchnav/plan/minco.hpp"
 #include "sketchnav/plan/optimizer.hpp"
+#include "sketchnav/plan/pipeline.hpp"
 #include "sketchnav/plan/safety.hpp"
 #include "sketchnav/plan/velocity.hpp"
 
@@ -51,21 +52,22 @@ namespace sketchnav::agent {
 struct AgentOptions {
   /// Static structural layer (resolution, margin, region-kind costs).
   map::StructuralLayerOptions structural;
-  /// Dynamic layer: inflation (beta, alpha, r_ins, r_inf), trend (k_d, k_t, W). The same
-  /// inflation is applied once to the structural layer's walls (nav2's inflation layer over the
-  /// static map), so the guide keeps off walls as it keeps off sensed obstacles.
+  /// Dynamic layer: inflation (beta, alpha, r_ins, r_inf), trend (k_d, k_t, W). Its r_ins_m is
+  /// also the inscribed radius of the walls' inflation (wall_* below).
   map::DynamicLayerOptions dynamic_layer;
   /// Cloud -> dynamic layer (height band, range, ray-cast clearing, decay, neighbour discs).
   /// `flight_height_m` is not read: the agent uses its floor's world flight height
   /// (Floor::elevation_m + Floor::flight_height_m).
   map::DynamicUpdateOptions dynamic_update;
-  /// Local 3D voxel map with distance field (trajectory costs and the safety check). Default
-  /// 64 x 64 x 24 voxels of 0.1 m (6.4 m x 6.4 m x 2.4 m, smaller than LocalMap3DOptions' 8 m x
-  /// 4 m: the field is recomputed for every cloud and the local trajectory spans horizon_m).
+  /// Local 3D voxel map with distance field (trajectory costs and the safety check), rebuilt
+  /// from each cloud (the latest scan; the 2D dynamic layer keeps the memory). Default
+  /// 64 x 64 x 16 voxels of 0.1 m (6.4 m x 6.4 m x 1.6 m, smaller than LocalMap3DOptions' 8 m x
+  /// 4 m: its distance field is recomputed for every cloud, a third of a replanning cycle at the
+  /// larger size, and the local trajectory spans horizon_m = 3 m at a near-constant height).
   map::LocalMap3DOptions local_map = [] {
     map::LocalMap3DOptions o;
     o.size_xy = 64;
-    o.size_z = 24;
+    o.size_z = 16;
     return o;
   }();
   /// Planning cost weights (w_s, w_d, c_n, C_lethal).
@@ -83,8 +85,9 @@ struct AgentOptions {
   }();
   /// Line-of-sight pruning of the A* path.
   plan::PruneOptions prune;
-  /// Smoothing of the pruned guide. Default 30 sweeps (SmoothOptions' default is 100): the guide
-  /// is a reference for the optimiser, which smooths again.
+  /// Smoothing of the pruned guide (plan::PlanGuide keeps the portal crossings). Default 30
+  /// sweeps (SmoothOptions' default is 100): the guide is a reference for the optimiser, which
+  /// smooths again.
   plan::SmoothOptions smooth = [] {
     plan::SmoothOptions o;
     o.iterations = 30;
@@ -97,28 +100,49 @@ struct AgentOptions {
   /// re-optimised every replan_period_s.
   plan::OptimizerOptions optimizer = [] {
     plan::OptimizerOptions o;
-    o.max_iterations = 60;
+    o.max_iterations = 30;
     return o;
   }();
   /// Safety check (emergency clearance, sampling). `velocity` is not read: the agent's
   /// `velocity` thresholds decide replan vs hover.
   plan::SafetyOptions safety;
 
-  /// Time between two replans when nothing else triggers one, seconds; > 0. Default 0.2 s.
+  /// Inflation of the structural layer's walls, computed once (nav2's inflation layer over the
+  /// static map): a cell whose distance to the nearest wall cell's edge is below
+  /// dynamic_layer.r_ins_m is lethal (the UAV does not fit); up to wall_r_inf_m it costs
+  /// wall_beta * exp(-wall_alpha * (d - r_ins)). wall_beta >= 0, default 20: a tenth of the
+  /// dynamic layer's beta, so that a door costs a few metres of free flight, not fifty (with 200
+  /// A* floods every room before it accepts a door). wall_alpha >= 0, 1/m, default 5.
+  /// wall_r_inf_m >= dynamic_layer.r_ins_m, metres, default 1.0.
+  double wall_beta = 20.0;
+  double wall_alpha = 5.0;
+  double wall_r_inf_m = 1.0;
+
+  /// Time between two replans of the local trajectory when nothing else triggers one, seconds;
+  /// > 0. Default 0.2 s.
   double replan_period_s = 0.2;
+  /// Time between two A* guide replans when nothing else triggers one, seconds; >= 0. A replan
+  /// in between re-optimises the local trajectory on the current guide (as EGO-Planner does).
+  /// A changed goal, new data on the guide ahead, a hover or a rejected trajectory always
+  /// replan the guide. 0 replans the guide at every replan. Default 1 s.
+  double guide_period_s = 1.0;
   /// Length of the local guide segment optimised per replan, from the guide point nearest the
   /// planning start, metres; > 0. Default 3 m (about two seconds at the nominal 1.5 m/s).
   double horizon_m = 3.0;
-  /// Spacing of the reference points q_ref_k on the local segment (one MINCO joint each),
-  /// metres; > 0. Default 0.6 m.
-  double waypoint_spacing_m = 0.6;
+  /// Spacing of the reference points q_ref_k on the local segment (one MINCO joint each; see
+  /// plan::TrajectoryOptions), metres; > 0. Default 0.5 m.
+  double waypoint_spacing_m = 0.5;
   /// The planning start comes from the active trajectory while the measured position is within
   /// this distance of it, else from the measured state (METHOD.md sec. 6), metres; >= 0.
   /// Default 0.3 m.
   double max_tracking_error_m = 0.3;
-  /// A dynamic-map change triggers a replan when its cost window comes within this distance of
-  /// the guide ahead, metres; >= 0. Default 0.5 m.
+  /// A dynamic-map change is "new data" (a replan of the guide) when its cost window comes
+  /// within new_data_margin_m of the guide ahead (metres; >= 0; default 0.5 m) and on the new
+  /// C_plan the guide ahead is blocked or its mean cost per metre rose by more than
+  /// new_data_cost_increase times its value when it was planned (>= 0; default 0.25). Without
+  /// the second rule every LiDAR frame (which re-marks and re-clears cells) would replan.
   double new_data_margin_m = 0.5;
+  double new_data_cost_increase = 0.25;
   /// Neighbour positions older than this are dropped from the dynamic layer, seconds; > 0.
   /// Default 1 s.
   double neighbour_timeout_s = 1.0;
@@ -247,8 +271,9 @@ struct AgentTrace {
   core::Vec2 goal_m = core::Vec2::Zero();
   /// Map update of this step.
   map::DynamicUpdateStats map_update;
-  /// The last A* search (meaningful when replanned).
-  plan::AStarTermination astar_termination = plan::AStarTermination::kNoPath;
+  /// Whether the guide was replanned (A*) this step, how that ended, and the search statistics.
+  bool guide_replanned = false;
+  plan::GuideTermination guide_termination = plan::GuideTermination::kFound;
   std::int64_t astar_expansions = 0;
   double astar_cost = 0.0;
   /// Forward risk on the guide and the resulting limits.
@@ -258,6 +283,7 @@ struct AgentTrace {
   bool optimized = false;
   plan::OptimizerTermination optimizer_termination = plan::OptimizerTermination::kFailure;
   int optimizer_iterations = 0;
+  int optimizer_evaluations = 0;
   plan::TermCosts optimizer_costs;
   /// The last safety check (of the new trajectory, or of the active one on new data).
   bool safety_checked = false;
