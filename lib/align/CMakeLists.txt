@@ -12,6 +12,7 @@ sketchnav_add_module(align
     src/alignment_io.cpp
     src/changes.cpp
     src/locate.cpp
+    src/cloud_io.cpp
   PUBLIC_DEPS sketchnav::core sketchnav::graph
   PRIVATE_DEPS pcl_common pcl_kdtree pcl_search pcl_filters pcl_features pcl_registration
     pcl_segmentation Ceres::ceres)
