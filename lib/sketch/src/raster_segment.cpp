@@ -18,7 +18,10 @@ namespace sketchnav::sketch::raster {
 namespace {
 
 // Median stroke width of the ink, in pixels: for every ink pixel the shorter of its horizontal and
-// vertical run; walls dominate by area, so thin drawing lines do not move the median.
+// vertical run, counted where the longer run is at least three times as long (a pixel of a
+// stroke, not of a compact blob: furniture and pillars of a SLAM map would otherwise pass for
+// thick walls); walls dominate by area, so thin drawing lines do not move the median. All ink
+// pixels count when none is in a stroke.
 int MedianStrokeWidth(const cv::Mat& ink) {
   const int rows = ink.rows;
   const int cols = ink.cols;
@@ -40,14 +43,18 @@ int MedianStrokeWidth(const cv::Mat& ink) {
     }
   }
   std::vector<int64_t> hist(257, 0);
+  std::vector<int64_t> hist_all(257, 0);
   std::vector<int> run_start(static_cast<size_t>(cols), -1);
   // Column runs, processed row by row (cache-friendly): close a run when it ends.
   auto close_run = [&](int c, int end_row) {
     const int start = run_start[static_cast<size_t>(c)];
     const int len = end_row - start;
     for (int r = start; r < end_row; ++r) {
-      const int w = std::min<int>(len, hrun.at<uint16_t>(r, c));
-      ++hist[static_cast<size_t>(std::min(w, 256))];
+      const int h = hrun.at<uint16_t>(r, c);
+      const int w = std::min<int>(len, h);
+      const size_t bin = static_cast<size_t>(std::min(w, 256));
+      ++hist_all[bin];
+      if (std::max(len, h) >= 3 * w) ++hist[bin];
     }
     run_start[static_cast<size_t>(c)] = -1;
   };
@@ -64,7 +71,11 @@ int MedianStrokeWidth(const cv::Mat& ink) {
   for (int c = 0; c < cols; ++c) {
     if (run_start[static_cast<size_t>(c)] >= 0) close_run(c, rows);
   }
-  const int64_t total = std::accumulate(hist.begin(), hist.end(), int64_t{0});
+  int64_t total = std::accumulate(hist.begin(), hist.end(), int64_t{0});
+  if (total == 0) {
+    hist.swap(hist_all);
+    total = std::accumulate(hist.begin(), hist.end(), int64_t{0});
+  }
   if (total == 0) return 0;
   int64_t acc = 0;
   for (size_t w = 0; w < hist.size(); ++w) {
@@ -123,6 +134,129 @@ void RemoveSmallComponents(cv::Mat& mask, int64_t max_area_px, int max_extent_px
         if (c) c[k] = 255;
       }
     }
+  }
+}
+
+// Collects the component of nonzero pixels of `mask` (CV_8U, continuous) containing pixel
+// index `seed` (4- or 8-connected, within the image), clearing them in `mask` as it goes; the
+// pixel indices go to `out` (cleared first) in breadth-first order. Cost: the component's size.
+void TakeComponent(cv::Mat& mask, int seed, int connectivity, std::vector<int>* out) {
+  const int rows = mask.rows;
+  const int cols = mask.cols;
+  uint8_t* m = mask.ptr<uint8_t>(0);
+  out->clear();
+  out->push_back(seed);
+  m[seed] = 0;
+  for (size_t head = 0; head < out->size(); ++head) {
+    const int i = (*out)[head];
+    const int r = i / cols;
+    const int c = i % cols;
+    for (int dr = -1; dr <= 1; ++dr) {
+      if (r + dr < 0 || r + dr >= rows) continue;
+      for (int dc = -1; dc <= 1; ++dc) {
+        if ((dr == 0 && dc == 0) || c + dc < 0 || c + dc >= cols) continue;
+        if (connectivity == 4 && dr != 0 && dc != 0) continue;
+        const int q = i + dr * cols + dc;
+        if (m[q]) {
+          m[q] = 0;
+          out->push_back(q);
+        }
+      }
+    }
+  }
+}
+
+// Sets `value` in `target` (CV_8U, continuous, same size as `mask`) on every connected component
+// (4- or 8-connected) of the nonzero pixels of `mask` whose bounding box is narrower than
+// `max_px` both ways and whose area is below `max_area_px`; with `skip_border`, components
+// touching the image border are left. Only pixels whose horizontal and vertical runs in `mask`
+// are both shorter than `max_px` can lie in such a component, so the search visits those alone:
+// two linear scans plus the candidates (much cheaper than labelling every component).
+void SetSmallComponents(const cv::Mat& mask, int max_px, int connectivity, bool skip_border,
+                        int64_t max_area_px, cv::Mat& target, uint8_t value) {
+  const int rows = mask.rows;
+  const int cols = mask.cols;
+  SKETCHNAV_CHECK(target.isContinuous() && target.size() == mask.size());
+  // Bits: 1 = in the mask, 2 = its horizontal run is short, 4 = its vertical run is short; a
+  // candidate has all three (7). Only short runs are written, so the strided column pass touches
+  // few pixels.
+  cv::Mat cand(rows, cols, CV_8U, cv::Scalar(0));
+  for (int r = 0; r < rows; ++r) {
+    const uint8_t* in = mask.ptr<uint8_t>(r);
+    uint8_t* cd = cand.ptr<uint8_t>(r);
+    int c = 0;
+    while (c < cols) {
+      if (!in[c]) {
+        ++c;
+        continue;
+      }
+      int e = c;
+      while (e < cols && in[e]) ++e;
+      const bool border = c == 0 || e == cols;
+      const uint8_t v = (e - c < max_px && !(skip_border && border)) ? 3 : 1;
+      for (int k = c; k < e; ++k) cd[k] = v;
+      c = e;
+    }
+  }
+  std::vector<int> run_start(static_cast<size_t>(cols), -1);
+  auto close_run = [&](int c, int end_row) {
+    const int start = run_start[static_cast<size_t>(c)];
+    const bool border = start == 0 || end_row == rows;
+    if (end_row - start < max_px && !(skip_border && border)) {
+      for (int r = start; r < end_row; ++r) cand.ptr<uint8_t>(r)[c] |= 4;
+    }
+    run_start[static_cast<size_t>(c)] = -1;
+  };
+  for (int r = 0; r < rows; ++r) {
+    const uint8_t* in = mask.ptr<uint8_t>(r);
+    for (int c = 0; c < cols; ++c) {
+      if (in[c]) {
+        if (run_start[static_cast<size_t>(c)] < 0) run_start[static_cast<size_t>(c)] = r;
+      } else if (run_start[static_cast<size_t>(c)] >= 0) {
+        close_run(c, r);
+      }
+    }
+  }
+  for (int c = 0; c < cols; ++c) {
+    if (run_start[static_cast<size_t>(c)] >= 0) close_run(c, rows);
+  }
+  // Components of candidates; one next to a non-candidate pixel of the mask is part of a larger
+  // component.
+  cv::Mat todo = cand == 7;
+  SKETCHNAV_CHECK(cand.isContinuous() && todo.isContinuous());
+  const uint8_t* cd = cand.ptr<uint8_t>(0);
+  uint8_t* td = todo.ptr<uint8_t>(0);
+  uint8_t* out = target.ptr<uint8_t>(0);
+  std::vector<int> comp;
+  const int npx = rows * cols;
+  for (int i = 0; i < npx; ++i) {
+    if (!td[i]) continue;
+    TakeComponent(todo, i, connectivity, &comp);
+    bool small = static_cast<int64_t>(comp.size()) < max_area_px;
+    int r0 = rows, r1 = -1, c0 = cols, c1 = -1;
+    for (size_t k = 0; k < comp.size() && small; ++k) {
+      const int p = comp[k];
+      const int r = p / cols;
+      const int c = p % cols;
+      r0 = std::min(r0, r);
+      r1 = std::max(r1, r);
+      c0 = std::min(c0, c);
+      c1 = std::max(c1, c);
+      for (int dr = -1; dr <= 1 && small; ++dr) {
+        if (r + dr < 0 || r + dr >= rows) continue;
+        for (int dc = -1; dc <= 1; ++dc) {
+          if (c + dc < 0 || c + dc >= cols) continue;
+          if (connectivity == 4 && dr != 0 && dc != 0) continue;
+          const uint8_t q = cd[p + dr * cols + dc];
+          if (q != 0 && q != 7) {
+            small = false;
+            break;
+          }
+        }
+      }
+    }
+    if (!small || r1 - r0 + 1 >= max_px || c1 - c0 + 1 >= max_px) continue;
+    for (const int p : comp) out[p] = value;
   }
 }
 
@@ -404,18 +538,63 @@ Segmentation SegmentPlan(const cv::Mat& classes, const cv::Mat& lean_free, doubl
     ink |= cleared;
   }
   // 2. Specks and text: small ink components (small area and small extent) are dropped.
-  RemoveSmallComponents(ink, static_cast<int64_t>(std::ceil(o.max_speck_area_m2 / px_area)),
-                        static_cast<int>(std::ceil(o.min_door_width_m / res)), nullptr);
+  SetSmallComponents(ink, static_cast<int>(std::ceil(o.min_door_width_m / res)), 8, false,
+                     static_cast<int64_t>(std::ceil(o.max_speck_area_m2 / px_area)), ink, 0);
+
+  // 2b. Enclosed pockets of non-ink narrower than the narrowest door both ways (4-connected: the
+  //     cells between hatch lines inside a wall's outline, counters of letters) are not space:
+  //     they are filled, so hatched walls count as solid walls of their real thickness.
+  const int door_px = static_cast<int>(std::ceil(o.min_door_width_m / res));
+  SetSmallComponents(~ink, door_px, 4, true, static_cast<int64_t>(door_px) * door_px, ink, 255);
 
   // 3. Thin drawing lines (door swings, leaves, furniture outlines) when walls are clearly thicker.
   seg.wall_thickness_px = MedianStrokeWidth(ink);
   const int line_px = static_cast<int>(std::floor(o.max_line_width_m / res + 1e-9));
-  if (line_px >= 1 && seg.wall_thickness_px >= line_px + 2) {
+  // The ink as drawn (before gaps are closed): measures how much of a closed shape is real ink.
+  const cv::Mat drawn = ink.clone();
+  const bool closed = line_px >= 1 && seg.wall_thickness_px >= line_px + 2;
+  if (closed) {
     // Close gaps narrower than a wall first (windows, hatching), so that walls stay whole.
     // Even-sized elements need the reflected anchor in the second step, else the result shifts
     // by a pixel (OpenCV's morphologyEx uses one anchor for both steps).
-    Close(ink, seg.wall_thickness_px);
+    const int t = seg.wall_thickness_px;
+    Close(ink, t);
     Open(ink, line_px + 1);
+    // Closing fills the gaps of a wall; a solid it makes that is more than twice as thick as a
+    // wall is a field of parallel thin lines (stair treads, hatched floor areas), i.e. a fill,
+    // unless the lines were drawn that densely: where less than half of such a block is drawn
+    // ink, it reverts to the drawn ink with thin lines removed.
+    cv::Mat core;
+    cv::erode(ink, core, cv::getStructuringElement(cv::MORPH_RECT, cv::Size(2 * t + 1, 2 * t + 1)),
+              cv::Point(-1, -1), 1, cv::BORDER_CONSTANT, cv::Scalar(0));
+    if (cv::countNonZero(core) > 0) {
+      cv::Mat block;
+      cv::dilate(core, block,
+                 cv::getStructuringElement(cv::MORPH_RECT, cv::Size(2 * t + 1, 2 * t + 1)));
+      block &= ink;
+      SKETCHNAV_CHECK(core.isContinuous() && block.isContinuous() && drawn.isContinuous() &&
+                      ink.isContinuous());
+      const uint8_t* cp = core.ptr<uint8_t>(0);
+      const uint8_t* bp = block.ptr<uint8_t>(0);
+      const uint8_t* dp = drawn.ptr<uint8_t>(0);
+      uint8_t* ip = ink.ptr<uint8_t>(0);
+      cv::Mat thin_removed;  // the drawn ink without thin lines, made when first needed
+      std::vector<int> comp;
+      const int npx = rows * cols;
+      for (int i = 0; i < npx; ++i) {
+        if (!cp[i] || !bp[i]) continue;  // not a core pixel, or its block is done
+        TakeComponent(block, i, 8, &comp);
+        int64_t drawn_px = 0;
+        for (const int p : comp) drawn_px += dp[p] ? 1 : 0;
+        if (2 * drawn_px >= static_cast<int64_t>(comp.size())) continue;
+        if (thin_removed.empty()) {
+          thin_removed = drawn.clone();
+          Open(thin_removed, line_px + 1);
+        }
+        const uint8_t* tp = thin_removed.ptr<uint8_t>(0);
+        for (const int p : comp) ip[p] = tp[p];
+      }
+    }
     // Ink is never created where the plan is unknown.
     ink.setTo(0, unknown);
   }
@@ -444,7 +623,10 @@ Segmentation SegmentPlan(const cv::Mat& classes, const cv::Mat& lean_free, doubl
       if (box.x == 0 || box.y == 0 || box.x + box.width == cols || box.y + box.height == rows) {
         continue;
       }
-      if (std::max(box.width, box.height) > max_clutter_px) continue;
+      // Longer pieces are walls: drawings (a word, a group of furniture) are at most a few
+      // clutter sizes long, and without closing every piece is drawn solid.
+      const int extent = std::max(box.width, box.height);
+      if (extent > (closed ? 4.0 : 1.0) * max_clutter_px) continue;
       pieces.push_back({i, box});
     }
     // Text: a letter-sized piece with another one beside it on the same line.
@@ -476,11 +658,20 @@ Segmentation SegmentPlan(const cv::Mat& classes, const cv::Mat& lean_free, doubl
       const double elongation = (static_cast<double>(box.width) * box.width +
                                  static_cast<double>(box.height) * box.height) /
                                 filled;
-      if (!piece.text && elongation >= o.min_wall_elongation) continue;
       cv::Mat fill_roi(box.height, box.width, CV_8U, cv::Scalar(0));
       cv::drawContours(fill_roi, contours, static_cast<int>(piece.contour), cv::Scalar(255),
                        cv::FILLED, cv::LINE_8, cv::noArray(), 0, cv::Point(-box.x, -box.y));
-      clutter(box) |= fill_roi;
+      // A wall piece is drawn solid: a piece that closing made mostly of gaps (a word, furniture
+      // outlines run together) is a drawing, whatever its shape and size.
+      const cv::Mat piece_ink = ink(box) & fill_roi;
+      const bool solid_drawn =
+          4 * cv::countNonZero(drawn(box) & piece_ink) >= 3 * cv::countNonZero(piece_ink);
+      if (!piece.text && solid_drawn &&
+          (extent > max_clutter_px || elongation >= o.min_wall_elongation)) {
+        continue;
+      }
+      // Beyond clutter size only the drawing's own ink is cleared, not what it encloses.
+      clutter(box) |= extent > max_clutter_px ? piece_ink : fill_roi;
       if (!piece.text && extent <= max_pillar_px && elongation <= 2.6) {
         cv::Mat solid = ink(box) & fill_roi;
         const double ink_px = cv::countNonZero(solid);
