@@ -17,6 +17,7 @@ sketchnav_add_module(sketch
     # rendering
     src/render.cpp
     src/overlay.cpp
+    src/plan_render.cpp
     # synthetic plans and scoring
     src/dxf_writer.cpp
     src/score.cpp

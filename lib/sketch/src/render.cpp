@@ -263,6 +263,19 @@ Status CheckRenderable(const RegionGraph& graph, const RenderOptions& options) {
   return MakeLayout(graph, options).status();
 }
 
+Result<FloorPixelFrame> FloorFrame(const RegionGraph& graph, const RenderOptions& options) {
+  SKETCHNAV_ASSIGN_OR_RETURN(const Layout l, MakeLayout(graph, options));
+  FloorPixelFrame f;
+  f.floor = l.floor->id;
+  f.min_x_m = l.box.min.x();
+  f.max_y_m = l.box.max.y();
+  f.pixels_per_metre = l.ppm;
+  f.margin_px = l.margin;
+  f.width_px = l.width;
+  f.height_px = l.height;
+  return f;
+}
+
 Result<std::string> RenderGraphPng(const RegionGraph& graph, const RenderOptions& options) {
   SKETCHNAV_ASSIGN_OR_RETURN(const Layout l, MakeLayout(graph, options));
   const std::string& floor = l.floor->id;

@@ -56,6 +56,23 @@ core::Result<std::string> RenderPreviewPng(const graph::RegionGraph& graph,
 /// RenderGraphPng would return (invalid options, unknown or empty floor, image too large).
 core::Status CheckRenderable(const graph::RegionGraph& graph, const RenderOptions& options);
 
+/// Where RenderGraphPng puts one floor: pixel (u, v) of graph point p is
+/// u = margin_px + (p.x - min_x_m) * pixels_per_metre, v = margin_px + (max_y_m - p.y) *
+/// pixels_per_metre (y down), in a width_px x height_px picture. For drawing on top of it.
+struct FloorPixelFrame {
+  std::string floor;
+  double min_x_m = 0.0;
+  double max_y_m = 0.0;
+  double pixels_per_metre = 40.0;
+  int margin_px = 20;
+  int width_px = 0;
+  int height_px = 0;
+};
+
+/// The pixel frame RenderGraphPng uses for `options.floor`; its errors are CheckRenderable's.
+core::Result<FloorPixelFrame> FloorFrame(const graph::RegionGraph& graph,
+                                         const RenderOptions& options);
+
 /// SVG text of one floor with the same layout and colours as RenderGraphPng (y flipped so north
 /// is up): one `<path class="region">` per region of the floor (holes by even-odd fill), one
 /// `<line class="portal ...">` per portal, walls as polylines, labels as `<text>`. Deterministic

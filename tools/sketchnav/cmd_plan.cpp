@@ -1,0 +1,414 @@
+// sketchnav plan: one plan on the static map (region graph + optional extra obstacles) from a
+// start point to a region: route across floors, 2D guide per floor, optimised MINCO trajectory,
+// sampled velocity profile; plan.json (formats/plan.md) and a PNG.
+// Flags -> options -> validate -> library calls -> outputs (atomic, all or none) -> summary.
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <memory>
+#include <optional>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "commands.hpp"
+#include "sketchnav/core/file_io.hpp"
+#include "sketchnav/core/format.hpp"
+#include "sketchnav/core/json_util.hpp"
+#include "sketchnav/graph/io.hpp"
+#include "sketchnav/plan/multi_floor.hpp"
+#include "sketchnav/plan/pipeline.hpp"
+#include "sketchnav/plan/static_map.hpp"
+#include "sketchnav/plan/velocity.hpp"
+#include "sketchnav/sketch/plan_render.hpp"
+
+namespace sketchnav::tools {
+namespace {
+
+using core::Json;
+using core::Vec2;
+using core::Vec3;
+
+struct PlanArgs {
+  std::string graph;
+  std::string from;
+  std::string to;
+  std::string obstacles;
+  std::string output;
+  std::string png;
+  std::string goal = "task";
+  double dt_s = 0.1;
+  double v_max_mps = 1.5;
+  double a_max_mps2 = 2.0;
+  double scale = 40.0;
+  int max_iterations = 1000;
+};
+
+struct FromPoint {
+  Vec2 p = Vec2::Zero();
+  std::string floor;
+};
+
+// "x,y" or "x,y,floor" (metres).
+core::Result<FromPoint> ParseFrom(const std::string& text) {
+  const std::string usage = "--from \"" + text + "\": expected x,y or x,y,floor (metres)";
+  std::vector<std::string> parts;
+  std::stringstream in(text);
+  std::string part;
+  while (std::getline(in, part, ',')) parts.push_back(part);
+  if (!text.empty() && text.back() == ',') parts.push_back("");
+  if (parts.size() != 2 && parts.size() != 3) return core::UsageError(usage);
+  FromPoint out;
+  for (int i = 0; i < 2; ++i) {
+    const std::string& s = parts[static_cast<std::size_t>(i)];
+    std::size_t used = 0;
+    double v = 0.0;
+    try {
+      v = std::stod(s, &used);
+    } catch (const std::exception&) {
+      return core::UsageError(usage);
+    }
+    if (used != s.size() || !std::isfinite(v)) return core::UsageError(usage);
+    out.p[i] = v;
+  }
+  if (parts.size() == 3) {
+    if (parts[2].empty()) return core::UsageError(usage);
+    out.floor = parts[2];
+  }
+  return out;
+}
+
+double R6(double v) {
+  if (!std::isfinite(v)) return v;
+  const double r = std::round(v * 1e6) / 1e6;
+  return r == 0.0 ? 0.0 : r;  // no "-0"
+}
+
+Json Num6(double v) { return std::isfinite(v) ? Json(R6(v)) : Json(nullptr); }
+Json P2(const Vec2& p) { return Json::array({R6(p.x()), R6(p.y())}); }
+Json P3(const Vec3& p) { return Json::array({R6(p.x()), R6(p.y()), R6(p.z())}); }
+
+Json TrajectoryJson(const plan::MincoS3& t, double start_s) {
+  Json j;
+  j["start_time_s"] = R6(start_s);
+  Json durations = Json::array();
+  for (int i = 0; i < t.num_pieces(); ++i) durations.push_back(t.durations()[i]);
+  j["durations_s"] = durations;
+  Json pieces = Json::array();
+  for (int i = 0; i < t.num_pieces(); ++i) {
+    Json piece = Json::array();
+    for (int k = 0; k < 6; ++k) {
+      const auto row = t.coefficients().row(6 * i + k);
+      piece.push_back(Json::array({row.x(), row.y(), row.z()}));
+    }
+    pieces.push_back(piece);
+  }
+  j["coefficients"] = pieces;
+  return j;
+}
+
+// Polygon outline of an obstacle for the picture.
+core::Ring ObstacleRing(const plan::StaticObstacle& o) {
+  core::Ring ring;
+  if (o.shape == plan::StaticObstacle::Shape::kBox) {
+    ring = {o.min_m, Vec2(o.max_m.x(), o.min_m.y()), o.max_m, Vec2(o.min_m.x(), o.max_m.y())};
+  } else {
+    for (int i = 0; i < 48; ++i) {
+      const double a = 2.0 * M_PI * i / 48.0;
+      ring.push_back(o.center_m + o.radius_m * Vec2(std::cos(a), std::sin(a)));
+    }
+  }
+  return ring;
+}
+
+core::Status Run(const PlanArgs& args) {
+  SKETCHNAV_ASSIGN_OR_RETURN(const FromPoint from, ParseFrom(args.from));
+  if (!args.png.empty() && core::LowerExtension(args.png) != "png") {
+    return core::UsageError("--png " + args.png + ": the extension must be .png");
+  }
+  if (args.goal != "task" && args.goal != "entrance") {
+    return core::UsageError("--goal " + args.goal + ": must be task or entrance");
+  }
+  plan::SampleOptions sample_options;
+  sample_options.dt_s = args.dt_s;
+  if (core::Status s = sample_options.Validate(); !s.ok()) {
+    return core::UsageError("--dt: " + s.message());
+  }
+  plan::VelocityOptions velocity;
+  velocity.v_max_mps = args.v_max_mps;
+  velocity.a_max_mps2 = args.a_max_mps2;
+  if (core::Status s = velocity.Validate(); !s.ok()) {
+    return core::UsageError((s.message().rfind("v_max", 0) == 0 ? "--v-max: " : "--a-max: ") +
+                            s.message());
+  }
+  if (args.max_iterations < 1) {
+    return core::UsageError("--max-iterations " + std::to_string(args.max_iterations) +
+                            ": must be >= 1");
+  }
+  sketch::RenderOptions render;
+  render.pixels_per_metre = args.scale;
+  if (core::Status s = render.Validate(); !s.ok()) return core::UsageError("--scale: " + s.message());
+
+  SKETCHNAV_ASSIGN_OR_RETURN(const std::string graph_bytes, core::ReadFile(args.graph));
+  SKETCHNAV_ASSIGN_OR_RETURN(const graph::RegionGraph g, graph::ReadGraphFile(args.graph));
+  if (g.floors.empty()) return core::BadInput(args.graph + ": the graph has no floors");
+  const std::string start_floor = from.floor.empty() ? g.floors.front().id : from.floor;
+  if (g.FindFloor(start_floor) == nullptr) {
+    std::string floors;
+    for (const graph::Floor& f : g.floors) floors += (floors.empty() ? "" : ", ") + f.id;
+    return core::BadInput("--from: floor \"" + start_floor + "\" is not in " + args.graph +
+                          " (floors: " + floors + ")");
+  }
+  std::vector<plan::StaticObstacle> obstacles;
+  if (!args.obstacles.empty()) {
+    SKETCHNAV_ASSIGN_OR_RETURN(obstacles, plan::ReadObstaclesFile(args.obstacles, g));
+  }
+  std::vector<plan::FloorMap> maps;
+  for (const graph::Floor& f : g.floors) {
+    SKETCHNAV_ASSIGN_OR_RETURN(plan::FloorMap m, plan::BuildFloorMap(g, f.id, obstacles));
+    maps.push_back(std::move(m));
+  }
+  plan::RouteOptions route_options;
+  route_options.aim = args.goal == "task" ? plan::RouteGoal::kTask : plan::RouteGoal::kEntrance;
+  core::Result<plan::RoutePlan> route_r =
+      plan::PlanRoute(g, maps, from.p, start_floor, args.to, route_options);
+  if (!route_r.ok()) {
+    const std::string m = route_r.status().message();
+    return core::BadInput((m.rfind("region", 0) == 0 ? "--to: " : "--from: ") + m);
+  }
+  const plan::RoutePlan& route = *route_r;
+  if (route.termination == plan::RouteTermination::kStartBlocked) {
+    return core::BadInput("--from: " + route.message);
+  }
+  if (!route.found()) {
+    return core::Infeasible("cannot reach " + args.to + ": " + route.message);
+  }
+
+  // Trajectories: one optimised MINCO per guide leg (rest to rest), a rest-to-rest vertical piece
+  // per floor change.
+  const plan::VelocityLimits nominal = plan::AdaptLimits(0.0, velocity);
+  plan::TrajectoryOptions trajectory_options;
+  trajectory_options.optimizer.max_iterations = args.max_iterations;
+  trajectory_options.safety.velocity = velocity;
+  auto map_of = [&maps](const std::string& floor) -> const plan::FloorMap& {
+    for (const plan::FloorMap& m : maps) {
+      if (m.floor == floor) return m;
+    }
+    SKETCHNAV_CHECK(false);
+    return maps.front();
+  };
+  Json legs = Json::array();
+  std::vector<plan::TrajectorySample> profile;
+  std::vector<std::string> profile_floor;
+  double t0 = 0.0;
+  std::string termination_summary;
+  int iterations = 0;
+  for (const plan::RouteLeg& leg : route.legs) {
+    Json lj;
+    plan::MincoS3 traj;
+    plan::DistanceField field;
+    if (leg.kind == plan::RouteLeg::Kind::kGuide) {
+      const plan::FloorMap& m = map_of(leg.floor);
+      plan::BoundaryState head, tail;
+      head.p_m = leg.from_m;
+      tail.p_m = leg.to_m;
+      SKETCHNAV_ASSIGN_OR_RETURN(const plan::ForwardRisk risk,
+                                 plan::ForwardCost(m.c_dyn, leg.guide.guide_m,
+                                                   leg.guide.guide_m.front(), velocity));
+      SKETCHNAV_ASSIGN_OR_RETURN(
+          const plan::TrajectoryResult tr,
+          plan::PlanTrajectory(leg.guide.guide_m, m.flight_z_m, head, tail, m.field, nominal,
+                               risk.c_front, trajectory_options));
+      if (!tr.accepted()) {
+        return core::Infeasible("floor " + leg.floor + ": the optimised trajectory was rejected: " +
+                                tr.safety.message);
+      }
+      traj = tr.trajectory();
+      field = m.field;
+      lj["kind"] = "guide";
+      lj["floor"] = leg.floor;
+      Json guide = Json::array();
+      for (const Vec2& p : leg.guide.guide_m) guide.push_back(P2(p));
+      lj["guide"] = guide;
+      Json crossings = Json::array();
+      for (std::size_t i = 0; i < leg.guide.crossing_ids.size(); ++i) {
+        crossings.push_back({{"portal", leg.guide.crossing_ids[i]},
+                             {"point", P2(leg.guide.crossings_m[i])}});
+      }
+      lj["crossings"] = crossings;
+      lj["guide_length_m"] = R6(leg.guide.length_m);
+      lj["astar"] = {{"cells", leg.guide.cells.size()},
+                     {"expansions", leg.guide.expansions},
+                     {"cost", R6(leg.guide.astar_cost)}};
+      const plan::OptimizerResult& o = tr.optimizer;
+      lj["optimizer"] = {{"termination", plan::ToString(o.termination)},
+                         {"iterations", o.iterations},
+                         {"evaluations", o.evaluations},
+                         {"initial_cost", R6(o.initial.total)},
+                         {"final_cost", R6(o.final.total)}};
+      lj["safety"] = {{"verdict", plan::ToString(tr.safety.verdict)},
+                      {"min_clearance_m", Num6(tr.safety.min_clearance_m)},
+                      {"forward_risk", Num6(risk.c_front)}};
+      iterations += o.iterations;
+      termination_summary += (termination_summary.empty() ? "" : ", ") +
+                             std::string(plan::ToString(o.termination)) + " after " +
+                             std::to_string(o.iterations) + " iterations";
+    } else {
+      traj = plan::RestToRestTrajectory(leg.from_m, leg.to_m, nominal.v_max_mps,
+                                        nominal.a_max_mps2);
+      const plan::FloorMap& m = map_of(leg.floor);
+      // Between floors only the horizontal clearance of the stairwell means something.
+      field = plan::MakeExtrudedDistanceField(m.distance_m, -1e9, 1e9);
+      lj["kind"] = "vertical";
+      lj["floor"] = leg.floor;
+      lj["to_floor"] = leg.to_floor;
+      lj["portal"] = leg.portal_id;
+    }
+    lj["from"] = P3(leg.from_m);
+    lj["to"] = P3(leg.to_m);
+    lj["trajectory"] = TrajectoryJson(traj, t0);
+    SKETCHNAV_ASSIGN_OR_RETURN(std::vector<plan::TrajectorySample> s,
+                               plan::SampleTrajectory(traj, field, sample_options));
+    for (std::size_t i = profile.empty() ? 0 : 1; i < s.size(); ++i) {
+      plan::TrajectorySample x = s[i];
+      x.t_s += t0;
+      profile.push_back(x);
+      profile_floor.push_back(leg.floor);
+    }
+    t0 += traj.total_duration();
+    legs.push_back(lj);
+  }
+  const plan::TrajectoryStats stats = plan::SummariseSamples(profile);
+
+  Json j;
+  j["format"] = "sketchnav.plan";
+  j["version"] = 1;
+  j["graph"] = {{"file", args.graph}, {"sha256", core::Sha256Hex(graph_bytes)}};
+  j["request"] = {{"from", P2(from.p)},
+                  {"floor", start_floor},
+                  {"to", args.to},
+                  {"goal", args.goal},
+                  {"obstacles", obstacles.size()},
+                  {"v_max_mps", R6(args.v_max_mps)},
+                  {"a_max_mps2", R6(args.a_max_mps2)}};
+  // The route aims at the task point unless --goal entrance; SelectGoal's entrance (when the start
+  // is outside the region) is then the door the guide enters by.
+  const Vec2 goal_point = route.legs.back().guide.guide_m.back();
+  const std::string goal_kind =
+      route.goal.kind == plan::GoalKind::kEntrance && args.goal == "task"
+          ? "task"
+          : std::string(plan::ToString(route.goal.kind));
+  Json goal = {{"kind", goal_kind}, {"point", P2(goal_point)}};
+  if (!route.goal.portal_id.empty()) goal["entrance"] = route.goal.portal_id;
+  j["route"] = {{"start_region", route.start_region},
+                {"regions", route.regions},
+                {"portals", route.portals},
+                {"goal", goal},
+                {"length_m", R6(route.length_m)}};
+  j["legs"] = legs;
+  Json rows = Json::array();
+  for (const plan::TrajectorySample& s : profile) {
+    rows.push_back(Json::array({R6(s.t_s), R6(s.p_m.x()), R6(s.p_m.y()), R6(s.p_m.z()),
+                                R6(s.speed_mps), R6(s.accel_mps2), Num6(s.clearance_m)}));
+  }
+  j["profile"] = {{"dt_s", R6(args.dt_s)},
+                  {"columns", {"t_s", "x_m", "y_m", "z_m", "speed_mps", "accel_mps2",
+                               "clearance_m"}},
+                  {"samples", rows}};
+  j["summary"] = {{"length_m", R6(stats.length_m)},
+                  {"duration_s", R6(stats.duration_s)},
+                  {"max_speed_mps", R6(stats.max_speed_mps)},
+                  {"max_accel_mps2", R6(stats.max_accel_mps2)},
+                  {"min_clearance_m", Num6(stats.min_clearance_m)},
+                  {"optimizer_iterations", iterations}};
+
+  core::OutputSet outputs;
+  outputs.Add(args.output, core::DumpJson(j));
+  if (!args.png.empty()) {
+    sketch::PlanPicture pic;
+    pic.speed_scale_mps = args.v_max_mps;
+    auto overlay_of = [&pic](const std::string& floor) -> sketch::PlanFloorOverlay& {
+      for (sketch::PlanFloorOverlay& o : pic.floors) {
+        if (o.floor == floor) return o;
+      }
+      pic.floors.push_back({});
+      pic.floors.back().floor = floor;
+      return pic.floors.back();
+    };
+    for (const plan::RouteLeg& leg : route.legs) {
+      sketch::PlanFloorOverlay& o = overlay_of(leg.floor);
+      if (leg.kind == plan::RouteLeg::Kind::kGuide) {
+        o.guides.push_back(leg.guide.guide_m);
+      } else {
+        o.transitions.push_back(leg.from_m.head<2>());
+        overlay_of(leg.to_floor).transitions.push_back(leg.to_m.head<2>());
+      }
+    }
+    overlay_of(start_floor).starts.push_back(from.p);
+    overlay_of(route.legs.back().floor).goals.push_back(route.legs.back().guide.guide_m.back());
+    for (std::size_t i = 0; i < profile.size(); ++i) {
+      sketch::PlanFloorOverlay& o = overlay_of(profile_floor[i]);
+      if (i > 0 && profile_floor[i - 1] != profile_floor[i]) o.breaks.push_back(o.trajectory.size());
+      o.trajectory.push_back(profile[i].p_m.head<2>());
+      o.speeds_mps.push_back(profile[i].speed_mps);
+    }
+    for (const plan::StaticObstacle& ob : obstacles) {
+      for (sketch::PlanFloorOverlay& o : pic.floors) {
+        if (o.floor == ob.floor) o.obstacles.push_back(ObstacleRing(ob));
+      }
+    }
+    SKETCHNAV_ASSIGN_OR_RETURN(std::string png, sketch::RenderPlanPng(g, pic, render));
+    outputs.Add(args.png, std::move(png));
+  }
+  const std::vector<std::string> written = outputs.Paths();
+  SKETCHNAV_RETURN_IF_ERROR(outputs.Commit());
+
+  std::string path;
+  for (std::size_t i = 0; i < route.regions.size(); ++i) {
+    path += (i ? " -> " : "") + route.regions[i];
+  }
+  std::printf("route: %s (%zu legs)\n", path.c_str(), route.legs.size());
+  std::printf("goal: %s of %s at (%s, %s)%s\n", goal_kind.c_str(), args.to.c_str(),
+              core::FormatFixed(goal_point.x(), 2).c_str(),
+              core::FormatFixed(goal_point.y(), 2).c_str(),
+              route.goal.portal_id.empty() ? ""
+                                           : (", entering through " + route.goal.portal_id).c_str());
+  std::printf("length %s m, duration %s s, max speed %s m/s, min clearance %s m\n",
+              core::FormatFixed(stats.length_m, 2).c_str(),
+              core::FormatFixed(stats.duration_s, 2).c_str(),
+              core::FormatFixed(stats.max_speed_mps, 2).c_str(),
+              core::FormatFixed(stats.min_clearance_m, 2).c_str());
+  std::printf("optimiser: %s\n", termination_summary.c_str());
+  std::string wrote;
+  for (const std::string& p : written) wrote += (wrote.empty() ? "" : ", ") + p;
+  std::printf("wrote %s\n", wrote.c_str());
+  return core::Status::Ok();
+}
+
+}  // namespace
+
+void RegisterPlan(CLI::App& app, Outcome& outcome) {
+  auto args = std::make_shared<PlanArgs>();
+  CLI::App* cmd = app.add_subcommand(
+      "plan",
+      "Plan once on the static map: region route across floors, 2D guide per floor, optimised "
+      "MINCO trajectory and its velocity profile (plan.json, formats/plan.md; optional PNG).");
+  cmd->add_option("--graph", args->graph, "Region graph file (.graph.json)")->required();
+  cmd->add_option("--from", args->from, "Start x,y[,floor] in metres (default floor: the first)")
+      ->required();
+  cmd->add_option("--to", args->to, "Goal region id (e.g. r4)")->required();
+  cmd->add_option("--obstacles", args->obstacles,
+                  "Extra obstacles, YAML (formats/obstacles.md)");
+  cmd->add_option("-o,--output", args->output, "Plan to write (JSON, formats/plan.md)")->required();
+  cmd->add_option("--png", args->png, "Picture of the plan to write (.png)");
+  cmd->add_option("--goal", args->goal, "Aim at the region's task point or its entrance: task | entrance (default task)");
+  cmd->add_option("--dt", args->dt_s, "Time step of the velocity profile, s (default 0.1)");
+  cmd->add_option("--v-max", args->v_max_mps, "Speed limit, m/s (default 1.5)");
+  cmd->add_option("--a-max", args->a_max_mps2, "Acceleration limit, m/s^2 (default 2)");
+  cmd->add_option("--scale", args->scale, "PNG pixels per metre (default 40)");
+  cmd->add_option("--max-iterations", args->max_iterations,
+                  "L-BFGS iteration limit per floor (default 1000)");
+  cmd->callback([args, &outcome]() { outcome.status = Run(*args); });
+}
+
+}  // namespace sketchnav::tools
