@@ -673,9 +673,9 @@ Segmentation SegmentPlan(const cv::Mat& classes, const cv::Mat& lean_free, doubl
       // Beyond clutter size only the drawing's own ink is cleared, not what it encloses.
       clutter(box) |= extent > max_clutter_px ? piece_ink : fill_roi;
       if (!piece.text && extent <= max_pillar_px && elongation <= 2.6) {
-        cv::Mat solid = ink(box) & fill_roi;
-        const double ink_px = cv::countNonZero(solid);
-        if (ink_px >= 0.9 * cv::countNonZero(fill_roi)) pillars(box) |= solid;
+        // Drawn solid, not made solid by closing (a letter is not a pillar).
+        const double ink_px = cv::countNonZero(drawn(box) & fill_roi);
+        if (ink_px >= 0.9 * cv::countNonZero(fill_roi)) pillars(box) |= piece_ink;
       }
     }
   }

@@ -168,6 +168,66 @@ TEST_F(RasterGraphTest, FurnitureDoesNotSplitAndPillarIsAHole) {
   EXPECT_FALSE(core::PolygonContains(r->graph.regions[1].polygon, pillar));
 }
 
+// Hatched walls (1 px faces with 1 px diagonal hatching between them) are walls of their full
+// thickness: the thin door leaf and swing arc are dropped and the door stays open.
+TEST_F(RasterGraphTest, HatchedWallsAreSolidSoDoorArcsDoNotSealDoors) {
+  const cv::Mat wall = TwoRooms(6) == 0;
+  cv::Mat img(wall.size(), CV_8U, cv::Scalar(255));
+  for (int r = 1; r + 1 < img.rows; ++r) {
+    for (int c = 1; c + 1 < img.cols; ++c) {
+      if (!wall.at<uint8_t>(r, c)) continue;
+      const bool face = !wall.at<uint8_t>(r - 1, c) || !wall.at<uint8_t>(r + 1, c) ||
+                        !wall.at<uint8_t>(r, c - 1) || !wall.at<uint8_t>(r, c + 1);
+      if (face || (r + c) % 3 == 0) img.at<uint8_t>(r, c) = 0;
+    }
+  }
+  cv::line(img, cv::Point(96, 50), cv::Point(78, 50), cv::Scalar(0), 1);
+  cv::ellipse(img, cv::Point(96, 50), cv::Size(18, 18), 0, 90, 180, cv::Scalar(0), 1);
+  RasterOptions o;
+  o.resolution_m = kRes;
+  auto r = RasterToGraph(Save("hatched.png", img), o);
+  ASSERT_TRUE(r.ok()) << r.status().ToString();
+  ExpectTwoRoomsWithDoor(*r);
+  EXPECT_EQ(r->labels.at(89, 57), 1);  // behind the leaf: the left room
+  EXPECT_EQ(r->labels.at(99, 30), 0);  // inside the hatched middle wall: no region
+}
+
+// Stair treads (1 px lines 0.2 m apart over a 2.3 m x 1.6 m flight) are floor, not a solid
+// block of wall: the room keeps the flight's area.
+TEST_F(RasterGraphTest, StairTreadsAreFloorNotWall) {
+  cv::Mat img = TwoRooms(4);
+  for (int c = 16; c <= 62; c += 4) cv::line(img, cv::Point(c, 14), cv::Point(c, 46), cv::Scalar(0));
+  RasterOptions o;
+  o.resolution_m = kRes;
+  auto r = RasterToGraph(Save("stairs.png", img), o);
+  ASSERT_TRUE(r.ok()) << r.status().ToString();
+  ExpectTwoRoomsWithDoor(*r);
+  EXPECT_EQ(r->labels.at(30, 30), 1);  // between two treads
+  // The left room's 84 x 92 free pixels less the tread lines (at most 12 x 33 px) are its area.
+  EXPECT_GE(r->graph.regions[0].area_m2, (84 * 92 - 12 * 33) * kRes * kRes - 1e-9);
+}
+
+// A word written across a room, which closing the walls' gaps runs together into a bar longer
+// than clutter, is a drawing: it neither splits the room nor becomes a hole.
+TEST_F(RasterGraphTest, WordAcrossARoomIsNotAWall) {
+  cv::Mat img = TwoRooms(4);
+  const std::string word = "Meeting room";
+  int baseline = 0;
+  const double scale = 0.32;
+  const cv::Size size = cv::getTextSize(word, cv::FONT_HERSHEY_SIMPLEX, scale, 1, &baseline);
+  ASSERT_GT(size.width, 52);  // longer than max_clutter_size_m (2.5 m = 50 px)
+  ASSERT_LT(size.width, 76);  // and inside the 84 px wide room
+  cv::putText(img, word, cv::Point(56 - size.width / 2, 64), cv::FONT_HERSHEY_SIMPLEX, scale,
+              cv::Scalar(0), 1, cv::LINE_8);
+  RasterOptions o;
+  o.resolution_m = kRes;
+  auto r = RasterToGraph(Save("word.png", img), o);
+  ASSERT_TRUE(r.ok()) << r.status().ToString();
+  ExpectTwoRoomsWithDoor(*r);
+  EXPECT_TRUE(r->graph.regions[0].polygon.holes.empty());
+  EXPECT_EQ(r->labels.at(56, 60), 1);
+}
+
 TEST_F(RasterGraphTest, WideOpeningIsNotADoor) {
   cv::Mat img = TwoRooms(4);
   cv::rectangle(img, cv::Rect(98, 14, 4, 70), cv::Scalar(255), cv::FILLED);  // 3.5 m gap
