@@ -23,13 +23,16 @@ std::string Pt(const Vec2& p) {
 
 bool Finite(const Vec3& v) { return v.allFinite(); }
 
-// The point on `guide` nearest to `q`: segment index and parameter. First of equally near ones.
-std::pair<std::size_t, double> NearestOnGuide(const std::vector<Vec2>& guide, const Vec2& q) {
+// The point on `guide` nearest to `q` among segments from index `from` on: segment index and
+// parameter. First of equally near ones. Searching forward only keeps the UAV from skipping to
+// a later part of the guide that passes near it on the other side of a wall.
+std::pair<std::size_t, double> NearestOnGuide(const std::vector<Vec2>& guide, const Vec2& q,
+                                              std::size_t from) {
   std::size_t best_i = 0;
   double best_u = 0.0;
   double best_d = kInf;
   if (guide.size() == 1) return {0, 0.0};
-  for (std::size_t i = 0; i + 1 < guide.size(); ++i) {
+  for (std::size_t i = std::min(from, guide.size() - 2); i + 1 < guide.size(); ++i) {
     const Vec2 a = guide[i], b = guide[i + 1];
     const Vec2 ab = b - a;
     const double l2 = ab.squaredNorm();
@@ -44,12 +47,15 @@ std::pair<std::size_t, double> NearestOnGuide(const std::vector<Vec2>& guide, co
   return {best_i, best_u};
 }
 
-// The sub-polyline of `guide` from the point nearest `q` for `length_m` (or to the end).
-std::vector<Vec2> LocalSegment(const std::vector<Vec2>& guide, const Vec2& q, double length_m) {
+// The sub-polyline of `guide` from the point nearest `q` (segments from `from` on) for
+// `length_m` (or to the end). `*matched` (if not null) gets the nearest point's segment.
+std::vector<Vec2> LocalSegment(const std::vector<Vec2>& guide, const Vec2& q, double length_m,
+                               std::size_t from, std::size_t* matched = nullptr) {
   std::vector<Vec2> out;
   if (guide.empty()) return out;
   if (guide.size() == 1) return {guide[0]};
-  const auto [i0, u0] = NearestOnGuide(guide, q);
+  const auto [i0, u0] = NearestOnGuide(guide, q, from);
+  if (matched != nullptr) *matched = i0;
   Vec2 cur = guide[i0] + u0 * (guide[i0 + 1] - guide[i0]);
   out.push_back(cur);
   double left = length_m;
@@ -134,6 +140,7 @@ struct Agent::State {
   double guide_t = -kInf;            // when the guide was planned
   double guide_cost_per_m = 0.0;     // mean C_plan of the guide ahead when it was planned
   bool guide_for_target = false;     // the guide leads to the current target's goal
+  std::size_t guide_from = 0;        // guide segment the UAV has reached (progress, monotone)
   std::vector<Vec3> reference;
   plan::MincoS3 traj;
   double traj_t0 = 0.0;
@@ -550,7 +557,7 @@ core::Result<AgentOutputs> Agent::Step(const AgentInputs& in) {
   bool new_data = false;
   if (mu.cells_marked + mu.cells_cleared + mu.cells_decayed > 0 && !s.guide.empty()) {
     const std::vector<Vec2> ahead =
-        LocalSegment(s.guide, p2, o.velocity.lookahead_m + o.horizon_m);
+        LocalSegment(s.guide, p2, o.velocity.lookahead_m + o.horizon_m, s.guide_from);
     core::Box2 box;
     for (const Vec2& q : ahead) box.Extend(q);
     const Vec2 m(o.new_data_margin_m, o.new_data_margin_m);
@@ -647,14 +654,19 @@ core::Result<AgentOutputs> Agent::Step(const AgentInputs& in) {
     s.guide = std::move(g.guide_m);
     if (shifted) s.guide.insert(s.guide.begin(), start2);
     s.guide_t = t;
+    s.guide_from = 0;
     s.guide_for_target = true;
     s.guide_cost_per_m =
-        s.CostPerMetre(LocalSegment(s.guide, start2, o.velocity.lookahead_m + o.horizon_m));
+        s.CostPerMetre(LocalSegment(s.guide, start2, o.velocity.lookahead_m + o.horizon_m, 0));
   }
 
-  // Forward risk -> adaptive limits and the hover condition (METHOD.md sec. 5).
+  // Forward risk -> adaptive limits and the hover condition (METHOD.md sec. 5), on the guide
+  // ahead (from the segment the UAV has reached).
+  const std::size_t from = std::min(s.guide_from, s.guide.size() - 1);
+  const std::vector<Vec2> guide_ahead(s.guide.begin() + static_cast<std::ptrdiff_t>(from),
+                                      s.guide.end());
   SKETCHNAV_ASSIGN_OR_RETURN(plan::ForwardRisk risk,
-                             plan::ForwardCost(s.updater->layer().dyn(), s.guide, start2,
+                             plan::ForwardCost(s.updater->layer().dyn(), guide_ahead, start2,
                                                o.velocity));
   s.c_front = risk.c_front;
   s.limits = plan::AdaptLimits(risk.c_front, o.velocity);
@@ -665,7 +677,8 @@ core::Result<AgentOutputs> Agent::Step(const AgentInputs& in) {
   }
 
   // The local guide segment lifted to flight height -> optimised MINCO (METHOD.md sec. 6).
-  const std::vector<Vec2> segment = LocalSegment(s.guide, start2, o.horizon_m);
+  const std::vector<Vec2> segment =
+      LocalSegment(s.guide, start2, o.horizon_m, s.guide_from, &s.guide_from);
   if (segment.size() < 2 || plan::PolylineLength(segment) < 0.5 * geo.resolution_m) {
     // At the goal already: hold here until the visit rule or the team moves the target on.
     return hover(false, "at the goal of " + tr.target_region);

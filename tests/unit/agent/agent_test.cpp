@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <string>
@@ -265,6 +266,18 @@ TEST(AgentTest, ReplansAroundAnObstacleOnTheGuide) {
   auto near_box = [](const Vec2& p) {
     return p.x() > 14.8 - 0.3 && p.x() < 15.0 + 0.3 && p.y() > 6.9 - 0.3 && p.y() < 8.0 + 0.3;
   };
+  // Without new data, the period re-optimises the local trajectory on the same guide.
+  AgentInputs later = in;
+  later.t_s = 0.25;
+  later.odometry.p_m = first->trajectory.Evaluate(0.25, 0);
+  later.odometry.v_mps = first->trajectory.Evaluate(0.25, 1);
+  auto third = clean.Step(later);
+  ASSERT_TRUE(third.ok());
+  EXPECT_TRUE(third->trace.replanned);
+  EXPECT_EQ(third->trace.replan_reasons, std::vector<ReplanReason>{ReplanReason::kPeriodElapsed});
+  EXPECT_FALSE(third->trace.guide_replanned);
+  EXPECT_EQ(third->guide_m, first->guide_m);
+  EXPECT_FALSE(third->hover) << third->trace.reason;
   bool crosses = false;
   for (const Vec2& p : first->guide_m) crosses = crosses || near_box(p);
   ASSERT_TRUE(crosses) << "the obstacle must lie on the obstacle-free guide";
@@ -280,6 +293,9 @@ TEST(AgentTest, ReplansAroundAnObstacleOnTheGuide) {
   const auto& why = second->trace.replan_reasons;
   EXPECT_NE(std::find(why.begin(), why.end(), ReplanReason::kNewData), why.end());
   EXPECT_EQ(std::find(why.begin(), why.end(), ReplanReason::kPeriodElapsed), why.end());
+  // The first trajectory runs through the box: unsafe on the new map; a new guide was planned.
+  EXPECT_NE(std::find(why.begin(), why.end(), ReplanReason::kTrajectoryUnsafe), why.end());
+  EXPECT_TRUE(second->trace.guide_replanned);
   ASSERT_FALSE(second->guide_m.empty());
   for (const Vec2& p : second->guide_m) EXPECT_FALSE(near_box(p)) << p.transpose();
 
