@@ -31,6 +31,13 @@ echo "== segmentation quality on the synthetic test set"
 mkdir -p "$TMP/quality"
 "$BIN/sketch_quality" "$TMP/quality" | tee "$TMP/quality.md"
 
+echo "== alignment accuracy on simulated scans of the samples"
+ALIGN_MD=""
+if [[ -x "$BIN/align_quality" ]]; then
+  "$BIN/align_quality" 2> >(grep -v '^\[pcl::' >&2) | tee "$TMP/align.md"
+  ALIGN_MD="$TMP/align.md"
+fi
+
 # Other benchmark programs of the folder: run with their defaults, results kept as JSON.
 others=()
 for prog in "$BIN"/*_bench; do
@@ -46,7 +53,7 @@ NPROC=$(nproc)
 DATE=$(date -u +%F)
 COMMIT=$(git -C "$ROOT" rev-parse --short HEAD 2>/dev/null || echo unknown)
 
-"$PY" - "$TMP" "$OUT" "$CPU" "$NPROC" "$DATE" "$COMMIT" "${others[@]}" <<'EOF'
+ALIGN_MD="$ALIGN_MD" "$PY" - "$TMP" "$OUT" "$CPU" "$NPROC" "$DATE" "$COMMIT" "${others[@]}" <<'EOF'
 import json, os, sys
 tmp, out, cpu, nproc, date, commit = sys.argv[1:7]
 others = sys.argv[7:]
@@ -109,6 +116,28 @@ w("door swings drawn as thin as the walls seal their doors, stair treads and wal
 w("rooms into strips, and furniture standing against a wall is read as wall. The regression test")
 w("(tests/unit/sketch/segmentation_quality_test.cpp) holds the target on the other maps and a")
 w("recorded recall floor on these.")
+align_md = os.environ.get("ALIGN_MD", "")
+if align_md:
+    w("")
+    w("## Alignment (issue 3, \"Accuracy, speed and determinism\")")
+    w("")
+    w("`align_quality` (tests/bench/align_quality.cpp): the samples' graphs (DXF, slam-office from")
+    w("its PGM) are the world of the LiDAR simulator (lib/sim): 2D scanner 1440 beams / 360 deg or")
+    w("VLP-16-like 16 x 1800, 30 m range, range noise sigma 2 cm, the stated share of outliers; the")
+    w("sensor at a seeded random pose (room, position >= 0.5 m from walls, yaw uniform) at flight")
+    w("height. Partial views close the doors of the scanned room(s) with walls. Obstacles: one box")
+    w("and two people (cylinders r = 0.25 m, 1.75 m) per region, none in the sketch. Sketch errors:")
+    w("the longest wall piece 0.3 m off in the building; the building 3 % larger than the sketch")
+    w("(sim2). Align() runs from an unknown pose (global search). success = error < 10 cm and")
+    w("< 1 deg; ambiguous = Align flagged the result ambiguous; confident wrong = not a success and")
+    w("not flagged. Errors over all scans (median / p95). CPU = process CPU time of one Align()")
+    w("call (model built inside); the stage times are those stages run alone. Baselines: plain PCL")
+    w("ICP (RunIcp) from identity, and from our global search's best hypothesis.")
+    w("Targets: success >= 98 % when the scan covers >= two rooms, else ambiguity, never confident")
+    w("wrong; median <= 2 cm / 0.2 deg; refinement <= 10 ms, global initialisation <= 200 ms.")
+    w("")
+    with open(align_md) as f:
+        lines.extend(f.read().rstrip("\n").split("\n"))
 for path in others:
     name = os.path.basename(path)[len("other_"):-len(".json")]
     with open(path) as f:

@@ -35,3 +35,9 @@ if(TARGET sketchnav_agent)
     SKETCHNAV_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data")
   sketchnav_set_warnings(agent_bench)
 endif()
+
+# Alignment accuracy / speed / ambiguity table over simulated scans of the samples (issue 3).
+add_executable(align_quality align_quality.cpp)
+target_link_libraries(align_quality PRIVATE sketchnav::align sketchnav::sim sketchnav::sketch)
+target_compile_definitions(align_quality PRIVATE SKETCHNAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+sketchnav_set_warnings(align_quality)
