@@ -198,6 +198,11 @@ core::Result<RoutePlan> PlanRoute(const graph::RegionGraph& graph,
     SKETCHNAV_ASSIGN_OR_RETURN(GuideResult g, PlanGuide(*costs, cur, to,
                                                         FloorCrossings(graph, m.floor),
                                                         options.guide));
+    if (!g.found() && costs != &m.c_plan) {
+      // The route's regions are blocked (an obstacle in a door): any way on the floor will do.
+      SKETCHNAV_ASSIGN_OR_RETURN(
+          g, PlanGuide(m.c_plan, cur, to, FloorCrossings(graph, m.floor), options.guide));
+    }
     if (!g.found()) {
       plan = Fail(plan, RouteTermination::kUnreachable, "floor " + m.floor + ": " + g.message);
       return false;
@@ -266,7 +271,7 @@ core::Result<RoutePlan> PlanRoute(const graph::RegionGraph& graph,
   SKETCHNAV_ASSIGN_OR_RETURN(plan.goal, SelectGoal(last->c_plan, last->c_plan.geometry().WorldToCell(cur),
                                                    gr, /*task_done=*/false, options.goal));
   if (!plan.goal.found) {
-    return Fail(plan, RouteTermination::kNoGoal, "region " + target->id + ": " + plan.goal.reason);
+    return Fail(plan, RouteTermination::kNoGoal, plan.goal.reason);
   }
   core::Vec2 goal_m = plan.goal.point_m;
   if (plan.goal.kind == GoalKind::kTask &&
@@ -285,6 +290,38 @@ core::Result<RoutePlan> PlanRoute(const graph::RegionGraph& graph,
   }
   SKETCHNAV_ASSIGN_OR_RETURN(bool ok, add_guide(*last, goal_m));
   if (!ok) return plan;
+  // The regions and portals the legs actually cross (they differ from the graph route when a floor
+  // fell back to the whole floor); kept only if the walk ends in the goal region.
+  {
+    std::vector<std::string> regions = {plan.start_region};
+    std::vector<std::string> portals;
+    auto cross = [&](const std::string& id) {
+      const graph::Portal* p = graph.FindPortal(id);
+      if (p == nullptr) return;
+      if (p->a == regions.back()) {
+        regions.push_back(p->b);
+      } else if (p->b == regions.back()) {
+        regions.push_back(p->a);
+      } else {
+        return;  // a door grazed, not crossed from the current region
+      }
+      portals.push_back(id);
+    };
+    for (const RouteLeg& leg : plan.legs) {
+      if (leg.kind == RouteLeg::Kind::kVertical) {
+        cross(leg.portal_id);
+      } else {
+        for (const std::string& id : leg.guide.crossing_ids) cross(id);
+      }
+    }
+    if (regions.back() == goal_region) {
+      if (!portals.empty() && plan.goal.kind == GoalKind::kEntrance) {
+        plan.goal.portal_id = portals.back();
+      }
+      plan.regions = std::move(regions);
+      plan.portals = std::move(portals);
+    }
+  }
   plan.termination = RouteTermination::kFound;
   int guides = 0;
   for (const RouteLeg& leg : plan.legs) guides += leg.kind == RouteLeg::Kind::kGuide ? 1 : 0;

@@ -39,7 +39,8 @@ struct RouteOptions {
   RouteGoal aim = RouteGoal::kTask;
   /// Keep each floor's guide inside the regions of the region route (cells of other regions are
   /// made lethal for the search), so that the guide crosses exactly the route's portals. false
-  /// lets A* take any cheaper way on the floor. Default true.
+  /// lets A* take any cheaper way on the floor; so does a floor whose route regions do not
+  /// connect the leg's ends (e.g. an obstacle in the route's door). Default true.
   bool follow_route = true;
   /// How far from a vertical portal's footprint midpoint a transition point may be moved to find
   /// a cell free on both floors, metres; >= 0 and finite. Default 1.0 m.
@@ -83,7 +84,9 @@ struct RoutePlan {
   RouteTermination termination = RouteTermination::kNoRoute;
   /// One sentence: the route, or why there is none (names the floor, region or portal).
   std::string message;
-  /// The region of the start and the region route (ids), and the portals crossed.
+  /// The region of the start, the regions visited (ids) and the portals crossed: the graph route,
+  /// or, when found(), the walk along the guides' crossings if it ends in the goal region (they
+  /// differ when an obstacle made a floor leave the route). goal.portal_id follows the walk.
   std::string start_region;
   std::vector<std::string> regions;
   std::vector<std::string> portals;
