@@ -9,6 +9,8 @@
 #include <cmath>
 #include <cstring>
 
+#include "sketchnav/core/rng.hpp"
+
 namespace sketchnav::sim {
 namespace {
 
@@ -107,6 +109,42 @@ TEST(Lidar, ScanOfBoxRoomLiesOnItsWalls) {
         std::min({std::abs(w.x()), std::abs(w.x() - 10), std::abs(w.y()), std::abs(w.y() - 6)});
     ASSERT_LT(d, 1e-9) << w.transpose();
     ASSERT_NEAR(w.z(), 3.5, 1e-12);
+  }
+}
+
+// The grid walk must find the same first wall as testing every segment: random walls at every
+// angle, rays from inside and outside the grid, several cell sizes.
+TEST(Lidar, GridWalkAgreesWithBruteForce) {
+  core::Rng rng(3);
+  World w;
+  w.floor_z_m = -10;
+  w.ceiling_z_m = 10;
+  for (int i = 0; i < 150; ++i) {
+    const core::Vec2 a(rng.Uniform(-20, 20), rng.Uniform(-15, 15));
+    const double len = rng.Uniform(0.1, 8.0), th = rng.Uniform(-kPi, kPi);
+    w.walls.push_back({a, a + len * core::Vec2(std::cos(th), std::sin(th))});
+  }
+  for (double cell : {0.3, 1.0, 4.0}) {
+    LidarOptions o = Exact();
+    o.grid_cell_m = cell;
+    o.max_range_m = 60;
+    const Lidar lidar = Make(w, o);
+    for (int k = 0; k < 3000; ++k) {
+      const Eigen::Vector3d origin(rng.Uniform(-30, 30), rng.Uniform(-25, 25), 0.0);
+      const double th = rng.Uniform(-kPi, kPi);
+      const Eigen::Vector3d dir(std::cos(th), std::sin(th), 0.0);
+      double best = -1.0;
+      for (const graph::WallSegment& s : w.walls) {
+        const core::Vec2 e = s.b - s.a, h(dir.x(), dir.y()), ao = s.a - origin.head<2>();
+        const double den = h.x() * e.y() - h.y() * e.x();
+        if (std::abs(den) < 1e-15) continue;
+        const double t = (ao.x() * e.y() - ao.y() * e.x()) / den;
+        const double u = (ao.x() * h.y() - ao.y() * h.x()) / den;
+        if (t >= 0 && t <= 60 && u >= 0 && u <= 1 && (best < 0 || t < best)) best = t;
+      }
+      const double got = lidar.Raycast(origin, dir);
+      ASSERT_NEAR(got, best, 1e-9) << "cell " << cell << " ray " << k;
+    }
   }
 }
 
