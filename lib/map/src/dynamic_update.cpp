@@ -175,6 +175,9 @@ core::Result<DynamicUpdateStats> DynamicMapUpdater::Update(const DynamicObservat
   const core::Vec2 origin = obs.sensor_origin_m.head<2>();
   const double z_lo = options_.flight_height_m - options_.band_below_m;
   const double z_hi = options_.flight_height_m + options_.band_above_m;
+  const double range2 = options_.max_range_m * options_.max_range_m;
+  const double range2_lo = range2 * (1.0 - 1e-9);
+  const double range2_hi = range2 * (1.0 + 1e-9);
   std::vector<core::Vec2>& used = used_;
   std::vector<Cell>& used_cells = used_cells_;  // RawCell of each used point
   used.clear();
@@ -182,7 +185,10 @@ core::Result<DynamicUpdateStats> DynamicMapUpdater::Update(const DynamicObservat
   for (const Eigen::Vector3d& p : obs.points_m) {
     if (!p.allFinite() || p.z() < z_lo || p.z() > z_hi) continue;
     const core::Vec2 q = p.head<2>();
-    if ((q - origin).norm() > options_.max_range_m) continue;
+    // (q - origin).norm() > max_range_m, decided on the squared norm away from the boundary (the
+    // norm is the correctly rounded square root of it, so only near-ties need the root).
+    const double d2 = (q - origin).squaredNorm();
+    if (d2 > range2_hi || (d2 >= range2_lo && std::sqrt(d2) > options_.max_range_m)) continue;
     used.push_back(q);
     used_cells.push_back(RawCell(g, q));
   }

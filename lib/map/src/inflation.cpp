@@ -347,6 +347,16 @@ void DynamicLayer::Step(const CellWindow& window, const CellWindow& region,
   auto step_cell = [&](std::size_t i, float c) {
     const std::uint8_t slot = head_[i];
     const std::uint32_t bit = 1u << slot;
+    if (observed_[i] != 0 && c == base_[i] && (nonzero_[i] & ~bit) == 0) {
+      // The common case, taken out of the general one below with the same result: C_base did not
+      // change (score 0) and no other valid score is non-zero, so S = 0 and C_trend = 0.
+      valid_[i] |= bit;
+      nonzero_[i] = 0;
+      head_[i] = static_cast<std::uint8_t>(slot + 1 == W ? 0 : slot + 1);
+      trend_[i] = 0.0f;
+      dyn_[i] = static_cast<float>(std::min(c_lethal, static_cast<double>(c)));
+      return;
+    }
     float* ring = &scores_[i * static_cast<std::size_t>(W)];
     if (observed_[i] != 0) {
       // METHOD.md sec. 2, dC and its score k_d * dC.
@@ -380,26 +390,20 @@ void DynamicLayer::Step(const CellWindow& window, const CellWindow& region,
     trend_[i] = static_cast<float>(c_trend);
     dyn_[i] = static_cast<float>(std::min(c_lethal, static_cast<double>(c) + c_trend));
   };
+  // One call site, so step_cell is inlined; the region test is two compares per cell.
   const int rnx = region.x_max - region.x_min;
   for (int y = window.y_min; y < window.y_max; ++y) {
     const std::size_t row = static_cast<std::size_t>(y) * width;
     const bool in_rows = y >= region.y_min && y < region.y_max && rnx > 0;
-    const int rx0 = in_rows ? std::max(region.x_min, window.x_min) : window.x_max;
-    const int rx1 = in_rows ? std::min(region.x_max, window.x_max) : window.x_max;
-    for (int x = window.x_min; x < rx0; ++x) {
+    const int rx0 = in_rows ? region.x_min : window.x_max;
+    const int rx1 = in_rows ? region.x_max : window.x_max;
+    const float* rb =
+        in_rows ? region_base + static_cast<std::size_t>(y - region.y_min) *
+                                    static_cast<std::size_t>(rnx)
+                : nullptr;
+    for (int x = window.x_min; x < window.x_max; ++x) {
       const std::size_t i = row + static_cast<std::size_t>(x);
-      step_cell(i, base_[i]);
-    }
-    if (in_rows) {
-      const float* rb = region_base + static_cast<std::size_t>(y - region.y_min) *
-                                          static_cast<std::size_t>(rnx);
-      for (int x = rx0; x < rx1; ++x) {
-        step_cell(row + static_cast<std::size_t>(x), rb[x - region.x_min]);
-      }
-    }
-    for (int x = std::max(rx1, window.x_min); x < window.x_max; ++x) {
-      const std::size_t i = row + static_cast<std::size_t>(x);
-      step_cell(i, base_[i]);
+      step_cell(i, x >= rx0 && x < rx1 ? rb[x - rx0] : base_[i]);
     }
   }
 }
