@@ -545,6 +545,8 @@ Segmentation SegmentPlan(const cv::Mat& classes, const cv::Mat& lean_free, doubl
   //     cells between hatch lines inside a wall's outline, counters of letters) are not space:
   //     they are filled, so hatched walls count as solid walls of their real thickness.
   const int door_px = static_cast<int>(std::ceil(o.min_door_width_m / res));
+  // Solid as drawn, before the fill (pillars must be; a letter whose counter is filled is not).
+  const cv::Mat unfilled = ink.clone();
   SetSmallComponents(~ink, door_px, 4, true, static_cast<int64_t>(door_px) * door_px, ink, 255);
 
   // 3. Thin drawing lines (door swings, leaves, furniture outlines) when walls are clearly thicker.
@@ -673,8 +675,8 @@ Segmentation SegmentPlan(const cv::Mat& classes, const cv::Mat& lean_free, doubl
       // Beyond clutter size only the drawing's own ink is cleared, not what it encloses.
       clutter(box) |= extent > max_clutter_px ? piece_ink : fill_roi;
       if (!piece.text && extent <= max_pillar_px && elongation <= 2.6) {
-        // Drawn solid, not made solid by closing (a letter is not a pillar).
-        const double ink_px = cv::countNonZero(drawn(box) & fill_roi);
+        // Drawn solid, not made solid by closing or filling (a letter is not a pillar).
+        const double ink_px = cv::countNonZero(unfilled(box) & fill_roi);
         if (ink_px >= 0.9 * cv::countNonZero(fill_roi)) pillars(box) |= piece_ink;
       }
     }
