@@ -4,8 +4,10 @@ add_executable(sketchnav
   cmd_samples.cpp
   cmd_graph.cpp
   cmd_render.cpp
+  cmd_align.cpp
   cmd_plan.cpp)
 target_link_libraries(sketchnav PRIVATE sketchnav::sketch sketchnav::graph CLI11::CLI11)
 target_link_libraries(sketchnav PRIVATE sketchnav::plan)
+target_link_libraries(sketchnav PRIVATE sketchnav::align)
 target_compile_definitions(sketchnav PRIVATE SKETCHNAV_VERSION="${PROJECT_VERSION}")
 sketchnav_set_warnings(sketchnav)

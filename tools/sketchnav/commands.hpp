@@ -19,6 +19,7 @@ void RegisterSketch2Graph(CLI::App& app, Outcome& outcome);
 void RegisterGraph(CLI::App& app, Outcome& outcome);
 void RegisterRender(CLI::App& app, Outcome& outcome);
 void RegisterSamples(CLI::App& app, Outcome& outcome);
+void RegisterAlign(CLI::App& app, Outcome& outcome);
 void RegisterPlan(CLI::App& app, Outcome& outcome);
 
 }  // namespace sketchnav::tools

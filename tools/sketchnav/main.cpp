@@ -31,6 +31,7 @@ int main(int argc, char** argv) {
   sketchnav::tools::RegisterGraph(app, outcome);
   sketchnav::tools::RegisterRender(app, outcome);
   sketchnav::tools::RegisterSamples(app, outcome);
+  sketchnav::tools::RegisterAlign(app, outcome);
   sketchnav::tools::RegisterPlan(app, outcome);
 
   try {
