@@ -294,6 +294,120 @@ double InsunitsToMetres(int code) {
   }
 }
 
+// --- Curves ----------------------------------------------------------------------------------
+
+namespace {
+
+// Point of the (rational) B-spline at parameter t by de Boor's algorithm, in homogeneous
+// coordinates (w x, w y, w) so that weights need no special case.
+Vec2 DeBoor(int p, const std::vector<double>& knots, const std::vector<Vec2>& control,
+            const std::vector<double>& weights, double t) {
+  const int n = static_cast<int>(control.size());
+  int s = p;
+  while (s < n - 1 && knots[static_cast<size_t>(s) + 1] <= t) ++s;
+  std::vector<Eigen::Vector3d> d(static_cast<size_t>(p) + 1);
+  for (int j = 0; j <= p; ++j) {
+    const size_t i = static_cast<size_t>(j + s - p);
+    d[static_cast<size_t>(j)] = Eigen::Vector3d(weights[i] * control[i].x(),
+                                                weights[i] * control[i].y(), weights[i]);
+  }
+  for (int r = 1; r <= p; ++r) {
+    for (int j = p; j >= r; --j) {
+      const size_t i = static_cast<size_t>(j + s - p);
+      const double den = knots[i + static_cast<size_t>(p + 1 - r)] - knots[i];
+      const double alpha = den > 0.0 ? (t - knots[i]) / den : 0.0;
+      d[static_cast<size_t>(j)] =
+          (1.0 - alpha) * d[static_cast<size_t>(j) - 1] + alpha * d[static_cast<size_t>(j)];
+    }
+  }
+  const Eigen::Vector3d& h = d[static_cast<size_t>(p)];
+  return h.z() != 0.0 ? Vec2(h.x() / h.z(), h.y() / h.z()) : Vec2(h.x(), h.y());
+}
+
+constexpr int kMaxCurveDepth = 10;  // each initial piece splits into at most 1024 chords
+
+template <typename Eval>
+void Refine(const Eval& eval, double t0, const Vec2& p0, double t1, const Vec2& p1, double tol,
+            int depth, std::vector<Vec2>* out) {
+  const double tm = 0.5 * (t0 + t1);
+  const Vec2 pm = eval(tm);
+  if (depth < kMaxCurveDepth && core::PointSegmentDistance(pm, p0, p1) > tol) {
+    Refine(eval, t0, p0, tm, pm, tol, depth + 1, out);
+    Refine(eval, tm, pm, t1, p1, tol, depth + 1, out);
+  } else {
+    out->push_back(p1);
+  }
+}
+
+}  // namespace
+
+std::vector<Vec2> FlattenBSpline(int degree, std::vector<double> knots,
+                                 const std::vector<Vec2>& control, std::vector<double> weights,
+                                 double tol) {
+  const int n = static_cast<int>(control.size());
+  if (n < 2) return control;
+  const int p = std::clamp(degree, 1, n - 1);
+  bool rational = weights.size() == control.size();
+  for (double w : weights) rational = rational && w > 0.0 && std::isfinite(w);
+  if (!rational) weights.assign(control.size(), 1.0);
+  const size_t m = static_cast<size_t>(n + p + 1);
+  bool knots_ok = knots.size() == m && knots[static_cast<size_t>(n)] > knots[static_cast<size_t>(p)];
+  for (size_t i = 1; i < knots.size() && knots_ok; ++i) knots_ok = knots[i] >= knots[i - 1];
+  if (!knots_ok) {  // clamped uniform knots, as CAD programs write by default
+    knots.assign(m, 0.0);
+    for (size_t i = 0; i < m; ++i) {
+      const double k = static_cast<double>(static_cast<int>(i) - p) / (n - p);
+      knots[i] = std::clamp(k, 0.0, 1.0);
+    }
+  }
+  auto eval = [&](double t) { return DeBoor(p, knots, control, weights, t); };
+  std::vector<Vec2> out;
+  const double t_begin = knots[static_cast<size_t>(p)];
+  out.push_back(eval(t_begin));
+  const double tol_pos = tol > 0.0 ? tol : 1e-9;
+  for (int s = p; s < n; ++s) {
+    const double a = knots[static_cast<size_t>(s)];
+    const double b = knots[static_cast<size_t>(s) + 1];
+    if (!(b > a)) continue;
+    // Four pieces per knot span before refinement, so an S-bend inside a span is not missed.
+    for (int k = 0; k < 4; ++k) {
+      const double t0 = a + (b - a) * k / 4.0;
+      const double t1 = k == 3 ? b : a + (b - a) * (k + 1) / 4.0;
+      // The end of the last span is evaluated from the left (the span search stops at n - 1).
+      Refine(eval, t0, out.back(), t1, eval(t1), tol_pos, 0, &out);
+    }
+  }
+  return out;
+}
+
+std::vector<Vec2> FlattenFitPoints(const std::vector<Vec2>& fit) {
+  std::vector<Vec2> pts;
+  for (const Vec2& q : fit) {
+    if (pts.empty() || (q - pts.back()).norm() > 0.0) pts.push_back(q);
+  }
+  const size_t n = pts.size();
+  if (n < 3) return pts;
+  // Chord-length parameters; tangents by central differences (one-sided at the ends).
+  std::vector<double> t(n, 0.0);
+  for (size_t i = 1; i < n; ++i) t[i] = t[i - 1] + (pts[i] - pts[i - 1]).norm();
+  std::vector<Vec2> m(n);
+  m[0] = (pts[1] - pts[0]) / (t[1] - t[0]);
+  m[n - 1] = (pts[n - 1] - pts[n - 2]) / (t[n - 1] - t[n - 2]);
+  for (size_t i = 1; i + 1 < n; ++i) m[i] = (pts[i + 1] - pts[i - 1]) / (t[i + 1] - t[i - 1]);
+  std::vector<Vec2> out = {pts[0]};
+  constexpr int kSteps = 8;
+  for (size_t i = 0; i + 1 < n; ++i) {
+    const double h = t[i + 1] - t[i];
+    for (int k = 1; k <= kSteps; ++k) {
+      const double u = static_cast<double>(k) / kSteps;
+      const double h00 = 2 * u * u * u - 3 * u * u + 1, h10 = u * u * u - 2 * u * u + u;
+      const double h01 = -2 * u * u * u + 3 * u * u, h11 = u * u * u - u * u;
+      out.push_back(h00 * pts[i] + h10 * h * m[i] + h01 * pts[i + 1] + h11 * h * m[i + 1]);
+    }
+  }
+  return out;
+}
+
 // --- Text ------------------------------------------------------------------------------------
 
 namespace {
@@ -493,7 +607,7 @@ struct Affine2 {
   }
 };
 
-enum class RawType { kLine, kPolyline, kArc, kCircle, kInsert, kText };
+enum class RawType { kLine, kPolyline, kArc, kCircle, kInsert, kText, kSpline, kEllipse };
 
 struct RawEntity {
   RawType type = RawType::kLine;
@@ -510,6 +624,14 @@ struct RawEntity {
   double sx = 1.0, sy = 1.0, rotation_deg = 0.0;
   int cols = 1, rows = 1;
   double col_spacing = 0.0, row_spacing = 0.0;
+  // SPLINE: points = control points; weights, knots, fit points as read.
+  int degree = 3;
+  std::vector<double> weights;
+  std::vector<double> knots;
+  std::vector<Vec2> fit;
+  // ELLIPSE: points[0] = centre; semi-axes as vectors in the XY plane; parameter range.
+  Vec2 major = Vec2::Zero();
+  Vec2 minor = Vec2::Zero();
 };
 
 struct RawBlock {
@@ -587,7 +709,139 @@ class Collector : public DL_CreationAdapter {
     polyline_->points.emplace_back(d.x, d.y);
     polyline_->bulges.push_back(d.bulge);
   }
-  void endEntity() override { FlushPolyline(); }
+  void endEntity() override {
+    FlushPolyline();
+    FlushSpline();
+    FlushHatch();
+  }
+
+  void addSpline(const DL_SplineData& d) override {
+    FlushSpline();
+    // SPLINE is in world coordinates (no OCS); flags: 1 closed, 2 periodic, 4 rational.
+    spline_ = std::make_unique<RawEntity>(Start(RawType::kSpline, "SPLINE", false));
+    spline_->degree = static_cast<int>(d.degree);
+    spline_->closed = (d.flags & 1) != 0;
+  }
+  void addControlPoint(const DL_ControlPointData& d) override {
+    if (!spline_) return;
+    spline_->points.emplace_back(d.x, d.y);
+    spline_->weights.push_back(d.w);
+  }
+  void addFitPoint(const DL_FitPointData& d) override {
+    if (spline_) spline_->fit.emplace_back(d.x, d.y);
+  }
+  void addKnot(const DL_KnotData& d) override {
+    if (spline_) spline_->knots.push_back(d.k);
+  }
+
+  void addEllipse(const DL_EllipseData& d) override {
+    // ELLIPSE is in world coordinates; the minor axis is extrusion x major axis, so a mirrored
+    // ellipse (extrusion -z) runs clockwise.
+    RawEntity e = Start(RawType::kEllipse, "ELLIPSE", false);
+    double n[3] = {0.0, 0.0, 1.0};
+    getExtrusion()->getDirection(n);
+    const Eigen::Vector3d normal(n[0], n[1], n[2]);
+    const Eigen::Vector3d major(d.mx, d.my, d.mz);
+    const Eigen::Vector3d minor =
+        (normal.norm() > 1e-12 ? normal.normalized() : Eigen::Vector3d::UnitZ()).cross(major) *
+        d.ratio;
+    e.points = {Vec2(d.cx, d.cy)};
+    e.major = Vec2(major.x(), major.y());
+    e.minor = Vec2(minor.x(), minor.y());
+    e.angle0_deg = d.angle1;  // radians here: parameters, not angles
+    e.angle1_deg = d.angle2;
+    Push(std::move(e));
+  }
+
+  // HATCH: each boundary loop becomes a closed polyline (lines and arcs as bulges; elliptic and
+  // spline edges flattened finely) on the hatch's layer, in its OCS.
+  void addHatch(const DL_HatchData& /*d*/) override {
+    FlushHatch();
+    hatch_ = std::make_unique<RawEntity>(Start(RawType::kPolyline, "HATCH", true));
+    hatch_loops_.clear();
+  }
+  void addHatchLoop(const DL_HatchLoopData& /*d*/) override {
+    if (hatch_) hatch_loops_.emplace_back();
+  }
+  void addHatchEdge(const DL_HatchEdgeData& d) override {
+    if (!hatch_ || hatch_loops_.empty()) return;
+    HatchLoop& loop = hatch_loops_.back();
+    switch (d.type) {
+      case 0:  // polyline boundary: the loop's only path (dxflib may append seed points)
+        if (!loop.points.empty()) return;
+        for (const std::vector<double>& v : d.vertices) {
+          if (v.size() < 2) continue;
+          loop.points.emplace_back(v[0], v[1]);
+          loop.bulges.push_back(v.size() > 2 ? v[2] : 0.0);
+        }
+        loop.polyline = true;
+        return;
+      case 1:
+        AddEdgePoint(&loop, Vec2(d.x1, d.y1), 0.0);
+        loop.end = Vec2(d.x2, d.y2);
+        return;
+      case 2: {  // arc: angles in radians; clockwise arcs store mirrored angles
+        if (!(d.radius > 0.0)) return;
+        const double a0 = d.ccw ? d.angle1 : -d.angle1;
+        double sweep = d.angle2 - d.angle1;
+        while (sweep <= 0.0) sweep += 2.0 * kPi;
+        while (sweep > 2.0 * kPi) sweep -= 2.0 * kPi;
+        if (!d.ccw) sweep = -sweep;
+        const Vec2 c(d.cx, d.cy);
+        auto at = [&](double a) -> Vec2 { return c + d.radius * Vec2(std::cos(a), std::sin(a)); };
+        // Bulges of at most a half turn each.
+        const int parts = std::fabs(sweep) > kPi - 1e-9 ? 2 : 1;
+        for (int k = 0; k < parts; ++k) {
+          AddEdgePoint(&loop, at(a0 + sweep * k / parts), std::tan(sweep / parts / 4.0));
+        }
+        loop.end = at(a0 + sweep);
+        return;
+      }
+      case 3: {  // elliptic arc, 64 chords per turn
+        const Vec2 c(d.cx, d.cy);
+        const Vec2 major(d.mx, d.my);
+        const Vec2 minor = Vec2(-d.my, d.mx) * d.ratio;
+        const double t0 = d.ccw ? d.angle1 : -d.angle1;
+        double sweep = d.angle2 - d.angle1;
+        while (sweep <= 0.0) sweep += 2.0 * kPi;
+        if (!d.ccw) sweep = -sweep;
+        const int n = std::max(2, static_cast<int>(std::ceil(std::fabs(sweep) / (kPi / 32.0))));
+        for (int k = 0; k < n; ++k) {
+          const double t = t0 + sweep * k / n;
+          AddEdgePoint(&loop, c + std::cos(t) * major + std::sin(t) * minor, 0.0);
+        }
+        const double t = t0 + sweep;
+        loop.end = c + std::cos(t) * major + std::sin(t) * minor;
+        return;
+      }
+      case 4: {  // spline edge
+        std::vector<Vec2> control;
+        for (const auto& v : d.controlPoints) {
+          if (v.size() >= 2) control.emplace_back(v[0], v[1]);
+        }
+        std::vector<Vec2> fit;
+        for (const auto& v : d.fitPoints) {
+          if (v.size() >= 2) fit.emplace_back(v[0], v[1]);
+        }
+        core::Box2 box;
+        for (const Vec2& p : control) box.Extend(p);
+        for (const Vec2& p : fit) box.Extend(p);
+        if (box.Empty()) return;
+        const double tol = 1e-3 * std::max((box.max - box.min).norm(), 1e-9);
+        const std::vector<Vec2> pts =
+            control.size() >= 2
+                ? FlattenBSpline(static_cast<int>(d.degree), d.knots, control,
+                                 d.rational ? d.weights : std::vector<double>(), tol)
+                : FlattenFitPoints(fit);
+        if (pts.size() < 2) return;
+        for (size_t k = 0; k + 1 < pts.size(); ++k) AddEdgePoint(&loop, pts[k], 0.0);
+        loop.end = pts.back();
+        return;
+      }
+      default:
+        return;
+    }
+  }
   void addInsert(const DL_InsertData& d) override {
     RawEntity e = Start(RawType::kInsert, "INSERT", true);
     e.name = d.name;
@@ -617,8 +871,12 @@ class Collector : public DL_CreationAdapter {
     Push(std::move(e));
   }
 
-  // Called after parsing: a polyline still open at the end of the file.
-  void Finish() { FlushPolyline(); }
+  // Called after parsing: a polyline, spline or hatch still open at the end of the file.
+  void Finish() {
+    FlushPolyline();
+    FlushSpline();
+    FlushHatch();
+  }
 
  private:
   RawEntity Start(RawType type, const char* entity, bool ocs) {
@@ -647,9 +905,54 @@ class Collector : public DL_CreationAdapter {
     std::unique_ptr<RawEntity> p = std::move(polyline_);
     if (!polyline_skip_ && !p->points.empty()) Push(std::move(*p));
   }
+  void FlushSpline() {
+    if (!spline_) return;
+    std::unique_ptr<RawEntity> p = std::move(spline_);
+    if (p->points.size() >= 2 || p->fit.size() >= 2) Push(std::move(*p));
+  }
+
+  struct HatchLoop {
+    std::vector<Vec2> points;
+    std::vector<double> bulges;
+    Vec2 end = Vec2::Zero();  // end of the last edge (edge loops)
+    bool polyline = false;
+  };
+  // Appends an edge's start point; a gap to the previous edge's end gets a straight piece.
+  static void AddEdgePoint(HatchLoop* loop, const Vec2& p, double bulge) {
+    if (loop->polyline) return;
+    if (!loop->points.empty() && (loop->end - p).norm() > 1e-9 * (1.0 + p.norm()) &&
+        (loop->points.back() - loop->end).norm() > 0.0) {
+      loop->points.push_back(loop->end);
+      loop->bulges.push_back(0.0);
+    }
+    loop->points.push_back(p);
+    loop->bulges.push_back(bulge);
+    loop->end = p;
+  }
+  void FlushHatch() {
+    if (!hatch_) return;
+    std::unique_ptr<RawEntity> h = std::move(hatch_);
+    for (HatchLoop& loop : hatch_loops_) {
+      if (!loop.polyline && !loop.points.empty() &&
+          (loop.end - loop.points.front()).norm() > 1e-9 * (1.0 + loop.end.norm())) {
+        loop.points.push_back(loop.end);
+        loop.bulges.push_back(0.0);
+      }
+      if (loop.points.size() < 3) continue;
+      RawEntity e = *h;
+      e.points = std::move(loop.points);
+      e.bulges = std::move(loop.bulges);
+      e.closed = true;
+      Push(std::move(e));
+    }
+    hatch_loops_.clear();
+  }
 
   RawBlock* current_block_ = nullptr;
   std::unique_ptr<RawEntity> polyline_;
+  std::unique_ptr<RawEntity> spline_;
+  std::unique_ptr<RawEntity> hatch_;
+  std::vector<HatchLoop> hatch_loops_;
   bool polyline_skip_ = false;
   bool paper_ = false;
   std::string mtext_chunks_;
@@ -737,6 +1040,46 @@ class Expander {
             }
           }
           if (e.closed && local.size() > 1) local.pop_back();  // the closing repeat
+          // Repeated vertices (a closed polyline that also repeats its first vertex at the end,
+          // doubled clicks) carry no geometry: drop them, so walls have no zero-length pieces.
+          std::vector<Vec2> clean;
+          for (const Vec2& p : local) {
+            if (clean.empty() || (p - clean.back()).norm() > 1e-12 * (1.0 + p.norm())) {
+              clean.push_back(p);
+            }
+          }
+          while (e.closed && clean.size() > 1 &&
+                 (clean.back() - clean.front()).norm() <= 1e-12 * (1.0 + clean.front().norm())) {
+            clean.pop_back();
+          }
+          local = std::move(clean);
+          break;
+        }
+        case RawType::kSpline: {
+          local = e.points.size() >= 2 ? FlattenBSpline(e.degree, e.knots, e.points, e.weights, tol)
+                                       : FlattenFitPoints(e.fit);
+          const bool ends_meet =
+              local.size() > 2 && (local.back() - local.front()).norm() <= 1e-9 * (1.0 + local.front().norm());
+          if (ends_meet) local.pop_back();
+          s.closed = ends_meet;
+          break;
+        }
+        case RawType::kEllipse: {
+          const Vec2 c = e.points[0];
+          const double t0 = e.angle0_deg;
+          double sweep = e.angle1_deg - e.angle0_deg;
+          while (sweep <= 1e-12) sweep += 2.0 * kPi;
+          while (sweep > 2.0 * kPi + 1e-12) sweep -= 2.0 * kPi;
+          const bool full = sweep > 2.0 * kPi - 1e-9;
+          // Uniform parameter steps: the chord error is at most that of a circle of the major
+          // radius at the same step.
+          const int n = ArcSegments(std::max(e.major.norm(), e.minor.norm()), sweep, tol);
+          for (int k = 0; k <= n; ++k) {
+            const double t = t0 + sweep * k / n;
+            local.push_back(c + std::cos(t) * e.major + std::sin(t) * e.minor);
+          }
+          if (full) local.pop_back();
+          s.closed = full;
           break;
         }
         case RawType::kArc: {

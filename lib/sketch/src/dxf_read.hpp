@@ -15,7 +15,7 @@ namespace sketchnav::sketch::dxf {
 /// One drawing primitive after block expansion, in metres (model space times the unit scale).
 struct Shape {
   std::string layer;   ///< Effective layer (layer-0 entities inside blocks take the INSERT's).
-  std::string entity;  ///< DXF entity type: LINE, LWPOLYLINE, POLYLINE, ARC, CIRCLE.
+  std::string entity;  ///< DXF entity type: LINE, POLYLINE, ARC, CIRCLE, SPLINE, ELLIPSE, HATCH.
   std::vector<core::Vec2> points;  ///< Vertices; arcs and bulges flattened (chord error bound).
   bool closed = false;             ///< Closed polylines and circles: last vertex joins the first.
   /// ARC entities: centre and the two end points (after the transform, so mirroring is applied).
@@ -68,6 +68,19 @@ core::Result<Drawing> ReadDxf(const std::string& path, const std::string& bytes,
 
 /// Metres per drawing unit of an $INSUNITS code; 0 if unknown or unitless.
 double InsunitsToMetres(int code);
+
+/// Points along a (rational) B-spline of `degree` (clamped to 1..control-1) with `knots`
+/// (control + degree + 1 non-decreasing values; otherwise clamped uniform knots are used) and
+/// `weights` (one per control point, > 0; otherwise all 1), from its first to its last parameter,
+/// by de Boor's algorithm, refined until every chord's midpoint parameter lies within `tol` of the
+/// chord (at most 1024 chords per quarter knot span). Units of the control points.
+std::vector<core::Vec2> FlattenBSpline(int degree, std::vector<double> knots,
+                                       const std::vector<core::Vec2>& control,
+                                       std::vector<double> weights, double tol);
+/// A SPLINE given by fit points only: a C1 piecewise-cubic (Hermite, chord-length parameters,
+/// central-difference tangents) through the points, 8 chords per span. An approximation of the
+/// CAD program's interpolating spline: it passes through every fit point.
+std::vector<core::Vec2> FlattenFitPoints(const std::vector<core::Vec2>& fit);
 
 /// MTEXT content without formatting codes: \P and \~ become spaces, {\fArial|b1;x} -> x,
 /// \S1^2; -> 1/2, \\ \{ \} -> \ { }, \U+00B2 -> UTF-8; whitespace runs collapsed and trimmed.

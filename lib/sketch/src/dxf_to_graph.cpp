@@ -251,10 +251,13 @@ class Builder {
       grid[pack(cx, cy)].push_back(id);
       return id;
     };
+    // A wall drawn twice (outline lines plus a hatch of the same wall solid, copies on two
+    // layers) counts once: duplicates would double vertex degrees and end caps.
+    std::set<std::pair<int, int>> seen;
     for (const Seg& s : raw_) {
       const int a = cluster_of(s.a);
       const int b = cluster_of(s.b);
-      if (a == b) continue;
+      if (a == b || !seen.insert(std::minmax(a, b)).second) continue;
       ends_.push_back({a, b});
     }
     degree_.assign(points_.size(), 0);
@@ -817,6 +820,76 @@ double RoomLikeMedianArea(std::vector<double> areas) {
   return Median(top);
 }
 
+// Where the unit scale came from, for messages.
+std::string UnitSource(const DxfOptions& options, const dxf::Drawing& drawing) {
+  if (options.unit_scale_m > 0.0) return "as set by --units";
+  if (drawing.insunits < 0) return "no $INSUNITS: metres";
+  if (drawing.insunits == 0) return "$INSUNITS = 0, unitless: metres";
+  return "$INSUNITS = " + std::to_string(drawing.insunits);
+}
+
+// The --units value (of those the CLI knows by name) that brings `area_m2` closest to `typical_m2`
+// (compared in log scale) within [lo_m2, hi_m2]; "" if none does. Sets the area it gives.
+std::string SuggestUnits(double area_m2, double scale_m, double typical_m2, double lo_m2,
+                         double hi_m2, double* suggested_m2) {
+  struct Unit {
+    const char* name;
+    double metres;
+  };
+  constexpr Unit kUnits[] = {{"mm", 0.001}, {"cm", 0.01}, {"dm", 0.1},
+                             {"m", 1.0},    {"in", 0.0254}, {"ft", 0.3048}};
+  std::string best;
+  double best_score = std::numeric_limits<double>::infinity();
+  for (const Unit& u : kUnits) {
+    if (std::fabs(u.metres - scale_m) <= 1e-12 * scale_m) continue;
+    const double ratio = u.metres / scale_m;
+    const double area = area_m2 * ratio * ratio;
+    if (!(area >= lo_m2 && area <= hi_m2)) continue;
+    const double score = std::fabs(std::log(area / typical_m2));
+    if (score < best_score) {
+      best_score = score;
+      best = u.name;
+      *suggested_m2 = area;
+    }
+  }
+  return best;
+}
+
+// "median X m^2 at S m per drawing unit (source); --units U makes it Y m^2".
+std::string UnitsAdvice(double median_m2, const DxfOptions& options, const dxf::Drawing& drawing) {
+  std::string out = "median " + core::FormatNumber(median_m2) + " m^2 at " +
+                    core::FormatNumber(drawing.unit_scale_m) + " m per drawing unit (" +
+                    UnitSource(options, drawing) + ")";
+  // Rooms: typically 25 m^2, plausible 4..2000 m^2.
+  double suggested = 0.0;
+  const std::string unit = SuggestUnits(median_m2, drawing.unit_scale_m, 25.0, 4.0, 2000.0,
+                                        &suggested);
+  if (unit.empty()) return out + "; check the drawing's units (--units)";
+  return out + "; --units " + unit + " would make it " + core::FormatNumber(suggested) + " m^2";
+}
+
+// For drawings so small or so large that no face survives (walls snap together): the walls'
+// extent, with the units that make it a building (typically 20 x 20 m, plausible 4 m^2..0.1 km^2).
+// "" when the extent is plausible.
+std::string ExtentAdvice(const core::Box2& box, const DxfOptions& options,
+                         const dxf::Drawing& drawing) {
+  if (box.Empty()) return "";
+  const double w = box.max.x() - box.min.x();
+  const double h = box.max.y() - box.min.y();
+  const double area = std::max(w, 1e-300) * std::max(h, 1e-300);
+  if (std::max(w, h) >= 2.0 && std::max(w, h) <= 2000.0) return "";
+  std::string out = "the walls span " + core::FormatNumber(w) + " x " + core::FormatNumber(h) +
+                    " m at " + core::FormatNumber(drawing.unit_scale_m) + " m per drawing unit (" +
+                    UnitSource(options, drawing) + ")";
+  double suggested = 0.0;
+  const std::string unit =
+      SuggestUnits(area, drawing.unit_scale_m, 400.0, 4.0, 1e5, &suggested);
+  if (unit.empty()) return out + "; check the drawing's units (--units)";
+  const double k = std::sqrt(suggested / area);
+  return out + "; --units " + unit + " would make it " + core::FormatNumber(w * k) + " x " +
+         core::FormatNumber(h * k) + " m";
+}
+
 std::string LayerList(const std::vector<std::string>& layers) {
   std::string out;
   const size_t shown = std::min<size_t>(layers.size(), 20);
@@ -915,9 +988,17 @@ core::Result<SketchResult> DxfToGraph(const std::string& path, const DxfOptions&
   const bool implausible = !face_areas.empty() && (median_area < 1.0 || median_area > 10000.0);
   if (candidates.empty()) {
     std::string hint;
-    if (implausible) {
-      hint = " (enclosed faces have a median area of " + core::FormatNumber(median_area) +
-             " m^2: is $INSUNITS right? use --units)";
+    core::Box2 extent;
+    for (const dxf::Shape* sh : builder.wall_shapes()) {
+      for (const Vec2& q : sh->points) extent.Extend(q);
+    }
+    const std::string extent_advice =
+        face_areas.empty() ? ExtentAdvice(extent, options, drawing) : std::string();
+    if (!extent_advice.empty()) {
+      hint = " (" + extent_advice + ")";
+    } else if (implausible) {
+      hint = " (enclosed faces look implausible: " + UnitsAdvice(median_area, options, drawing) +
+             ")";
     }
     return core::BadInput("no enclosed region: the walls form no closed room; are door gaps " +
                           std::string("wider than ") + core::FormatNumber(options.max_opening_width_m) +
@@ -925,8 +1006,8 @@ core::Result<SketchResult> DxfToGraph(const std::string& path, const DxfOptions&
         .WithFile(path);
   }
   if (implausible) {
-    result.warnings.push_back("room areas look implausible (median " + core::FormatNumber(median_area) +
-                              " m^2): is $INSUNITS right? use --units");
+    result.warnings.push_back("room areas look implausible: " +
+                              UnitsAdvice(median_area, options, drawing));
   }
 
   graph::RegionGraph& g = result.graph;

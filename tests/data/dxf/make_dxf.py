@@ -66,8 +66,9 @@ def centre_lines(out):
     doc.saveas(os.path.join(out, "centre_lines.dxf"))
 
 
-def wall_solids(out, t=0.2, name="wall_solids.dxf"):
-    """The same plan with walls as closed outlines of thickness t (one rectangle per piece)."""
+def wall_solids(out, t=0.2, name="wall_solids.dxf", hatch=False):
+    """The same plan with walls as closed outlines of thickness t (one rectangle per piece); with
+    `hatch`, each rectangle is also filled by a solid HATCH on the wall layer."""
     doc = new_doc()
     msp = doc.modelspace()
     h = t / 2
@@ -82,8 +83,11 @@ def wall_solids(out, t=0.2, name="wall_solids.dxf"):
         ax, ay = x0 - ux * e0, y0 - uy * e0
         bx, by = x1 + ux * e1, y1 + uy * e1
         px, py = -uy * h, ux * h
-        msp.add_lwpolyline([(ax + px, ay + py), (bx + px, by + py), (bx - px, by - py),
-                            (ax - px, ay - py)], close=True, dxfattribs={"layer": "Walls"})
+        corners = [(ax + px, ay + py), (bx + px, by + py), (bx - px, by - py), (ax - px, ay - py)]
+        msp.add_lwpolyline(corners, close=True, dxfattribs={"layer": "Walls"})
+        if hatch:
+            msp.add_hatch(color=8, dxfattribs={"layer": "Walls"}).paths.add_polyline_path(
+                corners, is_closed=True)
     doc.saveas(os.path.join(out, name))
 
 
@@ -167,11 +171,93 @@ def door_blocks(out):
 
 def units(out):
     """The plan in millimetres, once with a right header ($INSUNITS 4) and once with a wrong one
-    ($INSUNITS 6, metres)."""
+    ($INSUNITS 6, metres); and in centimetres with a unitless header ($INSUNITS 0)."""
     for name, code in (("units_mm.dxf", 4), ("wrong_units.dxf", 6)):
         doc = new_doc(insunits=code)
         add_lines(doc.modelspace(), centre_line_walls(s=1000.0))
         doc.saveas(os.path.join(out, name))
+    doc = new_doc(insunits=0)  # unitless header, centimetre coordinates
+    add_lines(doc.modelspace(), centre_line_walls(s=100.0))
+    doc.saveas(os.path.join(out, "units_cm_unitless.dxf"))
+
+
+def curves(out):
+    """Rooms bounded by curves, on A-WALL:
+    - a 6 x 4 m room whose top is a cubic SPLINE through control points (6,4) (4,6) (2,6) (0,4)
+      (a Bezier: x = 6 - 6t, y = 4 + 6t - 6t^2, so the room is 24 + 6 = 30 m^2);
+    - a full ELLIPSE centred at (20, 2), semi-axes 4 and 2 (8 pi m^2);
+    - the upper half of an ellipse centred at (30, 0), semi-axes 3 and 1.5, closed by a line
+      (2.25 pi m^2);
+    - the same half ellipse centred at (40, 0) with extrusion -z: mirrored, it lies below y = 0;
+    - a circle of radius 2 around (50, 0) made of an ARC with extrusion -z (OCS centre (-50, 0),
+      the upper half in the world) and a plain ARC (the lower half), split by a line at y = 0
+      into two rooms of 2 pi m^2;
+    - a room whose top is a SPLINE given by fit points only: (70,4) (67,5) (63,5) (60,4)."""
+    doc = new_doc()
+    msp = doc.modelspace()
+    a = {"layer": WALL}
+    add_lines(msp, [(0, 4, 0, 0), (0, 0, 6, 0), (6, 0, 6, 4)])
+    msp.add_open_spline([(6, 4), (4, 6), (2, 6), (0, 4)], degree=3, dxfattribs=a)
+    msp.add_ellipse((20, 2), major_axis=(4, 0), ratio=0.5, dxfattribs=a)
+    msp.add_ellipse((30, 0), major_axis=(3, 0), ratio=0.5, start_param=0, end_param=math.pi,
+                    dxfattribs=a)
+    msp.add_line((27, 0), (33, 0), dxfattribs=a)
+    msp.add_ellipse((40, 0), major_axis=(3, 0), ratio=0.5, start_param=0, end_param=math.pi,
+                    dxfattribs={"layer": WALL, "extrusion": (0, 0, -1)})
+    msp.add_line((37, 0), (43, 0), dxfattribs=a)
+    msp.add_arc((-50, 0), 2, 0, 180, dxfattribs={"layer": WALL, "extrusion": (0, 0, -1)})
+    msp.add_arc((50, 0), 2, 180, 360, dxfattribs=a)
+    msp.add_line((48, 0), (52, 0), dxfattribs=a)
+    add_lines(msp, [(60, 4, 60, 0), (60, 0, 70, 0), (70, 0, 70, 4)])
+    msp.add_spline([(70, 4), (67, 5), (63, 5), (60, 4)], dxfattribs=a)
+    doc.saveas(os.path.join(out, "curves.dxf"))
+
+
+def hatches(out):
+    """A 10 x 6 m room drawn only as a solid HATCH on A-WALL with two polyline loops (the wall
+    solid: outer 0..10 x 0..6, inner 0.2..9.8 x 0.2..5.8); a HATCH with an edge loop (lines and an
+    arc) on Stairs inside it (the room is a stairwell); a HATCH on A-FLOR-PATT (a floor pattern,
+    no role) across the room, which changes nothing."""
+    doc = new_doc()
+    doc.layers.new("A-FLOR-PATT")
+    msp = doc.modelspace()
+    wall = msp.add_hatch(color=1, dxfattribs={"layer": WALL})
+    wall.paths.add_polyline_path([(0, 0), (10, 0), (10, 6), (0, 6)], is_closed=True)
+    wall.paths.add_polyline_path([(0.2, 0.2), (9.8, 0.2), (9.8, 5.8), (0.2, 5.8)], is_closed=True)
+    stairs = msp.add_hatch(color=2, dxfattribs={"layer": "Stairs"})
+    edges = stairs.paths.add_edge_path()
+    edges.add_line((6, 1), (8, 1))
+    edges.add_arc((8, 2), 1, -90, 90, ccw=True)
+    edges.add_line((8, 3), (6, 3))
+    edges.add_line((6, 3), (6, 1))
+    floor = msp.add_hatch(color=3, dxfattribs={"layer": "A-FLOR-PATT"})
+    floor.paths.add_polyline_path([(-1, 2.9), (11, 2.9), (11, 3.1), (-1, 3.1)], is_closed=True)
+    doc.saveas(os.path.join(out, "hatches.dxf"))
+
+
+def dimensions(out):
+    """The centre-line plan with linear and aligned DIMENSIONs on the wall layer (their
+    anonymous *D blocks hold lines and arrowheads on layer 0): the graph must not change."""
+    doc = new_doc()
+    msp = doc.modelspace()
+    add_lines(msp, centre_line_walls())
+    dim = msp.add_linear_dim(base=(2.5, 2.0), p1=(0, 1.0), p2=(5, 1.0),
+                             dxfattribs={"layer": WALL})
+    dim.render()
+    dim = msp.add_aligned_dim(p1=(5, 0.5), p2=(10, 3.5), distance=0.5, dxfattribs={"layer": WALL})
+    dim.render()
+    doc.saveas(os.path.join(out, "dimensions.dxf"))
+
+
+def duplicate_vertices(out):
+    """A closed LWPOLYLINE room 4 x 4 m that also repeats its first vertex at the end and doubles
+    a corner, and an open POLYLINE room 3 x 3 m at x 10 closed by repeating its first vertex."""
+    doc = new_doc()
+    msp = doc.modelspace()
+    msp.add_lwpolyline([(0, 0), (4, 0), (4, 0), (4, 4), (0, 4), (0, 0)], close=True,
+                       dxfattribs={"layer": WALL})
+    msp.add_polyline2d([(10, 0), (13, 0), (13, 3), (10, 3), (10, 0)], dxfattribs={"layer": WALL})
+    doc.saveas(os.path.join(out, "duplicate_vertices.dxf"))
 
 
 def main():
@@ -190,6 +276,11 @@ def main():
     swing_arcs(out)
     door_blocks(out)
     units(out)
+    curves(out)
+    hatches(out)
+    wall_solids(out, 0.2, "hatched_walls.dxf", hatch=True)
+    dimensions(out)
+    duplicate_vertices(out)
 
 
 if __name__ == "__main__":

@@ -283,6 +283,90 @@ TEST_F(GeneratedDxf, ThickWallsGivePortalsOnTheSharedBoundary) {
   }
 }
 
+// Expected areas of curves.dxf (make_dxf.py); flattening with chords of at most 1 cm error loses
+// at most 1 cm times the curve's length.
+TEST_F(GeneratedDxf, SplinesEllipsesAndMirroredArcs) {
+  const SketchResult r = Convert("curves.dxf");
+  const graph::RegionGraph& g = r.graph;
+  struct Expected {
+    Vec2 inside;
+    double area;
+    double curve_length;
+  };
+  const Expected expected[] = {
+      {{3, 4.5}, 30.0, 6.6},                  // Bezier top: 24 + 6
+      {{20, 2}, 8 * kPi, 19.4},               // full ellipse
+      {{30, 1}, 2.25 * kPi, 7.3},             // half ellipse above y = 0
+      {{40, -1}, 2.25 * kPi, 7.3},            // mirrored (extrusion -z): below y = 0
+      {{50, 1}, 2 * kPi, 6.3},                // ARC with extrusion -z: upper half
+      {{50, -1}, 2 * kPi, 6.3},               // plain ARC after it: lower half
+  };
+  ASSERT_EQ(g.regions.size(), 7u);
+  for (const Expected& e : expected) {
+    const graph::Region* found = nullptr;
+    for (const graph::Region& reg : g.regions) {
+      if (core::PolygonContains(reg.polygon, e.inside)) found = &reg;
+    }
+    ASSERT_NE(found, nullptr) << e.inside.transpose();
+    EXPECT_LE(found->area_m2, e.area + 1e-9) << e.inside.transpose();
+    EXPECT_GE(found->area_m2, e.area - 0.01 * e.curve_length) << e.inside.transpose();
+  }
+  // The fit-point spline passes through its fit points: the room reaches y = 5 at x 63..67.
+  const graph::Region* fit = nullptr;
+  for (const graph::Region& reg : g.regions) {
+    if (core::PolygonContains(reg.polygon, Vec2(65, 2))) fit = &reg;
+  }
+  ASSERT_NE(fit, nullptr);
+  EXPECT_TRUE(core::PolygonContains(fit->polygon, Vec2(65, 4.95)));
+  EXPECT_FALSE(core::PolygonContains(fit->polygon, Vec2(65, 5.3)));
+  EXPECT_NEAR(core::PolygonBoundaryDistance(fit->polygon, Vec2(67, 5)), 0.0, 0.01);
+  EXPECT_TRUE(r.warnings.empty());
+}
+
+TEST_F(GeneratedDxf, HatchesOnWallAndStairLayers) {
+  const SketchResult r = Convert("hatches.dxf");
+  ASSERT_EQ(r.graph.regions.size(), 1u);
+  const graph::Region& room = r.graph.regions[0];
+  EXPECT_NEAR(room.area_m2, 9.6 * 5.6, 1e-6);  // inside the hatched wall solid
+  EXPECT_EQ(room.kind, graph::RegionKind::kStairwell);  // the hatch on Stairs
+  ExpectValid(r.graph);
+}
+
+TEST_F(GeneratedDxf, HatchedWallSolidsCountOnce) {
+  const SketchResult plain = Convert("wall_solids.dxf");
+  const SketchResult hatched = Convert("hatched_walls.dxf");
+  ExpectThreeSpacePlan(hatched.graph, 1.0, 1.9);
+  ASSERT_EQ(plain.graph.regions.size(), hatched.graph.regions.size());
+  for (size_t i = 0; i < plain.graph.regions.size(); ++i) {
+    EXPECT_NEAR(plain.graph.regions[i].area_m2, hatched.graph.regions[i].area_m2, 1e-9);
+  }
+}
+
+TEST_F(GeneratedDxf, DimensionsAreIgnored) {
+  const SketchResult plain = Convert("centre_lines.dxf");
+  const SketchResult dims = Convert("dimensions.dxf");
+  ExpectThreeSpacePlan(dims.graph, 1.0, 1.9);
+  ASSERT_EQ(plain.graph.regions.size(), dims.graph.regions.size());
+  for (size_t i = 0; i < plain.graph.regions.size(); ++i) {
+    EXPECT_EQ(plain.graph.regions[i].polygon.outer, dims.graph.regions[i].polygon.outer);
+  }
+  EXPECT_EQ(plain.graph.walls.size(), dims.graph.walls.size());
+}
+
+TEST_F(GeneratedDxf, RepeatedVerticesLeaveNoZeroLengthWalls) {
+  const SketchResult r = Convert("duplicate_vertices.dxf");
+  ASSERT_EQ(r.graph.regions.size(), 2u);
+  EXPECT_NEAR(r.graph.regions[0].area_m2, 16.0, 1e-9);
+  EXPECT_NEAR(r.graph.regions[1].area_m2, 9.0, 1e-9);
+  ASSERT_EQ(r.graph.walls.size(), 2u);
+  for (const graph::Wall& w : r.graph.walls) {
+    EXPECT_EQ(w.points.size(), 5u);  // four corners and the closing point
+    for (size_t i = 0; i + 1 < w.points.size(); ++i) {
+      EXPECT_GT((w.points[i + 1] - w.points[i]).norm(), 1.0);
+    }
+  }
+}
+
 TEST_F(GeneratedDxf, PolylineBulgesBecomeArcs) {
   const SketchResult r = Convert("bulges.dxf");
   ASSERT_EQ(r.graph.regions.size(), 1u);
@@ -344,13 +428,32 @@ TEST_F(GeneratedDxf, WrongUnitsHeaderGivesAWarningAndUnitsFixIt) {
   ASSERT_EQ(wrong.graph.regions.size(), 1u);
   EXPECT_NEAR(wrong.graph.regions[0].area_m2, 60.0e6, 1.0);
   EXPECT_THAT(wrong.warnings,
-              ElementsAre("room areas look implausible (median 6e+07 m^2): is $INSUNITS right? "
-                          "use --units"));
+              ElementsAre("room areas look implausible: median 6e+07 m^2 at 1 m per drawing unit "
+                          "($INSUNITS = 6); --units mm would make it 60 m^2"));
   DxfOptions o;
   o.unit_scale_m = 0.001;
   const SketchResult fixed = Convert("wrong_units.dxf", o);
   ExpectThreeSpacePlan(fixed.graph, 1.0, 1.9);
   EXPECT_TRUE(fixed.warnings.empty());
+}
+
+TEST_F(GeneratedDxf, ImplausibleAreasSuggestTheUnits) {
+  // Centimetre coordinates, unitless header: one 600000 m^2 space; centimetres make it 60 m^2.
+  const SketchResult cm = Convert("units_cm_unitless.dxf");
+  EXPECT_THAT(cm.warnings,
+              ElementsAre("room areas look implausible: median 600000 m^2 at 1 m per drawing "
+                          "unit ($INSUNITS = 0, unitless: metres); --units cm would make it 60 "
+                          "m^2"));
+  // A wrong --units is named as the source.
+  DxfOptions o;
+  o.unit_scale_m = 1.0;
+  const SketchResult forced = Convert("units_mm.dxf", o);
+  EXPECT_THAT(forced.warnings,
+              ElementsAre("room areas look implausible: median 6e+07 m^2 at 1 m per drawing unit "
+                          "(as set by --units); --units mm would make it 60 m^2"));
+  // Plausible areas give no warning.
+  o.unit_scale_m = 0.01;
+  EXPECT_TRUE(Convert("units_cm_unitless.dxf", o).warnings.empty());
 }
 
 TEST_F(GeneratedDxf, Deterministic) {
@@ -463,14 +566,24 @@ TEST(DxfBadInputTest, NoEnclosedRegion) {
 
 TEST(DxfBadInputTest, NoEnclosedRegionHintsAtUnits) {
   TempDir tmp;
-  // A 50 x 50 room drawn in metres but labelled millimetres: 0.0025 m^2.
+  // A 5 x 5 room drawn in metres but labelled millimetres: 2.5e-5 m^2; metres make it 25 m^2.
   const std::string path = tmp.Write(
       "plan.dxf", "0\nSECTION\n2\nHEADER\n9\n$INSUNITS\n70\n4\n0\nENDSEC\n" +
-                      Entities(Square("A-WALL", 0, 0, 50)));
+                      Entities(Square("A-WALL", 0, 0, 5)));
   EXPECT_EQ(ErrorOf(path), path + ": no enclosed region: the walls form no closed room; are door "
-                                  "gaps wider than 4 m (max_opening_width_m)? (enclosed faces "
-                                  "have a median area of 0.0025 m^2: is $INSUNITS right? use "
-                                  "--units)");
+                                  "gaps wider than 4 m (max_opening_width_m)? (the walls span "
+                                  "0.005 x 0.005 m at 0.001 m per drawing unit ($INSUNITS = 4); "
+                                  "--units m would make it 5 x 5 m)");
+  // Faces that survive but are tiny: 500 x 500 rooms in centimetres labelled millimetres are
+  // 0.25 m^2.
+  const std::string big = tmp.Write(
+      "big.dxf", "0\nSECTION\n2\nHEADER\n9\n$INSUNITS\n70\n4\n0\nENDSEC\n" +
+                     Entities(Square("A-WALL", 0, 0, 500) + Square("A-WALL", 1000, 0, 500) +
+                              Square("A-WALL", 2000, 0, 500)));
+  EXPECT_EQ(ErrorOf(big), big + ": no enclosed region: the walls form no closed room; are door "
+                                "gaps wider than 4 m (max_opening_width_m)? (enclosed faces "
+                                "look implausible: median 0.25 m^2 at 0.001 m per drawing unit "
+                                "($INSUNITS = 4); --units cm would make it 25 m^2)");
 }
 
 TEST(DxfBadInputTest, TooManyEntities) {

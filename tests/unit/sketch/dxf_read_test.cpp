@@ -4,6 +4,8 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 
@@ -36,6 +38,65 @@ TEST(ToUtf8Test, Latin1IsReencoded) {
   EXPECT_EQ(dxf::ToUtf8("B\xFCro"), "B\xC3\xBCro");
   EXPECT_EQ(dxf::ToUtf8("B\xC3\xBCro"), "B\xC3\xBCro");
   EXPECT_EQ(dxf::ToUtf8("end\xC3"), "end\xC3\x83");
+}
+
+// A clamped cubic B-spline with one knot span is the Bezier curve of its control points.
+TEST(FlattenBSplineTest, BezierKnownPoints) {
+  const std::vector<core::Vec2> control = {{6, 4}, {4, 6}, {2, 6}, {0, 4}};
+  const auto pts = dxf::FlattenBSpline(3, {0, 0, 0, 0, 1, 1, 1, 1}, control, {}, 0.001);
+  ASSERT_GE(pts.size(), 8u);
+  EXPECT_NEAR((pts.front() - core::Vec2(6, 4)).norm(), 0.0, 1e-12);
+  EXPECT_NEAR((pts.back() - core::Vec2(0, 4)).norm(), 0.0, 1e-12);
+  for (const core::Vec2& p : pts) {
+    // x = 6 - 6t, y = 4 + 6t - 6t^2: every point lies on the curve.
+    const double t = (6.0 - p.x()) / 6.0;
+    EXPECT_NEAR(p.y(), 4 + 6 * t - 6 * t * t, 1e-9);
+  }
+  // Chord error: the curve's midpoint (3, 5.5) is within the tolerance of the polyline.
+  double best = 1e9;
+  for (size_t i = 0; i + 1 < pts.size(); ++i) {
+    best = std::min(best, core::PointSegmentDistance(core::Vec2(3, 5.5), pts[i], pts[i + 1]));
+  }
+  EXPECT_LE(best, 0.001);
+}
+
+// The rational quadratic with weights 1, sqrt(2)/2, 1 is an exact quarter circle.
+TEST(FlattenBSplineTest, RationalQuarterCircle) {
+  const std::vector<core::Vec2> control = {{1, 0}, {1, 1}, {0, 1}};
+  const double w = std::sqrt(0.5);
+  const auto pts = dxf::FlattenBSpline(2, {0, 0, 0, 1, 1, 1}, control, {1, w, 1}, 0.0005);
+  ASSERT_GE(pts.size(), 8u);
+  for (const core::Vec2& p : pts) EXPECT_NEAR(p.norm(), 1.0, 1e-12);
+  // Without weights it is a parabola: its midpoint lies at (0.75, 0.75), inside the circle.
+  const auto plain = dxf::FlattenBSpline(2, {0, 0, 0, 1, 1, 1}, control, {}, 0.0005);
+  double max_r = 0.0;
+  for (const core::Vec2& p : plain) max_r = std::max(max_r, p.norm());
+  EXPECT_NEAR(max_r, std::sqrt(1.125), 1e-12);  // (0.75, 0.75), at t = 0.5
+}
+
+// Bad knot vectors (wrong count, decreasing) fall back to clamped uniform knots; a degree above
+// the number of control points allows is lowered.
+TEST(FlattenBSplineTest, BadKnotsAndDegree) {
+  const std::vector<core::Vec2> control = {{0, 0}, {1, 1}, {2, 0}};
+  const auto good = dxf::FlattenBSpline(2, {0, 0, 0, 1, 1, 1}, control, {}, 0.001);
+  EXPECT_EQ(dxf::FlattenBSpline(2, {0, 1}, control, {}, 0.001), good);
+  EXPECT_EQ(dxf::FlattenBSpline(2, {0, 0, 0, 1, 0.5, 1}, control, {}, 0.001), good);
+  EXPECT_EQ(dxf::FlattenBSpline(7, {}, control, {}, 0.001), good);
+  // Degree 1: the control polygon itself.
+  const auto lin = dxf::FlattenBSpline(1, {0, 0, 0.5, 1, 1}, control, {}, 0.001);
+  EXPECT_EQ(lin.front(), control[0]);
+  EXPECT_EQ(lin.back(), control[2]);
+  for (const core::Vec2& p : lin) EXPECT_NEAR(p.y(), 1.0 - std::fabs(p.x() - 1.0), 1e-12);
+  // Non-positive weights are ignored.
+  EXPECT_EQ(dxf::FlattenBSpline(2, {0, 0, 0, 1, 1, 1}, control, {1, 0, 1}, 0.001), good);
+}
+
+TEST(FlattenFitPointsTest, PassesThroughEveryFitPoint) {
+  const std::vector<core::Vec2> fit = {{0, 0}, {1, 1}, {3, 1}, {4, 0}};
+  const auto pts = dxf::FlattenFitPoints(fit);
+  ASSERT_EQ(pts.size(), 1u + 3u * 8u);
+  for (size_t i = 0; i < fit.size(); ++i) EXPECT_EQ(pts[8 * i], fit[i]) << i;
+  EXPECT_EQ(dxf::FlattenFitPoints({{0, 0}, {1, 0}}).size(), 2u);
 }
 
 TEST(InsunitsTest, CommonCodes) {
