@@ -40,8 +40,8 @@ struct DynamicLayerOptions {
 
 /// METHOD.md sec. 2, d(x): exact Euclidean distance (metres) from every cell centre to the centre
 /// of the nearest occupied cell (occupied: value != 0); 0 on occupied cells; +infinity when the
-/// grid has no occupied cell. Felzenszwalb-Huttenlocher (2012): two 1D lower-envelope passes,
-/// O(width * height).
+/// grid has no occupied cell. A scan down and up every column, then the Felzenszwalb-Huttenlocher
+/// (2012) 1D lower envelope along every row: O(width * height), exact (integer squared distances).
 Grid2D<float> DistanceTransform(const OccupancyGrid& occupancy);
 
 /// As DistanceTransform, but computed only over `window` (clipped to the grid); cells outside it
