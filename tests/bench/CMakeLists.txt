@@ -36,6 +36,14 @@ if(TARGET sketchnav_agent)
   sketchnav_set_warnings(agent_bench)
 endif()
 
+# Alignment stages (lib/align): preprocessing, model, global search, ICP, Ceres, whole Align on a
+# 20k-point synthetic scan; success sweep over random unknown poses.
+if(TARGET sketchnav_align)
+  add_executable(align_bench align_bench.cpp)
+  target_link_libraries(align_bench PRIVATE sketchnav::align sketchnav::graph benchmark::benchmark)
+  sketchnav_set_warnings(align_bench)
+endif()
+
 # Alignment accuracy / speed / ambiguity table over simulated scans of the samples (issue 3).
 add_executable(align_quality align_quality.cpp)
 target_link_libraries(align_quality PRIVATE sketchnav::align sketchnav::sim sketchnav::sketch)

@@ -37,6 +37,7 @@ bool Apart(const AlignmentEstimate& a, const AlignmentEstimate& b, const AlignOp
 
 struct Candidate {
   AlignmentEstimate estimate;
+  double score = 0.0;  // FitScore::score: the ranking
   int index = 0;  // hypothesis order: the tie-breaker
   int icp_iterations = 0;
   int refine_iterations = 0;
@@ -171,6 +172,7 @@ core::Result<AlignmentResult> Align(const graph::RegionGraph& graph, const std::
     const FitScore fit = ScoreEstimate(model, pre.points, c.estimate, options);
     c.estimate.fitness = fit.fitness;
     c.estimate.inlier_rmse_m = fit.inlier_rmse_m;
+    c.score = fit.score;
     c.index = static_cast<int>(i);
     c.icp_iterations = icp.iterations;
     c.refine_iterations = refined.iterations;
@@ -188,8 +190,7 @@ core::Result<AlignmentResult> Align(const graph::RegionGraph& graph, const std::
                             std::to_string(hypotheses.size()) + " hypotheses");
   }
   std::sort(candidates.begin(), candidates.end(), [](const Candidate& a, const Candidate& b) {
-    return std::make_tuple(-a.estimate.fitness, a.estimate.inlier_rmse_m, a.index) <
-           std::make_tuple(-b.estimate.fitness, b.estimate.inlier_rmse_m, b.index);
+    return std::make_tuple(-a.score, a.index) < std::make_tuple(-b.score, b.index);
   });
   // Hypotheses that converged to the same pose count once (the better copy).
   std::vector<Candidate> distinct;

@@ -14,11 +14,15 @@
 namespace sketchnav::align {
 namespace {
 
+using core::Pose2;
+
 constexpr double kPi = 3.14159265358979323846;
 constexpr int kMaxLevel = 7;           // root nodes cover 128 x 128 search cells
 constexpr double kMinSearchScore = 0.05;
 constexpr double kMinPeakShare = 0.3;  // rotation peaks below this share of the best are ignored
 constexpr double kPeakSeparationRad = 5.0 * kPi / 180.0;
+constexpr int kPolishSteps = 8;                        // +-8 steps of
+constexpr double kPolishStepRad = 0.25 * kPi / 180.0;  // 0.25 deg: +-2 deg
 
 // Circular histogram of undirected directions (angle mod pi), smoothed with a triangle of
 // half-width 2 bins, normalised to sum 1.
@@ -308,7 +312,38 @@ std::vector<PoseHypothesis> GlobalSearch(const WallModel& model, const Preproces
   }
   Search search(pyramid, scans, options);
   search.Run(kMaxLevel);
-  return search.Take();
+  std::vector<PoseHypothesis> found = search.Take();
+  // The histogram's rotation is good to a bin or two; polish each hypothesis over yaw (about the
+  // scan's centroid, so that the centroid stays put) and +-2 translation cells, on the finest grid.
+  for (PoseHypothesis& h : found) {
+    const Pose2 start = h.T_sketch_cloud;
+    const Vec2 c_sketch = start * centroid;
+    for (int k = -kPolishSteps; k <= kPolishSteps; ++k) {
+      const double yaw = start.yaw_rad + k * kPolishStepRad;
+      const Eigen::Matrix2d R = Eigen::Rotation2Dd(yaw).matrix();
+      const Vec2 t0 = c_sketch - R * centroid;
+      for (int da = -2; da <= 2; ++da) {
+        for (int db = -2; db <= 2; ++db) {
+          const Vec2 t = t0 + Vec2(da, db) * pyramid.resolution;
+          double sum = 0.0;
+          for (const Vec2& q : pts) {
+            const Vec2 cell = (R * q + t - pyramid.origin) / pyramid.resolution;
+            sum += pyramid.At(0, static_cast<int>(std::floor(cell.x())),
+                              static_cast<int>(std::floor(cell.y())));
+          }
+          const double score = sum / static_cast<double>(pts.size());
+          if (score > h.score) {  // strict: ties keep the earlier (k, da, db)
+            h.score = score;
+            h.T_sketch_cloud = {t.x(), t.y(), core::WrapAngle(yaw)};
+          }
+        }
+      }
+    }
+  }
+  std::stable_sort(found.begin(), found.end(), [](const PoseHypothesis& a, const PoseHypothesis& b) {
+    return a.score > b.score;
+  });
+  return found;
 }
 
 }  // namespace sketchnav::align

@@ -7,6 +7,7 @@
 #include <pcl/registration/transformation_estimation_2D.h>
 #include <pcl/search/kdtree.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "sketchnav/align/stages.hpp"
@@ -14,19 +15,68 @@
 
 namespace sketchnav::align {
 
-struct IcpTarget {
-  pcl::PointCloud<pcl::PointXYZ>::Ptr cloud;
-  pcl::search::KdTree<pcl::PointXYZ>::Ptr tree;
-};
-
 namespace {
 
 using PointCloud = pcl::PointCloud<pcl::PointXYZ>;
 
-// Exposes the iteration count PCL keeps protected.
-class Icp : public pcl::IterativeClosestPoint<pcl::PointXYZ, pcl::PointXYZ, double> {
+// PCL's k-d tree interface answered from the model's nearest-wall field: the nearest model
+// point of a query is the sample of its cell's nearest segment closest to the query's
+// projection. FLANN answers single queries through an OpenMP region each (measured: ~6 us per
+// query, most of it in libgomp); this lookup is O(1) and single-threaded. Queries farther than
+// the field's range, and k > 1, go to the FLANN tree.
+class FieldSearch : public pcl::search::KdTree<pcl::PointXYZ> {
  public:
-  int Iterations() const { return nr_iterations_; }
+  explicit FieldSearch(const WallModel& m)
+      : origin_(m.origin),
+        resolution_(m.resolution_m),
+        width_(m.width),
+        height_(m.height),
+        nearest_(m.nearest),
+        segments_(m.segments),
+        points_(m.points),
+        first_(m.segments.size(), 0),
+        count_(m.segments.size(), 0) {
+    for (std::size_t i = m.segment_of.size(); i-- > 0;) {
+      const auto k = static_cast<std::size_t>(m.segment_of[i]);
+      first_[k] = static_cast<int>(i);
+      ++count_[k];
+    }
+  }
+
+  int nearestKSearch(const pcl::PointXYZ& point, int k, pcl::Indices& k_indices,
+                     std::vector<float>& k_sqr_distances) const override {
+    if (k == 1) {
+      const double fx = (point.x - origin_.x()) / resolution_;
+      const double fy = (point.y - origin_.y()) / resolution_;
+      if (fx >= 0.0 && fy >= 0.0 && fx < width_ && fy < height_) {
+        const int seg = nearest_[static_cast<std::size_t>(static_cast<int>(fy)) * width_ +
+                                 static_cast<int>(fx)];
+        if (seg >= 0) {
+          const auto s = static_cast<std::size_t>(seg);
+          const graph::WallSegment& w = segments_[s];
+          const Vec2 q(point.x, point.y);
+          const Vec2 d = w.b - w.a;
+          const double t = std::clamp(d.dot(q - w.a) / d.squaredNorm(), 0.0, 1.0);
+          const int i = first_[s] + static_cast<int>(std::lround(t * (count_[s] - 1)));
+          const Vec2& m = points_[static_cast<std::size_t>(i)];
+          k_indices.assign(1, i);
+          k_sqr_distances.assign(1, static_cast<float>((q - m).squaredNorm()));
+          return 1;
+        }
+      }
+    }
+    return pcl::search::KdTree<pcl::PointXYZ>::nearestKSearch(point, k, k_indices,
+                                                             k_sqr_distances);
+  }
+
+ private:
+  Vec2 origin_;
+  double resolution_;
+  int width_, height_;
+  std::vector<int> nearest_;
+  std::vector<graph::WallSegment> segments_;
+  std::vector<Vec2> points_;
+  std::vector<int> first_, count_;
 };
 
 PointCloud::Ptr ToPcl(const std::vector<Vec2>& points) {
@@ -38,14 +88,25 @@ PointCloud::Ptr ToPcl(const std::vector<Vec2>& points) {
   return cloud;
 }
 
+// Exposes the iteration count PCL keeps protected.
+class Icp : public pcl::IterativeClosestPoint<pcl::PointXYZ, pcl::PointXYZ, double> {
+ public:
+  int Iterations() const { return nr_iterations_; }
+};
+
 }  // namespace
+
+struct IcpTarget {
+  PointCloud::Ptr cloud;
+  pcl::search::KdTree<pcl::PointXYZ>::Ptr tree;
+};
 
 namespace internal {
 
-std::shared_ptr<const IcpTarget> BuildIcpTarget(const std::vector<Vec2>& model_points) {
+std::shared_ptr<const IcpTarget> BuildIcpTarget(const WallModel& model) {
   auto target = std::make_shared<IcpTarget>();
-  target->cloud = ToPcl(model_points);
-  target->tree.reset(new pcl::search::KdTree<pcl::PointXYZ>);
+  target->cloud = ToPcl(model.points);
+  target->tree.reset(new FieldSearch(model));
   target->tree->setInputCloud(target->cloud);
   return target;
 }

@@ -105,7 +105,7 @@ core::Result<WallModel> BuildWallModel(const graph::RegionGraph& graph, const st
     }
   }
   for (std::size_t i = 0; i < cells; ++i) m.distance_m[i] = static_cast<float>(best[i]);
-  m.icp_target = internal::BuildIcpTarget(m.points);
+  m.icp_target = internal::BuildIcpTarget(m);
   return m;
 }
 
@@ -117,6 +117,7 @@ FitScore ScoreEstimate(const WallModel& model, const std::vector<Vec2>& points_c
   const Vec2 t(estimate.x_m, estimate.y_m);
   std::size_t inliers = 0;
   double sum_sq = 0.0;
+  double smooth = 0.0;
   for (const Vec2& p : points_cloud) {
     const Vec2 q = sr * p + t;
     const int k = model.Nearest(q);
@@ -126,10 +127,12 @@ FitScore ScoreEstimate(const WallModel& model, const std::vector<Vec2>& points_c
     if (d <= options.inlier_dist_m) {
       ++inliers;
       sum_sq += d * d;
+      smooth += 1.0 - (d * d) / (options.inlier_dist_m * options.inlier_dist_m);
     }
   }
   score.fitness = static_cast<double>(inliers) / static_cast<double>(points_cloud.size());
   score.inlier_rmse_m = inliers > 0 ? std::sqrt(sum_sq / static_cast<double>(inliers)) : 0.0;
+  score.score = smooth / static_cast<double>(points_cloud.size());
   return score;
 }
 

@@ -167,21 +167,25 @@ core::Result<PreprocessedCloud> PreprocessCloud(const Cloud& cloud, const graph:
     i = j;
   }
 
-  // Normals: PCA of the voxel centroids in the 5 x 5 voxel neighbourhood.
+  // Normals: PCA of the voxel centroids within 3 voxels (a disc: a square window would tilt the
+  // principal axis of a noisy oblique wall towards the window's diagonal).
   out.normals.assign(out.points.size(), Vec2::Zero());
+  const double r2 = 9.0 * v * v;
   for (std::size_t i = 0; i < out.points.size(); ++i) {
     const auto span2 = static_cast<std::uint64_t>(2 * kSpan);
     const std::int64_t kx = static_cast<std::int64_t>(voxel_keys[i] / span2) - kSpan;
     const std::int64_t ky = static_cast<std::int64_t>(voxel_keys[i] % span2) - kSpan;
+    const Vec2& c = out.points[i];
     Vec2 mean = Vec2::Zero();
     Eigen::Matrix2d second = Eigen::Matrix2d::Zero();
     int n = 0;
-    for (std::int64_t dx = -2; dx <= 2; ++dx) {
+    for (std::int64_t dx = -3; dx <= 3; ++dx) {
       // Keys of one column are contiguous: one range search per dx.
       const auto lo =
-          std::lower_bound(voxel_keys.begin(), voxel_keys.end(), key_of(kx + dx, ky - 2));
-      for (auto it = lo; it != voxel_keys.end() && *it <= key_of(kx + dx, ky + 2); ++it) {
-        const Vec2& q = out.points[static_cast<std::size_t>(it - voxel_keys.begin())];
+          std::lower_bound(voxel_keys.begin(), voxel_keys.end(), key_of(kx + dx, ky - 3));
+      for (auto it = lo; it != voxel_keys.end() && *it <= key_of(kx + dx, ky + 3); ++it) {
+        const Vec2 q = out.points[static_cast<std::size_t>(it - voxel_keys.begin())] - c;
+        if (q.squaredNorm() > r2) continue;
         mean += q;
         second += q * q.transpose();
         ++n;

@@ -81,6 +81,9 @@ std::unique_ptr<ceres::LossFunction> MakeLoss(const AlignOptions& options) {
   return std::make_unique<ceres::CauchyLoss>(options.refine_loss_scale_m);
 }
 
+// Rotation and scale changes are judged by what they move a point this far away, metres.
+constexpr double kLeverM = 10.0;
+
 struct Association {
   Vec2 p;  // cloud frame
   Vec2 n;  // wall normal, sketch frame
@@ -94,7 +97,17 @@ RefineResult RefineCeres(const WallModel& model, const PreprocessedCloud& cloud,
   RefineResult result;
   const bool with_scale = options.mode == AlignMode::kSim2;
   const bool with_z = options.mode == AlignMode::kXyzYaw;
-  double pose[3] = {initial.x_m, initial.y_m, initial.yaw_rad};
+  // Parameterised about the scan's centroid c (q = s R (p - c) + t'): a scan far from its
+  // frame's origin otherwise couples yaw and translation strongly (ill-conditioned steps).
+  const std::vector<Vec2> raw = Subsample(cloud.points, options.refine_max_points);
+  Vec2 centroid = Vec2::Zero();
+  for (const Vec2& p : raw) centroid += p;
+  if (!raw.empty()) centroid /= static_cast<double>(raw.size());
+  std::vector<Vec2> pts;
+  pts.reserve(raw.size());
+  for (const Vec2& p : raw) pts.push_back(p - centroid);
+  const Vec2 t_centred = initial * centroid;
+  double pose[3] = {t_centred.x(), t_centred.y(), initial.yaw_rad};
   double scale = 1.0;
   double z = 0.0;
   bool z_free = false;
@@ -107,7 +120,6 @@ RefineResult RefineCeres(const WallModel& model, const PreprocessedCloud& cloud,
       z_free = true;
     }
   }
-  const std::vector<Vec2> pts = Subsample(cloud.points, options.refine_max_points);
   const std::unique_ptr<ceres::LossFunction> loss = MakeLoss(options);
   std::vector<Association> assoc;
   bool usable = true;
@@ -162,6 +174,8 @@ RefineResult RefineCeres(const WallModel& model, const PreprocessedCloud& cloud,
     solver_options.minimizer_progress_to_stdout = false;
     solver_options.function_tolerance = 1e-10;
     solver_options.parameter_tolerance = 1e-10;
+    const double before[3] = {pose[0], pose[1], pose[2]};
+    const double scale_before = scale;
     ceres::Solver::Summary summary;
     ceres::Solve(solver_options, &problem, &summary);
     result.iterations += static_cast<int>(summary.iterations.size());
@@ -169,6 +183,11 @@ RefineResult RefineCeres(const WallModel& model, const PreprocessedCloud& cloud,
       usable = false;
       break;
     }
+    // The association is settled once a round moves the scan by less than 0.1 mm.
+    const double moved = std::hypot(pose[0] - before[0], pose[1] - before[1]) +
+                         std::abs(pose[2] - before[2]) * kLeverM +
+                         std::abs(scale - scale_before) * kLeverM;
+    if (moved < 1e-4) break;
   }
   pose[2] = core::WrapAngle(pose[2]);
   result.converged = usable && std::isfinite(pose[0]) && std::isfinite(pose[1]) &&
@@ -176,16 +195,17 @@ RefineResult RefineCeres(const WallModel& model, const PreprocessedCloud& cloud,
   result.residuals = static_cast<int>(assoc.size());
 
   AlignmentEstimate& e = result.estimate;
-  e.x_m = pose[0];
-  e.y_m = pose[1];
+  const Vec2 rc = scale * (Eigen::Rotation2Dd(pose[2]).matrix() * centroid);
+  e.x_m = pose[0] - rc.x();
+  e.y_m = pose[1] - rc.y();
   e.yaw_rad = pose[2];
   e.scale = scale;
   e.z_m = z;
   e.T_sketch_cloud = Eigen::Matrix4d::Identity();
   e.T_sketch_cloud.block<2, 2>(0, 0) = scale * Eigen::Rotation2Dd(pose[2]).matrix();
   e.T_sketch_cloud(2, 2) = scale;
-  e.T_sketch_cloud(0, 3) = pose[0];
-  e.T_sketch_cloud(1, 3) = pose[1];
+  e.T_sketch_cloud(0, 3) = e.x_m;
+  e.T_sketch_cloud(1, 3) = e.y_m;
   e.T_sketch_cloud(2, 3) = z;
 
   // Covariance sigma^2 (J^T W J)^-1 at the solution, W the robust weights, in the order of
@@ -234,10 +254,21 @@ RefineResult RefineCeres(const WallModel& model, const PreprocessedCloud& cloud,
     const double l = eig.eigenvalues()(i);
     inv(i) = l > 1e-12 * lmax ? 1.0 / l : 0.0;
   }
-  e.covariance = sigma2 * eig.eigenvectors() * inv.asDiagonal() * eig.eigenvectors().transpose();
+  const Eigen::MatrixXd cov_centred =
+      sigma2 * eig.eigenvectors() * inv.asDiagonal() * eig.eigenvectors().transpose();
+  // Back to the parameters of T_sketch_cloud: t = t' - s R c.
+  Eigen::MatrixXd J = Eigen::MatrixXd::Identity(dim, dim);
+  J(0, iyaw) = rc.y();  // d t / d yaw = -s R' c = (s (R c).y, -s (R c).x)
+  J(1, iyaw) = -rc.x();
+  if (with_scale) {
+    J(0, 3) = -rc.x() / scale;  // d t / d s = -R c
+    J(1, 3) = -rc.y() / scale;
+  }
+  e.covariance = J * cov_centred * J.transpose();
   if (with_z && !z_free) e.covariance(2, 2) = 0.0;  // held fixed
 
-  // Information of x, y with the other parameters marginalised (Schur complement).
+  // Information of the scan centroid's position (x, y), the other parameters marginalised
+  // (Schur complement).
   const Eigen::Matrix2d Htt = H.block<2, 2>(0, 0);
   const int rest = dim - 2;
   const Eigen::MatrixXd Hto = H.block(0, 2, 2, rest);

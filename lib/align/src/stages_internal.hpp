@@ -9,7 +9,7 @@
 namespace sketchnav::align::internal {
 
 /// The k-d tree over the model points for RunIcp (src/icp_pcl.cpp).
-std::shared_ptr<const IcpTarget> BuildIcpTarget(const std::vector<Vec2>& model_points);
+std::shared_ptr<const IcpTarget> BuildIcpTarget(const WallModel& model);
 
 /// "<field> = <value>: <rule>".
 std::string FieldMessage(const std::string& field, double value, const std::string& rule);

@@ -372,6 +372,26 @@ TEST(AlignTest, GlobalSearchProposesTheTruthFirst) {
             0.5);
 }
 
+TEST(AlignTest, IcpConvergesFromNearby) {
+  const RegionGraph g = Office();
+  ScanSpec spec;
+  spec.T_sketch_cloud = {4.0, -1.0, -0.7};
+  const Cloud cloud = MakeScan(g, spec);
+  AlignOptions o;
+  const auto model = BuildWallModel(g, "f0", o);
+  ASSERT_TRUE(model.ok());
+  const auto pre = PreprocessCloud(cloud, g.floors[0], o);
+  ASSERT_TRUE(pre.ok());
+  const Pose2 start{4.15, -1.1, -0.7 + 2.0 * kDeg};
+  const IcpResult icp = RunIcp(*model, pre->points, start, o);
+  EXPECT_TRUE(icp.converged);
+  EXPECT_GE(icp.iterations, 1);
+  // Point-to-point against points sampled every 5 cm: a centimetre, not better.
+  EXPECT_LT((icp.T_sketch_cloud.Translation() - spec.T_sketch_cloud.Translation()).norm(), 0.03);
+  EXPECT_LT(std::abs(core::WrapAngle(icp.T_sketch_cloud.yaw_rad - spec.T_sketch_cloud.yaw_rad)),
+            0.3 * kDeg);
+}
+
 TEST(AlignTest, BadInputNamesTheProblem) {
   const RegionGraph g = Office();
   Cloud empty;

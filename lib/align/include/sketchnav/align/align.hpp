@@ -104,10 +104,11 @@ struct AlignOptions {
   double refine_loss_scale_m = 0.05;
   /// Points farther than this from every wall get no residual, metres; > 0. Default 0.3 m.
   double refine_gate_m = 0.30;
-  /// Points used by the refinement (evenly spaced subset); >= 10. Default 4000.
-  int refine_max_points = 4000;
-  /// Re-association rounds (nearest wall recomputed at the current pose); >= 1. Default 3.
-  int refine_rounds = 3;
+  /// Points used by the refinement (evenly spaced subset); >= 10. Default 3000.
+  int refine_max_points = 3000;
+  /// Re-association rounds at most (nearest wall recomputed at the current pose; stops once a
+  /// round moves the scan by less than 0.1 mm); >= 1. Default 5.
+  int refine_rounds = 5;
   /// Ceres iterations per round; >= 1. Default 15.
   int refine_max_iterations = 15;
   /// The result is degenerate when the smallest eigenvalue of the translation information is

@@ -130,7 +130,8 @@ struct RefineResult {
   AlignmentEstimate estimate;  ///< Pose, scale, z, covariance; fitness / rmse filled by Score.
   int iterations = 0;          ///< Ceres iterations over all rounds.
   bool converged = false;
-  /// Information matrix of x, y (sketch frame) from the final Jacobians, for degeneracy.
+  /// Information matrix (1 / m^2, unscaled by the residual variance) of the scan centroid's
+  /// position x, y in the sketch frame, other parameters marginalised; for degeneracy.
   Eigen::Matrix2d translation_information = Eigen::Matrix2d::Zero();
   int residuals = 0;  ///< Point-to-line residuals in the last round.
 };
@@ -146,6 +147,9 @@ RefineResult RefineCeres(const WallModel& model, const PreprocessedCloud& cloud,
 struct FitScore {
   double fitness = 0.0;        ///< Share of points within inlier_dist_m of a wall, in [0, 1].
   double inlier_rmse_m = 0.0;  ///< RMS wall distance of those inliers, metres.
+  /// Mean of max(0, 1 - (d / inlier_dist_m)^2) over all points, in [0, 1]: like fitness, but it
+  /// also rewards accuracy within the inlier distance; Align ranks refined hypotheses by it.
+  double score = 0.0;
 };
 
 /// Scores `points_cloud` (cloud frame, 2D) mapped by `estimate` (its x, y, yaw and scale).
