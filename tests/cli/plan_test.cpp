@@ -1,0 +1,190 @@
+// End-to-end runs of `sketchnav plan` on the six-rooms and two-floors samples: outputs, summary,
+// schema conformance, byte-identical reruns, and every bad input (message, exit code, no output).
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <Eigen/Core>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "cli_util.hpp"
+
+namespace sketchnav::testing {
+namespace {
+
+using ::testing::HasSubstr;
+
+const std::string kSamples = std::string(SKETCHNAV_SOURCE_DIR) + "/samples/";
+
+class PlanRun : public CliTest {
+ protected:
+  // Region graphs of the samples, made by sketch2graph in the test folder.
+  void SixRooms() {
+    const RunResult r =
+        Run({"sketch2graph", kSamples + "six-rooms/six-rooms.yaml", "-o", "six.graph.json"});
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+  }
+  void TwoFloors() {
+    const RunResult r = Run({"sketch2graph", kSamples + "two-floors/ground.yaml",
+                             kSamples + "two-floors/first.yaml", "--floors",
+                             kSamples + "two-floors/floors.yaml", "-o", "two.graph.json"});
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+  }
+  bool MatchesSchema(const std::string& file) const {
+    const std::string cmd = "/usr/bin/python3 " +
+                            ShellQuote(std::string(SKETCHNAV_SOURCE_DIR) +
+                                       "/tests/tools/validate_json.py") +
+                            " " +
+                            ShellQuote(std::string(SKETCHNAV_SOURCE_DIR) +
+                                       "/formats/plan.schema.json") +
+                            " " + ShellQuote(Path(file));
+    return std::system(cmd.c_str()) == 0;
+  }
+  // A failing run: exactly `message` on stderr, `code`, and no file besides the inputs.
+  void ExpectFailure(const std::vector<std::string>& args, int code, const std::string& message,
+                     const std::vector<std::string>& inputs) {
+    const RunResult r = Run(args);
+    EXPECT_EQ(r.exit_code, code) << r.out << r.err;
+    EXPECT_EQ(r.err, "sketchnav: error: " + message + "\n");
+    EXPECT_THAT(NewFiles(inputs), ::testing::IsEmpty());
+  }
+};
+
+TEST_F(PlanRun, SixRoomsPlanAndPicture) {
+  SixRooms();
+  const RunResult r = Run({"plan", "--graph", "six.graph.json", "--from", "16.4,7.4", "--to", "r4",
+                           "-o", "plan.json", "--png", "plan.png"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(r.err, "");
+  EXPECT_THAT(r.out, HasSubstr("route: r3 -> r2 -> r1 -> r4 (1 legs)\n"));
+  EXPECT_THAT(r.out, HasSubstr("goal: task of r4 at (2.48, 2.42), entering through d2\n"));
+  EXPECT_THAT(r.out, HasSubstr("length "));
+  EXPECT_THAT(r.out, HasSubstr("min clearance "));
+  EXPECT_THAT(r.out, HasSubstr("wrote plan.json, plan.png\n"));
+  EXPECT_THAT(NewFiles({"six.graph.json"}), ::testing::ElementsAre("plan.json", "plan.png"));
+  EXPECT_TRUE(MatchesSchema("plan.json"));
+  const nlohmann::json j = nlohmann::json::parse(Slurp(Path("plan.json")));
+  EXPECT_EQ(j["route"]["portals"], nlohmann::json::array({"d3", "d1", "d2"}));
+  ASSERT_EQ(j["legs"].size(), 1u);
+  const nlohmann::json& leg = j["legs"][0];
+  EXPECT_EQ(leg["safety"]["verdict"], "accept");
+  EXPECT_EQ(leg["crossings"].size(), 3u);
+  // Ends at rest at the start and at the task point, at flight height.
+  const nlohmann::json& samples = j["profile"]["samples"];
+  ASSERT_GE(samples.size(), 50u);
+  EXPECT_EQ(samples.front()[1], 16.4);
+  EXPECT_EQ(samples.front()[4], 0.0);
+  EXPECT_NEAR(samples.back()[1].get<double>(), 2.475, 1e-6);
+  EXPECT_NEAR(samples.back()[3].get<double>(), 1.5, 1e-6);
+  EXPECT_NEAR(samples.back()[4].get<double>(), 0.0, 1e-6);
+  // The path is longer than the straight line and near the guide's length; speeds near the limit
+  // (J_feas is a penalty: a few % over is possible); clearance above the emergency threshold.
+  const nlohmann::json& s = j["summary"];
+  EXPECT_GT(s["length_m"].get<double>(), (Eigen::Vector2d(16.4, 7.4) - Eigen::Vector2d(2.475, 2.425)).norm());
+  EXPECT_NEAR(s["length_m"].get<double>(), leg["guide_length_m"].get<double>(), 1.0);
+  EXPECT_LE(s["max_speed_mps"].get<double>(), 1.5 * 1.05);
+  EXPECT_GE(s["max_speed_mps"].get<double>(), 1.2);
+  EXPECT_GE(s["min_clearance_m"].get<double>(), 0.15);
+  const std::string png = Slurp(Path("plan.png"));
+  EXPECT_EQ(png.substr(1, 3), "PNG");
+}
+
+TEST_F(PlanRun, TwoFloorsGoesUpTheStairs) {
+  TwoFloors();
+  const RunResult r = Run({"plan", "--graph", "two.graph.json", "--from", "18,2,ground", "--to",
+                           "r13", "-o", "plan.json", "--png", "plan.png"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_THAT(r.out, HasSubstr("route: r8 -> r5 -> r1 -> r9 -> r12 -> r13 (3 legs)\n"));
+  EXPECT_TRUE(MatchesSchema("plan.json"));
+  const nlohmann::json j = nlohmann::json::parse(Slurp(Path("plan.json")));
+  ASSERT_EQ(j["legs"].size(), 3u);
+  EXPECT_EQ(j["legs"][0]["kind"], "guide");
+  EXPECT_EQ(j["legs"][0]["floor"], "ground");
+  const nlohmann::json& up = j["legs"][1];
+  EXPECT_EQ(up["kind"], "vertical");
+  EXPECT_EQ(up["portal"], "s1");
+  EXPECT_EQ(up["to_floor"], "first");
+  // From the ground's flight height 1.5 m to the first floor's 3.5 + 1.5 m, at one x, y.
+  EXPECT_EQ(up["from"][2], 1.5);
+  EXPECT_EQ(up["to"][2], 5.0);
+  EXPECT_EQ(up["from"][0], up["to"][0]);
+  EXPECT_EQ(up["from"][1], up["to"][1]);
+  EXPECT_EQ(j["legs"][0]["to"], up["from"]);
+  EXPECT_EQ(j["legs"][2]["floor"], "first");
+  EXPECT_EQ(j["legs"][2]["from"], up["to"]);
+  // Global time runs on across the legs.
+  const double t1 = j["legs"][1]["trajectory"]["start_time_s"].get<double>();
+  const double t2 = j["legs"][2]["trajectory"]["start_time_s"].get<double>();
+  EXPECT_GT(t1, 0.0);
+  EXPECT_GT(t2, t1);
+  EXPECT_NEAR(j["summary"]["duration_s"].get<double>(),
+              j["profile"]["samples"].back()[0].get<double>(), 1e-6);
+}
+
+TEST_F(PlanRun, SameInputsGiveTheSameBytes) {
+  SixRooms();
+  Write("o.yaml", "obstacles:\n  - box: {min: [9.0, 6.6], max: [10.0, 8.4]}\n");
+  const std::vector<std::string> args = {"plan", "--graph", "six.graph.json", "--from", "16.4,7.4",
+                                         "--to", "r4", "--obstacles", "o.yaml", "-o", "a.json",
+                                         "--png", "a.png"};
+  ASSERT_EQ(Run(args).exit_code, 0);
+  std::vector<std::string> again = args;
+  again[10] = "b.json";
+  again[12] = "b.png";
+  ASSERT_EQ(Run(again).exit_code, 0);
+  EXPECT_EQ(Slurp(Path("a.json")), Slurp(Path("b.json")));
+  EXPECT_EQ(Slurp(Path("a.png")), Slurp(Path("b.png")));
+  // The obstacle changed the plan: it is counted and the guide avoids its box.
+  const nlohmann::json j = nlohmann::json::parse(Slurp(Path("a.json")));
+  EXPECT_EQ(j["request"]["obstacles"], 1);
+  for (const auto& p : j["legs"][0]["guide"]) {
+    const double x = p[0].get<double>(), y = p[1].get<double>();
+    EXPECT_FALSE(x > 9.0 && x < 10.0 && y > 6.6 && y < 8.4) << x << ", " << y;
+  }
+}
+
+TEST_F(PlanRun, BadInputsFailWithOneLineAndNoOutput) {
+  SixRooms();
+  const std::vector<std::string> in = {"six.graph.json"};
+  auto plan = [](const std::string& from, const std::string& to,
+                 const std::vector<std::string>& extra = {}) {
+    std::vector<std::string> a = {"plan", "--graph", "six.graph.json", "--from", from,
+                                  "--to", to,      "-o",    "p.json",         "--png", "p.png"};
+    a.insert(a.end(), extra.begin(), extra.end());
+    return a;
+  };
+  ExpectFailure(plan("16.4,x", "r4"), 2, "--from \"16.4,x\": expected x,y or x,y,floor (metres)",
+                in);
+  ExpectFailure(plan("16.4", "r4"), 2, "--from \"16.4\": expected x,y or x,y,floor (metres)", in);
+  ExpectFailure(plan("6.1,5", "r4"), 3,
+                "--from: start (6.1, 5) on floor f0 is in a wall or obstacle, or closer to one "
+                "than the UAV's radius",
+                in);
+  ExpectFailure(plan("16.4,7.4,f1", "r4"), 3,
+                "--from: floor \"f1\" is not in six.graph.json (floors: f0)", in);
+  ExpectFailure(plan("16.4,7.4", "r9"), 3,
+                "--to: region \"r9\": no such region; regions are r1, r2, r3, r4, r5, r6", in);
+  Write("bad.yaml", "obstacles:\n  - circle: {center: [4.0, 7.5], radius: -0.5}\n");
+  ExpectFailure(plan("16.4,7.4", "r4", {"--obstacles", "bad.yaml"}), 3,
+                "bad.yaml: obstacles[0].circle.radius: -0.5 must be > 0", {"six.graph.json", "bad.yaml"});
+  Write("typo.yaml", "obstacles:\n  - {box: {min: [1, 1], max: [2, 2]}, flor: f0}\n");
+  const RunResult typo = Run(plan("16.4,7.4", "r4", {"--obstacles", "typo.yaml"}));
+  EXPECT_EQ(typo.exit_code, 3);
+  EXPECT_THAT(typo.err, HasSubstr("typo.yaml"));
+  EXPECT_THAT(typo.err, HasSubstr("obstacles[0].flor"));
+  // A box across the door of r3 (its only ways out are d3 and d5 -> r6, a dead end): unreachable
+  // is "infeasible", exit 4.
+  Write("wall.yaml", "obstacles:\n  - box: {min: [12.5, 6.0], max: [13.6, 9.0]}\n");
+  ExpectFailure(plan("16.4,7.4", "r4", {"--obstacles", "wall.yaml"}), 4,
+                "cannot reach r4: no entrance of region r4: portal d2: not reachable from the "
+                "start; portal d6: not reachable from the start",
+                {"six.graph.json", "bad.yaml", "typo.yaml", "wall.yaml"});
+  ExpectFailure(plan("16.4,7.4", "r4", {"--dt", "0"}), 2, "--dt: dt_s = 0: must be > 0 and finite",
+                {"six.graph.json", "bad.yaml", "typo.yaml", "wall.yaml"});
+  EXPECT_THAT(NewFiles({"six.graph.json", "bad.yaml", "typo.yaml", "wall.yaml"}),
+              ::testing::IsEmpty());
+}
+
+}  // namespace
+}  // namespace sketchnav::testing
