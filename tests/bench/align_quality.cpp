@@ -52,6 +52,7 @@ struct Case {
   bool obstacles = false;    // boxes and people not in the sketch
   bool moved_wall = false;   // a wall 0.3 m away from where the sketch draws it
   double world_scale = 1.0;  // the building is this much larger than the sketch (sim2)
+  bool se2_3d = false;       // 3D scan given at floor level and aligned in se2 (not xyz-yaw)
 };
 
 struct Sample {
@@ -141,6 +142,10 @@ int main(int argc, char** argv) {
   cases.push_back({"full view, 10 % outliers", "six-rooms"});
   cases.push_back({"full view, 30 % outliers", "six-rooms", View::kFull, false, 0.3});
   cases.push_back({"3D VLP-16 (xyz-yaw), 10 % outliers", "six-rooms", View::kFull, true, 0.1});
+  Case se2_3d{"3D VLP-16 (se2, cloud at floor level), 10 % outliers", "six-rooms", View::kFull,
+              true, 0.1};
+  se2_3d.se2_3d = true;
+  cases.push_back(se2_3d);
   cases.push_back({"one room (doors closed)", "six-rooms", View::kOneRoom});
   cases.push_back({"two rooms", "six-rooms", View::kTwoRooms});
   cases.push_back(
@@ -173,7 +178,7 @@ int main(int argc, char** argv) {
     align::AlignOptions options;
     if (c.world_scale != 1.0) options.mode = align::AlignMode::kSim2;
     if (c.lidar_3d) {
-      options.mode = align::AlignMode::kXyzYaw;
+      options.mode = c.se2_3d ? align::AlignMode::kSe2 : align::AlignMode::kXyzYaw;
       options.band_half_m = 0.5;
     }
     core::Result<align::WallModel> model = align::BuildWallModel(s.graph, s.floor, options);
@@ -284,9 +289,9 @@ int main(int argc, char** argv) {
       const sim::Scan scan = lidar->Cast(T_world_sensor);
       align::Cloud cloud;
       cloud.points = scan.points_sensor;
-      // 2D scans are given in a frame at floor level (z = flight height), 3D ones in the
-      // sensor frame (xyz-yaw finds z).
-      if (!c.lidar_3d) {
+      // 2D scans (and se2_3d) are given in a frame at floor level (z = flight height), 3D ones
+      // in the sensor frame (xyz-yaw finds z).
+      if (!c.lidar_3d || c.se2_3d) {
         for (Eigen::Vector3d& p : cloud.points) p.z() += floor->elevation_m + height;
       }
       const double true_x = xy.x(), true_y = xy.y();
