@@ -202,8 +202,14 @@ void BM_ReplanCycle(benchmark::State& state) {
       sys_ms += 1e3 * (ThreadSysSeconds() - s0);
       SKETCHNAV_CHECK(out.ok());
       if (1e3 * (t1 - t0) > 20.0) {
-        std::fprintf(stderr, "step %d: %.1f ms CPU, of which %.1f ms system\n", k, 1e3 * (t1 - t0),
-                     1e3 * (ThreadSysSeconds() - s0));
+        std::fprintf(stderr,
+                     "step %d: %.1f ms CPU (%.1f ms system); guide %d, %lld expansions, %d "
+                     "evaluations, %lld safety samples\n",
+                     k, 1e3 * (t1 - t0), 1e3 * (ThreadSysSeconds() - s0),
+                     out->trace.guide_replanned ? 1 : 0,
+                     static_cast<long long>(out->trace.astar_expansions),
+                     out->trace.optimizer_evaluations,
+                     static_cast<long long>(out->trace.safety_samples));
       }
       if (out->trace.replanned && out->trace.optimized) {
         ms.push_back(1e3 * (t1 - t0));

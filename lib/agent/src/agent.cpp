@@ -575,6 +575,7 @@ core::Result<AgentOutputs> Agent::Step(const AgentInputs& in) {
     tr.safety_verdict = check.verdict;
     tr.safety_action = check.action;
     tr.min_clearance_m = check.min_clearance_m;
+    tr.safety_samples += check.samples;
     if (!check.accepted()) why.push_back(ReplanReason::kTrajectoryUnsafe);
   }
   if (goal_changed) why.push_back(ReplanReason::kGoalChanged);
@@ -705,6 +706,7 @@ core::Result<AgentOutputs> Agent::Step(const AgentInputs& in) {
   tr.safety_verdict = check.verdict;
   tr.safety_action = check.action;
   tr.min_clearance_m = check.min_clearance_m;
+  tr.safety_samples += check.samples;
   if (check.accepted()) {
     s.traj = opt.trajectory;
     s.traj_t0 = t;

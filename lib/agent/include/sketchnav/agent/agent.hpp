@@ -290,6 +290,8 @@ struct AgentTrace {
   plan::SafetyVerdict safety_verdict = plan::SafetyVerdict::kAccept;
   plan::SafetyAction safety_action = plan::SafetyAction::kPublish;
   double min_clearance_m = 0.0;
+  /// Distance-field samples the safety checks of this step took.
+  std::int64_t safety_samples = 0;
 };
 
 /// What the agent publishes after one step.
