@@ -95,12 +95,16 @@ struct AgentOptions {
   }();
   /// Adaptive velocity limits (C_s, C_stop, gamma_min, nominal and floor limits, look-ahead).
   plan::VelocityOptions velocity;
-  /// Trajectory optimiser weights. `v_max_mps` / `a_max_mps2` are not read: the adapted limits
-  /// of `velocity` are used. Default max_iterations 60 (OptimizerOptions' 200): the trajectory is
-  /// re-optimised every replan_period_s.
+  /// Trajectory optimiser weights. `v_max_mps`, `a_max_mps2` and `initial_speed_mps` are not
+  /// read: the adapted limits of `velocity` are used (plan::PlanTrajectory). Defaults differ from
+  /// OptimizerOptions' in max_iterations 30 (200) and samples_per_piece 8 (16): the trajectory is
+  /// re-optimised every replan_period_s from the last one's state, and the safety check samples
+  /// it every 2.5 cm anyway; on six-rooms this halves the cycle's optimisation time and the
+  /// mission takes 39 s instead of 37.5 s (tests/bench/agent_bench.cpp, agent_test).
   plan::OptimizerOptions optimizer = [] {
     plan::OptimizerOptions o;
     o.max_iterations = 30;
+    o.samples_per_piece = 8;
     return o;
   }();
   /// Safety check (emergency clearance, sampling). `velocity` is not read: the agent's
