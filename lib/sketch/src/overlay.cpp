@@ -31,25 +31,6 @@ Status OverlayOptions::Validate() const {
 
 namespace {
 
-// The extent RenderGraphPng covers: the floor's region outer rings and walls (render.cpp's
-// layout, kept in step with it: the picture's size is checked against it below).
-core::Box2 FloorBox(const graph::RegionGraph& g, const std::string& floor) {
-  core::Box2 box;
-  for (const graph::Region& r : g.regions) {
-    if (r.floor != floor) continue;
-    for (const Vec2& p : r.polygon.outer) {
-      if (p.allFinite()) box.Extend(p);
-    }
-  }
-  for (const graph::Wall& w : g.walls) {
-    if (w.floor != floor) continue;
-    for (const Vec2& p : w.points) {
-      if (p.allFinite()) box.Extend(p);
-    }
-  }
-  return box;
-}
-
 cv::Scalar Bgr(uint32_t rgb) {
   return cv::Scalar(rgb & 0xff, (rgb >> 8) & 0xff, (rgb >> 16) & 0xff);
 }
@@ -63,17 +44,14 @@ Result<std::string> RenderAlignmentOverlayPng(const graph::RegionGraph& graph,
   SKETCHNAV_CHECK(inlier.size() == points_sketch.size());
   SKETCHNAV_RETURN_IF_ERROR(options.Validate());
   SKETCHNAV_ASSIGN_OR_RETURN(const std::string base, RenderGraphPng(graph, options.render));
-  const std::string floor =
-      options.render.floor.empty() ? graph.floors.front().id : options.render.floor;
-  const core::Box2 box = FloorBox(graph, floor);
-  const double ppm = options.render.pixels_per_metre;
-  const int margin = options.render.margin_px;
+  SKETCHNAV_ASSIGN_OR_RETURN(const FloorPixelFrame frame, FloorFrame(graph, options.render));
+  const double ppm = frame.pixels_per_metre;
+  const double margin = frame.margin_px;
   try {
     const std::vector<uchar> bytes(base.begin(), base.end());
     cv::Mat img = cv::imdecode(bytes, cv::IMREAD_COLOR);
     if (img.empty()) return core::InternalError("overlay: the floor picture does not decode");
-    const Vec2 ext = box.max - box.min;
-    SKETCHNAV_CHECK(img.cols == static_cast<int>(std::ceil(ext.x() * ppm) + 2.0 * margin + 1.0));
+    SKETCHNAV_CHECK(img.cols == frame.width_px && img.rows == frame.height_px);
     for (int pass = 0; pass < 2; ++pass) {
       const bool want_inliers = pass == 0;
       const cv::Scalar colour = Bgr(want_inliers ? options.inlier_rgb : options.outlier_rgb);
@@ -81,8 +59,8 @@ Result<std::string> RenderAlignmentOverlayPng(const graph::RegionGraph& graph,
         if (inlier[i] != want_inliers) continue;
         const Vec2& p = points_sketch[i];
         if (!p.allFinite()) continue;
-        const double u = margin + (p.x() - box.min.x()) * ppm;
-        const double v = margin + (box.max.y() - p.y()) * ppm;
+        const double u = margin + (p.x() - frame.min_x_m) * ppm;
+        const double v = margin + (frame.max_y_m - p.y()) * ppm;
         if (!(u >= 0.0 && v >= 0.0 && u < img.cols && v < img.rows)) continue;
         const cv::Point px(static_cast<int>(u), static_cast<int>(v));
         if (options.point_radius_px == 0) {
