@@ -71,7 +71,8 @@ core::Result<DxfOptions> LoadLayerRoles(const std::string& yaml_path, DxfOptions
   const std::pair<const char*, std::vector<std::string>*> roles[] = {
       {"walls", &base.wall_layers},     {"doors", &base.door_layers},
       {"windows", &base.window_layers}, {"stairs", &base.stair_layers},
-      {"elevators", &base.elevator_layers}, {"texts", &base.text_layers}};
+      {"elevators", &base.elevator_layers}, {"texts", &base.text_layers},
+      {"door_blocks", &base.door_blocks}};
   for (const auto& [key, target] : roles) {
     YAML::Node node = map->Find(key);
     if (!node) continue;
@@ -82,7 +83,7 @@ core::Result<DxfOptions> LoadLayerRoles(const std::string& yaml_path, DxfOptions
   core::Status finish = map->Finish();
   if (!finish.ok()) {
     return core::BadInput(finish.message() +
-                          " (known keys: walls, doors, windows, stairs, elevators, texts)")
+                          " (known keys: walls, doors, windows, stairs, elevators, texts, door_blocks)")
         .WithFile(yaml_path);
   }
   return base;

@@ -1005,12 +1005,15 @@ class Expander {
         out_->texts.push_back({layer, e.name, M(e.points[0])});
         continue;
       }
-      if (!options_.keep_layer(layer)) continue;
+      // Layer-0 geometry of a block named as a door is a door symbol on any layer.
+      const bool door_symbol = in_door_block_ && e.layer == "0";
+      if (!door_symbol && !options_.keep_layer(layer)) continue;
       const double tol = options_.chord_tolerance_m / std::max(M.MaxScale(), 1e-300);
       Shape s;
       s.layer = layer;
       s.entity = e.entity;
       s.door_insert = door_insert;
+      s.door_symbol = door_symbol;
       std::vector<Vec2> local;
       switch (e.type) {
         case RawType::kLine:
@@ -1142,8 +1145,12 @@ class Expander {
                             " x " + std::to_string(rows) + " copies of block \"" + e.name +
                             "\" (max_entities " + std::to_string(options_.max_entities) + ")");
     }
-    const int door = (door_insert < 0 && options_.is_door_layer(layer)) ? next_door_++
-                                                                          : door_insert;
+    const bool door_block = options_.is_door_block && options_.is_door_block(e.name);
+    const int door =
+        (door_insert < 0 && (door_block || options_.is_door_layer(layer))) ? next_door_++
+                                                                           : door_insert;
+    const bool was_in_door_block = in_door_block_;
+    in_door_block_ = in_door_block_ || door_block;
     stack_.push_back(key);
     const double rot = e.rotation_deg * kPi / 180.0;
     for (int r = 0; r < rows; ++r) {
@@ -1157,6 +1164,7 @@ class Expander {
             Expand(it->second.entities, M * local, layer, door, depth + 1));
       }
     }
+    in_door_block_ = was_in_door_block;
     stack_.pop_back();
     return core::Status::Ok();
   }
@@ -1167,6 +1175,7 @@ class Expander {
   std::vector<std::string> stack_;
   std::set<std::string> layers_;
   int next_door_ = 0;
+  bool in_door_block_ = false;  // inside an INSERT of a block named as a door
 };
 
 }  // namespace

@@ -23,8 +23,12 @@ struct Shape {
   core::Vec2 arc_center = core::Vec2::Zero();
   core::Vec2 arc_start = core::Vec2::Zero();
   core::Vec2 arc_end = core::Vec2::Zero();
-  /// Id (>= 0) of the outermost INSERT on a door layer this shape comes from, or -1.
+  /// Id (>= 0) of the outermost INSERT on a door layer (or of a door block) this shape comes
+  /// from, or -1.
   int door_insert = -1;
+  /// Layer-0 geometry of a block whose name marks it as a door (ReadOptions::is_door_block): a
+  /// door symbol even when the INSERT sits on a wall layer.
+  bool door_symbol = false;
 };
 
 /// A TEXT or MTEXT after block expansion, formatting codes stripped.
@@ -41,6 +45,8 @@ struct ReadOptions {
   double chord_tolerance_m = 0.01;  ///< Arc flattening.
   /// Layers whose INSERTs are door symbols.
   std::function<bool(const std::string&)> is_door_layer;
+  /// Block names that are door symbols wherever they are inserted (may be empty: none).
+  std::function<bool(const std::string&)> is_door_block;
   /// Shapes on layers for which this is false are counted but not kept.
   std::function<bool(const std::string&)> keep_layer;
 };

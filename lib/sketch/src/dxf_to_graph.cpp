@@ -41,7 +41,8 @@ core::Status DxfOptions::Validate() const {
   const std::pair<const char*, const std::vector<std::string>*> roles[] = {
       {"wall_layers", &wall_layers},         {"door_layers", &door_layers},
       {"window_layers", &window_layers},     {"stair_layers", &stair_layers},
-      {"elevator_layers", &elevator_layers}, {"text_layers", &text_layers}};
+      {"elevator_layers", &elevator_layers}, {"text_layers", &text_layers},
+      {"door_blocks", &door_blocks}};
   for (const auto& [name, list] : roles) {
     for (size_t i = 0; i < list->size(); ++i) {
       if ((*list)[i].empty()) {
@@ -198,6 +199,7 @@ class Builder {
       : options_(options), drawing_(drawing) {}
 
   Role RoleOf(const dxf::Shape& s) const {
+    if (s.door_symbol) return Role::kDoor;
     if (LayerMatchesAny(options_.wall_layers, s.layer) ||
         LayerMatchesAny(options_.window_layers, s.layer)) {
       return Role::kWall;
@@ -916,6 +918,9 @@ core::Result<SketchResult> DxfToGraph(const std::string& path, const DxfOptions&
   read.max_abs_coordinate = options.max_abs_coordinate;
   read.is_door_layer = [&](const std::string& layer) {
     return LayerMatchesAny(options.door_layers, layer);
+  };
+  read.is_door_block = [&](const std::string& name) {
+    return LayerMatchesAny(options.door_blocks, name);
   };
   read.keep_layer = [&](const std::string& layer) {
     return LayerMatchesAny(options.wall_layers, layer) ||

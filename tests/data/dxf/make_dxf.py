@@ -169,6 +169,19 @@ def door_blocks(out):
     doc.saveas(os.path.join(out, "door_blocks.dxf"))
 
 
+def door_block_on_wall(out):
+    """As door_blocks, but the block is called DOOR_900 and inserted on the wall layer A-WALL (a
+    common shortcut): its name, not its layer, makes it a door."""
+    doc = new_doc()
+    door = doc.blocks.new(name="DOOR_900")
+    door.add_arc((0, 0), 1.0, 0, 90, dxfattribs={"layer": "0"})
+    door.add_line((0, 0), (0, 1), dxfattribs={"layer": "0"})
+    msp = doc.modelspace()
+    add_lines(msp, centre_line_walls(door_ab="symbol"))
+    msp.add_blockref("DOOR_900", (5, 3), dxfattribs={"layer": WALL, "rotation": 90})
+    doc.saveas(os.path.join(out, "door_block_on_wall.dxf"))
+
+
 def units(out):
     """The plan in millimetres, once with a right header ($INSUNITS 4) and once with a wrong one
     ($INSUNITS 6, metres); and in centimetres with a unitless header ($INSUNITS 0)."""
@@ -275,6 +288,7 @@ def main():
     nested_inserts(out)
     swing_arcs(out)
     door_blocks(out)
+    door_block_on_wall(out)
     units(out)
     curves(out)
     hatches(out)

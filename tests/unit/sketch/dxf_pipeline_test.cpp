@@ -405,6 +405,18 @@ TEST_F(GeneratedDxf, DoorBlocks) {
   ExpectThreeSpacePlan(r.graph, 3.0, 4.0, "ood");
 }
 
+TEST_F(GeneratedDxf, DoorBlockByNameOnAWallLayer) {
+  const SketchResult r = Convert("door_block_on_wall.dxf");
+  ExpectThreeSpacePlan(r.graph, 3.0, 4.0, "ood");
+  // Without the block-name rule the swing arc and leaf are walls: no door between A and B.
+  DxfOptions o;
+  o.door_blocks = {};
+  const SketchResult walls = Convert("door_block_on_wall.dxf", o);
+  for (const graph::Portal& p : walls.graph.portals) {
+    EXPECT_NE(p.kind, graph::PortalKind::kDoor) << p.id << " " << p.a << "-" << p.b;
+  }
+}
+
 TEST_F(GeneratedDxf, WithoutTheDoorSymbolTheRoomsMerge) {
   DxfOptions o;
   o.door_layers = {"NO-SUCH-LAYER"};

@@ -151,10 +151,12 @@ TEST_F(LayerRolesTest, ReplacesListedRolesOnly) {
 
 TEST_F(LayerRolesTest, AllKeys) {
   const std::string path = Write(
-      "walls: [W]\ndoors: [D]\nwindows: [G]\nstairs: [S]\nelevators: [E]\ntexts: [T]\n");
+      "walls: [W]\ndoors: [D]\nwindows: [G]\nstairs: [S]\nelevators: [E]\ntexts: [T]\n"
+      "door_blocks: [B*]\n");
   auto r = LoadLayerRoles(path, DxfOptions());
   ASSERT_TRUE(r.ok()) << r.status().ToString();
   EXPECT_THAT(r->elevator_layers, ElementsAre("E"));
+  EXPECT_THAT(r->door_blocks, ElementsAre("B*"));
   EXPECT_THAT(r->window_layers, ElementsAre("G"));
 }
 
@@ -162,7 +164,7 @@ TEST_F(LayerRolesTest, Errors) {
   std::string path = Write("walls: [A-WALL]\nwals: [X]\n");
   EXPECT_EQ(LoadLayerRoles(path, DxfOptions()).status().ToString(),
             path + ": wals: unknown key (known keys: walls, doors, windows, stairs, elevators, "
-                   "texts)");
+                   "texts, door_blocks)");
   path = Write("walls: A-WALL\n");
   EXPECT_EQ(LoadLayerRoles(path, DxfOptions()).status().ToString(),
             path + ":1: walls: expected a list of layer patterns, e.g. walls: [A-WALL, \"WALL*\"]");

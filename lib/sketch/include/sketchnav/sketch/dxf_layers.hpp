@@ -27,6 +27,7 @@ bool LayerMatchesAny(const std::vector<std::string>& patterns, const std::string
 ///     stairs: [STAIRS]
 ///     elevators: [LIFT*]
 ///     texts: [A-ANNO-RMNM]
+///     door_blocks: ["*DOOR*"]   # block names, not layers (DxfOptions::door_blocks)
 ///
 /// Every key is optional; a key that is present replaces that role's whole list (an empty list
 /// `[]` disables the role). Errors (kBadInput, naming the file and key): unreadable or invalid

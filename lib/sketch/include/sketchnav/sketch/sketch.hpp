@@ -105,6 +105,11 @@ struct DxfOptions {
   std::vector<std::string> stair_layers = {"STAIR*", "A-FLOR-STRS*", "*STAIRS*"};
   std::vector<std::string> elevator_layers = {"ELEV*", "A-FLOR-EVTR*", "*LIFT*"};
   std::vector<std::string> text_layers = {"*"};  ///< TEXT/MTEXT on these layers name rooms.
+  /// Block names (glob patterns, case-insensitive) that are door symbols wherever they are
+  /// inserted: their layer-0 geometry is a door symbol even when the INSERT sits on a wall layer
+  /// (a door block placed on A-WALL would otherwise draw its swing arc as a wall). Geometry on
+  /// named layers inside keeps its layer's role. Empty: doors only by layer.
+  std::vector<std::string> door_blocks = {"*DOOR*", "TUER*", "TUR*", "PORTE*"};
   /// Wall endpoints closer than this (m, > 0, < max_wall_gap_m) are merged, so walls that nearly
   /// touch meet. Default 0.01.
   double snap_tolerance_m = 0.01;
