@@ -95,8 +95,9 @@ struct AlignOptions {
   int icp_max_iterations = 30;  ///< >= 1. Default 30.
   /// Pairs farther apart than this are rejected, metres; > 0. Default 0.5 m.
   double icp_max_correspondence_m = 0.5;
-  /// Points used by ICP (evenly spaced subset); >= 10. Default 3000.
-  int icp_max_points = 3000;
+  /// Points used by ICP (evenly spaced subset; ICP is the coarse stage, Ceres the fine one);
+  /// >= 10. Default 1000.
+  int icp_max_points = 1000;
 
   // --- Ceres refinement (point-to-line residuals). ---
   RobustLoss refine_loss = RobustLoss::kHuber;
