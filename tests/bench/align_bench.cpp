@@ -76,7 +76,10 @@ Cloud Scan(const graph::RegionGraph& g, const Pose2& T_sketch_cloud, std::size_t
   std::vector<double> cum;
   double total = 0.0;
   for (const graph::WallSegment& s : walls) {
-    if (!visible.Contains(s.a) && !visible.Contains(s.b)) continue;
+    core::Box2 sb;
+    sb.Extend(s.a);
+    sb.Extend(s.b);
+    if (!sb.Intersects(visible)) continue;
     seen.push_back(s);
     total += (s.b - s.a).norm();
     cum.push_back(total);
@@ -90,7 +93,12 @@ Cloud Scan(const graph::RegionGraph& g, const Pose2& T_sketch_cloud, std::size_t
                  static_cast<std::size_t>(std::lower_bound(cum.begin(), cum.end(), u) - cum.begin()));
     const graph::WallSegment& s = seen[k];
     const Vec2 d = (s.b - s.a).normalized();
-    pts.push_back(s.a + (s.b - s.a) * rng.Uniform() + Vec2(-d.y(), d.x()) * rng.Normal(0.0, 0.02));
+    const Vec2 q = s.a + (s.b - s.a) * rng.Uniform() + Vec2(-d.y(), d.x()) * rng.Normal(0.0, 0.02);
+    if (visible.Contains(q)) {
+      pts.push_back(q);
+    } else {
+      --i;  // walls only partly in view: draw again (the visible share is > 0 by the test above)
+    }
   }
   for (std::size_t i = 0; i < outliers; ++i) {
     pts.emplace_back(rng.Uniform(visible.min.x(), visible.max.x()),
@@ -199,7 +207,7 @@ BENCHMARK(BM_AlignGlobal)->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime(
 
 // Success rate (error < 10 cm and < 1 deg) and median / worst errors over random unknown poses,
 // for a whole-floor scan (arg 0) and a scan of a 12 x 12 m window (about two rooms and the
-// corridor, arg 1). Counters: success, ambiguous (flagged), wrong_confident (wrong and not
+// corridor, arg 1) and of a 4 x 6.8 m window (about one room, arg 2). Counters: success, ambiguous (flagged), wrong_confident (wrong and not
 // flagged), median_mm, median_mdeg.
 void BM_SuccessSweep(benchmark::State& state) {
   const bool partial = state.range(0) == 1;
@@ -217,6 +225,12 @@ void BM_SuccessSweep(benchmark::State& state) {
         box = core::Box2();
         box.Extend({x0, 3.0});
         box.Extend({x0 + 12.0, 15.0});
+      }
+      if (state.range(0) == 2) {  // about one room: a 4 x 6.8 m window south of the corridor wall
+        const double x0 = rng.Uniform(0.0, 36.0);
+        box = core::Box2();
+        box.Extend({x0, 2.5});
+        box.Extend({x0 + 4.0, 9.3});
       }
       const Cloud c = Scan(g, truth, 20000, box, 1000 + i);
       const auto r = Align(g, "f0", c, AlignOptions{});
@@ -241,7 +255,7 @@ void BM_SuccessSweep(benchmark::State& state) {
     state.counters["median_mdeg"] = ey.empty() ? -1.0 : 1e3 * ey[ey.size() / 2] * 180.0 / kPi;
   }
 }
-BENCHMARK(BM_SuccessSweep)->Arg(0)->Arg(1)->Iterations(1)->Unit(benchmark::kSecond);
+BENCHMARK(BM_SuccessSweep)->Arg(0)->Arg(1)->Arg(2)->Iterations(1)->Unit(benchmark::kSecond);
 
 }  // namespace
 }  // namespace sketchnav::align
