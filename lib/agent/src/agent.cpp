@@ -462,8 +462,8 @@ core::Result<AgentOutputs> Agent::Step(const AgentInputs& in) {
   SKETCHNAV_ASSIGN_OR_RETURN(tr.map_update, s.updater->Update(obs));
   s.UpdatePlanCost(tr.map_update.cost_window);
   if (in.cloud) {
+    s.local->Clear();  // before Recenter, which then has nothing to carry over
     s.local->Recenter(p3);
-    s.local->Clear();
     s.local->InsertPoints(obs.points_m);
     s.local->UpdateDistanceField();
   }

@@ -76,28 +76,39 @@ bool LocalMap3D::InWindow(const Eigen::Vector3i& v) const {
 void LocalMap3D::Recenter(const Eigen::Vector3d& center_m) {
   const Eigen::Vector3i o = WorldToVoxel(center_m) - Eigen::Vector3i(nx_ / 2, ny_ / 2, nz_ / 2);
   if (o == origin_) return;
-  std::vector<std::uint8_t> moved(occupied_.size(), 0);
+  field_valid_ = false;
+  if (empty_) {  // nothing to carry over: every voxel of the new window is free
+    origin_ = o;
+    return;
+  }
+  moved_.assign(occupied_.size(), 0);
   const Eigen::Vector3i shift = o - origin_;  // new local + shift = old local
-  for (int z = 0; z < nz_; ++z) {
-    const int oz = z + shift.z();
-    if (oz < 0 || oz >= nz_) continue;
-    for (int y = 0; y < ny_; ++y) {
-      const int oy = y + shift.y();
-      if (oy < 0 || oy >= ny_) continue;
-      for (int x = 0; x < nx_; ++x) {
-        const int ox = x + shift.x();
-        if (ox < 0 || ox >= nx_) continue;
-        moved[LocalIndex(x, y, z)] = occupied_[LocalIndex(ox, oy, oz)];
+  // Rows along x overlap in [x_lo, x_hi) of the new window.
+  const int x_lo = std::max(0, -shift.x());
+  const int x_hi = std::min(nx_, nx_ - shift.x());
+  bool any = false;
+  if (x_lo < x_hi) {
+    for (int z = 0; z < nz_; ++z) {
+      const int oz = z + shift.z();
+      if (oz < 0 || oz >= nz_) continue;
+      for (int y = 0; y < ny_; ++y) {
+        const int oy = y + shift.y();
+        if (oy < 0 || oy >= ny_) continue;
+        const std::uint8_t* src = &occupied_[LocalIndex(x_lo + shift.x(), oy, oz)];
+        std::uint8_t* dst = &moved_[LocalIndex(x_lo, y, z)];
+        std::copy(src, src + (x_hi - x_lo), dst);
+        for (int i = 0; i < x_hi - x_lo; ++i) any = any || dst[i] != 0;
       }
     }
   }
-  occupied_.swap(moved);
+  occupied_.swap(moved_);
   origin_ = o;
-  field_valid_ = false;
+  empty_ = !any;
 }
 
 void LocalMap3D::Clear() {
-  std::fill(occupied_.begin(), occupied_.end(), 0);
+  if (!empty_) std::fill(occupied_.begin(), occupied_.end(), 0);
+  empty_ = true;
   field_valid_ = false;
 }
 
@@ -111,53 +122,109 @@ int LocalMap3D::InsertPoints(const std::vector<Eigen::Vector3d>& points_m) {
     occupied_[LocalIndex(l.x(), l.y(), l.z())] = 1;
     ++n;
   }
-  if (n > 0) field_valid_ = false;
+  if (n > 0) {
+    field_valid_ = false;
+    empty_ = false;
+  }
   return n;
 }
 
 void LocalMap3D::UpdateDistanceField() {
-  // Exact squared EDT by three separable 1D passes (x, then y, then z), in voxel units.
-  const int n = std::max({nx_, ny_, nz_});
-  std::vector<double> f(static_cast<std::size_t>(n)), d(static_cast<std::size_t>(n));
-  std::vector<int> v(static_cast<std::size_t>(n));
-  std::vector<double> z(static_cast<std::size_t>(n) + 1);
-  std::vector<double> sq(occupied_.size());
+  // Exact squared EDT by three separable 1D passes (x, then y, then z), in voxel units, into
+  // scratch buffers kept between calls.
+  const float cap_f = static_cast<float>(options_.max_distance_m);
+  if (empty_) {
+    std::fill(distance_m_.begin(), distance_m_.end(), cap_f);
+    field_valid_ = true;
+    return;
+  }
+  const std::size_t n = static_cast<std::size_t>(std::max({nx_, ny_, nz_}));
+  f_.resize(n);
+  d_.resize(n);
+  v_.resize(n);
+  z_.resize(n + 1);
+  sq_.resize(occupied_.size());
+  double* const f = f_.data();
+  double* const d = d_.data();
+  int* const v = v_.data();
+  double* const z = z_.data();
+  double* const sq = sq_.data();
+  // Squared distances above `cut` (voxel units) end capped whatever else is near: every output
+  // is f[p] + (q - p)^2 >= f[p] for some input f[p] of each pass, all integers, and an integer
+  // above cut = floor((cap / res)^2) + 2 has sqrt(.) * res > cap. Such entries are made +inf so
+  // whole columns can be skipped; the minima below cut, and so the field, are unchanged.
+  const double cap = options_.max_distance_m;
+  const double res = options_.resolution_m;
+  const double cut = std::floor((cap / res) * (cap / res)) + 2.0;
   // Pass 1 (x) on binary input needs no parabolas: two sweeps give the distance to the nearest
-  // occupied voxel of the row, squared.
+  // occupied voxel of the row, squared. A row without an occupied voxel is +inf throughout.
+  // row_any_[j + k * ny] records whether row (j, k) holds a finite value.
+  row_any_.assign(static_cast<std::size_t>(ny_) * static_cast<std::size_t>(nz_), 0);
   for (int k = 0; k < nz_; ++k) {
     for (int j = 0; j < ny_; ++j) {
       const std::size_t row = LocalIndex(0, j, k);
-      double* out = sq.data() + row;
+      const std::uint8_t* occ = occupied_.data() + row;
+      double* out = sq + row;
+      int first = -1;
+      for (int i = 0; i < nx_; ++i) {
+        if (occ[i] != 0) {
+          first = i;
+          break;
+        }
+      }
+      if (first < 0) {
+        std::fill(out, out + nx_, kInf);
+        continue;
+      }
+      row_any_[static_cast<std::size_t>(j) + static_cast<std::size_t>(k) * ny_] = 1;
       int last = -1;
       for (int i = 0; i < nx_; ++i) {
-        if (occupied_[row + static_cast<std::size_t>(i)] != 0) last = i;
+        if (occ[i] != 0) last = i;
         out[i] = last < 0 ? kInf : static_cast<double>(i - last);
       }
       last = -1;
       for (int i = nx_ - 1; i >= 0; --i) {
-        if (occupied_[row + static_cast<std::size_t>(i)] != 0) last = i;
+        if (occ[i] != 0) last = i;
         if (last >= 0) out[i] = std::min(out[i], static_cast<double>(last - i));
         out[i] = out[i] * out[i];
+        if (out[i] > cut) out[i] = kInf;
       }
     }
   }
   const std::size_t sy = static_cast<std::size_t>(nx_);
   const std::size_t sz = static_cast<std::size_t>(nx_) * ny_;
+  // Pass 2 (y) per z-slice; a slice whose rows are all +inf stays +inf.
+  slice_any_.assign(static_cast<std::size_t>(nz_), 0);
   for (int k = 0; k < nz_; ++k) {
+    const std::uint8_t* rows = row_any_.data() + static_cast<std::size_t>(k) * ny_;
+    if (std::find(rows, rows + ny_, 1) == rows + ny_) continue;
+    slice_any_[static_cast<std::size_t>(k)] = 1;
     for (int i = 0; i < nx_; ++i) {
       const std::size_t base = LocalIndex(i, 0, k);
-      for (int j = 0; j < ny_; ++j) f[j] = sq[base + j * sy];
-      internal::SquaredDistance1D(f.data(), ny_, d.data(), v.data(), z.data());
-      for (int j = 0; j < ny_; ++j) sq[base + j * sy] = d[j];
+      bool finite = false;
+      for (int j = 0; j < ny_; ++j) {
+        f[j] = sq[base + j * sy];
+        finite = finite || f[j] != kInf;
+      }
+      if (!finite) continue;  // the column stays +inf
+      internal::SquaredDistance1D(f, ny_, d, v, z);
+      for (int j = 0; j < ny_; ++j) sq[base + j * sy] = d[j] > cut ? kInf : d[j];
     }
   }
-  const double res = options_.resolution_m;
-  const double cap = options_.max_distance_m;
+  // Pass 3 (z); the +inf slices are left out of the loads (their entries are +inf).
   for (int j = 0; j < ny_; ++j) {
     for (int i = 0; i < nx_; ++i) {
       const std::size_t base = LocalIndex(i, j, 0);
-      for (int k = 0; k < nz_; ++k) f[k] = sq[base + k * sz];
-      internal::SquaredDistance1D(f.data(), nz_, d.data(), v.data(), z.data());
+      bool finite = false;
+      for (int k = 0; k < nz_; ++k) {
+        f[k] = slice_any_[static_cast<std::size_t>(k)] != 0 ? sq[base + k * sz] : kInf;
+        finite = finite || f[k] != kInf;
+      }
+      if (!finite) {
+        for (int k = 0; k < nz_; ++k) distance_m_[base + k * sz] = cap_f;
+        continue;
+      }
+      internal::SquaredDistance1D(f, nz_, d, v, z);
       for (int k = 0; k < nz_; ++k) {
         distance_m_[base + k * sz] =
             static_cast<float>(d[k] == kInf ? cap : std::min(cap, std::sqrt(d[k]) * res));

@@ -1,5 +1,8 @@
 #include "sketchnav/map/local_map3d.hpp"
 
+#include <algorithm>
+#include <cmath>
+
 #include <gtest/gtest.h>
 
 #include "sketchnav/core/rng.hpp"
@@ -169,6 +172,73 @@ TEST(LocalMap3DTest, WindowMovesKeepVoxelsInWorldCoordinates) {
   m.InsertPoints({Vector3d(-0.05, 0.05, 0.05)});
   EXPECT_TRUE(m.IsOccupied({-0.01, 0.01, 0.01}));
   EXPECT_FALSE(m.IsOccupied({0.01, 0.01, 0.01}));
+}
+
+// The capped field is bit-identical to min(cap, sqrt(D) * res) with D the exact squared voxel
+// distance (what the uncut three-pass transform stores), also with empty z-slices and rows, after
+// the window moved with voxels carried over, and after Clear + Recenter.
+TEST(LocalMap3DTest, CappedFieldIsExactWithEmptySlicesAndMoves) {
+  LocalMap3DOptions o;
+  o.size_xy = 16;
+  o.size_z = 9;
+  o.max_distance_m = 0.35;  // cap of 3.5 voxels: most of the window is capped
+  auto made = LocalMap3D::Create(o);
+  ASSERT_TRUE(made.ok());
+  LocalMap3D& m = *made;
+  // Voxels that left the window are forgotten: `occ` keeps only those still in it.
+  auto check = [&](std::vector<Vector3i>& occ) {
+    occ.erase(std::remove_if(occ.begin(), occ.end(),
+                             [&](const Vector3i& c) { return !m.InWindow(c); }),
+              occ.end());
+    m.UpdateDistanceField();
+    const Vector3i o0 = m.origin_index();
+    for (int z = 0; z < 9; ++z) {
+      for (int y = 0; y < 16; ++y) {
+        for (int x = 0; x < 16; ++x) {
+          const Vector3i v = o0 + Vector3i(x, y, z);
+          long long best = -1;
+          for (const Vector3i& c : occ) {
+            const long long d2 = (v - c).cast<long long>().squaredNorm();
+            if (best < 0 || d2 < best) best = d2;
+          }
+          const float want = static_cast<float>(
+              best < 0 ? 0.35 : std::min(0.35, std::sqrt(static_cast<double>(best)) * 0.1));
+          ASSERT_EQ(static_cast<float>(m.VoxelDistance(v)), want) << v.transpose();
+        }
+      }
+    }
+  };
+  std::vector<Vector3i> occ;
+  check(occ);  // empty map: capped everywhere
+  core::Rng rng(11);
+  std::vector<Vector3d> pts;
+  for (int k = 0; k < 12; ++k) {
+    // z only in local layers 3..5: layers 0-2 and 6-8 hold no voxel.
+    const Vector3i v = m.origin_index() + Vector3i(static_cast<int>(rng.UniformInt(0, 15)),
+                                                   static_cast<int>(rng.UniformInt(0, 15)),
+                                                   static_cast<int>(rng.UniformInt(3, 5)));
+    occ.push_back(v);
+    pts.push_back(m.VoxelCenter(v));
+  }
+  ASSERT_EQ(m.InsertPoints(pts), 12);
+  check(occ);
+  m.Recenter({0.93, 0.42, 0.75});  // shift by (1, -4, 3) voxels: some voxels leave
+  EXPECT_EQ(m.origin_index(), Vector3i(1, -4, 3));
+  check(occ);
+  const std::size_t before = occ.size();
+  m.Recenter({-0.6, 0.8, 0.2});  // shift in x, y and z at once
+  check(occ);
+  EXPECT_GT(occ.size(), 0u);
+  EXPECT_LT(occ.size(), before);
+  EXPECT_EQ(m.OccupiedCount(), static_cast<int>(occ.size()));
+  m.Clear();
+  m.Recenter({5.0, 5.0, 5.0});
+  EXPECT_EQ(m.OccupiedCount(), 0);
+  occ.clear();
+  check(occ);
+  m.InsertPoints({Vector3d(5.01, 5.01, 5.01)});
+  occ = {m.WorldToVoxel(Vector3d(5.01, 5.01, 5.01))};
+  check(occ);
 }
 
 }  // namespace

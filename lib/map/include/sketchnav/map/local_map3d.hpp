@@ -119,6 +119,14 @@ class LocalMap3D {
   std::vector<std::uint8_t> occupied_;
   std::vector<float> distance_m_;
   bool field_valid_ = true;
+  // True when no voxel is occupied (Recenter and UpdateDistanceField then skip their work).
+  bool empty_ = true;
+  // Scratch buffers of Recenter and UpdateDistanceField, kept between calls (no allocation in a
+  // steady replanning loop).
+  std::vector<std::uint8_t> moved_;
+  std::vector<double> sq_, f_, d_, z_;
+  std::vector<int> v_;
+  std::vector<std::uint8_t> row_any_, slice_any_;
 };
 
 }  // namespace sketchnav::map
