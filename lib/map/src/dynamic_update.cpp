@@ -23,11 +23,21 @@ void Extend(CellWindow* w, const Cell& c) {
   w->y_max = std::max(w->y_max, c.y + 1);
 }
 
+// std::floor without the libm call (the build targets baseline x86-64, which has no rounding
+// instruction): truncation is exact for |x| < 2^52 and is one too high for negative non-integers.
+// Other values (huge, infinite, NaN) go to std::floor. Equal to std::floor except for -0.0 -> +0.0,
+// which the int conversion below cannot tell apart.
+inline double Floor(double x) {
+  if (!(x > -4.0e15 && x < 4.0e15)) return std::floor(x);
+  const double t = static_cast<double>(static_cast<long long>(x));
+  return t > x ? t - 1.0 : t;
+}
+
 // Cell of a world point, not clipped to the grid (rays start and end outside it), but clamped to
 // +-2^30 so the int conversion is defined for any finite point.
 inline Cell RawCell(const GridGeometry& g, const core::Vec2& p) {
   auto to_int = [](double v) {
-    return static_cast<int>(std::clamp(std::floor(v), -1073741824.0, 1073741824.0));
+    return static_cast<int>(std::clamp(Floor(v), -1073741824.0, 1073741824.0));
   };
   return {to_int((p.x() - g.origin_m.x()) / g.resolution_m),
           to_int((p.y() - g.origin_m.y()) / g.resolution_m)};

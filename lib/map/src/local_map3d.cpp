@@ -16,6 +16,16 @@ using internal::FieldMessage;
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
+// std::floor without the libm call (the build targets baseline x86-64, which has no rounding
+// instruction): truncation is exact for |x| < 2^52 and is one too high for negative non-integers.
+// Other values (huge, infinite, NaN) go to std::floor. Equal to std::floor except for -0.0 -> +0.0,
+// which no caller can tell apart (each converts to int or compares).
+inline double Floor(double x) {
+  if (!(x > -4.0e15 && x < 4.0e15)) return std::floor(x);
+  const double t = static_cast<double>(static_cast<long long>(x));
+  return t > x ? t - 1.0 : t;
+}
+
 }  // namespace
 
 core::Status LocalMap3DOptions::Validate() const {
@@ -58,7 +68,7 @@ Eigen::Vector3i LocalMap3D::WorldToVoxel(const Eigen::Vector3d& p_m) const {
   // Clamp far points so the int conversion is defined; they are outside any window anyway.
   Eigen::Vector3i v;
   for (int a = 0; a < 3; ++a) {
-    const double f = std::floor(p_m[a] / options_.resolution_m);
+    const double f = Floor(p_m[a] / options_.resolution_m);
     v[a] = static_cast<int>(std::clamp(std::isnan(f) ? -1e9 : f, -1e9, 1e9));
   }
   return v;
@@ -113,13 +123,25 @@ void LocalMap3D::Clear() {
 }
 
 int LocalMap3D::InsertPoints(const std::vector<Eigen::Vector3d>& points_m) {
+  // WorldToVoxel + InWindow per point, inlined: the clamped voxel index minus the origin, in
+  // doubles (all integers, exact), tested against the window before any int conversion.
+  const double res = options_.resolution_m;
+  const double o[3] = {static_cast<double>(origin_.x()), static_cast<double>(origin_.y()),
+                       static_cast<double>(origin_.z())};
+  const double size[3] = {static_cast<double>(nx_), static_cast<double>(ny_),
+                          static_cast<double>(nz_)};
   int n = 0;
   for (const Eigen::Vector3d& p : points_m) {
     if (!p.allFinite()) continue;
-    const Eigen::Vector3i v = WorldToVoxel(p);
-    if (!InWindow(v)) continue;
-    const Eigen::Vector3i l = v - origin_;
-    occupied_[LocalIndex(l.x(), l.y(), l.z())] = 1;
+    double l[3];
+    bool inside = true;
+    for (int a = 0; a < 3; ++a) {
+      l[a] = std::clamp(Floor(p[a] / res), -1e9, 1e9) - o[a];
+      inside = inside && l[a] >= 0.0 && l[a] < size[a];
+    }
+    if (!inside) continue;
+    occupied_[LocalIndex(static_cast<int>(l[0]), static_cast<int>(l[1]), static_cast<int>(l[2]))] =
+        1;
     ++n;
   }
   if (n > 0) {
@@ -266,7 +288,7 @@ double LocalMap3D::Distance(const Eigen::Vector3d& p_m, Eigen::Vector3d* gradien
     // Continuous index between voxel centres, clamped to the outermost centres.
     const double u = std::clamp(w - 0.5, 0.0, static_cast<double>(size[a] - 1));
     clamped[a] = u != w - 0.5;
-    i0[a] = std::min(static_cast<int>(std::floor(u)), size[a] - 2);
+    i0[a] = std::min(static_cast<int>(Floor(u)), size[a] - 2);
     fr[a] = u - i0[a];
   }
   double c[2][2][2];

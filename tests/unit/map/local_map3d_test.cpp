@@ -177,6 +177,16 @@ TEST(LocalMap3DTest, WindowMovesKeepVoxelsInWorldCoordinates) {
 // The capped field is bit-identical to min(cap, sqrt(D) * res) with D the exact squared voxel
 // distance (what the uncut three-pass transform stores), also with empty z-slices and rows, after
 // the window moved with voxels carried over, and after Clear + Recenter.
+TEST(LocalMap3DTest, WorldToVoxelFloorsExactly) {
+  LocalMap3D m = Small();
+  EXPECT_EQ(m.WorldToVoxel({0.0, -0.0, 1e-300}), Vector3i(0, 0, 0));
+  EXPECT_EQ(m.WorldToVoxel({-1e-300, -0.1, -0.25}), Vector3i(-1, -1, -3));  // -0.1 / 0.1 = -1
+  EXPECT_EQ(m.WorldToVoxel({0.3, 2.0, -2.0}), Vector3i(2, 20, -20));  // 0.3 / 0.1 = 2.9999..
+  EXPECT_EQ(m.WorldToVoxel({1e20, -1e20, 123456.78}), Vector3i(1000000000, -1000000000, 1234567));
+  EXPECT_EQ(m.WorldToVoxel({-1e14 - 0.05, 1e14 + 0.05, 0.0}).head<2>(),
+            Eigen::Vector2i(-1000000000, 1000000000));
+}
+
 TEST(LocalMap3DTest, CappedFieldIsExactWithEmptySlicesAndMoves) {
   LocalMap3DOptions o;
   o.size_xy = 16;
