@@ -23,6 +23,7 @@ sketchnav_add_module(sketch
     src/score.cpp
     src/synth.cpp
     src/synth_render.cpp
+    src/synth_walls.cpp
   PUBLIC_DEPS sketchnav::graph
   PRIVATE_DEPS opencv_core opencv_imgproc opencv_imgcodecs sketchnav_dxflib CGAL::CGAL)
 # dxf pipeline: CGAL's arrangement DCEL downcasts its own base classes, which UBSan's vptr check

@@ -26,8 +26,9 @@ TEST_F(SamplesCommand, RemakesTheCommittedSamplesExactly) {
     EXPECT_EQ(Slurp(e.path()), Slurp(committed / rel)) << rel << " differs from the committed file";
     ++compared;
   }
-  // six-rooms 4, narrow-room 4, two-floors 7, slam-office 3, samples/README.md.
-  EXPECT_GE(compared, 19);
+  // six-rooms 6 (with scan.pcd and walk.csv), narrow-room 4, two-floors 7, slam-office 3,
+  // samples/README.md.
+  EXPECT_EQ(compared, 21);
 }
 
 TEST_F(SamplesCommand, UnknownSampleIsAUsageError) {

@@ -7,7 +7,10 @@
 #include <vector>
 
 #include "commands.hpp"
+#include "sketchnav/align/cloud.hpp"
 #include "sketchnav/core/file_io.hpp"
+#include "sketchnav/core/format.hpp"
+#include "sketchnav/sim/lidar.hpp"
 #include "sketchnav/sketch/synth.hpp"
 
 namespace sketchnav::tools {
@@ -38,6 +41,62 @@ std::string Fmt(const char* format, double a, double b = 0.0) {
   char buf[256];
   std::snprintf(buf, sizeof(buf), format, a, b);
   return buf;
+}
+
+// Where the six-rooms sample scan was taken (building frame): in r2, looking towards r3.
+constexpr double kScanX = 9.0;
+constexpr double kScanY = 7.8;
+constexpr double kScanYaw = 0.6;
+
+// A simulated 2D LiDAR scan of `b` from (kScanX, kScanY, kScanYaw), in the sensor frame, with
+// two people and a cabinet that the plan does not show; plus a walk from r2 into r3 through their
+// door, as poses in the scan's frame (what `sketchnav align locate` reads).
+core::Status AddSixRoomsScan(core::OutputSet& out, const std::string& dir,
+                             const sketch::SynthBuilding& b) {
+  sim::World world;
+  world.walls = sketch::BuildingWallFaces(b);
+  world.floor_z_m = -1.5;  // the sensor flies 1.5 m above the floor, 1.5 m below the ceiling
+  world.ceiling_z_m = 1.5;
+  world.cylinders = {{core::Vec2(10.5, 6.6), 0.25, -1.5, 0.3},
+                     {core::Vec2(4.0, 8.0), 0.25, -1.5, 0.3}};
+  world.boxes = {{Eigen::Vector3d(7.2, 9.0, -1.5), Eigen::Vector3d(8.4, 9.5, 0.5)}};
+  sim::LidarOptions lidar;
+  lidar.outlier_fraction = 0.10;
+  lidar.seed = 7;
+  SKETCHNAV_ASSIGN_OR_RETURN(sim::Lidar sensor, sim::Lidar::Create(world, lidar));
+  const core::Pose3 T_world_sensor{
+      Eigen::Vector3d(kScanX, kScanY, 0.0),
+      Eigen::Quaterniond(Eigen::AngleAxisd(kScanYaw, Eigen::Vector3d::UnitZ()))};
+  align::Cloud cloud;
+  cloud.points = sensor.Cast(T_world_sensor).points_sensor;
+  out.Add(Join(dir, "scan.pcd"),
+          align::EncodeCloud(cloud, align::CloudEncoding::kPcdBinaryCompressed));
+
+  // r2 (space 1) -> door r2-r3 -> r3 (space 2), 0.1 s apart at 1 m/s, in the scan's frame.
+  const sketch::SynthDoor* door = nullptr;
+  for (const sketch::SynthDoor& d : b.doors) {
+    if ((d.space_a == 1 && d.space_b == 2) || (d.space_a == 2 && d.space_b == 1)) door = &d;
+  }
+  if (door == nullptr) return core::InternalError("six-rooms has no r2-r3 door");
+  const std::vector<core::Vec2> corners = {b.spaces[1].label_at, 0.5 * (door->p0 + door->p1),
+                                           b.spaces[2].label_at};
+  const core::Pose2 T_world_cloud{kScanX, kScanY, kScanYaw};
+  const core::Pose2 T_cloud_world = T_world_cloud.Inverse();
+  std::string csv = "t,x,y,z,yaw\n";
+  double t = 0.0;
+  for (size_t k = 0; k + 1 < corners.size(); ++k) {
+    const core::Vec2 d = corners[k + 1] - corners[k];
+    const int steps = static_cast<int>(std::ceil(d.norm() / 0.1));
+    const double yaw = core::WrapAngle(std::atan2(d.y(), d.x()) - kScanYaw);
+    for (int i = (k == 0 ? 0 : 1); i <= steps; ++i) {
+      const core::Vec2 p = T_cloud_world * (corners[k] + d * (static_cast<double>(i) / steps));
+      csv += core::FormatFixed(t, 1) + "," + core::FormatFixed(p.x(), 3) + "," +
+             core::FormatFixed(p.y(), 3) + ",1.500," + core::FormatFixed(yaw, 4) + "\n";
+      t += 0.1;
+    }
+  }
+  out.Add(Join(dir, "walk.csv"), std::move(csv));
+  return core::Status::Ok();
 }
 
 core::Status MakeSamples(const SamplesArgs& args) {
@@ -80,6 +139,7 @@ core::Status MakeSamples(const SamplesArgs& args) {
     SKETCHNAV_RETURN_IF_ERROR(
         AddRasterPlan(out, dir, "six-rooms", sketch::RenderArchitectural(b, args.resolution_m)));
     out.Add(Join(dir, "six-rooms.dxf"), sketch::WriteBuildingDxf(b));
+    SKETCHNAV_RETURN_IF_ERROR(AddSixRoomsScan(out, dir, b));
     out.Add(Join(dir, "README.md"),
             "# six-rooms\n\nA building like METHOD.md's comparative environment: six rooms r1..r6 "
             "(19 m x 10 m, two rows of three; r1 r2 r3 on top, r4 r5 r6 below, so reading order "
@@ -87,7 +147,14 @@ core::Status MakeSamples(const SamplesArgs& args) {
             "r5-r6 none) and passages (r1-r2 1.6 m, r4-r5 1.6 m); start in r3, mission r1 -> r4 -> "
             "r2 -> r5 -> r3 -> r6. Files: six-rooms.png + six-rooms.yaml (architectural drawing, "
             "0.2 m walls) and six-rooms.dxf (the same building, metres, wall outlines on A-WALL, "
-            "door arcs on A-DOOR, names on A-ANNO). " + how + "\n");
+            "door arcs on A-DOOR, names on A-ANNO). scan.pcd (PCD binary_compressed) is a simulated "
+            "2D LiDAR scan in the sensor's frame (1440 beams over 360 deg, 2 cm noise, 10 % "
+            "outliers, lib/sim) taken in r2 at x " + core::FormatFixed(kScanX, 1) + " m, y " +
+            core::FormatFixed(kScanY, 1) + " m, yaw " + core::FormatFixed(kScanYaw, 1) +
+            " rad of the building frame, so `sketchnav align` should find T_sketch_cloud = that "
+            "pose; two people and a cabinet in it are not in the plan (`--changes` finds them). "
+            "walk.csv is a walk from r2 through the r2-r3 door into r3, as t,x,y,z,yaw in the "
+            "scan's frame, for `sketchnav align locate`. " + how + "\n");
     index += "- `six-rooms/`: six rooms r1..r6 joined by doors and passages, as PNG + YAML and "
              "as DXF (METHOD.md's comparative environment).\n";
   }

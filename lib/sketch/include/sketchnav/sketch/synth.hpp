@@ -20,6 +20,7 @@
 #include "sketchnav/core/geometry.hpp"
 #include "sketchnav/core/status.hpp"
 #include "sketchnav/graph/region_graph.hpp"
+#include "sketchnav/graph/walls.hpp"
 #include "sketchnav/sketch/sketch.hpp"
 
 namespace sketchnav::sketch {
@@ -148,6 +149,13 @@ core::Ring OffsetOrthogonalRing(const core::Ring& ring, double distance_m);
 /// Recomputes every space's `outline` and `label_at` from its centre ring and the wall thickness.
 /// Call after editing centre rings or the thickness by hand.
 void FinishBuilding(SynthBuilding& building);
+
+/// The wall faces of a building as a range sensor sees them (the simulated world of a sample
+/// scan): the outer face of the footprint, every space's free-space outline, both minus the door
+/// and passage openings (windows stay: glass is drawn as wall), the jambs closing the wall at each
+/// opening, and the sides of every pillar (round ones as 16-gons). Metres, building frame; the
+/// order is deterministic (footprint, spaces, jambs, pillars).
+std::vector<graph::WallSegment> BuildingWallFaces(const SynthBuilding& building);
 
 /// Fixed buildings used by the samples.
 /// `six-rooms`: six regions whose stable names (reading order by task point) are r1..r6, joined
