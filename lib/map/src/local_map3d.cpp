@@ -130,19 +130,22 @@ int LocalMap3D::InsertPoints(const std::vector<Eigen::Vector3d>& points_m) {
                        static_cast<double>(origin_.z())};
   const double size[3] = {static_cast<double>(nx_), static_cast<double>(ny_),
                           static_cast<double>(nz_)};
+  // Branch-free per point (whether a point is inside is unpredictable): a point outside writes
+  // to a dummy byte instead of the window.
   int n = 0;
+  std::uint8_t dummy = 0;
   for (const Eigen::Vector3d& p : points_m) {
-    if (!p.allFinite()) continue;
     double l[3];
-    bool inside = true;
+    bool inside = p.allFinite();
     for (int a = 0; a < 3; ++a) {
       l[a] = std::clamp(Floor(p[a] / res), -1e9, 1e9) - o[a];
-      inside = inside && l[a] >= 0.0 && l[a] < size[a];
+      inside &= (l[a] >= 0.0) & (l[a] < size[a]);
     }
-    if (!inside) continue;
-    occupied_[LocalIndex(static_cast<int>(l[0]), static_cast<int>(l[1]), static_cast<int>(l[2]))] =
-        1;
-    ++n;
+    const std::size_t i = inside ? LocalIndex(static_cast<int>(l[0]), static_cast<int>(l[1]),
+                                              static_cast<int>(l[2]))
+                                 : 0;
+    *(inside ? &occupied_[i] : &dummy) = 1;
+    n += inside ? 1 : 0;
   }
   if (n > 0) {
     field_valid_ = false;
