@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 
 #include <gtest/gtest.h>
 
@@ -185,6 +186,52 @@ TEST(LocalMap3DTest, WorldToVoxelFloorsExactly) {
   EXPECT_EQ(m.WorldToVoxel({1e20, -1e20, 123456.78}), Vector3i(1000000000, -1000000000, 1234567));
   EXPECT_EQ(m.WorldToVoxel({-1e14 - 0.05, 1e14 + 0.05, 0.0}).head<2>(),
             Eigen::Vector2i(-1000000000, 1000000000));
+}
+
+// Dense random fills (many parabolas popped from the envelopes), several caps: bit-identical to
+// min(cap, sqrt(D) * res) with D the exact squared voxel distance.
+TEST(LocalMap3DTest, DenseRandomFieldsAreExact) {
+  for (const double cap : {0.25, 0.7, 50.0}) {
+    for (int seed = 1; seed <= 4; ++seed) {
+      LocalMap3DOptions o;
+      o.size_xy = 20;
+      o.size_z = 6;
+      o.max_distance_m = cap;
+      auto made = LocalMap3D::Create(o);
+      ASSERT_TRUE(made.ok());
+      LocalMap3D& m = *made;
+      m.Recenter({-0.45, 0.3, 0.0});
+      core::Rng rng(static_cast<std::uint64_t>(seed));
+      std::vector<Vector3i> occ;
+      std::vector<Vector3d> pts;
+      const Vector3i o0 = m.origin_index();
+      for (int k = 0; k < 25 * seed; ++k) {
+        const Vector3i v = o0 + Vector3i(static_cast<int>(rng.UniformInt(0, 19)),
+                                         static_cast<int>(rng.UniformInt(0, 19)),
+                                         static_cast<int>(rng.UniformInt(0, 5)));
+        occ.push_back(v);
+        pts.push_back(m.VoxelCenter(v));
+      }
+      m.InsertPoints(pts);
+      m.UpdateDistanceField();
+      for (int z = 0; z < 6; ++z) {
+        for (int y = 0; y < 20; ++y) {
+          for (int x = 0; x < 20; ++x) {
+            const Vector3i v = o0 + Vector3i(x, y, z);
+            long long best = -1;
+            for (const Vector3i& c : occ) {
+              const long long d2 = (v - c).cast<long long>().squaredNorm();
+              if (best < 0 || d2 < best) best = d2;
+            }
+            const float want =
+                static_cast<float>(std::min(cap, std::sqrt(static_cast<double>(best)) * 0.1));
+            ASSERT_EQ(static_cast<float>(m.VoxelDistance(v)), want)
+                << "cap " << cap << " seed " << seed << " at " << v.transpose();
+          }
+        }
+      }
+    }
+  }
 }
 
 TEST(LocalMap3DTest, CappedFieldIsExactWithEmptySlicesAndMoves) {
