@@ -71,12 +71,7 @@ core::Status Info(const std::string& path) {
               regions.empty() ? "" : (" (" + regions + ")").c_str());
   std::printf("portals: %zu%s\n", g.portals.size(),
               portals.empty() ? "" : (" (" + portals + ")").c_str());
-  const graph::Portal* narrowest = nullptr;
-  for (const graph::Portal& p : g.portals) {
-    if (p.kind != graph::PortalKind::kDoor) continue;
-    if (narrowest == nullptr || p.width_m < narrowest->width_m) narrowest = &p;
-  }
-  if (narrowest != nullptr) {
+  if (const graph::Portal* narrowest = graph::NarrowestDoor(g)) {
     std::printf("narrowest door: %s (%s-%s) %.2f m\n", narrowest->id.c_str(),
                 narrowest->a.c_str(), narrowest->b.c_str(), narrowest->width_m);
   } else {

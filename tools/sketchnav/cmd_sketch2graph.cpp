@@ -14,6 +14,7 @@
 #include "sketchnav/graph/export.hpp"
 #include "sketchnav/graph/floors.hpp"
 #include "sketchnav/graph/io.hpp"
+#include "sketchnav/graph/query.hpp"
 #include "sketchnav/graph/validate.hpp"
 #include "sketchnav/sketch/dxf_layers.hpp"
 #include "sketchnav/sketch/labels.hpp"
@@ -110,20 +111,14 @@ void PrintSummary(const graph::RegionGraph& g, const std::vector<std::string>& w
                 by_kind.c_str());
   }
   std::map<std::string, int> portal_kinds;
-  const graph::Portal* narrowest = nullptr;
-  for (const graph::Portal& p : g.portals) {
-    ++portal_kinds[graph::ToString(p.kind)];
-    if (!graph::IsVertical(p.kind) && (narrowest == nullptr || p.width_m < narrowest->width_m)) {
-      narrowest = &p;
-    }
-  }
+  for (const graph::Portal& p : g.portals) ++portal_kinds[graph::ToString(p.kind)];
   std::string by_kind;
   for (const auto& [kind, n] : portal_kinds) {
     by_kind += (by_kind.empty() ? "" : ", ") + std::to_string(n) + " " + kind;
   }
   std::printf("portals: %zu%s%s%s\n", g.portals.size(), by_kind.empty() ? "" : " (",
               by_kind.c_str(), by_kind.empty() ? "" : ")");
-  if (narrowest != nullptr) {
+  if (const graph::Portal* narrowest = graph::NarrowestDoor(g)) {
     std::printf("narrowest door: %s (%s-%s) %.2f m\n", narrowest->id.c_str(), narrowest->a.c_str(),
                 narrowest->b.c_str(), narrowest->width_m);
   }

@@ -175,4 +175,13 @@ RouteResult ShortestRoute(const RegionGraph& graph, const std::string& from,
   return res;
 }
 
+const Portal* NarrowestDoor(const RegionGraph& graph) {
+  const Portal* narrowest = nullptr;
+  for (const Portal& p : graph.portals) {
+    if (p.kind != PortalKind::kDoor) continue;
+    if (narrowest == nullptr || p.width_m < narrowest->width_m) narrowest = &p;
+  }
+  return narrowest;
+}
+
 }  // namespace sketchnav::graph

@@ -68,4 +68,8 @@ struct RouteResult {
 /// Unknown `from` / `to` -> found = false with a message naming the id and the valid ids.
 RouteResult ShortestRoute(const RegionGraph& graph, const std::string& from, const std::string& to);
 
+/// The narrowest portal of kind door (first in graph order among equals), or nullptr when the
+/// graph has none. Openings and vertical portals are not doors.
+const Portal* NarrowestDoor(const RegionGraph& graph);
+
 }  // namespace sketchnav::graph
