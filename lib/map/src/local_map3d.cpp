@@ -240,16 +240,32 @@ void LocalMap3D::UpdateDistanceField() {
   for (int j = 0; j < ny_; ++j) {
     for (int i = 0; i < nx_; ++i) {
       const std::size_t base = LocalIndex(i, j, 0);
-      bool finite = false;
+      // A column whose finite entries are one value c over one run [a, b] (a vertical wall seen
+      // in every slice of the band, common) has the closed form c + dist(k, [a, b])^2.
+      int a = -1, b = -1;
+      bool uniform = true;
       for (int k = 0; k < nz_; ++k) {
         f[k] = slice_any_[static_cast<std::size_t>(k)] != 0 ? sq[base + k * sz] : kInf;
-        finite = finite || f[k] != kInf;
+        if (f[k] == kInf) continue;
+        if (a < 0) {
+          a = k;
+        } else {
+          uniform = uniform && b == k - 1 && f[k] == f[a];
+        }
+        b = k;
       }
-      if (!finite) {
+      if (a < 0) {
         for (int k = 0; k < nz_; ++k) distance_m_[base + k * sz] = cap_f;
         continue;
       }
-      internal::SquaredDistance1D(f, nz_, d, v, z);
+      if (uniform) {
+        for (int k = 0; k < nz_; ++k) {
+          const double dk = k < a ? a - k : (k > b ? k - b : 0);
+          d[k] = f[a] + dk * dk;
+        }
+      } else {
+        internal::SquaredDistance1D(f, nz_, d, v, z);
+      }
       for (int k = 0; k < nz_; ++k) {
         distance_m_[base + k * sz] =
             static_cast<float>(d[k] == kInf ? cap : std::min(cap, std::sqrt(d[k]) * res));
