@@ -9,6 +9,8 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <map>
+#include <utility>
 
 #include "sketchnav/core/format.hpp"
 #include "sketchnav/graph/io.hpp"
@@ -51,12 +53,75 @@ double DistanceToWalls(const Vec2& p, const std::vector<graph::WallSegment>& wal
   return best;
 }
 
+namespace {
+
+// A uniform grid over the walls' bounding box; each cell lists the walls whose bounding box,
+// grown by the query radius, touches it. "Is a wall within r of p" then tests only the walls of
+// p's cell: the same answer as testing every wall, in O(walls near p).
+class WallBuckets {
+ public:
+  WallBuckets(const std::vector<graph::WallSegment>& walls, double radius_m)
+      : walls_(walls), radius_m_(radius_m) {
+    if (walls.empty()) return;
+    core::Box2 box;
+    for (const graph::WallSegment& w : walls) {
+      box.Extend(w.a);
+      box.Extend(w.b);
+    }
+    // At most ~1024 cells a side whatever the building's extent.
+    const double extent = std::max(box.max.x() - box.min.x(), box.max.y() - box.min.y());
+    cell_m_ = std::max({0.5, 2.0 * radius_m, extent / 1024.0});
+    origin_ = box.min - Vec2::Constant(radius_m + cell_m_);
+    nx_ = static_cast<int>(std::ceil((box.max.x() - origin_.x() + radius_m + cell_m_) / cell_m_));
+    ny_ = static_cast<int>(std::ceil((box.max.y() - origin_.y() + radius_m + cell_m_) / cell_m_));
+    cells_.resize(static_cast<size_t>(nx_) * static_cast<size_t>(ny_));
+    for (size_t k = 0; k < walls.size(); ++k) {
+      const Vec2 lo = walls[k].a.cwiseMin(walls[k].b) - Vec2::Constant(radius_m);
+      const Vec2 hi = walls[k].a.cwiseMax(walls[k].b) + Vec2::Constant(radius_m);
+      for (int j = CellY(lo.y()); j <= CellY(hi.y()); ++j) {
+        for (int i = CellX(lo.x()); i <= CellX(hi.x()); ++i) {
+          cells_[static_cast<size_t>(j) * nx_ + i].push_back(static_cast<int>(k));
+        }
+      }
+    }
+  }
+
+  // True when a wall lies within radius_m of p (the radius given at construction).
+  bool AnyWithin(const Vec2& p) const {
+    if (cells_.empty()) return false;
+    const double fx = (p.x() - origin_.x()) / cell_m_;
+    const double fy = (p.y() - origin_.y()) / cell_m_;
+    if (!(fx >= 0.0 && fy >= 0.0 && fx < nx_ && fy < ny_)) return false;  // beyond every wall
+    for (int k : cells_[static_cast<size_t>(fy) * nx_ + static_cast<size_t>(fx)]) {
+      if (core::PointSegmentDistance(p, walls_[k].a, walls_[k].b) <= radius_m_) return true;
+    }
+    return false;
+  }
+
+ private:
+  int CellX(double x) const {
+    return std::clamp(static_cast<int>((x - origin_.x()) / cell_m_), 0, nx_ - 1);
+  }
+  int CellY(double y) const {
+    return std::clamp(static_cast<int>((y - origin_.y()) / cell_m_), 0, ny_ - 1);
+  }
+
+  const std::vector<graph::WallSegment>& walls_;
+  double radius_m_ = 0.0;
+  double cell_m_ = 1.0;
+  Vec2 origin_ = Vec2::Zero();
+  int nx_ = 0;
+  int ny_ = 0;
+  std::vector<std::vector<int>> cells_;
+};
+
+}  // namespace
+
 std::vector<bool> InlierFlags(const std::vector<Eigen::Vector3d>& points,
                               const std::vector<graph::WallSegment>& walls, double inlier_dist_m) {
+  const WallBuckets buckets(walls, inlier_dist_m);
   std::vector<bool> flags(points.size());
-  for (size_t i = 0; i < points.size(); ++i) {
-    flags[i] = DistanceToWalls(points[i].head<2>(), walls) <= inlier_dist_m;
-  }
+  for (size_t i = 0; i < points.size(); ++i) flags[i] = buckets.AnyWithin(points[i].head<2>());
   return flags;
 }
 
@@ -188,13 +253,14 @@ Result<ChangeReport> DetectChanges(const graph::RegionGraph& graph, const std::s
 
   // Obstacles: free-space points far from every wall, clustered.
   const graph::GraphIndex index(graph);
+  const WallBuckets near_wall(walls, options.wall_clearance_m);
   std::vector<Eigen::Vector3d> free_pts;
   std::vector<size_t> free_src;
   for (size_t i = 0; i < pts.size(); ++i) {
     if (in_portal[i]) continue;
     const Vec2 p = pts[i].head<2>();
     if (index.RegionAt(p, floor_id) == nullptr) continue;
-    if (DistanceToWalls(p, walls) <= options.wall_clearance_m) continue;
+    if (near_wall.AnyWithin(p)) continue;
     free_pts.push_back(pts[i]);
     free_src.push_back(i);
   }
@@ -219,6 +285,64 @@ Result<ChangeReport> DetectChanges(const graph::RegionGraph& graph, const std::s
   }
 
   // Removed walls: pieces without support that rays from the scan origin passed through.
+  // Support: a point within wall_support_m of the piece (points bucketed by cell). Rays: the
+  // points whose ray from the scan origin crosses the piece; only points whose bearing lies in
+  // the piece's angular interval can, so points are sorted by bearing and the interval is
+  // searched (the crossing itself is then tested exactly, as before).
+  const double support = options.wall_support_m;
+  std::map<std::pair<int, int>, std::vector<int>> point_cells;
+  auto cell_of = [&](double v) { return static_cast<int>(std::floor(v / support)); };
+  for (size_t i = 0; i < pts.size(); ++i) {
+    point_cells[{cell_of(pts[i].x()), cell_of(pts[i].y())}].push_back(static_cast<int>(i));
+  }
+  auto supported_piece = [&](const Vec2& pa, const Vec2& pb) {
+    const Vec2 lo = pa.cwiseMin(pb);
+    const Vec2 hi = pa.cwiseMax(pb);
+    for (int cy = cell_of(lo.y() - support); cy <= cell_of(hi.y() + support); ++cy) {
+      for (int cx = cell_of(lo.x() - support); cx <= cell_of(hi.x() + support); ++cx) {
+        const auto it = point_cells.find({cx, cy});
+        if (it == point_cells.end()) continue;
+        for (int k : it->second) {
+          if (core::PointSegmentDistance(pts[k].head<2>(), pa, pb) <= support) return true;
+        }
+      }
+    }
+    return false;
+  };
+  std::vector<std::pair<double, int>> by_bearing;
+  by_bearing.reserve(pts.size());
+  for (size_t i = 0; i < pts.size(); ++i) {
+    const Vec2 d = pts[i].head<2>() - scan_origin_m;
+    by_bearing.push_back({std::atan2(d.y(), d.x()), static_cast<int>(i)});
+  }
+  std::sort(by_bearing.begin(), by_bearing.end());
+  auto rays_through = [&](const Vec2& pa, const Vec2& pb) {
+    const double ta = std::atan2(pa.y() - scan_origin_m.y(), pa.x() - scan_origin_m.x());
+    const double span = core::WrapAngle(
+        std::atan2(pb.y() - scan_origin_m.y(), pb.x() - scan_origin_m.x()) - ta);
+    // The piece seen from the origin: bearings [lo, lo + |span|] (less than pi: the origin is
+    // off the piece), widened a little so that rounding never drops a crossing point.
+    const double lo = (span >= 0.0 ? ta : ta + span) - 1e-9;
+    const double hi = lo + std::abs(span) + 2e-9;
+    size_t rays = 0;
+    auto count = [&](double a, double b) {
+      auto it = std::lower_bound(by_bearing.begin(), by_bearing.end(), std::make_pair(a, -1));
+      for (; it != by_bearing.end() && it->first <= b; ++it) {
+        const Vec2 q = pts[static_cast<size_t>(it->second)].head<2>();
+        if (core::SegmentsIntersect(scan_origin_m, q, pa, pb)) ++rays;
+      }
+    };
+    if (lo < -M_PI) {
+      count(-M_PI, hi);
+      count(lo + 2.0 * M_PI, M_PI);
+    } else if (hi > M_PI) {
+      count(lo, M_PI);
+      count(-M_PI, hi - 2.0 * M_PI);
+    } else {
+      count(lo, hi);
+    }
+    return rays;
+  };
   for (size_t w = 0; w < walls.size(); ++w) {
     const Vec2 a = walls[w].a;
     const Vec2 b = walls[w].b;
@@ -233,19 +357,12 @@ Result<ChangeReport> DetectChanges(const graph::RegionGraph& graph, const std::s
     for (int k = 0; k < pieces; ++k) {
       const Vec2 pa = a + (b - a) * (static_cast<double>(k) / pieces);
       const Vec2 pb = a + (b - a) * (static_cast<double>(k + 1) / pieces);
-      bool supported = false;
+      bool removed = false;
       size_t rays = 0;
-      for (const Eigen::Vector3d& q3 : pts) {
-        const Vec2 q = q3.head<2>();
-        const double d = core::PointSegmentDistance(q, pa, pb);
-        if (d <= options.wall_support_m) {
-          supported = true;
-          break;
-        }
-        if (core::SegmentsIntersect(scan_origin_m, q, pa, pb)) ++rays;
+      if (core::PointSegmentDistance(scan_origin_m, pa, pb) > support && !supported_piece(pa, pb)) {
+        rays = rays_through(pa, pb);
+        removed = rays >= static_cast<size_t>(options.min_rays_through);
       }
-      const bool removed = !supported && rays >= static_cast<size_t>(options.min_rays_through) &&
-                           core::PointSegmentDistance(scan_origin_m, pa, pb) > options.wall_support_m;
       if (!removed) {
         close();
         continue;
