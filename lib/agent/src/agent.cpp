@@ -252,11 +252,24 @@ struct Agent::State {
 
   void UpdatePlanCost(const map::CellWindow& window) {
     const map::CellWindow w = cplan.geometry().Clip(window);
+    if (w.Empty()) return;
     const map::CostGrid& dyn = updater->layer().dyn();
+    // map::PlanCost (METHOD.md sec. 4) cell by cell, written out here on row pointers so the
+    // loop over the window (about 10^5 cells per update) is inlined; the same operations in the
+    // same order, so the same bits (agent_test checks against map::PlanCost).
+    const map::PlanCostOptions& pc = options.plan_cost;
+    const double lethal = pc.c_lethal;
+    const int n = w.x_max - w.x_min;
     for (int y = w.y_min; y < w.y_max; ++y) {
-      for (int x = w.x_min; x < w.x_max; ++x) {
-        cplan.at(x, y) = static_cast<float>(
-            map::PlanCost(struct_cost.at(x, y), dyn.at(x, y), options.plan_cost));
+      const float* cs = &struct_cost.at(w.x_min, y);
+      const float* cd = &dyn.at(w.x_min, y);
+      float* out = &cplan.at(w.x_min, y);
+      for (int i = 0; i < n; ++i) {
+        const double a = cs[i];
+        const double b = cd[i];
+        out[i] = static_cast<float>(a >= lethal || b >= lethal
+                                        ? lethal
+                                        : std::min(pc.w_s * a + pc.w_d * b + pc.c_n, lethal));
       }
     }
   }

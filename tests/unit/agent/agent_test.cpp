@@ -11,6 +11,7 @@
 #include "common/temp_dir.hpp"
 #include "sketchnav/graph/io.hpp"
 #include "sketchnav/map/inflation.hpp"
+#include "sketchnav/map/plan_cost.hpp"
 #include "sketchnav/map/structural_layer.hpp"
 
 namespace sketchnav::agent {
@@ -308,6 +309,28 @@ TEST(AgentTest, ReplansAroundAnObstacleOnTheGuide) {
     const double dy = std::max({6.9 - p.y(), 0.0, p.y() - 8.0});
     EXPECT_GT(std::hypot(dx, dy), 0.25) << p.transpose();
   }
+}
+
+// The plan cost the agent keeps up to date window by window equals map::PlanCost of the
+// structural and dynamic layers on every cell, bit for bit, with obstacles in the clouds (non-zero
+// C_dyn, lethal cells) and with non-default weights.
+TEST(AgentTest, PlanCostEqualsPlanCostOfTheLayersEverywhere) {
+  AgentOptions o;
+  o.plan_cost.w_s = 0.7;
+  o.plan_cost.w_d = 1.3;
+  o.plan_cost.c_n = 0.5;
+  Agent agent = MakeAgent({"r2"}, o);
+  const Vec3 start = TaskPoint3("r3");
+  Fly(&agent, start, 0.1, 0.6, BoxPoints(13.05, 13.15, 7.0, 7.15));
+  const map::CostGrid& cs = agent.structural_cost();
+  const map::CostGrid& cd = agent.dynamic_map().layer().dyn();
+  const map::CostGrid& cp = agent.plan_cost();
+  int dyn_cells = 0;
+  for (std::size_t i = 0; i < cp.data().size(); ++i) {
+    dyn_cells += cd[i] > 0.0f ? 1 : 0;
+    ASSERT_EQ(cp[i], static_cast<float>(map::PlanCost(cs[i], cd[i], o.plan_cost))) << i;
+  }
+  EXPECT_GT(dyn_cells, 0);
 }
 
 TEST(AgentTest, HoverFlagRisesWhenTheForwardRiskIsLethal) {
