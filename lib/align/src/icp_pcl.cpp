@@ -1,5 +1,6 @@
 // The one translation unit with PCL registration headers: planar point-to-point ICP.
 
+#include <pcl/console/print.h>
 #include <pcl/point_cloud.h>
 #include <pcl/point_types.h>
 #include <pcl/registration/correspondence_rejection_median_distance.h>
@@ -88,6 +89,17 @@ PointCloud::Ptr ToPcl(const std::vector<Vec2>& points) {
   return cloud;
 }
 
+// PCL reports some conditions (e.g. "Not enough correspondences found") on its console; the
+// library never prints, so the console is silenced once (thread-safe: a function-local static)
+// before the first registration and the condition is reported through IcpResult instead.
+void SilencePclConsole() {
+  static const bool silenced = [] {
+    pcl::console::setVerbosityLevel(pcl::console::L_ALWAYS);
+    return true;
+  }();
+  (void)silenced;
+}
+
 // Exposes the iteration count PCL keeps protected.
 class Icp : public pcl::IterativeClosestPoint<pcl::PointXYZ, pcl::PointXYZ, double> {
  public:
@@ -117,7 +129,11 @@ IcpResult RunIcp(const WallModel& model, const std::vector<Vec2>& points_cloud,
                  const core::Pose2& initial, const AlignOptions& options) {
   IcpResult result;
   result.T_sketch_cloud = initial;
-  if (points_cloud.size() < 3 || model.icp_target == nullptr) return result;
+  if (points_cloud.size() < 3 || model.icp_target == nullptr) {
+    result.too_few_correspondences = true;
+    return result;
+  }
+  SilencePclConsole();
   const std::vector<Vec2> subset = Subsample(points_cloud, options.icp_max_points);
   PointCloud::Ptr source = ToPcl(subset);
   Icp icp;
@@ -144,6 +160,9 @@ IcpResult RunIcp(const WallModel& model, const std::vector<Vec2>& points_cloud,
   icp.align(aligned, guess);
   result.iterations = icp.Iterations();
   result.converged = icp.hasConverged();
+  result.too_few_correspondences =
+      icp.getConvergeCriteria()->getConvergenceState() ==
+      pcl::registration::DefaultConvergenceCriteria<double>::CONVERGENCE_CRITERIA_NO_CORRESPONDENCES;
   if (!result.converged) return result;
   const Eigen::Matrix4d T = icp.getFinalTransformation();
   if (!T.allFinite()) {

@@ -11,6 +11,7 @@
 
 #include <Eigen/Core>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -35,7 +36,8 @@ struct PreprocessedCloud {
   std::size_t points_input = 0;    ///< Finite points given.
   std::size_t points_in_band = 0;  ///< After the height band.
   /// Heights (cloud z, metres) of the floor and ceiling planes when the cloud shows them (a
-  /// 5 cm slab holding >= 5 % of the cloud's points, the lowest / highest such); valid only when
+  /// 5 cm slab holding >= 5 % of the cloud's points, fewer than half of them in 0.1 m xy columns
+  /// with other points within 0.5 m above or below the slab (walls), the lowest / highest such); valid only when
   /// has_floor / has_ceiling.
   double floor_z_m = 0.0;
   double ceiling_z_m = 0.0;
@@ -44,6 +46,10 @@ struct PreprocessedCloud {
   /// Cloud points on the floor / ceiling slab (z values), for the z residuals of xyz-yaw.
   std::vector<double> floor_z_samples;
   std::vector<double> ceiling_z_samples;
+  /// xyz-yaw with a height band: the cloud z taken as the floor for the band (the floor plane,
+  /// else the ceiling plane minus the ceiling height, else -flight_height: the cloud's origin is
+  /// the sensor at the flight height); the refinement's z starts there. Unset otherwise.
+  std::optional<double> band_floor_z_m;
 };
 
 /// Height band, voxel grid (options.voxel_m) and 2D normals. In xyz-yaw mode the band is taken
@@ -116,6 +122,10 @@ struct IcpResult {
   bool converged = false;
   /// PCL's fitness score: mean squared distance of the final correspondences, m^2.
   double mean_squared_distance_m2 = 0.0;
+  /// True when ICP stopped because fewer than 3 pairs lay within icp_max_correspondence_m (or
+  /// fewer than 3 points were given); T_sketch_cloud is then `initial`, converged false. PCL's
+  /// console is silenced: this flag is the only report of the condition.
+  bool too_few_correspondences = false;
 };
 
 /// Plain PCL ICP (point-to-point, TransformationEstimation2D, correspondences farther than
