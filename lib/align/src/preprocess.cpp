@@ -20,6 +20,9 @@ constexpr double kSlabBin = 0.025;         // z histogram bin; a plane is two ad
 constexpr double kPlaneShare = 0.05;       // share of points a slab needs to count as a plane
 constexpr double kMinVerticalExtent = 0.5; // clouds flatter than this are 2D scans: no planes
 constexpr std::size_t kMaxZSamples = 2000;
+constexpr double kColumnM = 0.1;        // xy column of the plane test
+constexpr double kWallColumnM = 0.5;    // a column with points this close above / below: a wall
+constexpr double kMaxWallShare = 0.5;   // a plane slab has fewer of its points on such columns
 
 struct Planes {
   bool has_floor = false;
@@ -46,6 +49,49 @@ Planes DetectPlanes(const std::vector<Eigen::Vector3d>& pts) {
   int highest = -1;
   for (int b = 0; b + 1 < bins; ++b) {
     if (static_cast<double>(hist[b] + hist[b + 1]) >= need) {
+      if (lowest < 0) lowest = b;
+      highest = b;
+    }
+  }
+  if (lowest < 0) return planes;
+  // A slab is a plane only when its points are not mostly on vertical structure: a
+  // near-horizontal LiDAR ring hits the walls at one height and fills a slab as well (a VLP-16
+  // in a small room sees little floor). A slab point lies on a wall when its 0.1 m xy column
+  // holds another point within kWallColumnM above or below the slab.
+  std::vector<std::pair<std::uint64_t, double>> columns(pts.size());
+  auto column_key = [](const Eigen::Vector3d& p) {
+    const auto kx = static_cast<std::int64_t>(std::floor(p.x() / kColumnM)) + (std::int64_t{1} << 31);
+    const auto ky = static_cast<std::int64_t>(std::floor(p.y() / kColumnM)) + (std::int64_t{1} << 31);
+    return static_cast<std::uint64_t>(kx) * (std::uint64_t{1} << 32) + static_cast<std::uint64_t>(ky);
+  };
+  for (std::size_t i = 0; i < pts.size(); ++i) columns[i] = {column_key(pts[i]), pts[i].z()};
+  std::sort(columns.begin(), columns.end());
+  // Whether p's column holds a point within kWallColumnM above or below the slab [lo, hi).
+  auto on_wall = [&](const Eigen::Vector3d& p, double lo, double hi) {
+    const std::uint64_t key = column_key(p);
+    const auto below = std::lower_bound(columns.begin(), columns.end(),
+                                        std::make_pair(key, lo - kWallColumnM));
+    if (below != columns.end() && below->first == key && below->second < lo) return true;
+    const auto above =
+        std::lower_bound(columns.begin(), columns.end(), std::make_pair(key, hi));
+    return above != columns.end() && above->first == key && above->second <= hi + kWallColumnM;
+  };
+  auto is_plane = [&](int b) {
+    const double lo = zmin + b * kSlabBin;
+    const double hi = lo + 2 * kSlabBin;
+    std::size_t n = 0;
+    std::size_t walls = 0;
+    for (const auto& p : pts) {
+      if (p.z() < lo || p.z() >= hi) continue;
+      ++n;
+      if (on_wall(p, lo, hi)) ++walls;
+    }
+    return n > 0 && static_cast<double>(walls) < kMaxWallShare * static_cast<double>(n);
+  };
+  lowest = -1;
+  highest = -1;
+  for (int b = 0; b + 1 < bins; ++b) {
+    if (static_cast<double>(hist[b] + hist[b + 1]) >= need && is_plane(b)) {
       if (lowest < 0) lowest = b;
       highest = b;
     }
@@ -120,8 +166,19 @@ core::Result<PreprocessedCloud> PreprocessCloud(const Cloud& cloud, const graph:
   std::vector<Vec2> band;
   band.reserve(pts.size());
   if (options.band_half_m.has_value()) {
-    const double z0 = options.mode == AlignMode::kXyzYaw && planes.has_floor ? planes.floor_z
-                                                                              : floor.elevation_m;
+    double z0 = floor.elevation_m;
+    if (options.mode == AlignMode::kXyzYaw) {
+      // The cloud's z offset is unknown: its floor plane, else its ceiling plane, else the
+      // cloud's origin is the sensor at the floor's flight height.
+      if (planes.has_floor) {
+        z0 = planes.floor_z;
+      } else if (planes.has_ceiling) {
+        z0 = planes.ceiling_z - floor.ceiling_m;
+      } else {
+        z0 = -floor.flight_height_m;
+      }
+      out.band_floor_z_m = z0;
+    }
     const double lo = z0 + floor.flight_height_m - *options.band_half_m;
     const double hi = z0 + floor.flight_height_m + *options.band_half_m;
     for (const auto& p : pts) {

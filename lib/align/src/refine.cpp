@@ -118,6 +118,8 @@ RefineResult RefineCeres(const WallModel& model, const PreprocessedCloud& cloud,
     } else if (cloud.has_ceiling) {
       z = model.elevation_m + model.ceiling_m - cloud.ceiling_z_m;
       z_free = true;
+    } else if (cloud.band_floor_z_m.has_value()) {
+      z = model.elevation_m - *cloud.band_floor_z_m;  // no plane: held at the assumed offset
     }
   }
   const std::unique_ptr<ceres::LossFunction> loss = MakeLoss(options);
