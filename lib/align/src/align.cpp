@@ -44,6 +44,66 @@ struct Candidate {
   Eigen::Matrix2d translation_information = Eigen::Matrix2d::Zero();
 };
 
+// Hypotheses searched when the scan is small relative to the building: a scan that covers a
+// k-th of the building's bounding box (by area) can match up to ~k places, so up to
+// max_hypotheses * min(4, ceil(sqrt(k))) are kept.
+constexpr int kMaxHypothesisFactor = 4;
+
+int HypothesesFor(const WallModel& model, const PreprocessedCloud& pre, int max_hypotheses) {
+  if (pre.points.empty()) return max_hypotheses;
+  core::Box2 scan{pre.points.front(), pre.points.front()};
+  for (const Vec2& p : pre.points) {
+    scan.min = scan.min.cwiseMin(p);
+    scan.max = scan.max.cwiseMax(p);
+  }
+  const double scan_area = std::max(1.0, (scan.max - scan.min).prod());
+  const double building_area = (model.bounds.max - model.bounds.min).prod();
+  const double k = std::sqrt(std::max(1.0, building_area / scan_area));
+  const int factor = std::clamp(static_cast<int>(std::ceil(k - 1e-9)), 1, kMaxHypothesisFactor);
+  return max_hypotheses * factor;
+}
+
+// Share of (a subset of) the scan points whose line of sight from the cloud's origin (the
+// sensor) crosses a sketch wall more than kSightMarginM before the point: a pose that puts
+// points behind walls is contradicted by the scan. Through-door views make wrong poses of a
+// scan that covers two rooms visibly wrong; a one-room view gives no such evidence.
+constexpr double kSightMarginM = 0.2;
+constexpr int kSightPoints = 400;
+
+bool SegmentsCross(const Vec2& p0, const Vec2& p1, const Vec2& q0, const Vec2& q1) {
+  auto cross = [](const Vec2& a, const Vec2& b) { return a.x() * b.y() - a.y() * b.x(); };
+  const Vec2 r = p1 - p0;
+  const Vec2 s = q1 - q0;
+  const double d = cross(r, s);
+  if (std::abs(d) < 1e-12) return false;  // parallel: no proper crossing
+  const double t = cross(q0 - p0, s) / d;
+  const double u = cross(q0 - p0, r) / d;
+  return t > 0.0 && t < 1.0 && u >= 0.0 && u <= 1.0;
+}
+
+double SightViolations(const WallModel& model, const std::vector<Vec2>& points_cloud,
+                       const AlignmentEstimate& e) {
+  const std::vector<Vec2> pts = Subsample(points_cloud, kSightPoints);
+  if (pts.empty()) return 0.0;
+  const Eigen::Matrix2d sr = e.scale * Eigen::Rotation2Dd(e.yaw_rad).matrix();
+  const Vec2 t(e.x_m, e.y_m);
+  int violations = 0;
+  for (const Vec2& p : pts) {
+    const Vec2 q = sr * p + t;
+    const Vec2 d = q - t;
+    const double len = d.norm();
+    if (len <= 2.0 * kSightMarginM) continue;
+    const Vec2 end = t + d * ((len - kSightMarginM) / len);
+    for (const graph::WallSegment& w : model.segments) {
+      if (SegmentsCross(t, end, w.a, w.b)) {
+        ++violations;
+        break;
+      }
+    }
+  }
+  return static_cast<double>(violations) / static_cast<double>(pts.size());
+}
+
 }  // namespace
 
 core::Status AlignOptions::Validate() const {
@@ -145,7 +205,9 @@ core::Result<AlignmentResult> Align(const graph::RegionGraph& graph, const std::
     hypotheses.push_back({*options.init, 0.0});
   } else {
     result.global_search = true;
-    hypotheses = GlobalSearch(model, pre, options);
+    AlignOptions search_options = options;
+    search_options.max_hypotheses = HypothesesFor(model, pre, options.max_hypotheses);
+    hypotheses = GlobalSearch(model, pre, search_options);
     if (hypotheses.empty()) {
       return core::Infeasible("global search: no pose of the " + std::to_string(pre.points.size()) +
                               " scan points matches the sketch of floor '" + floor_id + "'");
@@ -172,7 +234,9 @@ core::Result<AlignmentResult> Align(const graph::RegionGraph& graph, const std::
     const FitScore fit = ScoreEstimate(model, pre.points, c.estimate, options);
     c.estimate.fitness = fit.fitness;
     c.estimate.inlier_rmse_m = fit.inlier_rmse_m;
-    c.score = fit.score;
+    // Ranked by the smooth inlier score less the share of points seen through walls (the
+    // ambiguity test below uses the same number).
+    c.score = fit.score - (result.global_search ? SightViolations(model, pre.points, c.estimate) : 0.0);
     c.index = static_cast<int>(i);
     c.icp_iterations = icp.iterations;
     c.refine_iterations = refined.iterations;
@@ -204,9 +268,10 @@ core::Result<AlignmentResult> Align(const graph::RegionGraph& graph, const std::
   result.icp_iterations = best.icp_iterations;
   result.refine_iterations = best.refine_iterations;
   for (std::size_t i = 1; i < distinct.size(); ++i) result.alternatives.push_back(distinct[i].estimate);
-  result.ambiguous = !result.alternatives.empty() &&
-                     result.alternatives.front().fitness >=
-                         (1.0 - options.ambiguity_score_margin) * result.best.fitness;
+  // Ambiguous when a second, distinct pose explains the scan nearly as well, on the ranking's
+  // own score.
+  result.ambiguous =
+      distinct.size() > 1 && distinct[1].score >= (1.0 - options.ambiguity_score_margin) * best.score;
 
   const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eig(best.translation_information);
   const double lmin = eig.eigenvalues()(0);

@@ -58,7 +58,10 @@ struct AlignOptions {
   int max_hypotheses = 5;
   /// Two hypotheses whose final scores differ by less than this fraction of the best, and whose
   /// poses differ by more than ambiguity_min_distance_m or ambiguity_min_angle_rad, make the
-  /// result ambiguous; in [0, 1). Default 0.05.
+  /// result ambiguous; in [0, 1). Default 0.05. The score is the ranking's: the smooth inlier
+  /// score (FitScore::score) less, after a global search, the share of points whose line of
+  /// sight from the cloud's origin (the sensor) crosses a sketch wall. A global search keeps up
+  /// to 4 x max_hypotheses when the scan's bounding box is small against the building's.
   double ambiguity_score_margin = 0.05;
   double ambiguity_min_distance_m = 0.5;
   double ambiguity_min_angle_rad = 0.1745;  // 10 degrees
