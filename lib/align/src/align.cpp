@@ -38,7 +38,7 @@ bool Apart(const AlignmentEstimate& a, const AlignmentEstimate& b, const AlignOp
 struct Candidate {
   AlignmentEstimate estimate;
   double score = 0.0;  // FitScore::score: the ranking
-  int index = 0;  // hypothesis order: the tie-breaker
+  int index = 0;       // hypothesis order: the tie-breaker
   int icp_iterations = 0;
   int refine_iterations = 0;
   Eigen::Matrix2d translation_information = Eigen::Matrix2d::Zero();
@@ -48,6 +48,9 @@ struct Candidate {
 // k-th of the building's bounding box (by area) can match up to ~k places, so up to
 // max_hypotheses * min(4, ceil(sqrt(k))) are kept.
 constexpr int kMaxHypothesisFactor = 4;
+
+// Extra starting scales of the sim2 refinement (besides 1).
+constexpr double kSim2StartScales[] = {0.97, 1.03, 0.94, 1.06};
 
 int HypothesesFor(const WallModel& model, const PreprocessedCloud& pre, int max_hypotheses) {
   if (pre.points.empty()) return max_hypotheses;
@@ -107,11 +110,11 @@ double SightViolations(const WallModel& model, const std::vector<Vec2>& points_c
 }  // namespace
 
 core::Status AlignOptions::Validate() const {
-  if (init.has_value() && !(std::isfinite(init->x_m) && std::isfinite(init->y_m) &&
-                            std::isfinite(init->yaw_rad))) {
+  if (init.has_value() &&
+      !(std::isfinite(init->x_m) && std::isfinite(init->y_m) && std::isfinite(init->yaw_rad))) {
     return core::BadInput("init = (" + core::FormatNumber(init->x_m) + ", " +
-                          core::FormatNumber(init->y_m) + ", " +
-                          core::FormatNumber(init->yaw_rad) + "): must be finite");
+                          core::FormatNumber(init->y_m) + ", " + core::FormatNumber(init->yaw_rad) +
+                          "): must be finite");
   }
   if (band_half_m.has_value() && !Positive(*band_half_m)) {
     return Bad("band_half_m", *band_half_m, "must be > 0 and finite when set");
@@ -119,7 +122,8 @@ core::Status AlignOptions::Validate() const {
   if (!(voxel_m >= 1e-3) || !std::isfinite(voxel_m)) {
     return Bad("voxel_m", voxel_m, "must be >= 0.001 and finite");
   }
-  if (!Positive(inlier_dist_m)) return Bad("inlier_dist_m", inlier_dist_m, "must be > 0 and finite");
+  if (!Positive(inlier_dist_m))
+    return Bad("inlier_dist_m", inlier_dist_m, "must be > 0 and finite");
   if (!(model_spacing_m >= 1e-3) || !std::isfinite(model_spacing_m)) {
     return Bad("model_spacing_m", model_spacing_m, "must be >= 0.001 and finite");
   }
@@ -157,7 +161,8 @@ core::Status AlignOptions::Validate() const {
   if (!(search_resolution_m >= 1e-2) || !std::isfinite(search_resolution_m)) {
     return Bad("search_resolution_m", search_resolution_m, "must be >= 0.01 and finite");
   }
-  if (!Positive(search_sigma_m)) return Bad("search_sigma_m", search_sigma_m, "must be > 0 and finite");
+  if (!Positive(search_sigma_m))
+    return Bad("search_sigma_m", search_sigma_m, "must be > 0 and finite");
   if (search_max_points < 10) return Bad("search_max_points", search_max_points, "must be >= 10");
   if (!(search_angle_bin_rad > 0.0 && search_angle_bin_rad <= 0.1)) {
     return Bad("search_angle_bin_rad", search_angle_bin_rad, "must be in (0, 0.1]");
@@ -173,7 +178,8 @@ core::Status AlignOptions::Validate() const {
   if (!Positive(refine_loss_scale_m)) {
     return Bad("refine_loss_scale_m", refine_loss_scale_m, "must be > 0 and finite");
   }
-  if (!Positive(refine_gate_m)) return Bad("refine_gate_m", refine_gate_m, "must be > 0 and finite");
+  if (!Positive(refine_gate_m))
+    return Bad("refine_gate_m", refine_gate_m, "must be > 0 and finite");
   if (refine_max_points < 10) return Bad("refine_max_points", refine_max_points, "must be >= 10");
   if (refine_rounds < 1) return Bad("refine_rounds", refine_rounds, "must be >= 1");
   if (refine_max_iterations < 1) {
@@ -218,30 +224,42 @@ core::Result<AlignmentResult> Align(const graph::RegionGraph& graph, const std::
   std::vector<Candidate> candidates;
   double diverged_scale = 0.0;
   bool any_diverged = false;
+  // sim2: the search ran at scale 1; the refinement also starts from a coarse sweep of scales
+  // (about the scan's centroid) so that a sketch a few percent off converges.
+  std::vector<double> start_scales = {1.0};
+  if (options.mode == AlignMode::kSim2) {
+    for (double s : kSim2StartScales) {
+      if (s >= options.min_scale && s <= options.max_scale) start_scales.push_back(s);
+    }
+  }
   for (std::size_t i = 0; i < hypotheses.size(); ++i) {
     const IcpResult icp = RunIcp(model, pre.points, hypotheses[i].T_sketch_cloud, options);
-    const core::Pose2 start = icp.converged ? icp.T_sketch_cloud : hypotheses[i].T_sketch_cloud;
-    RefineResult refined = RefineCeres(model, pre, start, options);
-    if (!refined.converged) continue;
-    if (options.mode == AlignMode::kSim2 && (refined.estimate.scale < options.min_scale ||
-                                             refined.estimate.scale > options.max_scale)) {
-      if (!any_diverged) diverged_scale = refined.estimate.scale;
-      any_diverged = true;
-      continue;
+    for (double start_scale : start_scales) {
+      const core::Pose2 start =
+          icp.converged && start_scale == 1.0 ? icp.T_sketch_cloud : hypotheses[i].T_sketch_cloud;
+      RefineResult refined = RefineCeres(model, pre, start, options, start_scale);
+      if (!refined.converged) continue;
+      if (options.mode == AlignMode::kSim2 && (refined.estimate.scale < options.min_scale ||
+                                               refined.estimate.scale > options.max_scale)) {
+        if (!any_diverged) diverged_scale = refined.estimate.scale;
+        any_diverged = true;
+        continue;
+      }
+      Candidate c;
+      c.estimate = std::move(refined.estimate);
+      const FitScore fit = ScoreEstimate(model, pre.points, c.estimate, options);
+      c.estimate.fitness = fit.fitness;
+      c.estimate.inlier_rmse_m = fit.inlier_rmse_m;
+      // Ranked by the smooth inlier score less the share of points seen through walls (the
+      // ambiguity test below uses the same number).
+      c.score =
+          fit.score - (result.global_search ? SightViolations(model, pre.points, c.estimate) : 0.0);
+      c.index = static_cast<int>(i);
+      c.icp_iterations = icp.iterations;
+      c.refine_iterations = refined.iterations;
+      c.translation_information = refined.translation_information;
+      candidates.push_back(std::move(c));
     }
-    Candidate c;
-    c.estimate = std::move(refined.estimate);
-    const FitScore fit = ScoreEstimate(model, pre.points, c.estimate, options);
-    c.estimate.fitness = fit.fitness;
-    c.estimate.inlier_rmse_m = fit.inlier_rmse_m;
-    // Ranked by the smooth inlier score less the share of points seen through walls (the
-    // ambiguity test below uses the same number).
-    c.score = fit.score - (result.global_search ? SightViolations(model, pre.points, c.estimate) : 0.0);
-    c.index = static_cast<int>(i);
-    c.icp_iterations = icp.iterations;
-    c.refine_iterations = refined.iterations;
-    c.translation_information = refined.translation_information;
-    candidates.push_back(std::move(c));
   }
   if (candidates.empty()) {
     if (any_diverged) {
@@ -267,11 +285,12 @@ core::Result<AlignmentResult> Align(const graph::RegionGraph& graph, const std::
   result.best = best.estimate;
   result.icp_iterations = best.icp_iterations;
   result.refine_iterations = best.refine_iterations;
-  for (std::size_t i = 1; i < distinct.size(); ++i) result.alternatives.push_back(distinct[i].estimate);
+  for (std::size_t i = 1; i < distinct.size(); ++i)
+    result.alternatives.push_back(distinct[i].estimate);
   // Ambiguous when a second, distinct pose explains the scan nearly as well, on the ranking's
   // own score.
-  result.ambiguous =
-      distinct.size() > 1 && distinct[1].score >= (1.0 - options.ambiguity_score_margin) * best.score;
+  result.ambiguous = distinct.size() > 1 &&
+                     distinct[1].score >= (1.0 - options.ambiguity_score_margin) * best.score;
 
   const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eig(best.translation_information);
   const double lmin = eig.eigenvalues()(0);

@@ -93,7 +93,8 @@ struct Association {
 }  // namespace
 
 RefineResult RefineCeres(const WallModel& model, const PreprocessedCloud& cloud,
-                         const core::Pose2& initial, const AlignOptions& options) {
+                         const core::Pose2& initial, const AlignOptions& options,
+                         double initial_scale) {
   RefineResult result;
   const bool with_scale = options.mode == AlignMode::kSim2;
   const bool with_z = options.mode == AlignMode::kXyzYaw;
@@ -108,7 +109,8 @@ RefineResult RefineCeres(const WallModel& model, const PreprocessedCloud& cloud,
   for (const Vec2& p : raw) pts.push_back(p - centroid);
   const Vec2 t_centred = initial * centroid;
   double pose[3] = {t_centred.x(), t_centred.y(), initial.yaw_rad};
-  double scale = 1.0;
+  double scale =
+      with_scale && initial_scale > 0.0 && std::isfinite(initial_scale) ? initial_scale : 1.0;
   double z = 0.0;
   bool z_free = false;
   if (with_z) {

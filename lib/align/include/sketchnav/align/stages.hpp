@@ -150,8 +150,11 @@ struct RefineResult {
 /// xyz-yaw, else 0): point-to-line residuals n . (s R p + t - a) against the nearest model
 /// segment (re-associated options.refine_rounds times), robust loss options.refine_loss, one
 /// thread. Covariance = sigma^2 (J^T J)^-1 with sigma^2 the residual variance.
+/// `initial_scale` (sim2 only; > 0) starts the scale there, applied about the scan's centroid so
+/// that the centroid stays where `initial` puts it.
 RefineResult RefineCeres(const WallModel& model, const PreprocessedCloud& cloud,
-                         const core::Pose2& initial, const AlignOptions& options);
+                         const core::Pose2& initial, const AlignOptions& options,
+                         double initial_scale = 1.0);
 
 /// How well a pose explains the points.
 struct FitScore {
