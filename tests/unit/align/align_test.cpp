@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <string>
 
 #include "sketchnav/align/stages.hpp"
 #include "sketchnav/core/rng.hpp"
@@ -390,6 +391,72 @@ TEST(AlignTest, IcpConvergesFromNearby) {
   EXPECT_LT((icp.T_sketch_cloud.Translation() - spec.T_sketch_cloud.Translation()).norm(), 0.03);
   EXPECT_LT(std::abs(core::WrapAngle(icp.T_sketch_cloud.yaw_rad - spec.T_sketch_cloud.yaw_rad)),
             0.3 * kDeg);
+}
+
+TEST(AlignTest, IcpReportsTooFewCorrespondencesSilently) {
+  const RegionGraph g = Office();
+  ScanSpec spec;
+  spec.T_sketch_cloud = {4.0, -1.0, -0.7};
+  const Cloud cloud = MakeScan(g, spec);
+  AlignOptions o;
+  const auto model = BuildWallModel(g, "f0", o);
+  ASSERT_TRUE(model.ok());
+  const auto pre = PreprocessCloud(cloud, g.floors[0], o);
+  ASSERT_TRUE(pre.ok());
+  const Pose2 far_away{500.0, 500.0, 0.0};  // no model point within icp_max_correspondence_m
+  testing::internal::CaptureStdout();
+  testing::internal::CaptureStderr();
+  const IcpResult icp = RunIcp(*model, pre->points, far_away, o);
+  const std::string out = testing::internal::GetCapturedStdout();
+  const std::string err = testing::internal::GetCapturedStderr();
+  EXPECT_FALSE(icp.converged);
+  EXPECT_TRUE(icp.too_few_correspondences);
+  EXPECT_EQ(icp.T_sketch_cloud.x_m, 500.0);
+  EXPECT_EQ(out, "");
+  EXPECT_EQ(err, "");  // PCL's "Not enough correspondences found" is not printed
+  const IcpResult near = RunIcp(*model, pre->points, spec.T_sketch_cloud, o);
+  EXPECT_FALSE(near.too_few_correspondences);
+}
+
+TEST(AlignTest, Sim2FromGlobalSearchRecoversThreePercentScale) {
+  ScanSpec spec;
+  spec.T_sketch_cloud = {1.0, 2.0, 0.4};
+  spec.scale = 0.97;  // the building is 3 % larger than the sketch
+  const Cloud cloud = MakeScan(Office(), spec);
+  AlignOptions o;
+  o.mode = AlignMode::kSim2;
+  const auto r = Align(Office(), "f0", cloud, o);
+  ASSERT_TRUE(r.ok()) << r.status().ToString();
+  EXPECT_TRUE(r->global_search);
+  EXPECT_NEAR(r->best.scale, 0.97, 0.002);
+  EXPECT_LT(TranslationError(r->best, spec.T_sketch_cloud), 0.02);
+}
+
+TEST(AlignTest, WallRingsAreNotAFloor) {
+  // A 3D scan of walls only (e.g. a VLP-16 in a small room): 15 height levels of 6.7 % of the
+  // points each, no floor or ceiling returns. No level may be taken for the floor; the band
+  // is then taken about the cloud's origin (the sensor at the flight height).
+  const RegionGraph g = Office();
+  ScanSpec spec;
+  spec.T_sketch_cloud = {2.0, 1.0, 0.3};
+  spec.outlier_share = 0.0;
+  spec.spacing_m = 0.1;
+  const Cloud flat = MakeScan(g, spec);
+  Cloud cloud;
+  for (const Eigen::Vector3d& p : flat.points) {
+    for (double h = -1.4; h < 1.45; h += 0.2) cloud.points.emplace_back(p.x(), p.y(), h);
+  }
+  AlignOptions o;
+  o.mode = AlignMode::kXyzYaw;
+  o.band_half_m = 0.5;
+  const auto pre = PreprocessCloud(cloud, g.floors[0], o);
+  ASSERT_TRUE(pre.ok()) << pre.status().ToString();
+  EXPECT_FALSE(pre->has_floor);
+  EXPECT_FALSE(pre->has_ceiling);
+  ASSERT_TRUE(pre->band_floor_z_m.has_value());
+  EXPECT_DOUBLE_EQ(*pre->band_floor_z_m, -g.floors[0].flight_height_m);
+  // Levels -0.4 .. 0.4: 5 of 15.
+  EXPECT_EQ(pre->points_in_band, 5 * flat.points.size());
 }
 
 TEST(AlignTest, BadInputNamesTheProblem) {
