@@ -127,6 +127,7 @@ struct Agent::State {
   std::vector<plan::GuideCrossing> crossings;           // the floor's portals, world frame
   std::optional<map::DynamicMapUpdater> updater;
   std::optional<map::LocalMap3D> local;
+  plan::AStarPlanner astar;  // the guide's A*, buffers kept between replans
   std::optional<map::RegionStateTracker> tracker;
   map::CostGrid cplan;
   plan::DistanceField field;
@@ -653,8 +654,9 @@ core::Result<AgentOutputs> Agent::Step(const AgentInputs& in) {
     }
     const bool shifted = geo.WorldToCell(start2) != *start_cell;
     const Vec2 from = shifted ? geo.CellCenter(*start_cell) : start2;
-    SKETCHNAV_ASSIGN_OR_RETURN(plan::GuideResult g,
-                               plan::PlanGuide(s.cplan, from, goal_m, s.crossings, s.guide_opts));
+    SKETCHNAV_ASSIGN_OR_RETURN(
+        plan::GuideResult g,
+        plan::PlanGuide(s.cplan, from, goal_m, s.crossings, s.guide_opts, &s.astar));
     tr.guide_termination = g.termination;
     tr.astar_expansions = g.expansions;
     tr.astar_cost = g.astar_cost;

@@ -100,6 +100,13 @@ core::Result<GuideResult> PlanGuide(const map::CostGrid& c_plan, const core::Vec
                                     const core::Vec2& goal_m,
                                     const std::vector<GuideCrossing>& crossings,
                                     const GuideOptions& options) {
+  return PlanGuide(c_plan, start_m, goal_m, crossings, options, nullptr);
+}
+
+core::Result<GuideResult> PlanGuide(const map::CostGrid& c_plan, const core::Vec2& start_m,
+                                    const core::Vec2& goal_m,
+                                    const std::vector<GuideCrossing>& crossings,
+                                    const GuideOptions& options, AStarPlanner* planner) {
   SKETCHNAV_RETURN_IF_ERROR(options.Validate());
   if (!start_m.allFinite()) return core::BadInput("start " + PointText(start_m) + ": not finite");
   if (!goal_m.allFinite()) return core::BadInput("goal " + PointText(goal_m) + ": not finite");
@@ -132,7 +139,9 @@ core::Result<GuideResult> PlanGuide(const map::CostGrid& c_plan, const core::Vec
                        CellText(goal) + " has cost " + Num(c_plan.at(goal)) + " >= c_lethal " +
                        Num(lethal) + ")");
   }
-  SKETCHNAV_ASSIGN_OR_RETURN(AStarResult astar, PlanAStar(c_plan, start, goal, options.astar));
+  SKETCHNAV_ASSIGN_OR_RETURN(AStarResult astar,
+                             planner != nullptr ? planner->Plan(c_plan, start, goal, options.astar)
+                                                : PlanAStar(c_plan, start, goal, options.astar));
   if (!astar.found()) {
     GuideResult r = Outcome(astar.termination == AStarTermination::kExpansionLimit
                                 ? GuideTermination::kExpansionLimit

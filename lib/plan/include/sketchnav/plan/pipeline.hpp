@@ -105,6 +105,12 @@ core::Result<GuideResult> PlanGuide(const map::CostGrid& c_plan, const core::Vec
                                     const core::Vec2& goal_m,
                                     const std::vector<GuideCrossing>& crossings,
                                     const GuideOptions& options = {});
+/// As above, with A* run by `planner` (its buffers reused between calls: no O(cells) allocation
+/// per guide in a replanning loop); the same result. `planner` may be null (PlanAStar is used).
+core::Result<GuideResult> PlanGuide(const map::CostGrid& c_plan, const core::Vec2& start_m,
+                                    const core::Vec2& goal_m,
+                                    const std::vector<GuideCrossing>& crossings,
+                                    const GuideOptions& options, AStarPlanner* planner);
 
 /// Length of a polyline, metres (0 for fewer than two points).
 double PolylineLength(const std::vector<core::Vec2>& polyline_m);
