@@ -118,14 +118,6 @@ std::string PosesCsv() {
   return text;
 }
 
-int ValidateJson(const std::string& schema, const std::string& file) {
-  const std::string cmd = std::string("/usr/bin/python3 ") + SKETCHNAV_SOURCE_DIR +
-                          "/tests/tools/validate_json.py " + SKETCHNAV_SOURCE_DIR + "/formats/" +
-                          schema + " " + ShellQuote(file) + " >&2";
-  const int rc = std::system(cmd.c_str());
-  return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
-}
-
 class AlignCliTest : public CliTest {
  protected:
   void SetUp() override {
@@ -171,8 +163,8 @@ TEST_F(AlignCliTest, HappyPathFindsTheTruthAndWritesValidFiles) {
   EXPECT_EQ(rec->graph.file, "b.graph.json");
   EXPECT_EQ(rec->graph.sha256, core::Sha256Hex(Slurp(Path("b.graph.json"))));
   EXPECT_EQ(rec->cloud.sha256, core::Sha256Hex(Slurp(Path("scan.xyz"))));
-  EXPECT_EQ(ValidateJson("alignment.schema.json", Path("scan.align.json")), 0);
-  EXPECT_EQ(ValidateJson("changes.schema.json", Path("changes.json")), 0);
+  EXPECT_EQ(ValidateAgainstSchema("alignment.schema.json", {Path("scan.align.json")}), 0);
+  EXPECT_EQ(ValidateAgainstSchema("changes.schema.json", {Path("changes.json")}), 0);
   const core::Result<core::Json> changes = core::ParseJson(Slurp(Path("changes.json")), "c");
   ASSERT_TRUE(changes.ok());
   const core::Json& o = changes.value()["obstacles"][0];
@@ -207,7 +199,7 @@ TEST_F(AlignCliTest, LocateWritesTheTimeline) {
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_THAT(r.out, HasSubstr("poses.csv -> timeline.json: 41 poses, t 0.000 .. 20.000 s, "
                                "3 events, 0 poses in no region\n"));
-  EXPECT_EQ(ValidateJson("timeline.schema.json", Path("timeline.json")), 0);
+  EXPECT_EQ(ValidateAgainstSchema("timeline.schema.json", {Path("timeline.json")}), 0);
   const core::Result<core::Json> j = core::ParseJson(Slurp(Path("timeline.json")), "t");
   ASSERT_TRUE(j.ok());
   const core::Json& ev = j.value()["events"];

@@ -12,6 +12,8 @@
 #include <string>
 #include <vector>
 
+#include "common/schema_check.hpp"
+
 namespace sketchnav::testing {
 
 struct RunResult {
@@ -27,17 +29,7 @@ inline std::string Slurp(const std::filesystem::path& p) {
   return s.str();
 }
 
-inline std::string ShellQuote(const std::string& s) {
-  std::string q = "'";
-  for (char c : s) {
-    if (c == '\'') {
-      q += "'\\''";
-    } else {
-      q += c;
-    }
-  }
-  return q + "'";
-}
+
 
 /// A fresh folder per test under the system temp dir, removed afterwards.
 class CliTest : public ::testing::Test {

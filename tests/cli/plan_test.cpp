@@ -31,16 +31,6 @@ class PlanRun : public CliTest {
                              kSamples + "two-floors/floors.yaml", "-o", "two.graph.json"});
     ASSERT_EQ(r.exit_code, 0) << r.err;
   }
-  bool MatchesSchema(const std::string& file) const {
-    const std::string cmd = "/usr/bin/python3 " +
-                            ShellQuote(std::string(SKETCHNAV_SOURCE_DIR) +
-                                       "/tests/tools/validate_json.py") +
-                            " " +
-                            ShellQuote(std::string(SKETCHNAV_SOURCE_DIR) +
-                                       "/formats/plan.schema.json") +
-                            " " + ShellQuote(Path(file));
-    return std::system(cmd.c_str()) == 0;
-  }
   // A failing run: exactly `message` on stderr, `code`, and no file besides the inputs.
   void ExpectFailure(const std::vector<std::string>& args, int code, const std::string& message,
                      const std::vector<std::string>& inputs) {
@@ -63,7 +53,7 @@ TEST_F(PlanRun, SixRoomsPlanAndPicture) {
   EXPECT_THAT(r.out, HasSubstr("min clearance "));
   EXPECT_THAT(r.out, HasSubstr("wrote plan.json, plan.png\n"));
   EXPECT_THAT(NewFiles({"six.graph.json"}), ::testing::ElementsAre("plan.json", "plan.png"));
-  EXPECT_TRUE(MatchesSchema("plan.json"));
+  EXPECT_EQ(ValidateAgainstSchema("plan.schema.json", {Path("plan.json")}), 0);
   const nlohmann::json j = nlohmann::json::parse(Slurp(Path("plan.json")));
   EXPECT_EQ(j["route"]["portals"], nlohmann::json::array({"d3", "d1", "d2"}));
   ASSERT_EQ(j["legs"].size(), 1u);
@@ -96,7 +86,7 @@ TEST_F(PlanRun, TwoFloorsGoesUpTheStairs) {
                            "r13", "-o", "plan.json", "--png", "plan.png"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_THAT(r.out, HasSubstr("route: r8 -> r5 -> r1 -> r9 -> r12 -> r13 (3 legs)\n"));
-  EXPECT_TRUE(MatchesSchema("plan.json"));
+  EXPECT_EQ(ValidateAgainstSchema("plan.schema.json", {Path("plan.json")}), 0);
   const nlohmann::json j = nlohmann::json::parse(Slurp(Path("plan.json")));
   ASSERT_EQ(j["legs"].size(), 3u);
   EXPECT_EQ(j["legs"][0]["kind"], "guide");

@@ -61,11 +61,7 @@ TEST_F(Sketch2GraphRun, TwoRoomsAllOutputs) {
   const RunResult v = Run({"graph", "validate", "g.graph.json"});
   EXPECT_EQ(v.exit_code, 0) << v.out << v.err;
 
-  const std::string schema = std::string(SKETCHNAV_SOURCE_DIR) + "/formats/region_graph.schema.json";
-  const std::string script = std::string(SKETCHNAV_SOURCE_DIR) + "/tests/tools/validate_json.py";
-  const std::string cmd = "/usr/bin/python3 " + ShellQuote(script) + " " + ShellQuote(schema) +
-                          " " + ShellQuote(Path("g.graph.json"));
-  EXPECT_EQ(std::system(cmd.c_str()), 0) << cmd;
+  EXPECT_EQ(ValidateAgainstSchema("region_graph.schema.json", {Path("g.graph.json")}), 0);
 }
 
 // Every sample converts, validates (sketchnav graph validate) and conforms to the JSON Schema
@@ -81,7 +77,7 @@ TEST_F(Sketch2GraphRun, EverySampleGivesAValidGraphThatMatchesTheSchema) {
       {"two-floors/ground.yaml", "two-floors/first.yaml", "--floors", "two-floors/floors.yaml"},
       {"two-floors/ground.yaml", "two-floors/first.dxf", "--floors", "two-floors/floors.yaml"},
   };
-  std::string graphs;
+  std::vector<std::string> graphs;
   for (size_t i = 0; i < runs.size(); ++i) {
     std::vector<std::string> args = {"sketch2graph"};
     for (const std::string& a : runs[i]) args.push_back(a.rfind("--", 0) == 0 ? a : samples + a);
@@ -91,12 +87,9 @@ TEST_F(Sketch2GraphRun, EverySampleGivesAValidGraphThatMatchesTheSchema) {
     ASSERT_EQ(r.exit_code, 0) << runs[i][0] << ": " << r.err;
     const RunResult v = Run({"graph", "validate", out});
     EXPECT_EQ(v.exit_code, 0) << runs[i][0] << ": " << v.out << v.err;
-    graphs += " " + ShellQuote(Path(out));
+    graphs.push_back(Path(out));
   }
-  const std::string schema = std::string(SKETCHNAV_SOURCE_DIR) + "/formats/region_graph.schema.json";
-  const std::string script = std::string(SKETCHNAV_SOURCE_DIR) + "/tests/tools/validate_json.py";
-  const std::string cmd = "/usr/bin/python3 " + ShellQuote(script) + " " + ShellQuote(schema) + graphs;
-  EXPECT_EQ(std::system(cmd.c_str()), 0) << cmd;
+  EXPECT_EQ(ValidateAgainstSchema("region_graph.schema.json", graphs), 0);
 
   // The six-rooms plan names its regions r1..r6 as the mission expects, from PNG and from DXF.
   for (const char* out : {"sample0.graph.json", "sample1.graph.json"}) {

@@ -1,18 +1,19 @@
 #include "sketchnav/align/alignment_io.hpp"
 
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 
 #include <cmath>
 #include <cstdlib>
 #include <string>
 
+#include "common/schema_check.hpp"
 #include "common/temp_dir.hpp"
 #include "sketchnav/core/file_io.hpp"
 
 namespace sketchnav::align {
 namespace {
 
+using sketchnav::testing::ValidateAgainstSchema;
 using sketchnav::testing::TempDir;
 
 const std::string kShaA(64, 'a');
@@ -161,24 +162,16 @@ TEST(AlignmentIoTest, ReadAlignmentFileNamesTheFile) {
   EXPECT_FALSE(ReadAlignmentFile(dir.File("missing.json")).ok());
 }
 
-int ValidateWithSchema(const std::string& schema, const std::string& file) {
-  const std::string cmd = std::string("/usr/bin/python3 ") + SKETCHNAV_SOURCE_DIR +
-                          "/tests/tools/validate_json.py " + SKETCHNAV_SOURCE_DIR + "/formats/" +
-                          schema + " '" + file + "' > /dev/null 2>&1";
-  const int rc = std::system(cmd.c_str());
-  return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
-}
-
 TEST(AlignmentSchemaTest, WrittenFilesValidateAndBadOnesDoNot) {
   TempDir dir;
   const std::string good = dir.File("good.align.json");
   ASSERT_TRUE(core::WriteFileAtomic(good, WriteAlignmentJson(Sim2Record())).ok());
-  EXPECT_EQ(ValidateWithSchema("alignment.schema.json", good), 0);
+  EXPECT_EQ(ValidateAgainstSchema("alignment.schema.json", {good}), 0);
   core::Json j = AlignmentToJson(Sim2Record());
   j["best"]["pose"].erase("scale");  // sim2 needs a scale
   const std::string bad = dir.File("bad.align.json");
   ASSERT_TRUE(core::WriteFileAtomic(bad, core::DumpJson(j)).ok());
-  EXPECT_EQ(ValidateWithSchema("alignment.schema.json", bad), 1);
+  EXPECT_EQ(ValidateAgainstSchema("alignment.schema.json", {bad}), 1);
 }
 
 }  // namespace

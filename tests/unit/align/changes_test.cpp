@@ -1,12 +1,12 @@
 #include "sketchnav/align/changes.hpp"
 
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 
 #include <cmath>
 #include <cstdlib>
 #include <string>
 
+#include "common/schema_check.hpp"
 #include "common/temp_dir.hpp"
 #include "sketchnav/core/file_io.hpp"
 #include "sketchnav/graph/walls.hpp"
@@ -15,18 +15,11 @@
 namespace sketchnav::align {
 namespace {
 
+using sketchnav::testing::ValidateAgainstSchema;
 using graph::testing::MakeFloor;
 using graph::testing::MakePortal;
 using graph::testing::MakeRegion;
 using graph::testing::Rect;
-
-int ValidateWithSchema(const std::string& schema, const std::string& file) {
-  const std::string cmd = std::string("/usr/bin/python3 ") + SKETCHNAV_SOURCE_DIR +
-                          "/tests/tools/validate_json.py " + SKETCHNAV_SOURCE_DIR + "/formats/" +
-                          schema + " '" + file + "' > /dev/null 2>&1";
-  const int rc = std::system(cmd.c_str());
-  return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
-}
 
 // Points every `step` m along a -> b (both ends included) at height z.
 void AddLine(Cloud& c, core::Vec2 a, core::Vec2 b, double z, double step = 0.05) {
@@ -178,11 +171,11 @@ TEST(ChangesTest, JsonKnownFieldsAndSchema) {
   sketchnav::testing::TempDir dir;
   const std::string path = dir.File("c.json");
   ASSERT_TRUE(core::WriteFileAtomic(path, core::DumpJson(j)).ok());
-  EXPECT_EQ(ValidateWithSchema("changes.schema.json", path), 0);
+  EXPECT_EQ(ValidateAgainstSchema("changes.schema.json", {path}), 0);
   core::Json bad = j;
   bad["obstacles"][0]["points"] = 0;
   ASSERT_TRUE(core::WriteFileAtomic(path, core::DumpJson(bad)).ok());
-  EXPECT_EQ(ValidateWithSchema("changes.schema.json", path), 1);
+  EXPECT_EQ(ValidateAgainstSchema("changes.schema.json", {path}), 1);
 }
 
 TEST(ChangesTest, UnknownFloorAndBadOptions) {

@@ -1,12 +1,12 @@
 #include "sketchnav/align/locate.hpp"
 
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 
 #include <cmath>
 #include <cstdlib>
 #include <string>
 
+#include "common/schema_check.hpp"
 #include "common/temp_dir.hpp"
 #include "sketchnav/align/alignment_io.hpp"
 #include "sketchnav/core/file_io.hpp"
@@ -15,17 +15,10 @@
 namespace sketchnav::align {
 namespace {
 
+using sketchnav::testing::ValidateAgainstSchema;
 using graph::testing::MakeFloor;
 using graph::testing::MakeRegion;
 using graph::testing::Rect;
-
-int ValidateWithSchema(const std::string& schema, const std::string& file) {
-  const std::string cmd = std::string("/usr/bin/python3 ") + SKETCHNAV_SOURCE_DIR +
-                          "/tests/tools/validate_json.py " + SKETCHNAV_SOURCE_DIR + "/formats/" +
-                          schema + " '" + file + "' > /dev/null 2>&1";
-  const int rc = std::system(cmd.c_str());
-  return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
-}
 
 std::string ErrorOf(const std::string& text) {
   const core::Result<std::vector<PoseSample>> r = ParsePosesCsv(text, "poses.csv");
@@ -185,11 +178,11 @@ TEST(LocateTest, CsvAndJsonKnownAnswer) {
   sketchnav::testing::TempDir dir;
   const std::string path = dir.File("t.json");
   ASSERT_TRUE(core::WriteFileAtomic(path, core::DumpJson(j)).ok());
-  EXPECT_EQ(ValidateWithSchema("timeline.schema.json", path), 0);
+  EXPECT_EQ(ValidateAgainstSchema("timeline.schema.json", {path}), 0);
   core::Json bad = j;
   bad["events"][0]["event"] = "stay";
   ASSERT_TRUE(core::WriteFileAtomic(path, core::DumpJson(bad)).ok());
-  EXPECT_EQ(ValidateWithSchema("timeline.schema.json", path), 1);
+  EXPECT_EQ(ValidateAgainstSchema("timeline.schema.json", {path}), 1);
 }
 
 }  // namespace

@@ -7,6 +7,7 @@
 
 #include "sketchnav/core/file_io.hpp"
 #include "sketchnav/graph/validate.hpp"
+#include "common/schema_check.hpp"
 #include "common/temp_dir.hpp"
 #include "test_graphs.hpp"
 
@@ -16,6 +17,7 @@ namespace {
 using core::Result;
 using testing::Rect;
 using sketchnav::testing::TempDir;
+using sketchnav::testing::ValidateAgainstSchema;
 
 RegionGraph RichGraph() {
   RegionGraph g = testing::TwoByTwo();
@@ -202,20 +204,11 @@ TEST(GraphIoTest, FormatsDocExampleReads) {
   EXPECT_EQ(g->regions[1].polygon.holes.size(), 1u);
 }
 
-// The schema in formats/ is an independent check of what the writer produces (python3-jsonschema).
-int ValidateWithSchema(const std::string& file) {
-  const std::string cmd = std::string("/usr/bin/python3 ") + SKETCHNAV_SOURCE_DIR +
-                          "/tests/tools/validate_json.py " + SKETCHNAV_SOURCE_DIR +
-                          "/formats/region_graph.schema.json '" + file + "' > /dev/null 2>&1";
-  const int rc = std::system(cmd.c_str());
-  return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
-}
-
 TEST(GraphSchemaTest, WrittenGraphsValidate) {
   TempDir dir;
   const std::string rich = dir.File("rich.graph.json");
   ASSERT_TRUE(core::WriteFileAtomic(rich, WriteGraphJson(RichGraph())).ok());
-  EXPECT_EQ(ValidateWithSchema(rich), 0);
+  EXPECT_EQ(ValidateAgainstSchema("region_graph.schema.json", {rich}), 0);
   RegionGraph two_floors = testing::TwoByTwo();
   two_floors.floors.push_back(testing::MakeFloor("f1", 3.0));
   two_floors.regions.push_back(
@@ -225,7 +218,7 @@ TEST(GraphSchemaTest, WrittenGraphsValidate) {
   two_floors.portals.back().floors = {"f0", "f1"};
   const std::string two = dir.File("two.graph.json");
   ASSERT_TRUE(core::WriteFileAtomic(two, WriteGraphJson(two_floors)).ok());
-  EXPECT_EQ(ValidateWithSchema(two), 0);
+  EXPECT_EQ(ValidateAgainstSchema("region_graph.schema.json", {two}), 0);
 }
 
 TEST(GraphSchemaTest, SchemaRejectsWhatTheReaderRejects) {
@@ -234,11 +227,11 @@ TEST(GraphSchemaTest, SchemaRejectsWhatTheReaderRejects) {
   j["regions"][0]["colour"] = "red";
   const std::string path = dir.File("bad.json");
   ASSERT_TRUE(core::WriteFileAtomic(path, core::DumpJson(j)).ok());
-  EXPECT_EQ(ValidateWithSchema(path), 1);
+  EXPECT_EQ(ValidateAgainstSchema("region_graph.schema.json", {path}), 1);
   j = GraphToJson(testing::TwoByTwo());
   j["version"] = 2;
   ASSERT_TRUE(core::WriteFileAtomic(path, core::DumpJson(j)).ok());
-  EXPECT_EQ(ValidateWithSchema(path), 1);
+  EXPECT_EQ(ValidateAgainstSchema("region_graph.schema.json", {path}), 1);
 }
 
 }  // namespace
