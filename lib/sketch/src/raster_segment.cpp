@@ -17,6 +17,47 @@ namespace sketchnav::sketch::raster {
 
 namespace {
 
+// Calls fn(row, c0, c1) for every horizontal run [c0, c1) of nonzero pixels of `mask` (CV_8U).
+template <typename Fn>
+void ForEachRowRun(const cv::Mat& mask, Fn&& fn) {
+  for (int r = 0; r < mask.rows; ++r) {
+    const uint8_t* in = mask.ptr<uint8_t>(r);
+    int c = 0;
+    while (c < mask.cols) {
+      if (!in[c]) {
+        ++c;
+        continue;
+      }
+      int e = c;
+      while (e < mask.cols && in[e]) ++e;
+      fn(r, c, e);
+      c = e;
+    }
+  }
+}
+
+// Calls fn(col, r0, r1) for every vertical run [r0, r1) of nonzero pixels of `mask` (CV_8U),
+// scanning row by row (cache-friendly): a run is reported when it ends.
+template <typename Fn>
+void ForEachColumnRun(const cv::Mat& mask, Fn&& fn) {
+  std::vector<int> run_start(static_cast<size_t>(mask.cols), -1);
+  for (int r = 0; r < mask.rows; ++r) {
+    const uint8_t* in = mask.ptr<uint8_t>(r);
+    for (int c = 0; c < mask.cols; ++c) {
+      int& start = run_start[static_cast<size_t>(c)];
+      if (in[c]) {
+        if (start < 0) start = r;
+      } else if (start >= 0) {
+        fn(c, start, r);
+        start = -1;
+      }
+    }
+  }
+  for (int c = 0; c < mask.cols; ++c) {
+    if (run_start[static_cast<size_t>(c)] >= 0) fn(c, run_start[static_cast<size_t>(c)], mask.rows);
+  }
+}
+
 // Median stroke width of the ink, in pixels: for every ink pixel the shorter of its horizontal and
 // vertical run, counted where the longer run is at least three times as long (a pixel of a
 // stroke, not of a compact blob: furniture and pillars of a SLAM map would otherwise pass for
@@ -26,28 +67,14 @@ int MedianStrokeWidth(const cv::Mat& ink) {
   const int rows = ink.rows;
   const int cols = ink.cols;
   cv::Mat hrun(rows, cols, CV_16U, cv::Scalar(0));
-  for (int r = 0; r < rows; ++r) {
-    const uint8_t* in = ink.ptr<uint8_t>(r);
+  ForEachRowRun(ink, [&](int r, int c0, int c1) {
     uint16_t* h = hrun.ptr<uint16_t>(r);
-    int c = 0;
-    while (c < cols) {
-      if (!in[c]) {
-        ++c;
-        continue;
-      }
-      int e = c;
-      while (e < cols && in[e]) ++e;
-      const uint16_t len = static_cast<uint16_t>(std::min(e - c, 65535));
-      for (int k = c; k < e; ++k) h[k] = len;
-      c = e;
-    }
-  }
+    const uint16_t len = static_cast<uint16_t>(std::min(c1 - c0, 65535));
+    for (int k = c0; k < c1; ++k) h[k] = len;
+  });
   std::vector<int64_t> hist(257, 0);
   std::vector<int64_t> hist_all(257, 0);
-  std::vector<int> run_start(static_cast<size_t>(cols), -1);
-  // Column runs, processed row by row (cache-friendly): close a run when it ends.
-  auto close_run = [&](int c, int end_row) {
-    const int start = run_start[static_cast<size_t>(c)];
+  ForEachColumnRun(ink, [&](int c, int start, int end_row) {
     const int len = end_row - start;
     for (int r = start; r < end_row; ++r) {
       const int h = hrun.at<uint16_t>(r, c);
@@ -56,21 +83,7 @@ int MedianStrokeWidth(const cv::Mat& ink) {
       ++hist_all[bin];
       if (std::max(len, h) >= 3 * w) ++hist[bin];
     }
-    run_start[static_cast<size_t>(c)] = -1;
-  };
-  for (int r = 0; r < rows; ++r) {
-    const uint8_t* in = ink.ptr<uint8_t>(r);
-    for (int c = 0; c < cols; ++c) {
-      if (in[c]) {
-        if (run_start[static_cast<size_t>(c)] < 0) run_start[static_cast<size_t>(c)] = r;
-      } else if (run_start[static_cast<size_t>(c)] >= 0) {
-        close_run(c, r);
-      }
-    }
-  }
-  for (int c = 0; c < cols; ++c) {
-    if (run_start[static_cast<size_t>(c)] >= 0) close_run(c, rows);
-  }
+  });
   int64_t total = std::accumulate(hist.begin(), hist.end(), int64_t{0});
   if (total == 0) {
     hist.swap(hist_all);
@@ -181,45 +194,18 @@ void SetSmallComponents(const cv::Mat& mask, int max_px, int connectivity, bool 
   // candidate has all three (7). Only short runs are written, so the strided column pass touches
   // few pixels.
   cv::Mat cand(rows, cols, CV_8U, cv::Scalar(0));
-  for (int r = 0; r < rows; ++r) {
-    const uint8_t* in = mask.ptr<uint8_t>(r);
+  ForEachRowRun(mask, [&](int r, int c0, int c1) {
+    const bool border = c0 == 0 || c1 == cols;
+    const uint8_t v = (c1 - c0 < max_px && !(skip_border && border)) ? 3 : 1;
     uint8_t* cd = cand.ptr<uint8_t>(r);
-    int c = 0;
-    while (c < cols) {
-      if (!in[c]) {
-        ++c;
-        continue;
-      }
-      int e = c;
-      while (e < cols && in[e]) ++e;
-      const bool border = c == 0 || e == cols;
-      const uint8_t v = (e - c < max_px && !(skip_border && border)) ? 3 : 1;
-      for (int k = c; k < e; ++k) cd[k] = v;
-      c = e;
-    }
-  }
-  std::vector<int> run_start(static_cast<size_t>(cols), -1);
-  auto close_run = [&](int c, int end_row) {
-    const int start = run_start[static_cast<size_t>(c)];
+    for (int k = c0; k < c1; ++k) cd[k] = v;
+  });
+  ForEachColumnRun(mask, [&](int c, int start, int end_row) {
     const bool border = start == 0 || end_row == rows;
     if (end_row - start < max_px && !(skip_border && border)) {
       for (int r = start; r < end_row; ++r) cand.ptr<uint8_t>(r)[c] |= 4;
     }
-    run_start[static_cast<size_t>(c)] = -1;
-  };
-  for (int r = 0; r < rows; ++r) {
-    const uint8_t* in = mask.ptr<uint8_t>(r);
-    for (int c = 0; c < cols; ++c) {
-      if (in[c]) {
-        if (run_start[static_cast<size_t>(c)] < 0) run_start[static_cast<size_t>(c)] = r;
-      } else if (run_start[static_cast<size_t>(c)] >= 0) {
-        close_run(c, r);
-      }
-    }
-  }
-  for (int c = 0; c < cols; ++c) {
-    if (run_start[static_cast<size_t>(c)] >= 0) close_run(c, rows);
-  }
+  });
   // Components of candidates; one next to a non-candidate pixel of the mask is part of a larger
   // component.
   cv::Mat todo = cand == 7;
