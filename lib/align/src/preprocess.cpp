@@ -22,6 +22,7 @@ constexpr double kMinVerticalExtent = 0.5; // clouds flatter than this are 2D sc
 constexpr std::size_t kMaxZSamples = 2000;
 constexpr double kColumnM = 0.1;        // xy column of the plane test
 constexpr double kWallColumnM = 0.5;    // a column with points this close above / below: a wall
+constexpr double kSlabGapM = 0.1;       // ... ignoring points closer than this to the slab
 constexpr double kMaxWallShare = 0.5;   // a plane slab has fewer of its points on such columns
 
 struct Planes {
@@ -57,7 +58,7 @@ Planes DetectPlanes(const std::vector<Eigen::Vector3d>& pts) {
   // A slab is a plane only when its points are not mostly on vertical structure: a
   // near-horizontal LiDAR ring hits the walls at one height and fills a slab as well (a VLP-16
   // in a small room sees little floor). A slab point lies on a wall when its 0.1 m xy column
-  // holds another point within kWallColumnM above or below the slab.
+  // holds another point 0.1 to 0.5 m above or below the slab.
   std::vector<std::pair<std::uint64_t, double>> columns(pts.size());
   auto column_key = [](const Eigen::Vector3d& p) {
     const auto kx = static_cast<std::int64_t>(std::floor(p.x() / kColumnM)) + (std::int64_t{1} << 31);
@@ -66,14 +67,17 @@ Planes DetectPlanes(const std::vector<Eigen::Vector3d>& pts) {
   };
   for (std::size_t i = 0; i < pts.size(); ++i) columns[i] = {column_key(pts[i]), pts[i].z()};
   std::sort(columns.begin(), columns.end());
-  // Whether p's column holds a point within kWallColumnM above or below the slab [lo, hi).
+  // Whether p's column holds a point between kSlabGapM and kWallColumnM above or below the
+  // slab [lo, hi) (the gap: a plane's own noisy points just outside the slab do not count).
   auto on_wall = [&](const Eigen::Vector3d& p, double lo, double hi) {
     const std::uint64_t key = column_key(p);
     const auto below = std::lower_bound(columns.begin(), columns.end(),
                                         std::make_pair(key, lo - kWallColumnM));
-    if (below != columns.end() && below->first == key && below->second < lo) return true;
+    if (below != columns.end() && below->first == key && below->second < lo - kSlabGapM) {
+      return true;
+    }
     const auto above =
-        std::lower_bound(columns.begin(), columns.end(), std::make_pair(key, hi));
+        std::lower_bound(columns.begin(), columns.end(), std::make_pair(key, hi + kSlabGapM));
     return above != columns.end() && above->first == key && above->second <= hi + kWallColumnM;
   };
   auto is_plane = [&](int b) {

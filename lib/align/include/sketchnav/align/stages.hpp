@@ -37,8 +37,8 @@ struct PreprocessedCloud {
   std::size_t points_in_band = 0;  ///< After the height band.
   /// Heights (cloud z, metres) of the floor and ceiling planes when the cloud shows them (a
   /// 5 cm slab holding >= 5 % of the cloud's points, fewer than half of them in 0.1 m xy columns
-  /// with other points within 0.5 m above or below the slab (walls), the lowest / highest such); valid only when
-  /// has_floor / has_ceiling.
+  /// with other points 0.1 to 0.5 m above or below the slab (walls), the lowest / highest
+  /// such); valid only when has_floor / has_ceiling.
   double floor_z_m = 0.0;
   double ceiling_z_m = 0.0;
   bool has_floor = false;
