@@ -3,13 +3,15 @@
 #include <pcl/console/print.h>
 #include <pcl/point_cloud.h>
 #include <pcl/point_types.h>
-#include <pcl/registration/correspondence_rejection_median_distance.h>
+#include <pcl/registration/correspondence_rejection.h>
 #include <pcl/registration/icp.h>
 #include <pcl/registration/transformation_estimation_2D.h>
 #include <pcl/search/kdtree.h>
 
 #include <algorithm>
 #include <cmath>
+#include <cstddef>
+#include <vector>
 
 #include "sketchnav/align/stages.hpp"
 #include "stages_internal.hpp"
@@ -100,6 +102,38 @@ void SilencePclConsole() {
   (void)silenced;
 }
 
+// Rejects pairs farther than factor x the median pair distance (PCL's distance field: squared,
+// as CorrespondenceRejectorMedianDistance does). Ours because PCL's rejector asks ICP for the
+// source points as a PCLPointCloud2 and frees the PointCloud it converts them to with another
+// operator delete than the one that allocated it (the library built as C++14 with Eigen's
+// aligned operator new, this TU as C++17): AddressSanitizer's alloc-dealloc-mismatch.
+class MedianRejector final : public pcl::registration::CorrespondenceRejector {
+ public:
+  explicit MedianRejector(double factor) : factor_(factor) { rejection_name_ = "MedianRejector"; }
+
+  void getRemainingCorrespondences(const pcl::Correspondences& original,
+                                   pcl::Correspondences& remaining) override {
+    remaining.clear();
+    if (original.empty()) return;
+    std::vector<float> d;
+    d.reserve(original.size());
+    for (const pcl::Correspondence& c : original) d.push_back(c.distance);
+    const auto mid = d.begin() + static_cast<std::ptrdiff_t>(d.size() / 2);
+    std::nth_element(d.begin(), mid, d.end());
+    const double threshold = factor_ * static_cast<double>(*mid);
+    for (const pcl::Correspondence& c : original) {
+      if (static_cast<double>(c.distance) <= threshold) remaining.push_back(c);
+    }
+  }
+
+ private:
+  void applyRejection(pcl::Correspondences& correspondences) override {
+    getRemainingCorrespondences(*input_correspondences_, correspondences);
+  }
+
+  double factor_;
+};
+
 // Exposes the iteration count PCL keeps protected.
 class Icp : public pcl::IterativeClosestPoint<pcl::PointXYZ, pcl::PointXYZ, double> {
  public:
@@ -144,10 +178,8 @@ IcpResult RunIcp(const WallModel& model, const std::vector<Vec2>& points_cloud,
       pcl::registration::TransformationEstimation2D<pcl::PointXYZ, pcl::PointXYZ, double>::Ptr(
           new pcl::registration::TransformationEstimation2D<pcl::PointXYZ, pcl::PointXYZ,
                                                             double>));
-  auto rejector = pcl::registration::CorrespondenceRejectorMedianDistance::Ptr(
-      new pcl::registration::CorrespondenceRejectorMedianDistance);
-  rejector->setMedianFactor(3.0);
-  icp.addCorrespondenceRejector(rejector);
+  icp.addCorrespondenceRejector(
+      pcl::registration::CorrespondenceRejector::Ptr(new MedianRejector(3.0)));
   icp.setMaxCorrespondenceDistance(options.icp_max_correspondence_m);
   icp.setMaximumIterations(options.icp_max_iterations);
   icp.setTransformationEpsilon(1e-10);
