@@ -37,7 +37,8 @@ bool Apart(const AlignmentEstimate& a, const AlignmentEstimate& b, const AlignOp
 
 struct Candidate {
   AlignmentEstimate estimate;
-  double score = 0.0;  // FitScore::score: the ranking
+  double score = 0.0;  // the ranking: FitScore::score, less `sight` when that evidence holds
+  double sight = 0.0;  // share of points seen through sketch walls from the cloud's origin
   int index = 0;       // hypothesis order: the tie-breaker
   int icp_iterations = 0;
   int refine_iterations = 0;
@@ -72,6 +73,10 @@ int HypothesesFor(const WallModel& model, const PreprocessedCloud& pre, int max_
 // scan that covers two rooms visibly wrong; a one-room view gives no such evidence.
 constexpr double kSightMarginM = 0.2;
 constexpr int kSightPoints = 400;
+// The evidence holds only for a cloud taken from its origin (one scan): then the right pose puts
+// almost no point behind a wall. When every candidate puts more than this share behind walls,
+// the cloud is a merged map or its origin is not the sensor, and the term is left out.
+constexpr double kSightSingleScanMax = 0.05;
 
 bool SegmentsCross(const Vec2& p0, const Vec2& p1, const Vec2& q0, const Vec2& q1) {
   auto cross = [](const Vec2& a, const Vec2& b) { return a.x() * b.y() - a.y() * b.x(); };
@@ -250,10 +255,8 @@ core::Result<AlignmentResult> Align(const graph::RegionGraph& graph, const std::
       const FitScore fit = ScoreEstimate(model, pre.points, c.estimate, options);
       c.estimate.fitness = fit.fitness;
       c.estimate.inlier_rmse_m = fit.inlier_rmse_m;
-      // Ranked by the smooth inlier score less the share of points seen through walls (the
-      // ambiguity test below uses the same number).
-      c.score =
-          fit.score - (result.global_search ? SightViolations(model, pre.points, c.estimate) : 0.0);
+      c.score = fit.score;
+      c.sight = result.global_search ? SightViolations(model, pre.points, c.estimate) : 0.0;
       c.index = static_cast<int>(i);
       c.icp_iterations = icp.iterations;
       c.refine_iterations = refined.iterations;
@@ -270,6 +273,13 @@ core::Result<AlignmentResult> Align(const graph::RegionGraph& graph, const std::
     }
     return core::Infeasible("refinement did not converge from any of the " +
                             std::to_string(hypotheses.size()) + " hypotheses");
+  }
+  // Ranked by the smooth inlier score less the share of points seen through walls, when the
+  // cloud is a single scan from its origin (the ambiguity test below uses the same number).
+  double min_sight = 1.0;
+  for (const Candidate& c : candidates) min_sight = std::min(min_sight, c.sight);
+  if (min_sight <= kSightSingleScanMax) {
+    for (Candidate& c : candidates) c.score -= c.sight;
   }
   std::sort(candidates.begin(), candidates.end(), [](const Candidate& a, const Candidate& b) {
     return std::make_tuple(-a.score, a.index) < std::make_tuple(-b.score, b.index);
