@@ -8,6 +8,7 @@
 #include "sketchnav/align/stages.hpp"
 #include "sketchnav/core/rng.hpp"
 #include "sketchnav/graph/walls.hpp"
+#include "unit/graph/test_graphs.hpp"
 
 namespace sketchnav::align {
 namespace {
@@ -18,33 +19,17 @@ using graph::RegionGraph;
 
 constexpr double kDeg = 3.14159265358979323846 / 180.0;
 
-core::Ring Rect(double x0, double y0, double x1, double y1) {
-  return {{x0, y0}, {x1, y0}, {x1, y1}, {x0, y1}};
-}
+using graph::testing::Rect;
 
+// Test graphs on floor f0 (tests/unit/graph/test_graphs.hpp builds the pieces).
 graph::Region Room(const std::string& id, const core::Ring& ring,
                    graph::RegionKind kind = graph::RegionKind::kRoom) {
-  graph::Region r;
-  r.id = id;
-  r.name = id;
-  r.kind = kind;
-  r.floor = "f0";
-  r.polygon.outer = ring;
-  r.area_m2 = core::Area(r.polygon);
-  return r;
+  return graph::testing::MakeRegion(id, "f0", {ring, {}}, kind);
 }
 
 graph::Portal Door(const std::string& id, const std::string& a, const std::string& b, Vec2 p0,
                    Vec2 p1) {
-  graph::Portal p;
-  p.id = id;
-  p.a = a;
-  p.b = b;
-  p.p0 = p0;
-  p.p1 = p1;
-  p.width_m = (p1 - p0).norm();
-  p.floors = {"f0"};
-  return p;
+  return graph::testing::MakePortal(id, a, b, p0, p1, (p1 - p0).norm());
 }
 
 RegionGraph WithFloor() {
