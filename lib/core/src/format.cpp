@@ -10,6 +10,15 @@ std::string FormatNumber(double v) {
   return buf;
 }
 
+std::string FieldMessage(std::string_view field, double value, std::string_view rule) {
+  std::string message(field);
+  message += " = ";
+  message += FormatNumber(value);
+  message += ": ";
+  message += rule;
+  return message;
+}
+
 std::string FormatFixed(double v, int decimals) {
   char buf[64];
   std::snprintf(buf, sizeof(buf), "%.*f", decimals, v);

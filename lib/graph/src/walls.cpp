@@ -15,9 +15,7 @@ using Interval = std::pair<double, double>;
 // removing the second copy of a shared edge (metres; far below any drawing precision).
 constexpr double kCollinearTolerance = 1e-6;
 
-std::string FieldMessage(const char* field, double value, const char* rule) {
-  return std::string(field) + " = " + core::FormatNumber(value) + ": " + rule;
-}
+using core::FieldMessage;
 
 double LineDistance(const Vec2& p, const Vec2& a, const Vec2& dir_unit) {
   const Vec2 d = p - a;

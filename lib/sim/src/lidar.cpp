@@ -19,9 +19,7 @@ constexpr double kPi = 3.14159265358979323846;
 constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr int kMaxCells = 4'000'000;
 
-std::string FieldMessage(const std::string& field, double value, const std::string& rule) {
-  return field + " = " + core::FormatNumber(value) + ": " + rule;
-}
+using core::FieldMessage;
 
 double Cross(const core::Vec2& a, const core::Vec2& b) { return a.x() * b.y() - a.y() * b.x(); }
 
