@@ -8,7 +8,10 @@
 //   BM_DistanceTransform/<n>: exact EDT of an n x n grid at 5 cm with the same walls (the full
 //   transform that DistanceTransform(occupancy) computes).
 //   BM_ComputeBaseCost: C_base over the 10 m x 10 m window (200 x 200 cells) of that grid.
-//   BM_LocalMap3DDistanceField: LocalMap3D::UpdateDistanceField after inserting the 20k cloud.
+//   BM_LocalMap3DDistanceField/<reads>: LocalMap3D::UpdateDistanceField after inserting the 20k
+//   cloud, then reads: 0 every voxel (the whole field: all z-slices computed), 1 Distance at 400
+//   points of a 3 m segment at the sensor's height (as the optimiser and the safety check read it:
+//   two slices computed).
 
 #include <benchmark/benchmark.h>
 
@@ -156,12 +159,25 @@ void BM_LocalMap3DDistanceField(benchmark::State& state) {
   map.Recenter(kSensor);
   const std::vector<DynamicObservation> frames = Frames(0, 1);
   map.InsertPoints(frames[0].points_m);
+  const bool whole = state.range(0) == 0;
+  const Eigen::Vector3i o = map.origin_index();
+  const auto& opt = map.options();
   for (auto _ : state) {
     map.UpdateDistanceField();
-    benchmark::DoNotOptimize(map.distance_field_valid());
+    double sum = 0.0;
+    if (whole) {
+      for (int z = 0; z < opt.size_z; ++z) {
+        for (int y = 0; y < opt.size_xy; ++y) {
+          for (int x = 0; x < opt.size_xy; ++x) sum += map.VoxelDistance(o + Eigen::Vector3i(x, y, z));
+        }
+      }
+    } else {
+      for (int k = 0; k < 400; ++k) sum += map.Distance(kSensor + Vector3d(0.0075 * k, 0.3, 0.0));
+    }
+    benchmark::DoNotOptimize(sum);
   }
 }
-BENCHMARK(BM_LocalMap3DDistanceField)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_LocalMap3DDistanceField)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 

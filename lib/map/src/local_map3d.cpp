@@ -57,7 +57,9 @@ LocalMap3D::LocalMap3D(const LocalMap3DOptions& options)
       ny_(options.size_xy),
       nz_(options.size_z),
       occupied_(static_cast<std::size_t>(nx_) * ny_ * nz_, 0),
-      distance_m_(occupied_.size(), static_cast<float>(options.max_distance_m)) {}
+      distance_m_(occupied_.size(), static_cast<float>(options.max_distance_m)),
+      slice_ready_(static_cast<std::size_t>(nz_), 1),
+      zslice_any_(static_cast<std::size_t>(nz_), 0) {}
 
 core::Result<LocalMap3D> LocalMap3D::Create(const LocalMap3DOptions& options) {
   SKETCHNAV_RETURN_IF_ERROR(options.Validate());
@@ -154,125 +156,124 @@ int LocalMap3D::InsertPoints(const std::vector<Eigen::Vector3d>& points_m) {
   return n;
 }
 
+// Squared distances above this (voxel units) end capped whatever else is near: every output of a
+// pass is f[p] + (q - p)^2 >= f[p] for some input f[p], all integers, and an integer above
+// cut = floor((cap / res)^2) + 2 has sqrt(.) * res > cap. Such entries are made +inf (kFarZ in the
+// pass along z) so whole lines can be skipped; the minima below the cut, and so the field, are
+// unchanged.
+namespace {
+constexpr std::int32_t kFarZ = std::numeric_limits<std::int32_t>::max();
+double CutOff(const LocalMap3DOptions& o) {
+  return std::floor((o.max_distance_m / o.resolution_m) * (o.max_distance_m / o.resolution_m)) +
+         2.0;
+}
+}  // namespace
+
 void LocalMap3D::UpdateDistanceField() {
-  // Exact squared EDT by three separable 1D passes (x, then y, then z), in voxel units, into
-  // scratch buffers kept between calls.
+  // Exact squared EDT by three separable 1D passes in voxel units. The pass along z runs here for
+  // the whole window; the passes along x and y of a slice run in ComputeSlice when a query first
+  // reads the slice. The squared distances are exact integers (in doubles) through every pass,
+  // so this order gives the same field as any other.
+  const std::size_t plane = static_cast<std::size_t>(nx_) * static_cast<std::size_t>(ny_);
+  zslice_any_.assign(static_cast<std::size_t>(nz_), 0);
+  slice_ready_.assign(static_cast<std::size_t>(nz_), 0);
+  field_valid_ = true;
+  if (empty_) return;  // every slice computes to the cap
+  zsq_.resize(occupied_.size());
+  run_.resize(plane);
+  const double cut = CutOff(options_);
+  std::int32_t* const zsq = zsq_.data();
+  std::int32_t* const run = run_.data();
+  const std::uint8_t* const occ = occupied_.data();
+  // Two sweeps along z with a running count per column (slice by slice, so the loops over a
+  // slice vectorise): the distance to the nearest occupied voxel below, then above; nz_ = none.
+  const std::int32_t none = nz_;
+  std::fill(run, run + plane, none);
+  for (int k = 0; k < nz_; ++k) {
+    const std::uint8_t* o = occ + static_cast<std::size_t>(k) * plane;
+    std::int32_t* out = zsq + static_cast<std::size_t>(k) * plane;
+    for (std::size_t i = 0; i < plane; ++i) {
+      run[i] = o[i] != 0 ? 0 : std::min(run[i] + 1, none);
+      out[i] = run[i];
+    }
+  }
+  const std::int32_t cut_i = static_cast<std::int32_t>(std::min(cut, 2.0e9));
+  std::fill(run, run + plane, none);
+  for (int k = nz_ - 1; k >= 0; --k) {
+    const std::uint8_t* o = occ + static_cast<std::size_t>(k) * plane;
+    std::int32_t* out = zsq + static_cast<std::size_t>(k) * plane;
+    std::int32_t any = 0;
+    for (std::size_t i = 0; i < plane; ++i) {
+      run[i] = o[i] != 0 ? 0 : std::min(run[i] + 1, none);
+      const std::int32_t m = std::min(out[i], run[i]);
+      const std::int32_t sq = m * m;
+      const std::int32_t value = m >= none || sq > cut_i ? kFarZ : sq;
+      out[i] = value;
+      any |= value != kFarZ ? 1 : 0;
+    }
+    zslice_any_[static_cast<std::size_t>(k)] = any != 0 ? 1 : 0;
+  }
+}
+
+void LocalMap3D::ComputeSlice(int k) const {
+  const std::size_t plane = static_cast<std::size_t>(nx_) * static_cast<std::size_t>(ny_);
   const float cap_f = static_cast<float>(options_.max_distance_m);
-  if (empty_) {
-    std::fill(distance_m_.begin(), distance_m_.end(), cap_f);
-    field_valid_ = true;
+  float* const out = distance_m_.data() + static_cast<std::size_t>(k) * plane;
+  slice_ready_[static_cast<std::size_t>(k)] = 1;
+  if (zslice_any_[static_cast<std::size_t>(k)] == 0) {
+    std::fill(out, out + plane, cap_f);
     return;
   }
-  const std::size_t n = static_cast<std::size_t>(std::max({nx_, ny_, nz_}));
+  const double cap = options_.max_distance_m;
+  const double res = options_.resolution_m;
+  const double cut = CutOff(options_);
+  const std::size_t n = static_cast<std::size_t>(std::max(nx_, ny_));
   f_.resize(n);
   d_.resize(n);
   v_.resize(n);
   z_.resize(n + 1);
-  sq_.resize(occupied_.size());
+  plane_.resize(plane);
   double* const f = f_.data();
   double* const d = d_.data();
   int* const v = v_.data();
   double* const z = z_.data();
-  double* const sq = sq_.data();
-  // Squared distances above `cut` (voxel units) end capped whatever else is near: every output
-  // is f[p] + (q - p)^2 >= f[p] for some input f[p] of each pass, all integers, and an integer
-  // above cut = floor((cap / res)^2) + 2 has sqrt(.) * res > cap. Such entries are made +inf so
-  // whole columns can be skipped; the minima below cut, and so the field, are unchanged.
-  const double cap = options_.max_distance_m;
-  const double res = options_.resolution_m;
-  const double cut = std::floor((cap / res) * (cap / res)) + 2.0;
-  // Pass 1 (x) on binary input needs no parabolas: two sweeps give the distance to the nearest
-  // occupied voxel of the row, squared. A row without an occupied voxel is +inf throughout.
-  // row_any_[j + k * ny] records whether row (j, k) holds a finite value.
-  row_any_.assign(static_cast<std::size_t>(ny_) * static_cast<std::size_t>(nz_), 0);
-  for (int k = 0; k < nz_; ++k) {
-    for (int j = 0; j < ny_; ++j) {
-      const std::size_t row = LocalIndex(0, j, k);
-      const std::uint8_t* occ = occupied_.data() + row;
-      double* out = sq + row;
-      int first = -1;
-      for (int i = 0; i < nx_; ++i) {
-        if (occ[i] != 0) {
-          first = i;
-          break;
-        }
-      }
-      if (first < 0) {
-        std::fill(out, out + nx_, kInf);
-        continue;
-      }
-      row_any_[static_cast<std::size_t>(j) + static_cast<std::size_t>(k) * ny_] = 1;
-      int last = -1;
-      for (int i = 0; i < nx_; ++i) {
-        if (occ[i] != 0) last = i;
-        out[i] = last < 0 ? kInf : static_cast<double>(i - last);
-      }
-      last = -1;
-      for (int i = nx_ - 1; i >= 0; --i) {
-        if (occ[i] != 0) last = i;
-        if (last >= 0) out[i] = std::min(out[i], static_cast<double>(last - i));
-        out[i] = out[i] * out[i];
-        if (out[i] > cut) out[i] = kInf;
-      }
-    }
-  }
-  const std::size_t sy = static_cast<std::size_t>(nx_);
-  const std::size_t sz = static_cast<std::size_t>(nx_) * ny_;
-  // Pass 2 (y) per z-slice; a slice whose rows are all +inf stays +inf.
-  slice_any_.assign(static_cast<std::size_t>(nz_), 0);
-  for (int k = 0; k < nz_; ++k) {
-    const std::uint8_t* rows = row_any_.data() + static_cast<std::size_t>(k) * ny_;
-    if (std::find(rows, rows + ny_, 1) == rows + ny_) continue;
-    slice_any_[static_cast<std::size_t>(k)] = 1;
-    for (int i = 0; i < nx_; ++i) {
-      const std::size_t base = LocalIndex(i, 0, k);
-      bool finite = false;
-      for (int j = 0; j < ny_; ++j) {
-        f[j] = sq[base + j * sy];
-        finite = finite || f[j] != kInf;
-      }
-      if (!finite) continue;  // the column stays +inf
-      internal::SquaredDistance1D(f, ny_, d, v, z);
-      for (int j = 0; j < ny_; ++j) sq[base + j * sy] = d[j] > cut ? kInf : d[j];
-    }
-  }
-  // Pass 3 (z); the +inf slices are left out of the loads (their entries are +inf).
+  double* const sq = plane_.data();
+  const std::int32_t* const g = zsq_.data() + static_cast<std::size_t>(k) * plane;
+  // Pass along x, row by row; a row without a finite entry stays +inf.
   for (int j = 0; j < ny_; ++j) {
+    const std::size_t row = static_cast<std::size_t>(j) * static_cast<std::size_t>(nx_);
+    bool finite = false;
     for (int i = 0; i < nx_; ++i) {
-      const std::size_t base = LocalIndex(i, j, 0);
-      // A column whose finite entries are one value c over one run [a, b] (a vertical wall seen
-      // in every slice of the band, common) has the closed form c + dist(k, [a, b])^2.
-      int a = -1, b = -1;
-      bool uniform = true;
-      for (int k = 0; k < nz_; ++k) {
-        f[k] = slice_any_[static_cast<std::size_t>(k)] != 0 ? sq[base + k * sz] : kInf;
-        if (f[k] == kInf) continue;
-        if (a < 0) {
-          a = k;
-        } else {
-          uniform = uniform && b == k - 1 && f[k] == f[a];
-        }
-        b = k;
-      }
-      if (a < 0) {
-        for (int k = 0; k < nz_; ++k) distance_m_[base + k * sz] = cap_f;
-        continue;
-      }
-      if (uniform) {
-        for (int k = 0; k < nz_; ++k) {
-          const double dk = k < a ? a - k : (k > b ? k - b : 0);
-          d[k] = f[a] + dk * dk;
-        }
-      } else {
-        internal::SquaredDistance1D(f, nz_, d, v, z);
-      }
-      for (int k = 0; k < nz_; ++k) {
-        distance_m_[base + k * sz] =
-            static_cast<float>(d[k] == kInf ? cap : std::min(cap, std::sqrt(d[k]) * res));
-      }
+      const std::int32_t gi = g[row + static_cast<std::size_t>(i)];
+      f[i] = gi == kFarZ ? kInf : static_cast<double>(gi);
+      finite = finite || gi != kFarZ;
+    }
+    double* r = sq + row;
+    if (!finite) {
+      std::fill(r, r + nx_, kInf);
+      continue;
+    }
+    internal::SquaredDistance1D(f, nx_, d, v, z);
+    for (int i = 0; i < nx_; ++i) r[i] = d[i] > cut ? kInf : d[i];
+  }
+  // Pass along y, column by column, into the field.
+  const std::size_t sy = static_cast<std::size_t>(nx_);
+  for (int i = 0; i < nx_; ++i) {
+    bool finite = false;
+    for (int j = 0; j < ny_; ++j) {
+      f[j] = sq[static_cast<std::size_t>(i) + static_cast<std::size_t>(j) * sy];
+      finite = finite || f[j] != kInf;
+    }
+    if (!finite) {
+      for (int j = 0; j < ny_; ++j) out[static_cast<std::size_t>(i) + j * sy] = cap_f;
+      continue;
+    }
+    internal::SquaredDistance1D(f, ny_, d, v, z);
+    for (int j = 0; j < ny_; ++j) {
+      out[static_cast<std::size_t>(i) + j * sy] =
+          static_cast<float>(d[j] == kInf ? cap : std::min(cap, std::sqrt(d[j]) * res));
     }
   }
-  field_valid_ = true;
 }
 
 bool LocalMap3D::IsOccupied(const Eigen::Vector3d& p_m) const {
@@ -290,6 +291,7 @@ double LocalMap3D::VoxelDistance(const Eigen::Vector3i& v) const {
   SKETCHNAV_CHECK(field_valid_);
   if (!InWindow(v)) return options_.max_distance_m;
   const Eigen::Vector3i l = v - origin_;
+  EnsureSlice(l.z());
   return distance_m_[LocalIndex(l.x(), l.y(), l.z())];
 }
 
@@ -310,6 +312,8 @@ double LocalMap3D::Distance(const Eigen::Vector3d& p_m, Eigen::Vector3d* gradien
     i0[a] = std::min(static_cast<int>(Floor(u)), size[a] - 2);
     fr[a] = u - i0[a];
   }
+  EnsureSlice(i0[2]);
+  EnsureSlice(i0[2] + 1);
   double c[2][2][2];
   for (int dz = 0; dz < 2; ++dz) {
     for (int dy = 0; dy < 2; ++dy) {

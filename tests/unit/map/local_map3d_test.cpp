@@ -298,5 +298,57 @@ TEST(LocalMap3DTest, CappedFieldIsExactWithEmptySlicesAndMoves) {
   check(occ);
 }
 
+// The field is computed lazily per z-slice: queries that read a few slices (in any order, before
+// or after other slices were computed, across updates) see exactly the values of the whole field.
+TEST(LocalMap3DTest, LazySlicesGiveTheWholeField) {
+  LocalMap3DOptions o;
+  o.size_xy = 18;
+  o.size_z = 10;
+  o.max_distance_m = 0.6;
+  auto a = LocalMap3D::Create(o);
+  auto b = LocalMap3D::Create(o);
+  ASSERT_TRUE(a.ok() && b.ok());
+  core::Rng rng(21);
+  for (int round = 0; round < 3; ++round) {
+    std::vector<Vector3d> pts;
+    for (int k = 0; k < 40; ++k) {
+      pts.emplace_back(rng.Uniform(0.0, 1.8), rng.Uniform(0.0, 1.8), rng.Uniform(0.2, 0.8));
+    }
+    for (LocalMap3D* m : {&*a, &*b}) {
+      m->Clear();
+      m->InsertPoints(pts);
+      m->UpdateDistanceField();
+    }
+    // a: every slice first (through VoxelDistance), as the eager field was.
+    std::vector<float> whole;
+    for (int z = 0; z < o.size_z; ++z) {
+      for (int y = 0; y < o.size_xy; ++y) {
+        for (int x = 0; x < o.size_xy; ++x) {
+          whole.push_back(static_cast<float>(a->VoxelDistance(Vector3i(x, y, z))));
+        }
+      }
+    }
+    // b: interpolated queries first, at heights that read two or three slices only.
+    for (int k = 0; k < 200; ++k) {
+      const Vector3d p(rng.Uniform(-0.1, 1.9), rng.Uniform(-0.1, 1.9),
+                       0.45 + 0.1 * round + rng.Uniform(0.0, 0.08));
+      Vector3d ga, gb;
+      const double da = a->Distance(p, &ga);
+      const double db = b->Distance(p, &gb);
+      ASSERT_EQ(da, db) << "round " << round << " at " << p.transpose();
+      ASSERT_EQ(ga, gb) << "round " << round << " at " << p.transpose();
+    }
+    std::size_t i = 0;
+    for (int z = 0; z < o.size_z; ++z) {
+      for (int y = 0; y < o.size_xy; ++y) {
+        for (int x = 0; x < o.size_xy; ++x) {
+          ASSERT_EQ(static_cast<float>(b->VoxelDistance(Vector3i(x, y, z))), whole[i++])
+              << "round " << round << " at " << x << " " << y << " " << z;
+        }
+      }
+    }
+  }
+}
+
 }  // namespace
 }  // namespace sketchnav::map

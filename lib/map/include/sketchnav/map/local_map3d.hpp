@@ -9,6 +9,13 @@
 /// [i * res, (i + 1) * res) metres, so moving the window never shifts an obstacle. Inflation by
 /// the UAV radius is read off the distance field: a point is in the inflated map when its distance
 /// to the nearest occupied voxel centre is <= uav_radius_m. Deterministic.
+///
+/// The field is evaluated lazily, one z-slice at a time: UpdateDistanceField runs the pass along z
+/// for the whole window, and the passes along x and y of a slice run when a query first reads that
+/// slice (a trajectory at a near-constant height reads two or three of them). The squared
+/// distances are integers, so the order of the passes does not change a bit of the result.
+/// @note The queries (Distance, VoxelDistance, IsInflatedOccupied, CheckClearance) are const but
+/// fill that cache: do not call them concurrently on one map.
 
 #include <Eigen/Core>
 #include <cstdint>
@@ -67,8 +74,9 @@ class LocalMap3D {
   /// Marks the voxels of the world points inside the window; returns how many points did.
   /// Invalidates the distance field.
   int InsertPoints(const std::vector<Eigen::Vector3d>& points_m);
-  /// Recomputes the exact distance field: for every voxel centre the distance to the nearest
-  /// occupied voxel centre of the window (0 on occupied voxels), capped at max_distance_m.
+  /// Makes the exact distance field valid: for every voxel centre the distance to the nearest
+  /// occupied voxel centre of the window (0 on occupied voxels), capped at max_distance_m. The
+  /// work of a z-slice is done when a query first reads it (see the file comment).
   void UpdateDistanceField();
   bool distance_field_valid() const { return field_valid_; }
 
@@ -113,20 +121,33 @@ class LocalMap3D {
            static_cast<std::size_t>(x);
   }
 
+  // Makes z-slice k of distance_m_ current (the passes along x and y); a no-op when it is.
+  void EnsureSlice(int k) const {
+    if (slice_ready_[static_cast<std::size_t>(k)] == 0) ComputeSlice(k);
+  }
+  void ComputeSlice(int k) const;
+
   LocalMap3DOptions options_;
   int nx_ = 0, ny_ = 0, nz_ = 0;
   Eigen::Vector3i origin_ = Eigen::Vector3i::Zero();
   std::vector<std::uint8_t> occupied_;
-  std::vector<float> distance_m_;
+  // The field, valid in the slices whose slice_ready_ is 1 (filled lazily by the const queries).
+  mutable std::vector<float> distance_m_;
+  mutable std::vector<std::uint8_t> slice_ready_;
   bool field_valid_ = true;
   // True when no voxel is occupied (Recenter and UpdateDistanceField then skip their work).
   bool empty_ = true;
-  // Scratch buffers of Recenter and UpdateDistanceField, kept between calls (no allocation in a
-  // steady replanning loop).
+  // Squared distance along z to the nearest occupied voxel of the column, in voxels, or kFarZ
+  // (none, or above the cut-off): the pass along z, per voxel. zslice_any_[k]: slice k holds a
+  // value below kFarZ.
+  std::vector<std::int32_t> zsq_;
+  std::vector<std::uint8_t> zslice_any_;
+  // Scratch buffers of Recenter, UpdateDistanceField and ComputeSlice, kept between calls (no
+  // allocation in a steady replanning loop).
   std::vector<std::uint8_t> moved_;
-  std::vector<double> sq_, f_, d_, z_;
-  std::vector<int> v_;
-  std::vector<std::uint8_t> row_any_, slice_any_;
+  std::vector<std::int32_t> run_;
+  mutable std::vector<double> plane_, f_, d_, z_;
+  mutable std::vector<int> v_;
 };
 
 }  // namespace sketchnav::map
