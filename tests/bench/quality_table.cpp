@@ -1,27 +1,42 @@
-// Room-segmentation quality of RasterToGraph on the labelled synthetic test set (issue 2, sec. 6),
-// scored as in Bormann et al. 2016. Prints one Markdown table row per map (and a summary row) for
-// scripts/bench.sh. Usage: sketch_quality TMP_DIR (a folder for the generated plans).
+// Room-segmentation quality of RasterToGraph on synthetic plans (issue 2, sec. 6), scored as in
+// Bormann et al. 2016.
+//
+// Usage:
+//   sketch_quality TMP_DIR                      the labelled test set (QualityTestSet): one
+//                                               Markdown row per map and a summary, for
+//                                               scripts/bench.sh (do not change this output).
+//   sketch_quality TMP_DIR --wide N [--seed S]  N varied random cases drawn from seed S (default
+//                                               1): every layout, wall thickness 0.05-0.5 m,
+//                                               thin / thick / hatched walls and SLAM maps, door
+//                                               widths 0.6-1.8 m, 2-8 cm/px, SLAM noise, gaps and
+//                                               pockets, furniture on and off. Prints each case's
+//                                               parameters, the per-map table, means per drawing
+//                                               kind x clutter, the maps below target with their
+//                                               parameters, and the accuracy of the portal kinds
+//                                               (door / opening) against the generator's truth.
+// TMP_DIR is a folder for the generated plans.
 
-#include <sys/time.h>
-
+#include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
+#include <cstdlib>
+#include <map>
 #include <string>
+#include <vector>
 
 #include <opencv2/core.hpp>
 
+#include "sketchnav/core/rng.hpp"
 #include "sketchnav/sketch/score.hpp"
 #include "sketchnav/sketch/sketch.hpp"
 #include "sketchnav/sketch/synth.hpp"
 
-int main(int argc, char** argv) {
-  using namespace sketchnav;  // NOLINT: a benchmark program
-  if (argc != 2) {
-    std::fprintf(stderr, "usage: sketch_quality TMP_DIR\n");
-    return 2;
-  }
-  cv::setNumThreads(1);
-  const std::string dir = argv[1];
+namespace {
+
+using namespace sketchnav;  // NOLINT: a benchmark program
+
+int DefaultTable(const std::string& dir) {
   std::printf("| map | drawing | clutter | size (px) | GT rooms | regions | recall | precision | "
               "target | met | time (ms) |\n");
   std::printf("|---|---|---|---|---|---|---|---|---|---|---|\n");
@@ -68,4 +83,246 @@ int main(int argc, char** argv) {
   }
   std::printf("\nTargets met on %d of %d maps.\n", met_count, total);
   return 0;
+}
+
+// One random case of the wide set, with its drawing kind and a one-line parameter summary.
+struct WideCase {
+  sketch::SynthCase c;
+  std::string kind;  // "thin", "thick", "hatched", "slam"
+  std::string params;
+};
+
+double Round(double v, double step) { return std::round(v / step) * step; }
+
+WideCase MakeWideCase(uint64_t seed, int index) {
+  core::Rng rng(seed, static_cast<uint64_t>(index) + 1);
+  WideCase w;
+  sketch::SynthCase& c = w.c;
+  static const sketch::SynthLayout kLayouts[] = {
+      sketch::SynthLayout::kOfficeCorridor, sketch::SynthLayout::kOpenHall,
+      sketch::SynthLayout::kLShaped,        sketch::SynthLayout::kHallWithSideRooms,
+      sketch::SynthLayout::kStairwellOffices, sketch::SynthLayout::kNonConvex};
+  c.params.layout = kLayouts[rng.UniformInt(0, 5)];
+  c.seed = rng.NextU64() % 1000000;
+  c.resolution_m = Round(rng.Uniform(0.02, 0.08), 0.005);
+  double t = Round(rng.Uniform(0.05, 0.5), 0.01);
+  c.params.door_width_min_m = Round(rng.Uniform(0.6, 1.2), 0.05);
+  c.params.door_width_max_m = Round(rng.Uniform(c.params.door_width_min_m, 1.8), 0.05);
+  c.clutter = rng.Bernoulli(0.5);
+  c.params.furniture = c.clutter;
+  const double kind_draw = rng.Uniform();
+  c.slam = kind_draw < 0.35;
+  char buf[512];
+  if (c.slam) {
+    w.kind = "slam";
+    c.slam_style.wall_px = static_cast<int>(rng.UniformInt(1, 3));
+    c.slam_style.gaps_per_m = Round(rng.Uniform(0.0, 0.15), 0.01);
+    c.slam_style.speckle = Round(rng.Uniform(0.0, 0.004), 0.0005);
+    c.slam_style.misaligned_faces = Round(rng.Uniform(0.0, 0.3), 0.05);
+    c.slam_style.unexplored_pockets = static_cast<int>(rng.UniformInt(0, 3));
+    c.slam_style.furniture = c.clutter;
+    c.params.wall_thickness_m = t;
+    std::snprintf(buf, sizeof(buf),
+                  "%s seed %llu, %.3f m/px, wall %.2f m, doors %.2f-%.2f m, furniture %s, "
+                  "wall_px %d, gaps %.2f/m, speckle %.4f, misaligned %.2f, pockets %d",
+                  sketch::ToString(c.params.layout), static_cast<unsigned long long>(c.seed),
+                  c.resolution_m, t, c.params.door_width_min_m, c.params.door_width_max_m,
+                  c.clutter ? "on" : "off", c.slam_style.wall_px, c.slam_style.gaps_per_m,
+                  c.slam_style.speckle, c.slam_style.misaligned_faces,
+                  c.slam_style.unexplored_pockets);
+  } else {
+    const double draw = (kind_draw - 0.35) / 0.65;
+    c.arch.thick_walls = draw >= 0.25;
+    c.arch.hatched = draw >= 0.625;
+    w.kind = !c.arch.thick_walls ? "thin" : (c.arch.hatched ? "hatched" : "thick");
+    c.arch.thin_wall_px = static_cast<int>(rng.UniformInt(1, 4));
+    c.arch.hatch_spacing_m = Round(rng.Uniform(0.08, 0.2), 0.01);
+    c.arch.background = rng.Bernoulli(0.25) ? 235 : 255;
+    c.arch.furniture = c.clutter;
+    // A drawn solid wall is at least two pixels thick (thinner ones break up at pixel centres).
+    if (c.arch.thick_walls) t = std::max(t, Round(2.0 * c.resolution_m + 0.005, 0.01));
+    c.params.wall_thickness_m = t;
+    std::string style;
+    if (!c.arch.thick_walls) {
+      style = ", drawn " + std::to_string(c.arch.thin_wall_px) + " px";
+    } else if (c.arch.hatched) {
+      style = ", hatch " +
+              std::to_string(static_cast<int>(std::lround(c.arch.hatch_spacing_m * 100))) + " cm";
+    }
+    std::snprintf(buf, sizeof(buf),
+                  "%s seed %llu, %.3f m/px, wall %.2f m (%.1f px)%s, doors %.2f-%.2f m, "
+                  "furniture %s, background %d",
+                  sketch::ToString(c.params.layout), static_cast<unsigned long long>(c.seed),
+                  c.resolution_m, t, t / c.resolution_m, style.c_str(),
+                  c.params.door_width_min_m, c.params.door_width_max_m, c.clutter ? "on" : "off",
+                  c.arch.background);
+  }
+  w.params = buf;
+  std::snprintf(buf, sizeof(buf), "wide_%03d_%s%s", index, w.kind.c_str(),
+                c.clutter ? "_clutter" : "");
+  c.name = buf;
+  return w;
+}
+
+// Portal kinds against the truth: every generated door between two spaces is matched to the
+// predicted portal nearest its middle (within half its width plus 0.3 m); a matched door is
+// right when its kind is door for a door (leaf and swing) and opening for a passage.
+struct KindScore {
+  int truth = 0;    // doors between two spaces
+  int matched = 0;  // found as a portal
+  int right = 0;    // of those, with the right kind
+};
+
+KindScore ScoreKinds(const sketch::SynthCaseOutput& gen, const graph::RegionGraph& g) {
+  KindScore k;
+  const double res = gen.render.resolution_m;
+  const int h = gen.render.image.height;
+  const graph::SourceFrame& frame = g.floors.front().frame;
+  for (const sketch::SynthDoor& d : gen.building.doors) {
+    if (d.space_a < 0 || d.space_b < 0) continue;
+    ++k.truth;
+    const core::Vec2 mid = 0.5 * (d.p0 + d.p1);
+    const core::Vec2 mid_px((mid.x() - gen.render.origin_m.x()) / res - 0.5,
+                            h - (mid.y() - gen.render.origin_m.y()) / res - 0.5);
+    const graph::Portal* best = nullptr;
+    double best_dist = (0.5 * d.width_m + 0.3) / res;
+    for (const graph::Portal& p : g.portals) {
+      const core::Vec2 q = frame.MetresToPixel(0.5 * (p.p0 + p.p1));
+      const double dist = (q - mid_px).norm();
+      if (dist <= best_dist) {
+        best_dist = dist;
+        best = &p;
+      }
+    }
+    if (best == nullptr) continue;
+    ++k.matched;
+    const graph::PortalKind want = d.passage ? graph::PortalKind::kOpening : graph::PortalKind::kDoor;
+    if (best->kind == want) ++k.right;
+  }
+  return k;
+}
+
+int WideTable(const std::string& dir, int n, uint64_t seed) {
+  struct Acc {
+    double r = 0, p = 0;
+    int count = 0, below = 0, errors = 0;
+    KindScore kinds;
+  };
+  std::map<std::string, Acc> by_group;  // "kind, clutter"
+  std::map<std::string, KindScore> kinds_by_drawing;
+  std::vector<std::string> failing;
+  int below = 0;
+  std::printf("| map | size (px) | GT rooms | regions | recall | precision | target | met | "
+              "kinds right / matched / doors | time (ms) | parameters |\n");
+  std::printf("|---|---|---|---|---|---|---|---|---|---|---|\n");
+  for (int i = 0; i < n; ++i) {
+    const WideCase w = MakeWideCase(seed, i);
+    const sketch::SynthCase& c = w.c;
+    const sketch::SynthCaseOutput gen = sketch::RenderCase(c);
+    const core::Result<std::string> path = sketch::WriteCasePlan(c, gen.render, dir);
+    if (!path.ok()) {
+      std::fprintf(stderr, "sketch_quality: %s\n", path.status().ToString().c_str());
+      return 1;
+    }
+    sketch::RasterOptions options;
+    if (!c.slam) options.resolution_m = c.resolution_m;
+    const auto t0 = std::chrono::steady_clock::now();
+    const core::Result<sketch::SketchResult> r = sketch::RasterToGraph(*path, options);
+    const double ms =
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    const double target = c.clutter ? 0.90 : 0.95;
+    const std::string group = w.kind + (c.clutter ? ", clutter" : ", no clutter");
+    Acc& acc = by_group[group];
+    ++acc.count;
+    if (!r.ok()) {
+      ++below;
+      ++acc.below;
+      ++acc.errors;
+      std::printf("| %s | %dx%d | %zu | error: %s | | | %.2f | **no** | | | %s |\n", c.name.c_str(),
+                  gen.render.image.width, gen.render.image.height, gen.building.spaces.size(),
+                  r.status().ToString().c_str(), target, w.params.c_str());
+      failing.push_back(c.name + " (error): " + w.params);
+      continue;
+    }
+    const sketch::SegmentationScore s = sketch::ScoreSegmentation(gen.render.labels, r->labels);
+    const bool met = s.recall >= target && s.precision >= target;
+    const KindScore k = ScoreKinds(gen, r->graph);
+    acc.r += s.recall;
+    acc.p += s.precision;
+    acc.kinds.truth += k.truth;
+    acc.kinds.matched += k.matched;
+    acc.kinds.right += k.right;
+    KindScore& kd = kinds_by_drawing[c.slam ? "SLAM maps" : "drawings"];
+    kd.truth += k.truth;
+    kd.matched += k.matched;
+    kd.right += k.right;
+    if (!met) {
+      ++below;
+      ++acc.below;
+      char buf[128];
+      std::snprintf(buf, sizeof(buf), " (recall %.3f, precision %.3f)", s.recall, s.precision);
+      failing.push_back(c.name + buf + ": " + w.params);
+    }
+    std::printf("| %s | %dx%d | %d | %d | %.3f | %.3f | %.2f | %s | %d / %d / %d | %.0f | %s |\n",
+                c.name.c_str(), gen.render.image.width, gen.render.image.height, s.gt_rooms,
+                s.predicted_regions, s.recall, s.precision, target, met ? "yes" : "**no**",
+                k.right, k.matched, k.truth, ms, w.params.c_str());
+    std::fflush(stdout);
+  }
+  std::printf("\n| drawing, clutter | maps | mean recall | mean precision | below target | "
+              "portal kinds right / matched / doors |\n|---|---|---|---|---|---|\n");
+  for (const auto& [group, a] : by_group) {
+    const int scored = a.count - a.errors;
+    std::printf("| %s | %d | %.3f | %.3f | %d | %d / %d / %d |\n", group.c_str(), scored,
+                scored ? a.r / scored : 0.0, scored ? a.p / scored : 0.0, a.below, a.kinds.right,
+                a.kinds.matched, a.kinds.truth);
+  }
+  std::printf("\nBelow target: %d of %d maps (seed %llu).\n", below, n,
+              static_cast<unsigned long long>(seed));
+  for (const std::string& f : failing) std::printf("- %s\n", f.c_str());
+  for (const auto& [what, k] : kinds_by_drawing) {
+    std::printf("Portal kinds, %s: %d of %d matched doors right (%.1f %%); %d of %d doors found.\n",
+                what.c_str(), k.right, k.matched, k.matched ? 100.0 * k.right / k.matched : 0.0,
+                k.matched, k.truth);
+  }
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const char* usage = "usage: sketch_quality TMP_DIR [--wide N [--seed S]]\n";
+  if (argc < 2) {
+    std::fprintf(stderr, "%s", usage);
+    return 2;
+  }
+  cv::setNumThreads(1);
+  const std::string dir = argv[1];
+  int wide = 0;
+  uint64_t seed = 1;
+  for (int i = 2; i < argc; ++i) {
+    const std::string a = argv[i];
+    char* end = nullptr;
+    if (a == "--wide" && i + 1 < argc) {
+      const long v = std::strtol(argv[++i], &end, 10);
+      if (*end != '\0' || v <= 0 || v > 100000) {
+        std::fprintf(stderr, "sketch_quality: --wide %s: must be an integer in [1, 100000]\n",
+                     argv[i]);
+        return 2;
+      }
+      wide = static_cast<int>(v);
+    } else if (a == "--seed" && i + 1 < argc) {
+      const unsigned long long v = std::strtoull(argv[++i], &end, 10);
+      if (*end != '\0') {
+        std::fprintf(stderr, "sketch_quality: --seed %s: must be a non-negative integer\n",
+                     argv[i]);
+        return 2;
+      }
+      seed = v;
+    } else {
+      std::fprintf(stderr, "%s", usage);
+      return 2;
+    }
+  }
+  return wide > 0 ? WideTable(dir, wide, seed) : DefaultTable(dir);
 }

@@ -380,7 +380,8 @@ Result<SketchResult> RasterToGraph(const std::string& path, const RasterOptions&
       return BadInput("no walls: no pixel is occupied (an all-white or blank plan?)")
           .WithFile(path);
     }
-    seg = raster::SegmentPlan(classes, raster::LeanFreePixels(in.grey, in.rule), res, options);
+    seg = raster::SegmentPlan(classes, raster::LeanFreePixels(in.grey, in.rule), res,
+                              !in.rule.map_server, options);
   } catch (const cv::Exception& e) {
     return core::InternalError(std::string("OpenCV failed while segmenting: ") + e.what())
         .WithFile(path);

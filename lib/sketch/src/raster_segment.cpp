@@ -150,6 +150,95 @@ void RemoveSmallComponents(cv::Mat& mask, int64_t max_area_px, int max_extent_px
   }
 }
 
+// Sets back in `opened` the pieces that an opening removed from `before` (both CV_8U 0/255) that
+// are wall strokes, not drawing lines: an 8-connected piece that is straight and at least
+// `min_length_px` long (a pixel count at most 1.25 times its bounding box's longer side plus 2:
+// one pixel per step along a line, whatever its direction), or whose pixels lie, at least 90 %
+// of them, on horizontal or vertical runs of at least `min_run_px` (walls and their jogs; a
+// swing arc has long runs only near its two ends, and its leaf is a quarter of the symbol).
+void RestoreWallStrokes(const cv::Mat& before, int min_length_px, int min_run_px,
+                        cv::Mat& opened) {
+  const cv::Mat removed = before & ~opened;
+  cv::Mat lab;
+  cv::Mat stats;
+  cv::Mat centroids;
+  const int n = cv::connectedComponentsWithStats(removed, lab, stats, centroids, 8, CV_32S);
+  if (n <= 1) return;
+  // Pixels of each piece on long runs.
+  cv::Mat on_run(removed.size(), CV_8U, cv::Scalar(0));
+  ForEachRowRun(removed, [&](int r, int c0, int c1) {
+    if (c1 - c0 >= min_run_px) std::fill(on_run.ptr<uint8_t>(r) + c0, on_run.ptr<uint8_t>(r) + c1, 1);
+  });
+  ForEachColumnRun(removed, [&](int c, int r0, int r1) {
+    if (r1 - r0 >= min_run_px) {
+      for (int r = r0; r < r1; ++r) on_run.ptr<uint8_t>(r)[c] = 1;
+    }
+  });
+  std::vector<int> run_px(static_cast<size_t>(n), 0);
+  for (int r = 0; r < removed.rows; ++r) {
+    const int* l = lab.ptr<int>(r);
+    const uint8_t* o = on_run.ptr<uint8_t>(r);
+    for (int c = 0; c < removed.cols; ++c) run_px[static_cast<size_t>(l[c])] += o[c];
+  }
+  std::vector<uint8_t> keep(static_cast<size_t>(n), 0);
+  bool any = false;
+  for (int i = 1; i < n; ++i) {
+    const int len =
+        std::max(stats.at<int>(i, cv::CC_STAT_WIDTH), stats.at<int>(i, cv::CC_STAT_HEIGHT));
+    const int area = stats.at<int>(i, cv::CC_STAT_AREA);
+    const bool straight = len >= min_length_px && 4 * area <= 5 * len + 8;
+    const bool orthogonal = 10 * run_px[static_cast<size_t>(i)] >= 9 * area;
+    if (straight || orthogonal) {
+      keep[static_cast<size_t>(i)] = 1;
+      any = true;
+    }
+  }
+  if (!any) return;
+  for (int r = 0; r < opened.rows; ++r) {
+    const int* l = lab.ptr<int>(r);
+    uint8_t* o = opened.ptr<uint8_t>(r);
+    for (int c = 0; c < opened.cols; ++c) {
+      if (keep[static_cast<size_t>(l[c])]) o[c] = 255;
+    }
+  }
+}
+
+// Clears from `ink` (CV_8U 0/255) every 8-connected component at most `max_extent_px` long
+// (bounding box) that an opening by `open_px` removes entirely: a free-standing drawing made of
+// thin lines only.
+void RemoveThinDrawings(int max_extent_px, int open_px, cv::Mat& ink) {
+  cv::Mat thick = ink.clone();
+  Open(thick, open_px);
+  cv::Mat lab;
+  cv::Mat stats;
+  cv::Mat centroids;
+  const int n = cv::connectedComponentsWithStats(ink, lab, stats, centroids, 8, CV_32S);
+  std::vector<uint8_t> drop(static_cast<size_t>(n), 0);
+  bool any = false;
+  for (int i = 1; i < n; ++i) {
+    if (std::max(stats.at<int>(i, cv::CC_STAT_WIDTH), stats.at<int>(i, cv::CC_STAT_HEIGHT)) <=
+        max_extent_px) {
+      drop[static_cast<size_t>(i)] = 1;
+      any = true;
+    }
+  }
+  if (!any) return;
+  for (int r = 0; r < ink.rows; ++r) {
+    const int* l = lab.ptr<int>(r);
+    const uint8_t* th = thick.ptr<uint8_t>(r);
+    for (int c = 0; c < ink.cols; ++c) {
+      if (th[c]) drop[static_cast<size_t>(l[c])] = 0;
+    }
+  }
+  for (int r = 0; r < ink.rows; ++r) {
+    const int* l = lab.ptr<int>(r);
+    uint8_t* m = ink.ptr<uint8_t>(r);
+    for (int c = 0; c < ink.cols; ++c) {
+      if (drop[static_cast<size_t>(l[c])]) m[c] = 0;
+    }
+  }
+}
+
 // Collects the component of nonzero pixels of `mask` (CV_8U, continuous) containing pixel
 // index `seed` (4- or 8-connected, within the image), clearing them in `mask` as it goes; the
 // pixel indices go to `out` (cleared first) in breadth-first order. Cost: the component's size.
@@ -502,7 +591,7 @@ cv::Mat ExactDistance(const cv::Mat& mask) {
 }
 
 Segmentation SegmentPlan(const cv::Mat& classes, const cv::Mat& lean_free, double res,
-                         const RasterOptions& o) {
+                         bool drawing, const RasterOptions& o) {
   SKETCHNAV_CHECK(classes.type() == CV_8U && res > 0.0);
   const int rows = classes.rows;
   const int cols = classes.cols;
@@ -537,17 +626,37 @@ Segmentation SegmentPlan(const cv::Mat& classes, const cv::Mat& lean_free, doubl
 
   // 3. Thin drawing lines (door swings, leaves, furniture outlines) when walls are clearly thicker.
   seg.wall_thickness_px = MedianStrokeWidth(ink);
-  const int line_px = static_cast<int>(std::floor(o.max_line_width_m / res + 1e-9));
+  // In a drawing a line is at least one pixel wide however coarse the plan (door swings and
+  // furniture outlines are drawn one pixel thin at any scale); in an occupancy grid a pixel is a
+  // measured cell, and a one-cell line coarser than max_line_width_m is a real thing.
+  const int fine_px = static_cast<int>(std::floor(o.max_line_width_m / res + 1e-9));
+  const int line_px = drawing && o.max_line_width_m > 0.0 ? std::max(1, fine_px) : fine_px;
   // The ink as drawn (before gaps are closed): measures how much of a closed shape is real ink.
   const cv::Mat drawn = ink.clone();
-  const bool closed = line_px >= 1 && seg.wall_thickness_px >= line_px + 2;
+  // Walls one pixel thicker than lines are told apart in drawings only (their lines are drawn
+  // with a pen; an occupancy grid's one-cell-thinner walls are noise, not lines).
+  const bool closed = line_px >= 1 && seg.wall_thickness_px >= line_px + (drawing ? 1 : 2);
   if (closed) {
     // Close gaps narrower than a wall first (windows, hatching), so that walls stay whole.
     // Even-sized elements need the reflected anchor in the second step, else the result shifts
     // by a pixel (OpenCV's morphologyEx uses one anchor for both steps).
     const int t = seg.wall_thickness_px;
+    // Free-standing drawings made of thin lines only (words, furniture outlines, symbols) go
+    // first: closing would join a word that nearly spans its room to the walls on both sides.
+    RemoveThinDrawings(static_cast<int>(std::ceil(o.max_clutter_size_m / res)), line_px + 1, ink);
     Close(ink, t);
-    Open(ink, line_px + 1);
+    if (t >= line_px + 2) {
+      Open(ink, line_px + 1);
+    } else {
+      // Walls only one pixel thicker than lines: where a wall is a pixel thinner than its median
+      // (a scanned or rasterised edge), the opening takes it with the lines. What it takes that is
+      // a wall stroke (a straight one longer than any door leaf, or one made of horizontal and
+      // vertical runs) comes back; swings are curved.
+      const cv::Mat before = ink.clone();
+      Open(ink, line_px + 1);
+      RestoreWallStrokes(before, static_cast<int>(std::ceil(o.max_door_width_m / res)),
+                         std::max(3, static_cast<int>(std::ceil(0.25 / res))), ink);
+    }
     // Closing fills the gaps of a wall; a solid it makes that is more than twice as thick as a
     // wall is a field of parallel thin lines (stair treads, hatched floor areas), i.e. a fill,
     // unless the lines were drawn that densely: where less than half of such a block is drawn
@@ -654,13 +763,23 @@ Segmentation SegmentPlan(const cv::Mat& classes, const cv::Mat& lean_free, doubl
       const cv::Mat piece_ink = ink(box) & fill_roi;
       const bool solid_drawn =
           4 * cv::countNonZero(drawn(box) & piece_ink) >= 3 * cv::countNonZero(piece_ink);
-      if (!piece.text && solid_drawn &&
+      // A word (drawings only) whose letters touch is one piece, elongated like a wall, but its ink fills less
+      // than half of its smallest enclosing rectangle, which is narrower than a letter is tall
+      // (a piece of wall, even a diagonal one, fills its rectangle).
+      bool word = false;
+      if (drawing && !piece.text && extent <= max_clutter_px) {
+        const cv::RotatedRect rect = cv::minAreaRect(contour);
+        const double short_side = std::min(rect.size.width, rect.size.height) + 1.0;
+        const double rect_area = (rect.size.width + 1.0) * (rect.size.height + 1.0);
+        word = short_side < letter_px && 2.0 * cv::countNonZero(piece_ink) < rect_area;
+      }
+      if (!piece.text && !word && solid_drawn &&
           (extent > max_clutter_px || elongation >= o.min_wall_elongation)) {
         continue;
       }
       // Beyond clutter size only the drawing's own ink is cleared, not what it encloses.
       clutter(box) |= extent > max_clutter_px ? piece_ink : fill_roi;
-      if (!piece.text && extent <= max_pillar_px && elongation <= 2.6) {
+      if (!piece.text && !word && extent <= max_pillar_px && elongation <= 2.6) {
         // Drawn solid, not made solid by closing or filling (a letter is not a pillar).
         const double ink_px = cv::countNonZero(unfilled(box) & fill_roi);
         if (ink_px >= 0.9 * cv::countNonZero(fill_roi)) pillars(box) |= piece_ink;

@@ -26,7 +26,9 @@ struct Segmentation {
 cv::Mat ExactDistance(const cv::Mat& mask);
 
 /// Segments `classes` (CV_8U PixelClass values) at `resolution_m` metres per pixel; `lean_free`
-/// (CV_8U 0/255) marks pixels nearer to free than to occupied, used for small unknown pieces:
+/// (CV_8U 0/255) marks pixels nearer to free than to occupied, used for small unknown pieces;
+/// `drawing` is true for a drawn plan (a plain image: lines are at least one pixel wide at any
+/// resolution), false for an occupancy grid (map_server YAML: pixels are measured cells):
 /// unknown fringes and specks are cleaned, thin drawing lines dropped when walls are thicker,
 /// free-standing clutter filled, then the free space is flooded from its distance-transform maxima
 /// in decreasing clearance (a max-tree), keeping two basins apart where they meet through a
@@ -35,6 +37,6 @@ cv::Mat ExactDistance(const cv::Mat& mask);
 /// they share most boundary with; pieces touching the image border are outside.
 /// Deterministic; O(pixels) apart from the counting sort over clearance levels.
 Segmentation SegmentPlan(const cv::Mat& classes, const cv::Mat& lean_free, double resolution_m,
-                         const RasterOptions& options);
+                         bool drawing, const RasterOptions& options);
 
 }  // namespace sketchnav::sketch::raster
