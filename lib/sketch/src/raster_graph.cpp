@@ -355,6 +355,83 @@ void SnapToNarrowest(const cv::Mat& labels, int a, int b, int max_shift, Vec2* p
   }
 }
 
+// True if the drawing shows a door symbol at the opening from `q0` to `q1` (pixel-centre
+// coordinates, col/row): a swing arc (a quarter circle about one jamb through the other, radius
+// the opening's width; or two of half the width, a double door) or a leaf (a thin straight line
+// from one jamb, square to the opening, as long as the opening is wide, ending free), on either
+// side. Symbols are drawn at a wall face, anywhere from the portal line to a wall thickness away
+// (`wall_px`), so each hinge is tried at every offset up to it. `ink` is CV_8U 0/255 (the plan's
+// occupied pixels as drawn); a sample counts as inked with ink within one pixel.
+bool DoorSymbolAt(const cv::Mat& ink, const Vec2& q0, const Vec2& q1, int wall_px) {
+  const Vec2 d = q1 - q0;
+  const double w = d.norm();
+  if (w < 4.0) return false;
+  const Vec2 n(-d.y() / w, d.x() / w);
+  auto inked = [&](const Vec2& p) {
+    const int c = static_cast<int>(std::lround(p.x()));
+    const int r = static_cast<int>(std::lround(p.y()));
+    for (int dr = -1; dr <= 1; ++dr) {
+      if (r + dr < 0 || r + dr >= ink.rows) continue;
+      const uint8_t* row = ink.ptr<uint8_t>(r + dr);
+      for (int dc = -1; dc <= 1; ++dc) {
+        if (c + dc >= 0 && c + dc < ink.cols && row[c + dc]) return true;
+      }
+    }
+    return false;
+  };
+  auto bare = [&](const Vec2& p) {
+    const int c = static_cast<int>(std::lround(p.x()));
+    const int r = static_cast<int>(std::lround(p.y()));
+    return c < 0 || r < 0 || c >= ink.cols || r >= ink.rows || !ink.ptr<uint8_t>(r)[c];
+  };
+  // Share of the arc about `h` from h + radius * out to h + radius * along (angles 10-80 degrees:
+  // the ends touch the leaf and the wall).
+  const int steps = std::max(8, static_cast<int>(std::ceil(w)));
+  auto arc_share = [&](const Vec2& h, const Vec2& out, const Vec2& along, double radius) {
+    int hit = 0;
+    for (int i = 0; i <= steps; ++i) {
+      const double a = (10.0 + 70.0 * i / steps) * M_PI / 180.0;
+      hit += inked(h + radius * (std::cos(a) * out + std::sin(a) * along)) ? 1 : 0;
+    }
+    return static_cast<double>(hit) / (steps + 1);
+  };
+  // A leaf: inked along h + f w out for f in [0.15, 0.95], no ink two pixels to either side over
+  // its first two thirds (a thin line, not a wall), and none a fifth of a width past its end.
+  auto leaf = [&](const Vec2& h, const Vec2& out, const Vec2& along) {
+    int hit = 0;
+    int thin = 0;
+    int thin_n = 0;
+    for (int i = 0; i <= steps; ++i) {
+      const double f = 0.15 + 0.8 * i / steps;
+      const Vec2 p = h + f * w * out;
+      hit += inked(p) ? 1 : 0;
+      if (f <= 0.7) {
+        ++thin_n;
+        thin += (bare(p + 2.5 * along) && bare(p - 2.5 * along)) ? 1 : 0;
+      }
+    }
+    return 10 * hit >= 9 * (steps + 1) && 10 * thin >= 9 * thin_n && bare(h + 1.2 * w * out) &&
+           bare(h + 1.2 * w * out + along) && bare(h + 1.2 * w * out - along);
+  };
+  for (int hinge = 0; hinge < 2; ++hinge) {
+    const Vec2 h0 = hinge == 0 ? q0 : q1;
+    const Vec2 along = hinge == 0 ? Vec2(d / w) : Vec2(-d / w);
+    for (const double side : {1.0, -1.0}) {
+      const Vec2 out = side * n;
+      for (int off = 0; off <= wall_px + 1; ++off) {
+        const Vec2 h = h0 + static_cast<double>(off) * out;
+        if (arc_share(h, out, along, w) >= 0.7) return true;
+        if (arc_share(h, out, along, 0.5 * w) >= 0.7 &&
+            arc_share(h + w * along, out, -along, 0.5 * w) >= 0.7) {
+          return true;
+        }
+        if (leaf(h, out, along)) return true;
+      }
+    }
+  }
+  return false;
+}
+
 }  // namespace
 
 Result<SketchResult> RasterToGraph(const std::string& path, const RasterOptions& options) {
@@ -566,6 +643,7 @@ Result<SketchResult> RasterToGraph(const std::string& path, const RasterOptions&
   // Portals: one per opening between two regions; openings narrower than min_door_width_m are
   // cracks in a wall (broken SLAM walls), not doors.
   std::sort(edges.begin(), edges.end());
+  const cv::Mat ink = in.rule.map_server ? cv::Mat() : cv::Mat(classes == raster::kOccupied);
   // Portals move at most this far (pixels) to the narrowest cross-section of their opening,
   // staying well within a wall's half thickness of the region boundaries.
   const int max_snap_px = std::max(1, static_cast<int>(std::floor(0.1 / res + 1e-9)));
@@ -590,8 +668,14 @@ Result<SketchResult> RasterToGraph(const std::string& path, const RasterOptions&
         graph::Portal portal;
         portal.a = g.regions[static_cast<size_t>(ra)].id;
         portal.b = g.regions[static_cast<size_t>(rb)].id;
-        portal.kind = width <= options.max_door_width_m ? graph::PortalKind::kDoor
-                                                        : graph::PortalKind::kOpening;
+        // Door or opening: a drawing shows door symbols; an occupancy grid cannot (a door is
+        // a gap of a door's width there).
+        bool door = false;
+        if (width <= options.max_door_width_m) {
+          door = in.rule.map_server ? width <= options.grid_door_max_width_m
+                                    : DoorSymbolAt(ink, q0, q1, seg.wall_thickness_px);
+        }
+        portal.kind = door ? graph::PortalKind::kDoor : graph::PortalKind::kOpening;
         portal.p0 = frame.PixelToMetres(q0.x(), q0.y());
         portal.p1 = frame.PixelToMetres(q1.x(), q1.y());
         portal.width_m = width;

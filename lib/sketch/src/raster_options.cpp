@@ -27,6 +27,7 @@ core::Status RasterOptions::Validate() const {
   } finite[] = {{"resolution_m", resolution_m},
                 {"min_door_width_m", min_door_width_m},
                 {"max_door_width_m", max_door_width_m},
+                {"grid_door_max_width_m", grid_door_max_width_m},
                 {"max_speck_area_m2", max_speck_area_m2},
                 {"min_region_area_m2", min_region_area_m2},
                 {"simplify_tolerance_m", simplify_tolerance_m},
@@ -60,6 +61,9 @@ core::Status RasterOptions::Validate() const {
   if (!(max_door_width_m > min_door_width_m)) {
     return Bad("max_door_width_m", max_door_width_m,
                "must be > min_door_width_m (" + Num(min_door_width_m) + ")");
+  }
+  if (!(grid_door_max_width_m > 0.0)) {
+    return Bad("grid_door_max_width_m", grid_door_max_width_m, "must be > 0");
   }
   if (max_speck_area_m2 < 0.0) return Bad("max_speck_area_m2", max_speck_area_m2, "must be >= 0");
   if (min_region_area_m2 < 0.0) {

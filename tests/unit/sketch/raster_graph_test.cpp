@@ -1,6 +1,7 @@
 // RasterToGraph on small plans drawn with OpenCV: rooms, doors, frames, labels, clutter.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <opencv2/imgcodecs.hpp>
@@ -64,11 +65,13 @@ int RegionAtPixel(const SketchResult& r, int col, int row) {
   return -1;
 }
 
-void ExpectTwoRoomsWithDoor(const SketchResult& r) {
+// Two regions r1, r2 joined by one 0.9 m portal of `kind`: a door where the plan shows a door
+// symbol or is an occupancy grid, an opening where a drawing shows a bare gap.
+void ExpectTwoRoomsJoined(const SketchResult& r, graph::PortalKind kind) {
   ASSERT_EQ(r.graph.regions.size(), 2u);
   ASSERT_EQ(r.graph.portals.size(), 1u);
   const graph::Portal& d = r.graph.portals[0];
-  EXPECT_EQ(d.kind, graph::PortalKind::kDoor);
+  EXPECT_EQ(graph::ToString(d.kind), graph::ToString(kind));
   EXPECT_NEAR(d.width_m, 0.9, kRes);  // the clear opening, within one pixel
   EXPECT_EQ(d.a, "r1");
   EXPECT_EQ(d.b, "r2");
@@ -83,7 +86,7 @@ TEST_F(RasterGraphTest, TwoRoomsOneDoorInMetresWithYamlOrigin) {
                 "occupied_thresh: 0.65\nfree_thresh: 0.196\n");
   auto r = RasterToGraph(yaml, RasterOptions());
   ASSERT_TRUE(r.ok()) << r.status().ToString();
-  ExpectTwoRoomsWithDoor(*r);
+  ExpectTwoRoomsJoined(*r, graph::PortalKind::kDoor);
   const graph::Floor& f = r->graph.floors[0];
   EXPECT_EQ(f.id, "f0");
   EXPECT_EQ(f.frame.kind, "raster");
@@ -132,7 +135,7 @@ TEST_F(RasterGraphTest, ThinAndThickWalls) {
     auto r = RasterToGraph(Save("plan" + std::to_string(wall) + ".png", TwoRooms(wall)), o);
     ASSERT_TRUE(r.ok()) << r.status().ToString();
     SCOPED_TRACE("wall " + std::to_string(wall) + " px");
-    ExpectTwoRoomsWithDoor(*r);
+    ExpectTwoRoomsJoined(*r, graph::PortalKind::kOpening);
   }
 }
 
@@ -145,7 +148,7 @@ TEST_F(RasterGraphTest, DoorArcNeitherSplitsNorMerges) {
   o.resolution_m = kRes;
   auto r = RasterToGraph(Save("arc.png", img), o);
   ASSERT_TRUE(r.ok()) << r.status().ToString();
-  ExpectTwoRoomsWithDoor(*r);
+  ExpectTwoRoomsJoined(*r, graph::PortalKind::kDoor);
   // The quarter disc behind the leaf belongs to the left room.
   EXPECT_EQ(r->labels.at(90, 56), 1);
 }
@@ -159,7 +162,7 @@ TEST_F(RasterGraphTest, FurnitureDoesNotSplitAndPillarIsAHole) {
   o.resolution_m = kRes;
   auto r = RasterToGraph(Save("clutter.png", img), o);
   ASSERT_TRUE(r.ok()) << r.status().ToString();
-  ExpectTwoRoomsWithDoor(*r);
+  ExpectTwoRoomsJoined(*r, graph::PortalKind::kOpening);
   EXPECT_EQ(r->labels.at(40, 60), 1);   // under the desk: the room
   EXPECT_EQ(r->labels.at(143, 53), 0);  // the pillar: no region
   EXPECT_TRUE(r->graph.regions[0].polygon.holes.empty());
@@ -187,7 +190,7 @@ TEST_F(RasterGraphTest, HatchedWallsAreSolidSoDoorArcsDoNotSealDoors) {
   o.resolution_m = kRes;
   auto r = RasterToGraph(Save("hatched.png", img), o);
   ASSERT_TRUE(r.ok()) << r.status().ToString();
-  ExpectTwoRoomsWithDoor(*r);
+  ExpectTwoRoomsJoined(*r, graph::PortalKind::kDoor);
   EXPECT_EQ(r->labels.at(89, 57), 1);  // behind the leaf: the left room
   EXPECT_EQ(r->labels.at(99, 30), 0);  // inside the hatched middle wall: no region
 }
@@ -201,7 +204,7 @@ TEST_F(RasterGraphTest, StairTreadsAreFloorNotWall) {
   o.resolution_m = kRes;
   auto r = RasterToGraph(Save("stairs.png", img), o);
   ASSERT_TRUE(r.ok()) << r.status().ToString();
-  ExpectTwoRoomsWithDoor(*r);
+  ExpectTwoRoomsJoined(*r, graph::PortalKind::kOpening);
   EXPECT_EQ(r->labels.at(30, 30), 1);  // between two treads
   // The left room's 84 x 92 free pixels less the tread lines (at most 12 x 33 px) are its area.
   EXPECT_GE(r->graph.regions[0].area_m2, (84 * 92 - 12 * 33) * kRes * kRes - 1e-9);
@@ -223,9 +226,84 @@ TEST_F(RasterGraphTest, WordAcrossARoomIsNotAWall) {
   o.resolution_m = kRes;
   auto r = RasterToGraph(Save("word.png", img), o);
   ASSERT_TRUE(r.ok()) << r.status().ToString();
-  ExpectTwoRoomsWithDoor(*r);
+  ExpectTwoRoomsJoined(*r, graph::PortalKind::kOpening);
   EXPECT_TRUE(r->graph.regions[0].polygon.holes.empty());
   EXPECT_EQ(r->labels.at(56, 60), 1);
+}
+
+// Portal kinds in drawings: a door where a swing arc, a leaf or a double door's two arcs mark
+// the gap, on either side and about either jamb; an opening where the gap is bare, and where a
+// thin wall leaves the jamb square to the gap (a leaf is as long as the gap and ends free).
+TEST_F(RasterGraphTest, DrawnPortalIsADoorOnlyWithADoorSymbol) {
+  RasterOptions o;
+  o.resolution_m = kRes;
+  struct Case {
+    const char* name;
+    int wall;
+    void (*draw)(cv::Mat&);
+    graph::PortalKind kind;
+  };
+  const Case cases[] = {
+      {"bare gap", 4, [](cv::Mat&) {}, graph::PortalKind::kOpening},
+      {"arc only, left, upper jamb", 4,
+       [](cv::Mat& m) {
+         cv::ellipse(m, cv::Point(97, 50), cv::Size(18, 18), 0, 90, 180, cv::Scalar(0), 1);
+       },
+       graph::PortalKind::kDoor},
+      {"leaf only, right, lower jamb", 4,
+       [](cv::Mat& m) { cv::line(m, cv::Point(102, 67), cv::Point(120, 67), cv::Scalar(0), 1); },
+       graph::PortalKind::kDoor},
+      {"leaf and arc, right, lower jamb", 4,
+       [](cv::Mat& m) {
+         cv::line(m, cv::Point(102, 67), cv::Point(120, 67), cv::Scalar(0), 1);
+         cv::ellipse(m, cv::Point(102, 67), cv::Size(18, 18), 0, 270, 360, cv::Scalar(0), 1);
+       },
+       graph::PortalKind::kDoor},
+      {"double door", 4,
+       [](cv::Mat& m) {
+         cv::ellipse(m, cv::Point(97, 50), cv::Size(9, 9), 0, 90, 180, cv::Scalar(0), 1);
+         cv::ellipse(m, cv::Point(97, 67), cv::Size(9, 9), 0, 180, 270, cv::Scalar(0), 1);
+       },
+       graph::PortalKind::kDoor},
+      {"thin wall square to the gap at its jamb", 1,
+       [](cv::Mat& m) { cv::line(m, cv::Point(101, 68), cv::Point(160, 68), cv::Scalar(0), 1); },
+       graph::PortalKind::kOpening},
+  };
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.name);
+    cv::Mat img = TwoRooms(c.wall);
+    c.draw(img);
+    auto r = RasterToGraph(Save("kind.png", img), o);
+    ASSERT_TRUE(r.ok()) << r.status().ToString();
+    ASSERT_GE(r->graph.portals.size(), 1u);
+    EXPECT_EQ(graph::ToString(r->graph.portals[0].kind), graph::ToString(c.kind));
+  }
+}
+
+// An occupancy grid shows no door symbols: a gap up to grid_door_max_width_m is a door, a wider
+// one an opening.
+TEST_F(RasterGraphTest, GridPortalKindFollowsWidth) {
+  Save("plan.pgm", TwoRooms(4));
+  const std::string yaml = WriteText(
+      "plan.yaml", "image: plan.pgm\nresolution: 0.05\norigin: [0.0, 0.0, 0.0]\nnegate: 0\n"
+                   "occupied_thresh: 0.65\nfree_thresh: 0.196\n");
+  RasterOptions o;
+  auto r = RasterToGraph(yaml, o);
+  ASSERT_TRUE(r.ok()) << r.status().ToString();
+  ExpectTwoRoomsJoined(*r, graph::PortalKind::kDoor);
+  o.grid_door_max_width_m = 0.8;  // the gap is 0.9 m
+  r = RasterToGraph(yaml, o);
+  ASSERT_TRUE(r.ok()) << r.status().ToString();
+  ExpectTwoRoomsJoined(*r, graph::PortalKind::kOpening);
+}
+
+TEST(RasterOptionsTest, GridDoorMaxWidthMustBePositive) {
+  RasterOptions o;
+  o.grid_door_max_width_m = 0.0;
+  EXPECT_EQ(o.Validate().message(), "RasterOptions.grid_door_max_width_m = 0: must be > 0");
+  o.grid_door_max_width_m = std::nan("");
+  EXPECT_EQ(o.Validate().message(),
+            "RasterOptions.grid_door_max_width_m = nan: must be a finite number");
 }
 
 TEST_F(RasterGraphTest, WideOpeningIsNotADoor) {

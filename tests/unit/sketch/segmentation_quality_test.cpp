@@ -48,6 +48,73 @@ TEST_P(SegmentationQuality, MeetsTarget) {
   EXPECT_GE(s.recall, target);
 }
 
+// Portal kinds against the generator's truth (SynthDoor::passage) over the whole set: every
+// door between two spaces is matched to the predicted portal nearest its middle (within half its
+// width plus 0.3 m). Drawings: a door (leaf and swing arc) must come out `door` and a passage
+// (bare gap) `opening` on at least 95 % of the matched doors, and at least 95 % of the doors must
+// be found. Occupancy grids show no symbols: a portal is a door exactly when it is at most
+// grid_door_max_width_m (and max_door_width_m) wide.
+TEST(PortalKinds, MatchTheGeneratorsTruth) {
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() /
+                                    ("sketchnav_portal_kinds_" + std::to_string(::getpid()));
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  int truth = 0, matched = 0, right = 0, passages = 0, grid_portals = 0;
+  for (const SynthCase& c : QualityTestSet()) {
+    SCOPED_TRACE(c.name);
+    const SynthCaseOutput gen = RenderCase(c);
+    const core::Result<std::string> path = WriteCasePlan(c, gen.render, dir.string());
+    ASSERT_TRUE(path.ok()) << path.status().ToString();
+    RasterOptions options;
+    if (!c.slam) options.resolution_m = c.resolution_m;
+    const core::Result<SketchResult> r = RasterToGraph(*path, options);
+    ASSERT_TRUE(r.ok()) << r.status().ToString();
+    const graph::RegionGraph& g = r->graph;
+    if (c.slam) {
+      for (const graph::Portal& p : g.portals) {
+        ++grid_portals;
+        const bool door = p.width_m <= options.grid_door_max_width_m &&
+                          p.width_m <= options.max_door_width_m;
+        EXPECT_EQ(graph::ToString(p.kind), door ? "door" : "opening") << p.id << " " << p.width_m;
+      }
+      continue;
+    }
+    const double res = gen.render.resolution_m;
+    for (const SynthDoor& d : gen.building.doors) {
+      if (d.space_a < 0 || d.space_b < 0) continue;
+      ++truth;
+      passages += d.passage ? 1 : 0;
+      const core::Vec2 mid = 0.5 * (d.p0 + d.p1);
+      const core::Vec2 mid_px((mid.x() - gen.render.origin_m.x()) / res - 0.5,
+                              gen.render.image.height - (mid.y() - gen.render.origin_m.y()) / res -
+                                  0.5);
+      const graph::Portal* best = nullptr;
+      double best_dist = (0.5 * d.width_m + 0.3) / res;
+      for (const graph::Portal& p : g.portals) {
+        const double dist =
+            (g.floors[0].frame.MetresToPixel(p.Midpoint()) - mid_px).norm();
+        if (dist <= best_dist) {
+          best_dist = dist;
+          best = &p;
+        }
+      }
+      if (best == nullptr) continue;
+      ++matched;
+      const graph::PortalKind want = d.passage ? graph::PortalKind::kOpening
+                                               : graph::PortalKind::kDoor;
+      right += best->kind == want ? 1 : 0;
+    }
+  }
+  std::filesystem::remove_all(dir);
+  std::printf("portal kinds: drawings %d of %d matched right, %d of %d doors found (%d passages); "
+              "%d grid portals\n",
+              right, matched, matched, truth, passages, grid_portals);
+  ASSERT_GT(passages, 0);  // the set has both kinds
+  ASSERT_GT(grid_portals, 0);
+  EXPECT_GE(20 * matched, 19 * truth);
+  EXPECT_GE(20 * right, 19 * matched);
+}
+
 INSTANTIATE_TEST_SUITE_P(
     SyntheticSet, SegmentationQuality,
     ::testing::Range(0, static_cast<int>(QualityTestSet().size())),

@@ -46,6 +46,17 @@ struct RasterOptions {
   /// not doors (the spaces are one region unless other cues split them).
   double min_door_width_m = 0.5;
   double max_door_width_m = 2.0;
+  /// Portal kinds. An opening wider than `max_door_width_m` is an `opening`. In a drawing (a
+  /// plain image), a portal is a `door` when the plan shows a door symbol at it - a swing arc
+  /// (a quarter circle about one jamb, radius the opening's width, or two of half the width) or a
+  /// leaf (a thin line from a jamb, square to the opening, as long as it is wide) - on either side
+  /// within a wall thickness of the opening; a bare gap is an `opening`. An occupancy grid (a
+  /// map_server YAML) shows no door symbols: there a portal up to this wide (m, > 0; and up to
+  /// `max_door_width_m`) is a `door` (most gaps between rooms are doors), a wider one an
+  /// `opening`. Default 2.0 (= the default max_door_width_m: every gap that separates two regions
+  /// is a door); lower it (e.g. 1.2, single doors) where wide gaps are passages, or below
+  /// min_door_width_m to call every gap an opening.
+  double grid_door_max_width_m = 2.0;
   /// Occupied components smaller than this (m^2) are specks or text and are dropped.
   double max_speck_area_m2 = 0.05;
   /// Free regions smaller than this (m^2) are not regions (closets below it merge or vanish).
