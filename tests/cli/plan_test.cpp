@@ -4,6 +4,8 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Core>
+#include <algorithm>
+#include <cmath>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -68,12 +70,45 @@ TEST_F(PlanRun, SixRoomsPlanAndPicture) {
   EXPECT_NEAR(samples.back()[1].get<double>(), 2.475, 1e-6);
   EXPECT_NEAR(samples.back()[3].get<double>(), 1.5, 1e-6);
   EXPECT_NEAR(samples.back()[4].get<double>(), 0.0, 1e-6);
-  // The path is longer than the straight line and near the guide's length; speeds near the limit
-  // (J_feas is a penalty: a few % over is possible); clearance above the emergency threshold.
+  // The path is longer than the straight line and near the guide's length; speeds up to the
+  // limit, never above (time stretched where the penalty J_feas overshot); clearance above the
+  // emergency threshold.
   const nlohmann::json& s = j["summary"];
   EXPECT_GT(s["length_m"].get<double>(), (Eigen::Vector2d(16.4, 7.4) - Eigen::Vector2d(2.475, 2.425)).norm());
   EXPECT_NEAR(s["length_m"].get<double>(), leg["guide_length_m"].get<double>(), 1.0);
-  EXPECT_LE(s["max_speed_mps"].get<double>(), 1.5 * 1.05);
+  EXPECT_LE(s["max_speed_mps"].get<double>(), 1.5);
+  EXPECT_LE(s["max_accel_mps2"].get<double>(), 2.0);
+  // The written pieces themselves, 200 samples per piece: |v| <= 1.5, |a| <= 2 (1e-9 relative:
+  // the check leaves a 1e-9 margin, and coefficients are written at full precision).
+  {
+    const nlohmann::json& tj = leg["trajectory"];
+    double v_peak = 0.0, a_peak = 0.0;
+    for (std::size_t i = 0; i < tj["durations_s"].size(); ++i) {
+      const double T = tj["durations_s"][i].get<double>();
+      const nlohmann::json& c = tj["coefficients"][i];
+      for (int n = 0; n <= 200; ++n) {
+        const double t = T * n / 200.0;
+        Eigen::Vector3d v = Eigen::Vector3d::Zero(), a = Eigen::Vector3d::Zero();
+        for (int k = 1; k < 6; ++k) {
+          for (int d = 0; d < 3; ++d) {
+            const double ck = c[static_cast<std::size_t>(k)][static_cast<std::size_t>(d)];
+            v[d] += k * ck * std::pow(t, k - 1);
+            if (k >= 2) a[d] += k * (k - 1) * ck * std::pow(t, k - 2);
+          }
+        }
+        v_peak = std::max(v_peak, v.norm());
+        a_peak = std::max(a_peak, a.norm());
+      }
+    }
+    EXPECT_LE(v_peak, 1.5 * (1 + 1e-9));
+    EXPECT_LE(a_peak, 2.0 * (1 + 1e-9));
+    // The optimum overshot (J_feas is a penalty) and was stretched by k = peak / limit.
+    const nlohmann::json& o = leg["optimizer"];
+    EXPECT_EQ(o["time_scaled"], true);
+    const double k = std::max(o["peak_speed_before_mps"].get<double>() / 1.5,
+                              std::sqrt(o["peak_accel_before_mps2"].get<double>() / 2.0));
+    EXPECT_NEAR(o["time_scale"].get<double>(), k, 2e-6);  // both rounded to 1e-6
+  }
   EXPECT_GE(s["max_speed_mps"].get<double>(), 1.2);
   EXPECT_GE(s["min_clearance_m"].get<double>(), 0.15);
   const std::string png = Slurp(Path("plan.png"));

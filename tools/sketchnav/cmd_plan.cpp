@@ -245,14 +245,20 @@ core::Status Run(const PlanArgs& args) {
                          {"iterations", o.iterations},
                          {"evaluations", o.evaluations},
                          {"initial_cost", R6(o.initial.total)},
-                         {"final_cost", R6(o.final.total)}};
+                         {"final_cost", R6(o.final.total)},
+                         {"time_scaled", o.time_scaled},
+                         {"time_scale", R6(o.time_scale)},
+                         {"peak_speed_before_mps", R6(o.peaks_before.speed_mps)},
+                         {"peak_accel_before_mps2", R6(o.peaks_before.accel_mps2)}};
       lj["safety"] = {{"verdict", plan::ToString(tr.safety.verdict)},
                       {"min_clearance_m", Num6(tr.safety.min_clearance_m)},
                       {"forward_risk", Num6(risk.c_front)}};
       iterations += o.iterations;
       termination_summary += (termination_summary.empty() ? "" : ", ") +
                              std::string(plan::ToString(o.termination)) + " after " +
-                             std::to_string(o.iterations) + " iterations";
+                             std::to_string(o.iterations) + " iterations" +
+                             (o.time_scaled ? ", time x " + core::FormatFixed(o.time_scale, 3)
+                                            : std::string());
     } else {
       traj = plan::RestToRestTrajectory(leg.from_m, leg.to_m, nominal.v_max_mps,
                                         nominal.a_max_mps2);

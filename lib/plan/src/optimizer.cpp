@@ -24,18 +24,21 @@ inline double PhiDerivative(double x) { return x > 0.0 ? 3.0 * x * x : 0.0; }
 bool NonNegativeFinite(double v) { return v >= 0.0 && std::isfinite(v); }
 bool PositiveFinite(double v) { return v > 0.0 && std::isfinite(v); }
 
-// Adapts TrajectoryCost to Ceres (Ceres owns the object it is given).
+// Adapts TrajectoryCost to Ceres (Ceres owns the object it is given). Ceres sees y with
+// x = D y, D = diag(1 for the points, tau_scale for the taus): the gradient is D dJ/dx.
 class CeresCost final : public ceres::FirstOrderFunction {
  public:
-  explicit CeresCost(const TrajectoryCost& cost) : cost_(cost) {}
+  CeresCost(const TrajectoryCost& cost, Eigen::VectorXd scale)
+      : cost_(cost), scale_(std::move(scale)) {}
   bool Evaluate(const double* parameters, double* cost, double* gradient) const override {
-    const Eigen::Map<const Eigen::VectorXd> x(parameters, cost_.NumParameters());
+    const Eigen::Map<const Eigen::VectorXd> y(parameters, cost_.NumParameters());
     ++evaluations_;
-    const TrajectoryCost::Evaluation e = cost_.Evaluate(x);
+    const TrajectoryCost::Evaluation e = cost_.Evaluate(y.cwiseProduct(scale_));
     if (!std::isfinite(e.cost) || !e.gradient.allFinite()) return false;
     *cost = e.cost;
-    if (gradient != nullptr)
-      Eigen::Map<Eigen::VectorXd>(gradient, cost_.NumParameters()) = e.gradient;
+    if (gradient != nullptr) {
+      Eigen::Map<Eigen::VectorXd>(gradient, cost_.NumParameters()) = e.gradient.cwiseProduct(scale_);
+    }
     return true;
   }
   int NumParameters() const override { return cost_.NumParameters(); }
@@ -43,8 +46,26 @@ class CeresCost final : public ceres::FirstOrderFunction {
 
  private:
   const TrajectoryCost& cost_;
+  Eigen::VectorXd scale_;
   mutable int evaluations_ = 0;  // Ceres calls Evaluate from one thread (GradientProblemSolver)
 };
+
+// Time of one segment of length `length` from speed u to speed w, cruising at most at v with
+// speed changes at a (u, w already consistent with a over the length, except at a given head
+// speed above what the segment allows).
+double SegmentTime(double length, double u, double w, double v, double a) {
+  if (!(length > 0.0)) return 0.0;
+  // Peak of the triangle profile; a trapezoid when it would exceed v.
+  double peak = std::sqrt((2.0 * a * length + u * u + w * w) / 2.0);
+  if (peak > v) peak = std::max({v, u, w});
+  const double d_up = std::max(0.0, (peak * peak - u * u) / (2.0 * a));
+  const double d_down = std::max(0.0, (peak * peak - w * w) / (2.0 * a));
+  if (d_up + d_down > length * (1.0 + 1e-12) || !(peak > 0.0)) {
+    // Cannot reach the peak and come back: constant acceleration from u to w.
+    return 2.0 * length / std::max(u + w, 1e-9);
+  }
+  return (peak - u) / a + (peak - w) / a + (length - d_up - d_down) / peak;
+}
 
 }  // namespace
 
@@ -88,6 +109,17 @@ core::Status OptimizerOptions::Validate() const {
     return core::BadInput(
         FieldMessage("initial_speed_mps", initial_speed_mps, "must be > 0 and finite"));
   }
+  if (!PositiveFinite(initial_accel_mps2)) {
+    return core::BadInput(
+        FieldMessage("initial_accel_mps2", initial_accel_mps2, "must be > 0 and finite"));
+  }
+  if (!PositiveFinite(tau_scale)) {
+    return core::BadInput(FieldMessage("tau_scale", tau_scale, "must be > 0 and finite"));
+  }
+  if (limit_samples_per_piece < 2 || limit_samples_per_piece > 10000) {
+    return core::BadInput(FieldMessage("limit_samples_per_piece", limit_samples_per_piece,
+                                       "must be in [2, 10000]"));
+  }
   if (max_iterations < 1) {
     return core::BadInput(FieldMessage("max_iterations", max_iterations, "must be >= 1"));
   }
@@ -113,17 +145,132 @@ TrajectoryCost::TrajectoryCost(BoundaryState head, BoundaryState tail, Eigen::Ma
   SKETCHNAV_CHECK(static_cast<bool>(field_));
 }
 
+Eigen::VectorXd TrapezoidalDurations(const std::vector<Vec3>& polyline_m, double v_start_mps,
+                                     double v_end_mps, double v_max_mps, double a_max_mps2) {
+  SKETCHNAV_CHECK(polyline_m.size() >= 2);
+  SKETCHNAV_CHECK(v_max_mps > 0.0 && a_max_mps2 > 0.0);
+  const int m = static_cast<int>(polyline_m.size()) - 1;
+  const auto at = [&polyline_m](int i) -> const Vec3& {
+    return polyline_m[static_cast<std::size_t>(i)];
+  };
+  std::vector<double> cap(static_cast<std::size_t>(m + 1), v_max_mps);
+  cap.front() = std::max(0.0, v_start_mps);
+  cap.back() = std::max(0.0, v_end_mps);
+  for (int i = 1; i < m; ++i) {
+    // Circumradius R = |AB| |BC| |CA| / (2 |AB x BC|); lateral acceleration v^2 / R <= a_max.
+    const Vec3 ab = at(i) - at(i - 1);
+    const Vec3 bc = at(i + 1) - at(i);
+    const double cross = ab.cross(bc).norm();
+    if (cross > 1e-12) {
+      const double r = ab.norm() * bc.norm() * (at(i + 1) - at(i - 1)).norm() / (2.0 * cross);
+      cap[static_cast<std::size_t>(i)] = std::min(v_max_mps, std::sqrt(a_max_mps2 * r));
+    }
+  }
+  std::vector<double> speed = cap;
+  for (int i = 1; i <= m; ++i) {  // forward: what the acceleration allows
+    const auto u = static_cast<std::size_t>(i);
+    const double len = (at(i) - at(i - 1)).norm();
+    speed[u] = std::min(speed[u], std::sqrt(speed[u - 1] * speed[u - 1] + 2.0 * a_max_mps2 * len));
+  }
+  for (int i = m - 1; i >= 1; --i) {  // backward: what the deceleration allows
+    const auto u = static_cast<std::size_t>(i);
+    const double len = (at(i + 1) - at(i)).norm();
+    speed[u] = std::min(speed[u], std::sqrt(speed[u + 1] * speed[u + 1] + 2.0 * a_max_mps2 * len));
+  }
+  Eigen::VectorXd t(m);
+  for (int i = 0; i < m; ++i) {
+    const auto u = static_cast<std::size_t>(i);
+    t[i] = std::max(0.1, SegmentTime((at(i + 1) - at(i)).norm(), speed[u], speed[u + 1],
+                                     v_max_mps, a_max_mps2));
+  }
+  return t;
+}
+
+// The largest |d-th derivative| of piece i on [lo, hi] by golden-section search (the bracket
+// around a sampled maximum, where the norm is unimodal), at least `start`.
+double RefinePeak(const MincoS3& trajectory, int i, int d, double lo, double hi, double start) {
+  constexpr double kInvPhi = 0.6180339887498949;
+  const auto f = [&](double t) { return trajectory.EvaluatePiece(i, t, d).norm(); };
+  double a = lo;
+  double b = hi;
+  double c = b - kInvPhi * (b - a);
+  double e = a + kInvPhi * (b - a);
+  double fc = f(c);
+  double fe = f(e);
+  double best = std::max(start, std::max(fc, fe));
+  for (int it = 0; it < 40 && b - a > 1e-12; ++it) {
+    if (fc > fe) {
+      b = e;
+      e = c;
+      fe = fc;
+      c = b - kInvPhi * (b - a);
+      fc = f(c);
+    } else {
+      a = c;
+      c = e;
+      fc = fe;
+      e = a + kInvPhi * (b - a);
+      fe = f(e);
+    }
+    best = std::max(best, std::max(fc, fe));
+  }
+  return best;
+}
+
+LimitPeaks SampleLimitPeaks(const MincoS3& trajectory, int samples_per_piece) {
+  SKETCHNAV_CHECK(samples_per_piece >= 1);
+  SKETCHNAV_CHECK(trajectory.num_pieces() > 0);
+  LimitPeaks p;
+  for (int i = 0; i < trajectory.num_pieces(); ++i) {
+    const double T = trajectory.durations()[i];
+    const double h = T / samples_per_piece;
+    double v_best = -1.0;
+    double a_best = -1.0;
+    int v_at = 0;
+    int a_at = 0;
+    for (int j = 0; j <= samples_per_piece; ++j) {
+      const double t = h * j;
+      const double v = trajectory.EvaluatePiece(i, t, 1).norm();
+      const double a = trajectory.EvaluatePiece(i, t, 2).norm();
+      if (v > v_best) {
+        v_best = v;
+        v_at = j;
+      }
+      if (a > a_best) {
+        a_best = a;
+        a_at = j;
+      }
+    }
+    // The piece's largest sample brackets its peak within one step on either side.
+    const auto lo = [&](int j) { return std::max(0.0, h * (j - 1)); };
+    const auto hi = [&](int j) { return std::min(T, h * (j + 1)); };
+    p.speed_mps = std::max(p.speed_mps, RefinePeak(trajectory, i, 1, lo(v_at), hi(v_at), v_best));
+    p.accel_mps2 =
+        std::max(p.accel_mps2, RefinePeak(trajectory, i, 2, lo(a_at), hi(a_at), a_best));
+  }
+  return p;
+}
+
+double TimeScaleForLimits(const LimitPeaks& peaks, double v_max_mps, double a_max_mps2) {
+  SKETCHNAV_CHECK(v_max_mps > 0.0 && a_max_mps2 > 0.0);
+  return std::max({1.0, peaks.speed_mps / v_max_mps, std::sqrt(peaks.accel_mps2 / a_max_mps2)});
+}
+
 Eigen::VectorXd TrajectoryCost::InitialParameters() const {
   const int k = static_cast<int>(reference_.cols());
   Eigen::VectorXd x(4 * k + 1);
-  for (int j = 0; j < k; ++j) x.segment<3>(3 * j) = reference_.col(j);
-  Vec3 prev = head_.p_m;
-  for (int i = 0; i <= k; ++i) {
-    const Vec3 next = i < k ? Vec3(reference_.col(i)) : tail_.p_m;
-    const double t = std::max(0.1, (next - prev).norm() / options_.initial_speed_mps);
-    x[3 * k + i] = TauFromDuration(t);
-    prev = next;
+  std::vector<Vec3> polyline;
+  polyline.reserve(static_cast<std::size_t>(k) + 2);
+  polyline.push_back(head_.p_m);
+  for (int j = 0; j < k; ++j) {
+    x.segment<3>(3 * j) = reference_.col(j);
+    polyline.push_back(reference_.col(j));
   }
+  polyline.push_back(tail_.p_m);
+  const Eigen::VectorXd t =
+      TrapezoidalDurations(polyline, head_.v_mps.norm(), tail_.v_mps.norm(),
+                           options_.initial_speed_mps, options_.initial_accel_mps2);
+  for (int i = 0; i <= k; ++i) x[3 * k + i] = TauFromDuration(t[i]);
   return x;
 }
 
@@ -269,17 +416,25 @@ core::Result<OptimizerResult> OptimizeTrajectory(const BoundaryState& head,
   OptimizerResult result;
   result.initial = cost.Evaluate(x).terms;
 
-  auto* ceres_cost = new CeresCost(cost);  // owned by `problem`
+  const int k = static_cast<int>(reference.cols());
+  Eigen::VectorXd scale = Eigen::VectorXd::Ones(x.size());
+  scale.tail(k + 1).setConstant(options.tau_scale);
+  Eigen::VectorXd y = x.cwiseQuotient(scale);
+  auto* ceres_cost = new CeresCost(cost, scale);  // owned by `problem`
   ceres::GradientProblem problem(ceres_cost);
   ceres::GradientProblemSolver::Options solver_options;
   solver_options.line_search_direction_type = ceres::LBFGS;
+  // Rescale the L-BFGS initial Hessian by the latest curvature pair (Nocedal & Wright, 7.20):
+  // with the variables of two kinds, the identity scaling made the first steps far too small.
+  solver_options.use_approximate_eigenvalue_bfgs_scaling = true;
   solver_options.max_num_iterations = options.max_iterations;
   solver_options.function_tolerance = options.function_tolerance;
   solver_options.gradient_tolerance = options.gradient_tolerance;
   solver_options.logging_type = ceres::SILENT;
   solver_options.minimizer_progress_to_stdout = false;
   ceres::GradientProblemSolver::Summary summary;
-  ceres::Solve(solver_options, problem, x.data(), &summary);
+  ceres::Solve(solver_options, problem, y.data(), &summary);
+  x = y.cwiseProduct(scale);
 
   switch (summary.termination_type) {
     case ceres::CONVERGENCE:
@@ -298,6 +453,35 @@ core::Result<OptimizerResult> OptimizeTrajectory(const BoundaryState& head,
   result.evaluations = ceres_cost->evaluations();
   result.final = cost.Evaluate(x).terms;
   result.trajectory = cost.Trajectory(x);
+  // The limits: J_feas is a penalty, so stretch time where the solution overshoots. A given head
+  // or tail faster than the limits cannot be slowed: the check allows those speeds.
+  result.checked_v_max_mps =
+      std::max({options.v_max_mps, head.v_mps.norm(), tail.v_mps.norm()});
+  result.checked_a_max_mps2 =
+      std::max({options.a_max_mps2, head.a_mps2.norm(), tail.a_mps2.norm()});
+  result.peaks_before = SampleLimitPeaks(result.trajectory, options.limit_samples_per_piece);
+  result.peaks = result.peaks_before;
+  if (options.enforce_limits) {
+    // 1e-9 of margin so that rounding leaves the scaled peaks at or below the limits. For a
+    // trajectory at rest at both ends one pass is exact (the same path, p(t / k)); with a moving
+    // head the re-solved path differs slightly, so check again (a few passes at most).
+    constexpr double kMargin = 1.0 + 1e-9;
+    double total = 1.0;
+    for (int pass = 0; pass < 8; ++pass) {
+      const double f =
+          TimeScaleForLimits(result.peaks, result.checked_v_max_mps, result.checked_a_max_mps2);
+      if (f <= 1.0) break;
+      total *= f * kMargin;
+      Eigen::VectorXd xs = x;
+      for (int i = 0; i <= k; ++i) {
+        xs[3 * k + i] = TauFromDuration(DurationFromTau(x[3 * k + i]) * total);
+      }
+      result.trajectory = cost.Trajectory(xs);
+      result.peaks = SampleLimitPeaks(result.trajectory, options.limit_samples_per_piece);
+    }
+    result.time_scale = total;
+    result.time_scaled = total > 1.0;
+  }
   double clearance = std::numeric_limits<double>::infinity();
   for (int i = 0; i < result.trajectory.num_pieces(); ++i) {
     const double T = result.trajectory.durations()[i];

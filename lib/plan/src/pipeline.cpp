@@ -272,6 +272,10 @@ core::Status TrajectoryOptions::Validate() const {
     return core::BadInput(
         FieldMessage("initial_speed_ratio", initial_speed_ratio, "must be in (0, 1]"));
   }
+  if (!(initial_accel_ratio > 0.0 && initial_accel_ratio <= 1.0)) {
+    return core::BadInput(
+        FieldMessage("initial_accel_ratio", initial_accel_ratio, "must be in (0, 1]"));
+  }
   if (core::Status s = optimizer.Validate(); !s.ok()) {
     return core::BadInput("optimizer." + s.message());
   }
@@ -334,6 +338,7 @@ core::Result<TrajectoryResult> PlanTrajectory(const std::vector<core::Vec2>& gui
   opt.v_max_mps = limits.v_max_mps;
   opt.a_max_mps2 = limits.a_max_mps2;
   opt.initial_speed_mps = options.initial_speed_ratio * limits.v_max_mps;
+  opt.initial_accel_mps2 = options.initial_accel_ratio * limits.a_max_mps2;
   TrajectoryResult r;
   r.reference = ResampleGuide(guide_m, z_m, options.waypoint_spacing_m);
   SKETCHNAV_ASSIGN_OR_RETURN(r.optimizer, OptimizeTrajectory(head, tail, r.reference, field, opt));

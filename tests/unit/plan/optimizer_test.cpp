@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "sketchnav/core/rng.hpp"
@@ -225,7 +226,7 @@ TEST(OptimizerTest, FreeSpaceStraightLineConverges) {
   for (double t = 0.0; t <= r->trajectory.total_duration(); t += 0.01) {
     vmax = std::max(vmax, r->trajectory.Evaluate(t, 1).norm());
   }
-  EXPECT_LT(vmax, 1.5 * 1.1);
+  EXPECT_LE(vmax, 1.5);  // enforce_limits: time stretched where the penalty overshot
   // Deterministic: the same inputs give bit-identical coefficients.
   auto again = OptimizeTrajectory(head, tail, ref, FreeSpace());
   EXPECT_EQ(again->trajectory.coefficients(), r->trajectory.coefficients());
@@ -247,6 +248,133 @@ TEST(OptimizerTest, KeepsClearOfAnObstacleBesideTheGuide) {
   EXPECT_GT(r->initial.obs, 0.0);
   EXPECT_LT(r->final.obs, r->initial.obs);
   EXPECT_GT(r->min_clearance_m, 0.25);  // pushed out well beyond the guide's 0.15 m
+}
+
+TEST(OptimizerTest, ValidateLimitAndScalingOptions) {
+  OptimizerOptions o;
+  o.initial_accel_mps2 = 0.0;
+  EXPECT_EQ(o.Validate().message(), "initial_accel_mps2 = 0: must be > 0 and finite");
+  o = OptimizerOptions{};
+  o.tau_scale = -1.0;
+  EXPECT_EQ(o.Validate().message(), "tau_scale = -1: must be > 0 and finite");
+  o = OptimizerOptions{};
+  o.limit_samples_per_piece = 1;
+  EXPECT_EQ(o.Validate().message(), "limit_samples_per_piece = 1: must be in [2, 10000]");
+}
+
+// Straight 4 m in two pieces of 2 m, rest to rest, v 1 m/s, a 1 m/s^2: accelerate 1 s over
+// 0.5 m, cruise 1.5 m (1.5 s), and the mirror image: 2.5 s each (total L / v + v / a = 5 s).
+TEST(TrapezoidalDurationsTest, StraightLineByHand) {
+  const Eigen::VectorXd t = TrapezoidalDurations(
+      {Vec3(0, 0, 1), Vec3(2, 0, 1), Vec3(4, 0, 1)}, 0.0, 0.0, 1.0, 1.0);
+  ASSERT_EQ(t.size(), 2);
+  EXPECT_NEAR(t[0], 2.5, 1e-12);
+  EXPECT_NEAR(t[1], 2.5, 1e-12);
+  // 1 m with v_max 5, a 1: a triangle, peak sqrt(a L) = 1 m/s after 1 s, then 1 s down.
+  const Eigen::VectorXd tri = TrapezoidalDurations({Vec3(0, 0, 0), Vec3(1, 0, 0)}, 0, 0, 5, 1);
+  EXPECT_NEAR(tri[0], 2.0, 1e-12);
+  // Starting at 1 m/s = v_max: 1 m cruise (1 s), then 1 m in which 1 m/s -> 0 needs 0.5 m:
+  // 0.5 m cruise (0.5 s) + 1 s braking.
+  const Eigen::VectorXd moving =
+      TrapezoidalDurations({Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(2, 0, 0)}, 1.0, 0.0, 1.0, 1.0);
+  EXPECT_NEAR(moving[0], 1.0, 1e-12);
+  EXPECT_NEAR(moving[1], 1.5, 1e-12);
+}
+
+// A right-angle turn (0,0) -> (1,0) -> (1,1): the circle through the three points has radius
+// sqrt(2) / 2, so the corner speed is sqrt(a R) = sqrt(2 x 0.7071) = 1.1892 m/s < v_max 3.
+// From rest with a = 2: 1 m reaches sqrt(2 a 1) = 2 > 1.1892, so each piece is a trapezoid
+// with peak sqrt((2 a L + 0 + 1.1892^2) / 2) = sqrt(2.7071) = 1.6453 m/s (< v_max):
+// t = (1.6453 - 0) / 2 + (1.6453 - 1.1892) / 2 = 1.0507 s.
+TEST(TrapezoidalDurationsTest, SlowsAtACorner) {
+  const Eigen::VectorXd t = TrapezoidalDurations(
+      {Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(1, 1, 0)}, 0.0, 0.0, 3.0, 2.0);
+  const double corner = std::sqrt(2.0 * std::sqrt(0.5));
+  const double peak = std::sqrt((2.0 * 2.0 * 1.0 + corner * corner) / 2.0);
+  EXPECT_NEAR(t[0], peak / 2.0 + (peak - corner) / 2.0, 1e-12);
+  EXPECT_NEAR(t[1], t[0], 1e-12);
+  EXPECT_NEAR(t[0], 1.0507, 1e-4);
+}
+
+TEST(TimeScaleTest, SmallestFactorByHand) {
+  // Speed 3 against 1.5: k = 2; acceleration 2 against 2 needs none.
+  EXPECT_DOUBLE_EQ(TimeScaleForLimits({3.0, 2.0}, 1.5, 2.0), 2.0);
+  // Acceleration 8 against 2: k = sqrt(4) = 2 (a / k^2); speed 1 is fine.
+  EXPECT_DOUBLE_EQ(TimeScaleForLimits({1.0, 8.0}, 1.5, 2.0), 2.0);
+  // Within the limits: 1.
+  EXPECT_DOUBLE_EQ(TimeScaleForLimits({1.0, 1.0}, 1.5, 2.0), 1.0);
+}
+
+// Peak speed and acceleration of a dense sampling (1000 per piece).
+LimitPeaks DensePeaks(const MincoS3& t) { return SampleLimitPeaks(t, 1000); }
+
+// A strong time weight makes the optimum overshoot the limits (J_feas is a penalty); the result
+// is stretched by k = max(v / v_max, sqrt(a / a_max)): the same path, v / k and a / k^2.
+TEST(OptimizerTest, StretchesTimeToTheLimits) {
+  BoundaryState head, tail;
+  head.p_m = Vec3(0.0, 0.0, 1.0);
+  tail.p_m = Vec3(4.0, 0.0, 1.0);
+  Eigen::Matrix3Xd ref(3, 3);
+  ref << 1.0, 2.0, 3.0, 0.0, 0.0, 0.0, 1.0, 1.0, 1.0;
+  OptimizerOptions o;
+  o.lambda_t = 2000.0;  // overshoot
+  o.v_max_mps = 1.0;
+  o.a_max_mps2 = 1.0;
+  o.enforce_limits = false;
+  auto raw = OptimizeTrajectory(head, tail, ref, FreeSpace(), o);
+  ASSERT_TRUE(raw.ok());
+  const LimitPeaks before = DensePeaks(raw->trajectory);
+  ASSERT_GT(before.speed_mps, 1.01);  // the premise: the penalty lets it overshoot
+  EXPECT_EQ(raw->time_scale, 1.0);
+  EXPECT_FALSE(raw->time_scaled);
+  o.enforce_limits = true;
+  auto r = OptimizeTrajectory(head, tail, ref, FreeSpace(), o);
+  ASSERT_TRUE(r.ok());
+  EXPECT_TRUE(r->time_scaled);
+  // The same solve, then k from the peaks on the check's sampling (with a 1e-9 margin).
+  EXPECT_EQ(r->iterations, raw->iterations);
+  const double k = TimeScaleForLimits(r->peaks_before, 1.0, 1.0) * (1.0 + 1e-9);
+  EXPECT_NEAR(r->time_scale, k, 1e-12);
+  EXPECT_NEAR(r->trajectory.total_duration(), k * raw->trajectory.total_duration(), 1e-9);
+  // Rest to rest: exactly the time-scaled trajectory p(t / k).
+  for (double s = 0.0; s <= 1.0; s += 0.05) {
+    const double t = s * raw->trajectory.total_duration();
+    EXPECT_LT((r->trajectory.Evaluate(k * t) - raw->trajectory.Evaluate(t)).norm(), 1e-9) << s;
+    EXPECT_LT((r->trajectory.Evaluate(k * t, 1) * k - raw->trajectory.Evaluate(t, 1)).norm(),
+              1e-9)
+        << s;
+  }
+  // Within the limits on a 15 x denser sampling than the check's (whose peaks are refined
+  // between samples).
+  const LimitPeaks after = DensePeaks(r->trajectory);
+  EXPECT_LE(after.speed_mps, 1.0);
+  EXPECT_LE(after.accel_mps2, 1.0);
+  EXPECT_LE(r->peaks.speed_mps, 1.0);
+  EXPECT_LE(r->peaks.accel_mps2, 1.0);
+  // One limit is met exactly (the binding one), within the margin.
+  EXPECT_NEAR(std::max(r->peaks.speed_mps, std::sqrt(r->peaks.accel_mps2)), 1.0, 1e-8);
+}
+
+// A head moving faster than the limit cannot be slowed by scaling time: the check allows that
+// speed, and everything after respects it.
+TEST(OptimizerTest, FastHeadRaisesTheCheckedLimit) {
+  BoundaryState head, tail;
+  head.p_m = Vec3(0.0, 0.0, 1.0);
+  head.v_mps = Vec3(1.2, 0.0, 0.0);
+  tail.p_m = Vec3(4.0, 0.0, 1.0);
+  Eigen::Matrix3Xd ref(3, 3);
+  ref << 1.0, 2.0, 3.0, 0.0, 0.0, 0.0, 1.0, 1.0, 1.0;
+  OptimizerOptions o;
+  o.v_max_mps = 1.0;
+  o.a_max_mps2 = 1.0;
+  auto r = OptimizeTrajectory(head, tail, ref, FreeSpace(), o);
+  ASSERT_TRUE(r.ok());
+  EXPECT_DOUBLE_EQ(r->checked_v_max_mps, 1.2);
+  EXPECT_DOUBLE_EQ(r->checked_a_max_mps2, 1.0);
+  EXPECT_LE(r->peaks.speed_mps, 1.2);
+  EXPECT_LE(r->peaks.accel_mps2, 1.0);
+  // The head state is kept (re-solved, not rescaled).
+  EXPECT_LT((r->trajectory.Evaluate(0.0, 1) - head.v_mps).norm(), 1e-9);
 }
 
 }  // namespace

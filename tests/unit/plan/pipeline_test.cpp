@@ -53,6 +53,9 @@ TEST(PipelineTest, ValidateNamesStageFieldValueAndRule) {
   t = TrajectoryOptions{};
   t.initial_speed_ratio = 1.5;
   EXPECT_EQ(t.Validate().message(), "initial_speed_ratio = 1.5: must be in (0, 1]");
+  t = TrajectoryOptions{};
+  t.initial_accel_ratio = 0.0;
+  EXPECT_EQ(t.Validate().message(), "initial_accel_ratio = 0: must be in (0, 1]");
   SampleOptions s;
   s.dt_s = 0;
   EXPECT_EQ(s.Validate().message(), "dt_s = 0: must be > 0 and finite");
@@ -238,7 +241,10 @@ TEST(PlanTrajectoryTest, StraightGuideInAnOpenRoomIsAcceptedAndWithinLimits) {
   ASSERT_TRUE(s.ok());
   const TrajectoryStats st = SummariseSamples(*s);
   EXPECT_TRUE(s->back().p_m.isApprox(tail.p_m));
-  EXPECT_LT(st.max_speed_mps, 1.1);  // J_feas is a penalty: small overshoot allowed
+  // J_feas is a penalty; the overshoot is removed by stretching time (enforce_limits).
+  EXPECT_LE(st.max_speed_mps, 1.0);
+  EXPECT_LE(st.max_accel_mps2, 2.0);
+  EXPECT_LE(r->optimizer.peaks.speed_mps, 1.0);
   EXPECT_GT(st.max_speed_mps, 0.5);
   EXPECT_NEAR(st.min_clearance_m, 0.9, 0.02);  // at the start: 0.95 m to the wall centre - 0.05
   EXPECT_NEAR(st.length_m, 4.0, 0.05);

@@ -23,6 +23,17 @@
 ///              passes one reference sample per intermediate point (M - 1 samples);
 ///   J_t      = sum_i T_i;
 /// with phi(x) = x^3 for x > 0 and 0 otherwise (C^2).
+///
+/// Initial guess: q = the reference, durations from a trapezoidal velocity profile along the
+/// polyline head, q_1 .. q_{M-1}, tail (TrapezoidalDurations: cruise at initial_speed_mps, speed
+/// changes at initial_accel_mps2, slower at sharp turns), which is close to the optimum, so the
+/// solver starts near the limits instead of far below or above them.
+///
+/// J_feas is a penalty, so the optimum may overshoot the limits a little. With enforce_limits
+/// (default) OptimizeTrajectory then checks speed and acceleration on a dense sampling and, if a
+/// limit is exceeded, stretches time: all durations are multiplied by the smallest k >= 1 that
+/// brings the peaks within the limits (v / k, a / k^2 for a trajectory that starts and ends at
+/// rest: the same path, flown slower), and re-solves the trajectory with the scaled durations.
 
 #include <Eigen/Core>
 #include <cstdint>
@@ -71,14 +82,31 @@ struct OptimizerOptions {
   double a_max_mps2 = 2.0;
   /// Trapezoid intervals per piece for J_obs and J_feas; in [1, 1000]. Default 16.
   int samples_per_piece = 16;
-  /// Initial durations: segment length / initial_speed_mps (at least 0.1 s); > 0. Default 1.0.
+  /// Cruise speed of the initial trapezoidal profile (TrapezoidalDurations), m/s; > 0.
+  /// Default 1.0. PlanTrajectory sets it from the limits.
   double initial_speed_mps = 1.0;
+  /// Acceleration of the initial trapezoidal profile, m/s^2; > 0. Default 1.0 (half of
+  /// a_max_mps2: a minimum-jerk start from rest peaks at about twice its mean acceleration).
+  /// PlanTrajectory sets it from the limits.
+  double initial_accel_mps2 = 1.0;
+  /// Scaling of the duration variables in the solver: L-BFGS works on tau / tau_scale, so that
+  /// a step moves the durations and the points (metres) by comparable amounts of cost (the
+  /// Hessian's diagonal is about 10 x larger for the points than for tau on the samples);
+  /// > 0 and finite. Default 3. Does not change the minimum, only the way to it.
+  double tau_scale = 3.0;
   /// L-BFGS iteration limit; >= 1. Default 200.
   int max_iterations = 200;
-  /// Ceres' function_tolerance (relative cost change); > 0. Default 1e-10.
-  double function_tolerance = 1e-10;
+  /// Ceres' function_tolerance (relative cost change per iteration); > 0. Default 1e-6
+  /// (Ceres' default; 1e-10 made the solver run 600 more iterations for the last 0.1 % of J).
+  double function_tolerance = 1e-6;
   /// Ceres' gradient_tolerance; > 0. Default 1e-8.
   double gradient_tolerance = 1e-8;
+  /// After the solve, stretch time until speed and acceleration are within v_max_mps and
+  /// a_max_mps2 on a dense sampling (see the file comment). Default true.
+  bool enforce_limits = true;
+  /// Samples per piece of the limit check (SampleLimitPeaks: each piece's largest sample is then
+  /// refined between its neighbours); in [2, 10000]. Default 64.
+  int limit_samples_per_piece = 64;
 
   /// Ok, or the first violated rule: "<field> = <value>: <rule>".
   core::Status Validate() const;
@@ -105,7 +133,8 @@ class TrajectoryCost {
                  DistanceField field, OptimizerOptions options);
 
   int NumParameters() const { return static_cast<int>(4 * reference_.cols() + 1); }
-  /// The initial x: q = reference, durations from segment lengths and initial_speed_mps.
+  /// The initial x: q = reference, durations TrapezoidalDurations(head, reference, tail) with
+  /// the head's and tail's speeds, initial_speed_mps and initial_accel_mps2.
   Eigen::VectorXd InitialParameters() const;
   /// Cost, gradient (size NumParameters()) and the terms at x. Precondition: size (checked).
   struct Evaluation {
@@ -124,6 +153,31 @@ class TrajectoryCost {
   DistanceField field_;
   OptimizerOptions options_;
 };
+
+/// Durations (seconds, one per segment of `polyline_m`, at least 0.1 s each) of a trapezoidal
+/// velocity profile along the polyline: speed v_start_mps at its first point and v_end_mps at its
+/// last, at most v_max_mps, at most sqrt(a_max_mps2 R) at an inner point whose neighbours and
+/// itself lie on a circle of radius R, speed changes at a_max_mps2 (forward and backward passes,
+/// then per segment: accelerate, cruise, decelerate; a segment that cannot reach its end speed is
+/// flown at constant acceleration). Precondition: >= 2 points, limits > 0 (checked).
+Eigen::VectorXd TrapezoidalDurations(const std::vector<core::Vec3>& polyline_m, double v_start_mps,
+                                     double v_end_mps, double v_max_mps, double a_max_mps2);
+
+/// Peak speed and acceleration of a trajectory on a dense sampling.
+struct LimitPeaks {
+  double speed_mps = 0.0;
+  double accel_mps2 = 0.0;
+};
+
+/// Peaks of |v| and |a|: per piece, the largest of `samples_per_piece` + 1 equally spaced
+/// samples, refined by a golden-section search between its neighbouring samples (so a peak
+/// between samples is found to ~1e-12 s, unless a second, higher local maximum hides between two
+/// samples of one piece). Precondition: samples_per_piece >= 1, a non-empty trajectory (checked).
+LimitPeaks SampleLimitPeaks(const MincoS3& trajectory, int samples_per_piece);
+
+/// The smallest k >= 1 with peaks.speed_mps / k <= v_max_mps and peaks.accel_mps2 / k^2 <=
+/// a_max_mps2: max(1, speed / v_max, sqrt(accel / a_max)). Precondition: limits > 0 (checked).
+double TimeScaleForLimits(const LimitPeaks& peaks, double v_max_mps, double a_max_mps2);
 
 /// How the solver stopped.
 enum class OptimizerTermination {
@@ -148,8 +202,22 @@ struct OptimizerResult {
   TermCosts final;
   /// The optimised trajectory (the initial one if Ceres failed before any step).
   MincoS3 trajectory;
-  /// Minimum distance-field value over the trajectory's samples, metres.
+  /// Minimum distance-field value over the trajectory's samples, metres (after any time scaling).
   double min_clearance_m = 0.0;
+  /// The factor k >= 1 all durations of the optimiser's solution were multiplied by to respect
+  /// the limits (enforce_limits); 1 when they already did. `final` is the cost of the optimiser's
+  /// solution, before scaling.
+  double time_scale = 1.0;
+  /// Whether time was stretched (time_scale > 1).
+  bool time_scaled = false;
+  /// Peak speed and acceleration of the optimiser's solution before scaling and of `trajectory`
+  /// (after), on the limit check's sampling.
+  LimitPeaks peaks_before;
+  LimitPeaks peaks;
+  /// The limits the check used: v_max_mps and a_max_mps2, raised to the head's and tail's speed
+  /// and acceleration when those exceed them (no time scaling can slow the given ends).
+  double checked_v_max_mps = 0.0;
+  double checked_a_max_mps2 = 0.0;
 };
 
 /// Optimises from the initial guess of TrajectoryCost. BadInput for invalid options, a reference

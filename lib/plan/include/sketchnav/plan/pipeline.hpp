@@ -140,11 +140,16 @@ struct TrajectoryOptions {
   /// of length L gets M = max(1, round(L / waypoint_spacing_m)) pieces of equal arc length.
   /// Default 0.5 m (a door of 0.8 m is crossed by at least one point).
   double waypoint_spacing_m = 0.5;
-  /// Initial durations: piece length / (initial_speed_ratio x the speed limit); in (0, 1].
-  /// Default 0.6 (starting below the limit leaves J_feas at 0 for the first iterations).
-  double initial_speed_ratio = 0.6;
-  /// Weights and solver settings. Its v_max_mps, a_max_mps2 and initial_speed_mps are replaced
-  /// by the limits passed to PlanTrajectory; the rest is used as given.
+  /// Cruise speed of the initial trapezoidal profile (TrapezoidalDurations) as a share of the
+  /// speed limit; in (0, 1]. Default 1.0 (the optimum cruises at the limit).
+  double initial_speed_ratio = 1.0;
+  /// Acceleration of the initial trapezoidal profile as a share of the acceleration limit; in
+  /// (0, 1]. Default 0.5 (a smooth minimum-jerk speed change peaks at about twice its mean
+  /// acceleration, so the initial guess then stays within the limit).
+  double initial_accel_ratio = 0.5;
+  /// Weights and solver settings. Its v_max_mps, a_max_mps2, initial_speed_mps and
+  /// initial_accel_mps2 are replaced by the limits passed to PlanTrajectory (and the ratios);
+  /// the rest is used as given (enforce_limits: the published trajectory respects the limits).
   OptimizerOptions optimizer;
   /// The safety check run on the optimised trajectory.
   SafetyOptions safety;
@@ -157,7 +162,8 @@ struct TrajectoryOptions {
 struct TrajectoryResult {
   /// The reference points q_ref (3 x (M - 1)): the guide at z_m, at equal arc lengths.
   Eigen::Matrix3Xd reference;
-  /// The optimiser's outcome; its trajectory is the planned one.
+  /// The optimiser's outcome; its trajectory is the planned one (time-stretched to the limits
+  /// when optimizer.time_scaled; the safety verdict is on that trajectory).
   OptimizerResult optimizer;
   /// The safety verdict on optimizer.trajectory.
   SafetyCheckResult safety;
