@@ -2,7 +2,8 @@
 // 2D / 3D LiDAR scans (lib/sim) of the samples at seeded ground-truth poses, aligned from an
 // unknown pose by Align() and by the baselines "PCL ICP from identity" and "PCL ICP from our
 // global search" (stages.hpp). Prints one Markdown table for scripts/bench.sh.
-// Usage: align_quality [POSES_PER_CASE]   (default 25; samples found via SKETCHNAV_SOURCE_DIR).
+// Usage: align_quality [POSES_PER_CASE [FILTER]]   (default 25 poses; FILTER: only the cases whose
+// "map: case" contains it; samples found via SKETCHNAV_SOURCE_DIR).
 
 #include <time.h>
 
@@ -101,6 +102,8 @@ bool Success(double t, double yaw) { return t < 0.10 && yaw < 1.0 * kPi / 180.0;
 
 int main(int argc, char** argv) {
   const int poses = argc > 1 ? std::atoi(argv[1]) : 25;
+  const std::string filter = argc > 2 ? argv[2] : "";
+  const bool verbose = std::getenv("ALIGN_QUALITY_VERBOSE") != nullptr;  // per-scan lines
   if (poses < 1) {
     std::fprintf(stderr, "usage: align_quality [POSES_PER_CASE >= 1]\n");
     return 2;
@@ -158,6 +161,8 @@ int main(int argc, char** argv) {
   cases.push_back({"two rooms", "two-floors/first", View::kTwoRooms});
   cases.push_back({"full view", "slam-office"});
   cases.push_back({"3D VLP-16, obstacles + people", "slam-office", View::kFull, true, 0.1, true});
+  cases.push_back({"3D VLP-16, empty", "slam-office", View::kFull, true, 0.1});
+  cases.push_back({"obstacles + people", "slam-office", View::kFull, false, 0.1, true});
 
   std::printf(
       "| map | case | scans | points (median) | success | ambiguous | confident wrong | "
@@ -168,6 +173,8 @@ int main(int argc, char** argv) {
   int case_index = 0;
   for (const Case& c : cases) {
     ++case_index;
+    const std::string label = c.graph_key + ": " + c.name;
+    if (!filter.empty() && label.find(filter) == std::string::npos) continue;
     const Sample& s = find_sample(c.graph_key);
     const graph::Floor* floor = s.graph.FindFloor(s.floor);
     core::Result<sim::World> base = sim::WorldFromGraph(s.graph, s.floor);
@@ -334,6 +341,35 @@ int main(int argc, char** argv) {
       } else {
         t.icp_gs_t = t.icp_id_t = 1e9;
       }
+      if (verbose) {
+        std::fprintf(stderr, "%s #%d: truth (%.2f, %.2f, %.1f deg) points %zu band %zu walls %zu",
+                     label.c_str(), k, true_x, true_y, yaw * 180 / kPi, cloud.points.size(),
+                     pre.ok() ? pre->points_in_band : 0, pre.ok() ? pre->points_on_wall_columns : 0);
+        if (pre.ok() && std::getenv("ALIGN_QUALITY_DUMP") != nullptr) {
+          // Distance to the nearest wall at the true pose, by range from the sensor.
+          const core::Pose2 truth{true_x, true_y, yaw};
+          int near_in = 0, near_out = 0, far_in = 0, far_out = 0;
+          for (const core::Vec2& p : pre->points) {
+            const bool in = model->Distance(truth * p) <= 0.1;
+            const bool near = p.norm() < 2.0;
+            (near ? (in ? near_in : near_out) : (in ? far_in : far_out))++;
+          }
+          std::fprintf(stderr, " [voxels %zu: <2m in %d out %d, >=2m in %d out %d]",
+                       pre->points.size(), near_in, near_out, far_in, far_out);
+        }
+        if (r.ok()) {
+          std::fprintf(stderr, " -> (%.2f, %.2f, %.1f deg) fit %.3f%s, %zu alternatives",
+                       r->best.x_m, r->best.y_m, r->best.yaw_rad * 180 / kPi, r->best.fitness,
+                       r->ambiguous ? " AMBIGUOUS" : "", r->alternatives.size());
+          for (const align::AlignmentEstimate& e : r->alternatives) {
+            std::fprintf(stderr, " [(%.2f, %.2f, %.1f) fit %.3f]", e.x_m, e.y_m,
+                         e.yaw_rad * 180 / kPi, e.fitness);
+          }
+        } else {
+          std::fprintf(stderr, " -> %s", r.status().ToString().c_str());
+        }
+        std::fprintf(stderr, "\n");
+      }
       trials.push_back(t);
     }
     int success = 0, ambiguous = 0, wrong = 0, icp_id_ok = 0, icp_gs_ok = 0;
@@ -369,7 +405,7 @@ int main(int argc, char** argv) {
     std::fflush(stdout);
   }
   // Simulator speed: one VLP-16 scan (28800 rays) and one 100k-ray 2D scan of six-rooms.
-  {
+  if (filter.empty()) {
     const Sample& s = find_sample("six-rooms");
     const core::Result<sim::World> world = sim::WorldFromGraph(s.graph, s.floor);
     const graph::Region& room = s.graph.regions.front();

@@ -124,6 +124,9 @@ core::Status AlignOptions::Validate() const {
   if (band_half_m.has_value() && !Positive(*band_half_m)) {
     return Bad("band_half_m", *band_half_m, "must be > 0 and finite when set");
   }
+  if (!(wall_column_margin_m >= 0.0) || !std::isfinite(wall_column_margin_m)) {
+    return Bad("wall_column_margin_m", wall_column_margin_m, "must be >= 0 and finite");
+  }
   if (!(voxel_m >= 1e-3) || !std::isfinite(voxel_m)) {
     return Bad("voxel_m", voxel_m, "must be >= 0.001 and finite");
   }

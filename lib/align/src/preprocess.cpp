@@ -123,6 +123,91 @@ Planes DetectPlanes(const std::vector<Eigen::Vector3d>& pts) {
   return planes;
 }
 
+// Wall columns (3D clouds with a height band): the cloud's points (floor and ceiling slabs and
+// anything below the floor left out) binned into kWallCellM xy columns. Seen from the cloud's
+// origin, a wall at xy range r spans everything the sensor sees at r, from the lowest to the
+// highest height it reaches there (or floor and ceiling), while furniture and people stop lower,
+// and a spurious return (a range outlier, a dust hit) is a single point. The envelopes
+// top(r) = the highest column top and bottom(r) = the lowest column bottom at range <= r are what
+// walls reach (the sensor sees farther up and down with range; a merged cloud's walls span floor
+// to ceiling everywhere); a column is a wall when it comes within the margin of both, spans at
+// least half of the envelopes' gap and holds enough points (kMinColumnCountShare).
+constexpr double kWallCellM = 0.1;
+constexpr double kEnvelopeBinM = 0.1;
+// Near the origin the envelopes are closer together than two margins; a wall column still spans
+// at least this share of them (a lone point spans nothing).
+constexpr double kMinColumnSpanShare = 0.5;
+// A wall column holds a return of every ring that reaches it at every azimuth crossing it: the
+// count falls with range, and the fullest column at the same or a larger range bounds it. Range
+// outliers, dense near the origin, leave a few points per column.
+constexpr double kMinColumnCountShare = 0.05;
+constexpr double kMinWallColumnShare = 0.1;  // fewer band points on wall columns: keep all
+constexpr std::size_t kMinWallColumnPoints = 50;
+
+std::uint64_t CellKey(double x, double y, double cell) {
+  const auto kx = static_cast<std::int64_t>(std::floor(x / cell)) + (std::int64_t{1} << 31);
+  const auto ky = static_cast<std::int64_t>(std::floor(y / cell)) + (std::int64_t{1} << 31);
+  return static_cast<std::uint64_t>(kx) * (std::uint64_t{1} << 32) + static_cast<std::uint64_t>(ky);
+}
+
+// Sorted keys of the wall columns.
+std::vector<std::uint64_t> WallColumns(const std::vector<Eigen::Vector3d>& pts,
+                                       const Planes& planes, double margin) {
+  auto in_slab = [&](double z) {
+    return (planes.has_floor && z < planes.floor_hi) ||
+           (planes.has_ceiling && z >= planes.ceiling_lo);
+  };
+  std::vector<std::pair<std::uint64_t, double>> zs;  // (key, z), sorted
+  zs.reserve(pts.size());
+  for (const auto& p : pts) {
+    if (!in_slab(p.z())) zs.emplace_back(CellKey(p.x(), p.y(), kWallCellM), p.z());
+  }
+  std::sort(zs.begin(), zs.end());
+  struct Column {
+    std::uint64_t key;
+    double lo, hi;
+    std::size_t count;
+  };
+  std::vector<Column> columns;
+  for (std::size_t i = 0; i < zs.size();) {
+    std::size_t j = i;
+    while (j < zs.size() && zs[j].first == zs[i].first) ++j;
+    columns.push_back({zs[i].first, zs[i].second, zs[j - 1].second, j - i});
+    i = j;
+  }
+  auto range_bin = [](std::uint64_t key) {
+    const double x = (static_cast<double>(key >> 32) - 2147483648.0 + 0.5) * kWallCellM;
+    const double y = (static_cast<double>(key & 0xffffffffu) - 2147483648.0 + 0.5) * kWallCellM;
+    return static_cast<std::size_t>(std::hypot(x, y) / kEnvelopeBinM);
+  };
+  std::size_t bins = 0;
+  for (const Column& c : columns) bins = std::max(bins, range_bin(c.key) + 1);
+  std::vector<double> top(bins, -std::numeric_limits<double>::infinity());
+  std::vector<double> bottom(bins, std::numeric_limits<double>::infinity());
+  std::vector<std::size_t> most(bins, 0);
+  for (const Column& c : columns) {
+    const std::size_t b = range_bin(c.key);
+    top[b] = std::max(top[b], c.hi);
+    bottom[b] = std::min(bottom[b], c.lo);
+    most[b] = std::max(most[b], c.count);
+  }
+  for (std::size_t b = 1; b < bins; ++b) {
+    top[b] = std::max(top[b], top[b - 1]);
+    bottom[b] = std::min(bottom[b], bottom[b - 1]);
+  }
+  for (std::size_t b = bins - 1; b-- > 0;) most[b] = std::max(most[b], most[b + 1]);
+  std::vector<std::uint64_t> walls;
+  for (const Column& c : columns) {
+    const std::size_t b = range_bin(c.key);
+    if (c.hi >= top[b] - margin && c.lo <= bottom[b] + margin &&
+        c.hi - c.lo >= kMinColumnSpanShare * (top[b] - bottom[b]) &&
+        static_cast<double>(c.count) >= kMinColumnCountShare * static_cast<double>(most[b])) {
+      walls.push_back(c.key);
+    }
+  }
+  return walls;  // sorted: columns are in key order
+}
+
 std::vector<double> ZSamples(const std::vector<Eigen::Vector3d>& pts, double lo, double hi) {
   std::vector<double> z;
   for (const auto& p : pts) {
@@ -185,23 +270,44 @@ core::Result<PreprocessedCloud> PreprocessCloud(const Cloud& cloud, const graph:
     }
     const double lo = z0 + floor.flight_height_m - *options.band_half_m;
     const double hi = z0 + floor.flight_height_m + *options.band_half_m;
+    std::vector<Eigen::Vector3d> in_band;
     for (const auto& p : pts) {
-      if (p.z() >= lo && p.z() <= hi) band.emplace_back(p.x(), p.y());
+      if (p.z() >= lo && p.z() <= hi) in_band.push_back(p);
+    }
+    for (const auto& p : in_band) band.emplace_back(p.x(), p.y());
+    out.points_in_band = band.size();
+    double zmin = std::numeric_limits<double>::infinity();
+    double zmax = -zmin;
+    for (const auto& p : pts) {
+      zmin = std::min(zmin, p.z());
+      zmax = std::max(zmax, p.z());
+    }
+    if (options.wall_column_margin_m > 0.0 && zmax - zmin > kMinVerticalExtent &&
+        !in_band.empty()) {
+      const std::vector<std::uint64_t> walls =
+          WallColumns(pts, planes, options.wall_column_margin_m);
+      std::vector<Vec2> on_walls;
+      for (const auto& p : in_band) {
+        if (std::binary_search(walls.begin(), walls.end(), CellKey(p.x(), p.y(), kWallCellM))) {
+          on_walls.emplace_back(p.x(), p.y());
+        }
+      }
+      if (on_walls.size() >= kMinWallColumnPoints &&
+          static_cast<double>(on_walls.size()) >=
+              kMinWallColumnShare * static_cast<double>(in_band.size())) {
+        out.points_on_wall_columns = on_walls.size();
+        band = std::move(on_walls);
+      }
     }
     if (band.empty()) {
-      double zmin = pts[0].z(), zmax = pts[0].z();
-      for (const auto& p : pts) {
-        zmin = std::min(zmin, p.z());
-        zmax = std::max(zmax, p.z());
-      }
       return core::BadInput("no cloud points in the height band z = [" + core::FormatNumber(lo) +
                             ", " + core::FormatNumber(hi) + "] m (the cloud spans z = [" +
                             core::FormatNumber(zmin) + ", " + core::FormatNumber(zmax) + "] m)");
     }
   } else {
     for (const auto& p : pts) band.emplace_back(p.x(), p.y());
+    out.points_in_band = band.size();
   }
-  out.points_in_band = band.size();
 
   // 2D voxel grid: centroids per cell, cells in key order, points summed in input order.
   const double v = options.voxel_m;

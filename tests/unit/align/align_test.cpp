@@ -136,6 +136,9 @@ TEST(AlignTest, ValidateNamesFieldValueAndRule) {
   o.band_half_m = -0.2;
   EXPECT_EQ(o.Validate().message(), "band_half_m = -0.2: must be > 0 and finite when set");
   o = AlignOptions{};
+  o.wall_column_margin_m = -0.1;
+  EXPECT_EQ(o.Validate().message(), "wall_column_margin_m = -0.1: must be >= 0 and finite");
+  o = AlignOptions{};
   o.max_hypotheses = 0;
   EXPECT_EQ(o.Validate().message(), "max_hypotheses = 0: must be >= 1");
   o = AlignOptions{};
@@ -442,6 +445,54 @@ TEST(AlignTest, WallRingsAreNotAFloor) {
   EXPECT_DOUBLE_EQ(*pre->band_floor_z_m, -g.floors[0].flight_height_m);
   // Levels -0.4 .. 0.4: 5 of 15.
   EXPECT_EQ(pre->points_in_band, 5 * flat.points.size());
+}
+
+TEST(AlignTest, WallColumnsDropFurnitureAndStrayReturns) {
+  // Walls seen from floor to near the ceiling (15 levels), a 0.5 x 0.5 m box 1.4 m lower than
+  // the walls' top, and single stray returns in the band: only the walls' band points remain.
+  const RegionGraph g = Office();
+  ScanSpec spec;
+  spec.T_sketch_cloud = {2.0, 1.0, 0.3};
+  spec.outlier_share = 0.0;
+  spec.spacing_m = 0.1;
+  const Cloud flat = MakeScan(g, spec);
+  Cloud cloud;
+  for (const Eigen::Vector3d& p : flat.points) {
+    for (double h = -1.4; h < 1.45; h += 0.2) cloud.points.emplace_back(p.x(), p.y(), h);
+  }
+  const Pose2 inv = spec.T_sketch_cloud.Inverse();
+  std::size_t box_in_band = 0;
+  for (double x = 3.0; x < 3.5; x += 0.05) {
+    for (double y = 2.0; y < 2.5; y += 0.05) {
+      const Vec2 p = inv * Vec2(x, y);
+      for (double h = -1.4; h < 0.05; h += 0.2) {
+        cloud.points.emplace_back(p.x(), p.y(), h);
+        box_in_band += h >= -0.5 ? 1 : 0;
+      }
+    }
+  }
+  const std::vector<Vec2> strays = {{4.5, 1.0}, {2.0, 3.0}, {8.0, 2.0}, {5.0, 7.5}, {1.5, 8.0}};
+  for (const Vec2& q : strays) {
+    const Vec2 p = inv * q;
+    cloud.points.emplace_back(p.x(), p.y(), 0.1);
+  }
+  AlignOptions o;
+  o.mode = AlignMode::kXyzYaw;
+  o.band_half_m = 0.5;
+  const auto pre = PreprocessCloud(cloud, g.floors[0], o);
+  ASSERT_TRUE(pre.ok()) << pre.status().ToString();
+  EXPECT_EQ(pre->points_in_band, 5 * flat.points.size() + box_in_band + strays.size());
+  EXPECT_EQ(pre->points_on_wall_columns, 5 * flat.points.size());
+  const WallModel model = BuildWallModel(g, "f0", o).value();
+  for (const Vec2& p : pre->points) {
+    EXPECT_LT(model.Distance(spec.T_sketch_cloud * p), 0.1) << p.transpose();
+  }
+  // Margin 0 turns the selection off: box and strays stay.
+  o.wall_column_margin_m = 0.0;
+  const auto all = PreprocessCloud(cloud, g.floors[0], o);
+  ASSERT_TRUE(all.ok());
+  EXPECT_EQ(all->points_on_wall_columns, 0u);
+  EXPECT_GT(all->points.size(), pre->points.size());
 }
 
 TEST(AlignTest, BadInputNamesTheProblem) {

@@ -48,6 +48,12 @@ struct AlignOptions {
   /// flight_height - band_half <= z - elevation <= flight_height + band_half are kept. When
   /// absent every point is used (2D scans). > 0 when set.
   std::optional<double> band_half_m;
+  /// 3D clouds with a band: band points are kept only on wall columns, xy columns whose highest
+  /// point comes within this distance of the highest column top at the same or smaller range
+  /// from the cloud's origin (see PreprocessCloud), metres; >= 0, 0 turns the selection off.
+  /// Default 0.2 m (a VLP-16 ring spacing is 2 deg: 0.07 m at 2 m). Raise it for clouds whose
+  /// walls are partly hidden at the top (shelves up to the ceiling).
+  double wall_column_margin_m = 0.2;
   /// Voxel grid leaf, metres; > 0. Default 0.05 m.
   double voxel_m = 0.05;
   /// A cloud point within this distance of a sketch wall is an inlier, metres; > 0. Default 0.1 m.

@@ -35,6 +35,9 @@ struct PreprocessedCloud {
   std::vector<Vec2> normals;
   std::size_t points_input = 0;    ///< Finite points given.
   std::size_t points_in_band = 0;  ///< After the height band.
+  /// Band points kept because their xy column is a wall's (AlignOptions::wall_column_margin_m);
+  /// 0 when the selection did not run or was dropped (too few points: the whole band is used).
+  std::size_t points_on_wall_columns = 0;
   /// Heights (cloud z, metres) of the floor and ceiling planes when the cloud shows them (a
   /// 5 cm slab holding >= 5 % of the cloud's points, fewer than half of them in 0.1 m xy columns
   /// with other points 0.1 to 0.5 m above or below the slab (walls), the lowest / highest
@@ -54,6 +57,11 @@ struct PreprocessedCloud {
 
 /// Height band, voxel grid (options.voxel_m) and 2D normals. In xyz-yaw mode the band is taken
 /// relative to the detected floor plane (the cloud's z offset is unknown) when there is one.
+/// 3D clouds with a band keep only band points on wall columns: 0.1 m xy columns whose highest
+/// point (floor / ceiling slabs left out) comes within options.wall_column_margin_m of the
+/// highest column top at the same or a smaller xy range from the cloud's origin (walls reach as
+/// high as the sensor sees there; furniture and people stop lower). When fewer than 10 % of the
+/// band (or fewer than 50 points) lie on wall columns, the whole band is kept.
 /// Errors (BadInput): no finite points ("empty cloud"), no points in the height band (names the
 /// band).
 core::Result<PreprocessedCloud> PreprocessCloud(const Cloud& cloud, const graph::Floor& floor,
