@@ -12,8 +12,9 @@ namespace {
 using Interval = std::pair<double, double>;
 
 // Two segments whose end points lie this close to each other's line count as collinear when
-// removing the second copy of a shared edge (metres; far below any drawing precision).
-constexpr double kCollinearTolerance = 1e-6;
+// removing the second copy of a shared edge (metres; far below any drawing precision, above the
+// 1e-6 m rounding of graph files).
+constexpr double kCollinearTolerance = 1e-4;
 
 using core::FieldMessage;
 
@@ -119,15 +120,11 @@ core::Result<std::vector<WallSegment>> FloorWallSegments(const RegionGraph& grap
     add_ring(r.polygon.outer);
     for (const core::Ring& hole : r.polygon.holes) add_ring(hole);
   }
+  // The plan's own wall lines, minus what the region edges already cover (a DXF's wall faces
+  // are also the edges of the rooms they bound) and minus portal openings.
   for (const Wall& w : graph.walls) {
     if (w.floor != floor_id) continue;
-    for (std::size_t i = 0; i + 1 < w.points.size(); ++i) {
-      if (!((w.points[i + 1] - w.points[i]).norm() > 0.0)) continue;
-      WallSegment s;
-      s.a = w.points[i];
-      s.b = w.points[i + 1];
-      out.push_back(s);
-    }
+    for (std::size_t i = 0; i + 1 < w.points.size(); ++i) add_edge(w.points[i], w.points[i + 1]);
   }
   return out;
 }

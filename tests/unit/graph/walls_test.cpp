@@ -124,6 +124,29 @@ TEST(WallsTest, HolesAndGraphWallsAreIncluded) {
   EXPECT_TRUE(((*segs)[13].b - Vec2(7, 3)).norm() < 1e-12);
 }
 
+TEST(WallsTest, GraphWallsOnRegionEdgesAppearOnceAndOpenAtPortals) {
+  RegionGraph g = TwoRooms();
+  Wall w;  // the DXF's wall line along the bottom edges and up the shared edge, through the door
+  w.floor = "f0";
+  w.points = {{8, 0}, {0, 0}, {0, -1}};
+  g.walls.push_back(w);
+  Wall shared;
+  shared.floor = "f0";
+  shared.points = {{4, 0}, {4, 4}};
+  g.walls.push_back(shared);
+  const auto segs = FloorWallSegments(g, "f0");
+  ASSERT_TRUE(segs.ok());
+  // The rooms' 27 m of wall (the door open) plus the 1 m stub below (0, 0): nothing twice.
+  EXPECT_NEAR(TotalLength(*segs), 27.0 + 1.0, 1e-9);
+  EXPECT_TRUE(HasSegment(*segs, {0, 0}, {0, -1}));
+  for (const WallSegment& s : *segs) {
+    const bool in_door = std::abs(s.a.x() - 4) < 1e-9 && std::abs(s.b.x() - 4) < 1e-9 &&
+                         std::max(s.a.y(), s.b.y()) > 1.5 + 1e-9 &&
+                         std::min(s.a.y(), s.b.y()) < 2.5 - 1e-9;
+    EXPECT_FALSE(in_door) << s.a.transpose() << " - " << s.b.transpose();
+  }
+}
+
 TEST(WallsTest, OtherFloorsAndVerticalPortalsAreIgnored) {
   RegionGraph g = TwoRooms();
   g.floors.push_back(MakeFloor("f1", 3.0));

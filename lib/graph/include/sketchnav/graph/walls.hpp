@@ -28,9 +28,11 @@ struct WallSegmentOptions {
   core::Status Validate() const;
 };
 
-/// The walls of floor `floor_id`: every region boundary edge (outer rings and holes) minus the
-/// openings of the floor's horizontal portals, plus the graph's `walls` polylines of that floor.
-/// Edges shared by two adjacent regions (same segment, either direction) appear once. Order is
+/// The walls of floor `floor_id`: every region boundary edge (outer rings and holes) and every
+/// segment of the graph's `walls` polylines of that floor, minus the openings of the floor's
+/// horizontal portals. Every stretch of wall appears once: a part of an edge or wall line that
+/// an earlier one already covers (the shared edge of two adjacent regions, a DXF wall face that is
+/// also a room's edge; collinear within 0.1 mm, either direction) is left out. Order is
 /// deterministic: regions, then rings, then edges in graph order, then `walls`.
 /// Bad input (unknown floor) -> error naming the floor.
 core::Result<std::vector<WallSegment>> FloorWallSegments(const RegionGraph& graph,
