@@ -2,8 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 
+#include "floor_div.hpp"
 #include "format.hpp"
 
 namespace sketchnav::map {
@@ -23,24 +25,25 @@ void Extend(CellWindow* w, const Cell& c) {
   w->y_max = std::max(w->y_max, c.y + 1);
 }
 
-// std::floor without the libm call (the build targets baseline x86-64, which has no rounding
-// instruction): truncation is exact for |x| < 2^52 and is one too high for negative non-integers.
-// Other values (huge, infinite, NaN) go to std::floor. Equal to std::floor except for -0.0 -> +0.0,
-// which the int conversion below cannot tell apart.
-inline double Floor(double x) {
-  if (!(x > -4.0e15 && x < 4.0e15)) return std::floor(x);
-  const double t = static_cast<double>(static_cast<long long>(x));
-  return t > x ? t - 1.0 : t;
-}
+using internal::FloorDiv;
 
 // Cell of a world point, not clipped to the grid (rays start and end outside it), but clamped to
-// +-2^30 so the int conversion is defined for any finite point.
-inline Cell RawCell(const GridGeometry& g, const core::Vec2& p) {
-  auto to_int = [](double v) {
-    return static_cast<int>(std::clamp(Floor(v), -1073741824.0, 1073741824.0));
+// +-2^30 so the int conversion is defined for any finite point. FloorDiv: the floor of the
+// quotient by the resolution, exactly, mostly without the division; inv = 1 / resolution.
+inline Cell RawCell(const GridGeometry& g, double inv, const core::Vec2& p) {
+  auto to_int = [&](double v) {
+    return static_cast<int>(
+        std::clamp(FloorDiv(v, g.resolution_m, inv), -1073741824.0, 1073741824.0));
   };
-  return {to_int((p.x() - g.origin_m.x()) / g.resolution_m),
-          to_int((p.y() - g.origin_m.y()) / g.resolution_m)};
+  return {to_int(p.x() - g.origin_m.x()), to_int(p.y() - g.origin_m.y())};
+}
+
+// RawCell from the point already in cell units, (p - origin) / resolution.
+inline Cell ScaledCell(const core::Vec2& s) {
+  auto to_int = [](double v) {
+    return static_cast<int>(std::clamp(internal::Floor(v), -1073741824.0, 1073741824.0));
+  };
+  return {to_int(s.x()), to_int(s.y())};
 }
 
 }  // namespace
@@ -78,8 +81,8 @@ void WalkRay(const GridGeometry& g, const core::Vec2& a, const core::Vec2& b, Fn
   const double res = g.resolution_m;
   const core::Vec2 s = (a - g.origin_m) / res;
   const core::Vec2 e = (b - g.origin_m) / res;
-  Cell c = RawCell(g, a);
-  const Cell end = RawCell(g, b);
+  Cell c = ScaledCell(s);
+  const Cell end = ScaledCell(e);
   const core::Vec2 d = e - s;
   const int step_x = d.x() > 0 ? 1 : (d.x() < 0 ? -1 : 0);
   const int step_y = d.y() > 0 ? 1 : (d.y() < 0 ? -1 : 0);
@@ -186,24 +189,32 @@ core::Result<DynamicUpdateStats> DynamicMapUpdater::Update(const DynamicObservat
   const double z_lo = options_.flight_height_m - options_.band_below_m;
   const double z_hi = options_.flight_height_m + options_.band_above_m;
   const double range2 = options_.max_range_m * options_.max_range_m;
+  const double inv_res = 1.0 / g.resolution_m;
   const double range2_lo = range2 * (1.0 - 1e-9);
   const double range2_hi = range2 * (1.0 + 1e-9);
   std::vector<core::Vec2>& used = used_;
   std::vector<Cell>& used_cells = used_cells_;  // RawCell of each used point
-  used.clear();
-  used_cells.clear();
+  // Whether a point is in the band is unpredictable: every finite point is written to the next
+  // slot and the count advances only for a used one (no branch on the band).
+  used.resize(obs.points_m.size());
+  std::size_t n_used = 0;
   for (const Eigen::Vector3d& p : obs.points_m) {
-    if (!p.allFinite() || p.z() < z_lo || p.z() > z_hi) continue;
+    if (!p.allFinite()) continue;
     const core::Vec2 q = p.head<2>();
-    // (q - origin).norm() > max_range_m, decided on the squared norm away from the boundary (the
+    const bool in_band = (p.z() >= z_lo) & (p.z() <= z_hi);
+    // (q - origin).norm() <= max_range_m, decided on the squared norm away from the boundary (the
     // norm is the correctly rounded square root of it, so only near-ties need the root).
     const double d2 = (q - origin).squaredNorm();
-    if (d2 > range2_hi || (d2 >= range2_lo && std::sqrt(d2) > options_.max_range_m)) continue;
-    used.push_back(q);
-    used_cells.push_back(RawCell(g, q));
+    const bool in_range =
+        d2 < range2_lo || (d2 <= range2_hi && !(std::sqrt(d2) > options_.max_range_m));
+    used[n_used] = q;
+    n_used += in_band & in_range ? 1 : 0;
   }
+  used.resize(n_used);
+  used_cells.resize(n_used);
+  for (std::size_t k = 0; k < n_used; ++k) used_cells[k] = RawCell(g, inv_res, used[k]);
   if (!used.empty()) {
-    const Cell oc = RawCell(g, origin);
+    const Cell oc = RawCell(g, inv_res, origin);
     Extend(&bounds, oc);
     for (const Cell& c : used_cells) Extend(&bounds, c);
   }
@@ -246,18 +257,27 @@ core::Result<DynamicUpdateStats> DynamicMapUpdater::Update(const DynamicObservat
     }
     std::vector<std::size_t>& outside = ray_ends_;
     outside.clear();
-    const int width = g.width;
+    const std::int64_t width = g.width;
+    std::uint8_t* const sensed = sensed_.data().data();
+    // Clearing an occupied cell is rare on a ray; out of line, so the walk stays in registers.
+    auto clear = [&](std::int64_t i) __attribute__((noinline)) {
+      sensed[i] = 0;
+      Extend(&changed, Cell{static_cast<int>(i % width), static_cast<int>(i / width)});
+      ++st.cells_cleared;
+    };
+    auto clear_cell = [sensed, &clear](std::int64_t i) {
+      if (sensed[i] != 0) clear(i);
+    };
     auto cast = [&](const core::Vec2& q) {
       WalkRay(g, origin, q, [&](const Cell& c, bool last) {
-        if (last) return;
-        const std::size_t i = static_cast<std::size_t>(c.y) * static_cast<std::size_t>(width) +
-                              static_cast<std::size_t>(c.x);
-        if (sensed_[i] == 0) return;
-        sensed_[i] = 0;
-        Extend(&changed, c);
-        ++st.cells_cleared;
+        if (!last) clear_cell(static_cast<std::int64_t>(c.y) * width + c.x);
       });
     };
+    // The first point of each in-grid hit cell gets the ray (stamped cells are repeats; the test
+    // is unpredictable, so the list is built branch-free).
+    std::vector<std::size_t>& rays = rays_;
+    rays.resize(used.size());
+    std::size_t n_rays = 0;
     for (std::size_t k = 0; k < used.size(); ++k) {
       const Cell c = used_cells[k];
       if (!g.InBounds(c)) {
@@ -265,10 +285,13 @@ core::Result<DynamicUpdateStats> DynamicMapUpdater::Update(const DynamicObservat
         continue;
       }
       const std::size_t i = g.Index(c);
-      if (ray_stamp_[i] == stamp_) continue;
+      const bool fresh = ray_stamp_[i] != stamp_;
       ray_stamp_[i] = stamp_;
-      cast(used[k]);
+      rays[n_rays] = k;
+      n_rays += fresh ? 1 : 0;
     }
+    rays.resize(n_rays);
+    for (std::size_t k : rays) cast(used[k]);
     std::stable_sort(outside.begin(), outside.end(), [&](std::size_t a, std::size_t b) {
       const Cell ca = used_cells[a];
       const Cell cb = used_cells[b];

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "edt1d.hpp"
+#include "floor_div.hpp"
 #include "format.hpp"
 #include "sketchnav/core/check.hpp"
 
@@ -16,15 +17,8 @@ using internal::FieldMessage;
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-// std::floor without the libm call (the build targets baseline x86-64, which has no rounding
-// instruction): truncation is exact for |x| < 2^52 and is one too high for negative non-integers.
-// Other values (huge, infinite, NaN) go to std::floor. Equal to std::floor except for -0.0 -> +0.0,
-// which no caller can tell apart (each converts to int or compares).
-inline double Floor(double x) {
-  if (!(x > -4.0e15 && x < 4.0e15)) return std::floor(x);
-  const double t = static_cast<double>(static_cast<long long>(x));
-  return t > x ? t - 1.0 : t;
-}
+using internal::Floor;
+using internal::FloorDiv;
 
 }  // namespace
 
@@ -125,29 +119,32 @@ void LocalMap3D::Clear() {
 }
 
 int LocalMap3D::InsertPoints(const std::vector<Eigen::Vector3d>& points_m) {
-  // WorldToVoxel + InWindow per point, inlined: the clamped voxel index minus the origin, in
-  // doubles (all integers, exact), tested against the window before any int conversion.
+  // WorldToVoxel + InWindow per point, inlined: the clamped voxel index minus the origin (exact
+  // integers in doubles), tested against the window in integers. Branch-free per point (whether
+  // a point is inside is unpredictable): a point outside ORs 0 into voxel 0 instead.
   const double res = options_.resolution_m;
+  const double inv_res = 1.0 / res;
   const double o[3] = {static_cast<double>(origin_.x()), static_cast<double>(origin_.y()),
                        static_cast<double>(origin_.z())};
-  const double size[3] = {static_cast<double>(nx_), static_cast<double>(ny_),
-                          static_cast<double>(nz_)};
-  // Branch-free per point (whether a point is inside is unpredictable): a point outside writes
-  // to a dummy byte instead of the window.
+  const std::uint64_t size[3] = {static_cast<std::uint64_t>(nx_), static_cast<std::uint64_t>(ny_),
+                                 static_cast<std::uint64_t>(nz_)};
+  std::uint8_t* const occ = occupied_.data();
+  const std::uint64_t sy = static_cast<std::uint64_t>(nx_);
+  const std::uint64_t sz = sy * static_cast<std::uint64_t>(ny_);
   int n = 0;
-  std::uint8_t dummy = 0;
   for (const Eigen::Vector3d& p : points_m) {
-    double l[3];
-    bool inside = p.allFinite();
+    std::uint64_t l[3];
+    std::uint64_t inside = p.allFinite() ? 1 : 0;
     for (int a = 0; a < 3; ++a) {
-      l[a] = std::clamp(Floor(p[a] / res), -1e9, 1e9) - o[a];
-      inside &= (l[a] >= 0.0) & (l[a] < size[a]);
+      // max(-1e9, .) first: a NaN (not finite, already outside) becomes -1e9, so the int
+      // conversion is defined.
+      const double c = std::min(1e9, std::max(-1e9, FloorDiv(p[a], res, inv_res))) - o[a];
+      l[a] = static_cast<std::uint64_t>(static_cast<std::int64_t>(c));
+      inside &= l[a] < size[a] ? 1 : 0;  // negative values wrap to huge
     }
-    const std::size_t i = inside ? LocalIndex(static_cast<int>(l[0]), static_cast<int>(l[1]),
-                                              static_cast<int>(l[2]))
-                                 : 0;
-    *(inside ? &occupied_[i] : &dummy) = 1;
-    n += inside ? 1 : 0;
+    const std::uint64_t mask = ~(inside - 1);  // all ones inside, 0 outside
+    occ[(l[0] + l[1] * sy + l[2] * sz) & mask] |= static_cast<std::uint8_t>(inside);
+    n += static_cast<int>(inside);
   }
   if (n > 0) {
     field_valid_ = false;

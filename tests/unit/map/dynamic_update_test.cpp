@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstring>
 
 #include "sketchnav/core/rng.hpp"
@@ -40,6 +42,80 @@ int CountOccupied(const OccupancyGrid& g, std::uint8_t value) {
 }
 
 bool SameBits(float a, float b) { return std::memcmp(&a, &b, sizeof a) == 0; }
+
+// The updater's occupancy against a plain model of its documented rules, on random clouds with
+// origins inside and outside the grid: ray per hit cell (first point of the cell), every ray cell
+// but the hit cell cleared (TraverseCells: one walk at a time), then hits marked. The updater
+// walks many rays interleaved; the occupancy and the counts must be the same.
+TEST(DynamicUpdateTest, RayClearingMatchesOneRayAtATime) {
+  const GridGeometry g = Geometry8x4();
+  DynamicUpdateOptions opt;
+  opt.max_range_m = 5.0;
+  auto made = DynamicMapUpdater::Create(g, LayerOptions(), opt);
+  ASSERT_TRUE(made.ok());
+  DynamicMapUpdater& u = *made;
+  std::vector<std::uint8_t> model(g.Size(), 0);
+  core::Rng rng(31);
+  std::vector<Cell> cells;
+  for (int frame = 0; frame < 30; ++frame) {
+    DynamicObservation obs;
+    obs.t_s = 0.1 * frame;
+    // Origins mostly inside the 8 m x 4 m grid, some outside it.
+    obs.sensor_origin_m = Vector3d(rng.Uniform(-1.0, 9.0), rng.Uniform(-1.0, 5.0), 1.5);
+    const int n = static_cast<int>(rng.UniformInt(0, 400));
+    for (int k = 0; k < n; ++k) {
+      // Clustered points (many per cell), some out of the band or the grid.
+      obs.points_m.emplace_back(rng.Uniform(-1.0, 9.0), rng.Uniform(-1.0, 5.0),
+                                rng.Uniform(1.0, 2.0));
+      const Vector3d base = obs.points_m.back();
+      for (int r = 0; r < 3; ++r) {
+        obs.points_m.emplace_back(base.x() + rng.Uniform(-0.05, 0.05),
+                                  base.y() + rng.Uniform(-0.05, 0.05), 1.5);
+      }
+    }
+    // The model.
+    const core::Vec2 o = obs.sensor_origin_m.head<2>();
+    std::vector<core::Vec2> used;
+    for (const Vector3d& p : obs.points_m) {
+      if (p.z() < 1.2 || p.z() > 1.8 || (p.head<2>() - o).norm() > opt.max_range_m) continue;
+      used.push_back(p.head<2>());
+    }
+    std::vector<Cell> seen;
+    int cleared = 0, marked = 0;
+    for (const core::Vec2& q : used) {
+      const Cell hit = g.WorldToCell(q);  // clamped to the grid's border: not for the dedupe
+      const Cell raw{static_cast<int>(std::floor((q.x() - g.origin_m.x()) / g.resolution_m)),
+                     static_cast<int>(std::floor((q.y() - g.origin_m.y()) / g.resolution_m))};
+      if (std::find(seen.begin(), seen.end(), raw) != seen.end()) continue;
+      seen.push_back(raw);
+      TraverseCells(g, o, q, &cells);
+      if (g.InBounds(hit)) {
+        ASSERT_FALSE(cells.empty());
+        ASSERT_EQ(cells.back(), hit);
+        cells.pop_back();
+      }
+      for (const Cell& c : cells) {
+        if (model[g.Index(c)] != 0) ++cleared;
+        model[g.Index(c)] = 0;
+      }
+    }
+    for (const core::Vec2& q : used) {
+      const Cell hit = g.WorldToCell(q);
+      if (!g.InBounds(hit)) continue;
+      if (model[g.Index(hit)] == 0) ++marked;
+      model[g.Index(hit)] = 1;
+    }
+    auto st = u.Update(obs);
+    ASSERT_TRUE(st.ok());
+    EXPECT_EQ(st->cells_cleared, cleared) << "frame " << frame;
+    EXPECT_EQ(st->cells_marked, marked) << "frame " << frame;
+    EXPECT_EQ(st->points_used, static_cast<int>(std::count_if(used.begin(), used.end(), [&](
+        const core::Vec2& q) { return g.InBounds(g.WorldToCell(q)); })));
+    for (std::size_t i = 0; i < g.Size(); ++i) {
+      ASSERT_EQ(u.occupancy()[i], model[i]) << "frame " << frame << " cell " << i;
+    }
+  }
+}
 
 TEST(DynamicUpdateTest, DefaultOptionsAreValid) {
   EXPECT_TRUE(DynamicUpdateOptions{}.Validate().ok());

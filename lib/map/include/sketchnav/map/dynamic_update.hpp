@@ -128,6 +128,7 @@ class DynamicMapUpdater {
   std::vector<std::size_t> discs_;
   std::vector<std::size_t> decayed_;
   std::vector<std::size_t> ray_ends_;
+  std::vector<std::size_t> rays_;
   DynamicLayer layer_;
   double last_t_s_ = -1e300;
 };
