@@ -204,10 +204,11 @@ void RestoreWallStrokes(const cv::Mat& before, int min_length_px, int min_run_px
 }
 
 // Clears from `ink` (CV_8U 0/255) every 8-connected component at most `max_extent_px` long
-// (bounding box) that an opening by `open_px` removes entirely: a free-standing drawing made of
-// thin lines only.
-void RemoveThinDrawings(int max_extent_px, int open_px, cv::Mat& ink) {
-  cv::Mat thick = ink.clone();
+// (bounding box) of whose ink as drawn (`drawn`, before pockets were filled: the counters of
+// letters) an opening by `open_px` keeps less than half: a free-standing drawing made of thin
+// lines (a letter of a coarse plan keeps a few pixels where its strokes meet).
+void RemoveThinDrawings(int max_extent_px, int open_px, const cv::Mat& drawn, cv::Mat& ink) {
+  cv::Mat thick = drawn.clone();
   Open(thick, open_px);
   cv::Mat lab;
   cv::Mat stats;
@@ -223,11 +224,20 @@ void RemoveThinDrawings(int max_extent_px, int open_px, cv::Mat& ink) {
     }
   }
   if (!any) return;
+  std::vector<int> kept(static_cast<size_t>(n), 0);
+  std::vector<int> drawn_px(static_cast<size_t>(n), 0);
   for (int r = 0; r < ink.rows; ++r) {
     const int* l = lab.ptr<int>(r);
     const uint8_t* th = thick.ptr<uint8_t>(r);
+    const uint8_t* dr = drawn.ptr<uint8_t>(r);
     for (int c = 0; c < ink.cols; ++c) {
-      if (th[c]) drop[static_cast<size_t>(l[c])] = 0;
+      if (th[c]) ++kept[static_cast<size_t>(l[c])];
+      if (dr[c]) ++drawn_px[static_cast<size_t>(l[c])];
+    }
+  }
+  for (int i = 1; i < n; ++i) {
+    if (2 * kept[static_cast<size_t>(i)] >= drawn_px[static_cast<size_t>(i)]) {
+      drop[static_cast<size_t>(i)] = 0;
     }
   }
   for (int r = 0; r < ink.rows; ++r) {
@@ -643,7 +653,8 @@ Segmentation SegmentPlan(const cv::Mat& classes, const cv::Mat& lean_free, doubl
     const int t = seg.wall_thickness_px;
     // Free-standing drawings made of thin lines only (words, furniture outlines, symbols) go
     // first: closing would join a word that nearly spans its room to the walls on both sides.
-    RemoveThinDrawings(static_cast<int>(std::ceil(o.max_clutter_size_m / res)), line_px + 1, ink);
+    RemoveThinDrawings(static_cast<int>(std::ceil(o.max_clutter_size_m / res)), line_px + 1,
+                       unfilled, ink);
     Close(ink, t);
     if (t >= line_px + 2) {
       Open(ink, line_px + 1);
