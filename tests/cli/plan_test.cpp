@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "cli_util.hpp"
+#include "sketchnav/core/file_io.hpp"
 
 namespace sketchnav::testing {
 namespace {
@@ -167,6 +168,119 @@ TEST_F(PlanRun, SameInputsGiveTheSameBytes) {
     const double x = p[0].get<double>(), y = p[1].get<double>();
     EXPECT_FALSE(x > 9.0 && x < 10.0 && y > 6.6 && y < 8.4) << x << ", " << y;
   }
+}
+
+// An alignment file (formats/alignment.md) whose T_sketch_cloud is a rotation by yaw about z and
+// a translation (x, y); graph_sha256 names the graph it was made for.
+std::string AlignmentJson(const std::string& graph_sha256, double x, double y, double yaw,
+                          double scale = 1.0) {
+  const double c = scale * std::cos(yaw), s = scale * std::sin(yaw);
+  nlohmann::ordered_json j;
+  j["format"] = "sketchnav.alignment";
+  j["version"] = 1;
+  j["graph"] = {{"file", "six.graph.json"}, {"sha256", graph_sha256}};
+  j["cloud"] = {{"file", "scan.xyz"}, {"sha256", graph_sha256}, {"points_input", 10},
+                {"points_in_band", 10}, {"points_used", 10}};
+  j["floor"] = "f0";
+  j["mode"] = scale == 1.0 ? "se2" : "sim2";
+  j["options"] = {{"inlier_dist_m", 0.1}, {"voxel_m", 0.05}, {"band_half_m", nullptr},
+                  {"init", nullptr}};
+  j["search"] = {{"global", true}, {"hypotheses_tried", 1}, {"icp_iterations", 1},
+                 {"refine_iterations", 1}};
+  nlohmann::ordered_json pose = {{"x_m", x}, {"y_m", y}, {"yaw_rad", yaw},
+                                 {"yaw_deg", yaw * 180.0 / M_PI}};
+  nlohmann::ordered_json params = {"x_m", "y_m", "yaw_rad"};
+  if (scale != 1.0) {
+    pose["scale"] = scale;
+    params.push_back("scale");
+  }
+  j["best"] = {{"T_sketch_cloud", {{c, -s, 0.0, x}, {s, c, 0.0, y}, {0.0, 0.0, 1.0, 0.0},
+                                   {0.0, 0.0, 0.0, 1.0}}},
+               {"pose", pose},
+               {"fitness", 0.9},
+               {"inlier_rmse_m", 0.01},
+               {"covariance", {{"parameters", params}, {"matrix", nlohmann::ordered_json::array()}}}};
+  j["degenerate"] = false;
+  j["weak_direction"] = nullptr;
+  j["ambiguous"] = false;
+  j["alternatives"] = nlohmann::ordered_json::array();
+  return j.dump(2) + "\n";
+}
+
+// --align: the sketch placed in the world (cloud) frame by T_world_sketch = T_sketch_cloud^-1.
+// T_sketch_cloud = yaw 90 deg, (20, -3): a sketch point p is at world R(-90) (p - (20, -3)), so
+// the start (16.4, 7.4) of the graph-frame plan is the world point (10.4, 3.6) and the task point
+// (2.475, 2.425) of r4 is (5.425, 17.525).
+TEST_F(PlanRun, WorldFrameFromAnAlignment) {
+  SixRooms();
+  const std::string sha = core::Sha256Hex(Slurp(Path("six.graph.json")));
+  Write("a.align.json", AlignmentJson(sha, 20.0, -3.0, M_PI / 2));
+  const RunResult g = Run({"plan", "--graph", "six.graph.json", "--from", "16.4,7.4", "--to",
+                           "r4", "-o", "graph.json"});
+  ASSERT_EQ(g.exit_code, 0) << g.err;
+  const RunResult w = Run({"plan", "--graph", "six.graph.json", "--from", "10.4,3.6", "--to",
+                           "r4", "--align", "a.align.json", "-o", "world.json", "--png", "w.png"});
+  ASSERT_EQ(w.exit_code, 0) << w.err;
+  EXPECT_THAT(w.out, HasSubstr("goal: task of r4 at (5.42, 17.53), entering through d2\n"));
+  EXPECT_EQ(ValidateAgainstSchema("plan.schema.json", {Path("world.json"), Path("graph.json")}), 0);
+  const nlohmann::json jg = nlohmann::json::parse(Slurp(Path("graph.json")));
+  const nlohmann::json jw = nlohmann::json::parse(Slurp(Path("world.json")));
+  EXPECT_EQ(jg["frame"]["name"], "graph");
+  EXPECT_EQ(jg["frame"]["alignment"], nullptr);
+  EXPECT_EQ(jw["frame"]["name"], "world");
+  EXPECT_EQ(jw["frame"]["alignment"]["file"], "a.align.json");
+  EXPECT_EQ(jw["frame"]["alignment"]["sha256"], core::Sha256Hex(Slurp(Path("a.align.json"))));
+  // T_world_sketch = [R(-90) | -R(-90) (20, -3)] = [[0 1 | 3], [-1 0 | 20]].
+  const nlohmann::json T = {{0.0, 1.0, 0.0, 3.0}, {-1.0, 0.0, 0.0, 20.0}, {0.0, 0.0, 1.0, 0.0},
+                            {0.0, 0.0, 0.0, 1.0}};
+  EXPECT_EQ(jw["frame"]["T_world_sketch"], T);
+  // The same route and goal, in world coordinates; the profile starts at the world start.
+  EXPECT_EQ(jw["route"]["regions"], jg["route"]["regions"]);
+  EXPECT_EQ(jw["route"]["portals"], jg["route"]["portals"]);
+  EXPECT_NEAR(jw["route"]["goal"]["point"][0].get<double>(), 5.425, 1e-6);
+  EXPECT_NEAR(jw["route"]["goal"]["point"][1].get<double>(), 17.525, 1e-6);
+  const nlohmann::json& s0 = jw["profile"]["samples"].front();
+  EXPECT_NEAR(s0[1].get<double>(), 10.4, 1e-6);
+  EXPECT_NEAR(s0[2].get<double>(), 3.6, 1e-6);
+  const nlohmann::json& s1 = jw["profile"]["samples"].back();
+  EXPECT_NEAR(s1[1].get<double>(), 5.425, 1e-6);
+  EXPECT_NEAR(s1[2].get<double>(), 17.525, 1e-6);
+  // The crossings are the graph-frame door points, moved: d3 at (13.075, 7.475) -> (10.475, 6.925).
+  EXPECT_NEAR(jw["legs"][0]["crossings"][0]["point"][0].get<double>(), 10.475, 1e-6);
+  EXPECT_NEAR(jw["legs"][0]["crossings"][0]["point"][1].get<double>(), 6.925, 1e-6);
+  // The grid is rasterised in the world frame (cells fall differently): lengths agree to 5 cm.
+  EXPECT_NEAR(jw["summary"]["length_m"].get<double>(), jg["summary"]["length_m"].get<double>(),
+              0.05);
+  EXPECT_LE(jw["summary"]["max_speed_mps"].get<double>(), 1.5);
+}
+
+TEST_F(PlanRun, BadAlignmentFileFailsWithOneLineAndNoOutput) {
+  SixRooms();
+  const std::string sha = core::Sha256Hex(Slurp(Path("six.graph.json")));
+  std::vector<std::string> in = {"six.graph.json"};
+  auto plan = [](const std::string& align) {
+    return std::vector<std::string>{"plan", "--graph", "six.graph.json", "--from", "10.4,3.6",
+                                    "--to", "r4", "--align", align, "-o", "p.json", "--png",
+                                    "p.png"};
+  };
+  ExpectFailure(plan("missing.json"), 3, "missing.json: cannot open: No such file or directory",
+                in);
+  Write("plan.json", "{\"format\": \"sketchnav.plan\"}\n");
+  in.push_back("plan.json");
+  ExpectFailure(plan("plan.json"), 3,
+                "plan.json: format: \"sketchnav.plan\" is not \"sketchnav.alignment\"", in);
+  Write("other.json", AlignmentJson(std::string(64, '0'), 20.0, -3.0, M_PI / 2));
+  in.push_back("other.json");
+  ExpectFailure(plan("other.json"), 3,
+                "other.json: aligned to another graph (six.graph.json, sha256 000000000000...), "
+                "not six.graph.json (sha256 " + sha.substr(0, 12) + "...)",
+                in);
+  Write("sim2.json", AlignmentJson(sha, 20.0, -3.0, M_PI / 2, 0.97));
+  in.push_back("sim2.json");
+  ExpectFailure(plan("sim2.json"), 3,
+                "sim2.json: best.pose.scale = 0.97: plan places the sketch by a rigid transform "
+                "(scale 1); rescale the floor plan or align with --mode se2 / xyz-yaw",
+                in);
 }
 
 TEST_F(PlanRun, BadInputsFailWithOneLineAndNoOutput) {

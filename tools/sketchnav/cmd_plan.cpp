@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "commands.hpp"
+#include "sketchnav/align/alignment_io.hpp"
 #include "sketchnav/core/file_io.hpp"
 #include "sketchnav/core/format.hpp"
 #include "sketchnav/core/json_util.hpp"
@@ -34,6 +35,7 @@ struct PlanArgs {
   std::string from;
   std::string to;
   std::string obstacles;
+  std::string align;
   std::string output;
   std::string png;
   std::string goal = "task";
@@ -107,6 +109,49 @@ Json TrajectoryJson(const plan::MincoS3& t, double start_s) {
   return j;
 }
 
+Json MatrixJson(const Eigen::Matrix4d& m) {
+  Json rows = Json::array();
+  for (int r = 0; r < 4; ++r) {
+    Json row = Json::array();
+    for (int c = 0; c < 4; ++c) row.push_back(R6(m(r, c)));
+    rows.push_back(row);
+  }
+  return rows;
+}
+
+// Where the sketch lies in the world (the cloud frame of an alignment file):
+// T_world_sketch = T_sketch_cloud^-1, a level rigid transform (se2, xyz-yaw, or sim2 at scale 1).
+struct Placement {
+  core::Pose3 T_world_sketch = core::Pose3::Identity();
+  std::string file;
+  std::string sha256;
+};
+
+core::Result<Placement> ReadPlacement(const std::string& path, const std::string& graph_path,
+                                      const std::string& graph_sha256) {
+  SKETCHNAV_ASSIGN_OR_RETURN(const std::string bytes, core::ReadFile(path));
+  SKETCHNAV_ASSIGN_OR_RETURN(const align::AlignmentRecord record, align::ReadAlignmentFile(path));
+  if (record.graph.sha256 != graph_sha256) {
+    return core::BadInput(path + ": aligned to another graph (" + record.graph.file +
+                          ", sha256 " + record.graph.sha256.substr(0, 12) + "...), not " +
+                          graph_path + " (sha256 " + graph_sha256.substr(0, 12) + "...)");
+  }
+  const align::AlignmentEstimate& best = record.result.best;
+  if (std::abs(best.scale - 1.0) > 1e-9) {
+    return core::BadInput(path + ": best.pose.scale = " + core::FormatNumber(best.scale) +
+                          ": plan places the sketch by a rigid transform (scale 1); rescale the "
+                          "floor plan or align with --mode se2 / xyz-yaw");
+  }
+  core::Pose3 T_sketch_cloud;
+  T_sketch_cloud.translation_m = Vec3(best.x_m, best.y_m, best.z_m);
+  T_sketch_cloud.rotation = Eigen::Quaterniond(Eigen::AngleAxisd(best.yaw_rad, Vec3::UnitZ()));
+  Placement p;
+  p.T_world_sketch = T_sketch_cloud.Inverse();
+  p.file = path;
+  p.sha256 = core::Sha256Hex(bytes);
+  return p;
+}
+
 // Polygon outline of an obstacle for the picture.
 core::Ring ObstacleRing(const plan::StaticObstacle& o) {
   core::Ring ring;
@@ -159,13 +204,20 @@ core::Status Run(const PlanArgs& args) {
     return core::BadInput("--from: floor \"" + start_floor + "\" is not in " + args.graph +
                           " (floors: " + floors + ")");
   }
+  const std::string graph_sha256 = core::Sha256Hex(graph_bytes);
+  Placement placement;
+  if (!args.align.empty()) {
+    SKETCHNAV_ASSIGN_OR_RETURN(placement, ReadPlacement(args.align, args.graph, graph_sha256));
+  }
   std::vector<plan::StaticObstacle> obstacles;
   if (!args.obstacles.empty()) {
     SKETCHNAV_ASSIGN_OR_RETURN(obstacles, plan::ReadObstaclesFile(args.obstacles, g));
   }
   std::vector<plan::FloorMap> maps;
   for (const graph::Floor& f : g.floors) {
-    SKETCHNAV_ASSIGN_OR_RETURN(plan::FloorMap m, plan::BuildFloorMap(g, f.id, obstacles));
+    SKETCHNAV_ASSIGN_OR_RETURN(
+        plan::FloorMap m,
+        plan::BuildFloorMap(g, f.id, obstacles, placement.T_world_sketch, plan::StaticMapOptions{}));
     maps.push_back(std::move(m));
   }
   plan::RouteOptions route_options;
@@ -289,7 +341,13 @@ core::Status Run(const PlanArgs& args) {
   Json j;
   j["format"] = "sketchnav.plan";
   j["version"] = 1;
-  j["graph"] = {{"file", args.graph}, {"sha256", core::Sha256Hex(graph_bytes)}};
+  j["graph"] = {{"file", args.graph}, {"sha256", graph_sha256}};
+  // Everything below is in this frame: the graph's, or the world (cloud) frame of --align.
+  j["frame"] = {{"name", args.align.empty() ? "graph" : "world"},
+                {"T_world_sketch", MatrixJson(placement.T_world_sketch.Matrix())},
+                {"alignment", args.align.empty()
+                                  ? Json(nullptr)
+                                  : Json{{"file", placement.file}, {"sha256", placement.sha256}}}};
   j["request"] = {{"from", P2(from.p)},
                   {"floor", start_floor},
                   {"to", args.to},
@@ -363,7 +421,10 @@ core::Status Run(const PlanArgs& args) {
         if (o.floor == ob.floor) o.obstacles.push_back(ObstacleRing(ob));
       }
     }
-    SKETCHNAV_ASSIGN_OR_RETURN(std::string png, sketch::RenderPlanPng(g, pic, render));
+    // The picture in the plan's frame: the graph placed like the maps.
+    SKETCHNAV_ASSIGN_OR_RETURN(const graph::RegionGraph g_world,
+                               plan::GraphInWorld(g, placement.T_world_sketch));
+    SKETCHNAV_ASSIGN_OR_RETURN(std::string png, sketch::RenderPlanPng(g_world, pic, render));
     outputs.Add(args.png, std::move(png));
   }
   const std::vector<std::string> written = outputs.Paths();
@@ -405,6 +466,9 @@ void RegisterPlan(CLI::App& app, Outcome& outcome) {
   cmd->add_option("--to", args->to, "Goal region id (e.g. r4)")->required();
   cmd->add_option("--obstacles", args->obstacles,
                   "Extra obstacles, YAML (formats/obstacles.md)");
+  cmd->add_option("--align", args->align,
+                  "Alignment file (formats/alignment.md): plan in its world (cloud) frame, "
+                  "T_world_sketch = T_sketch_cloud^-1; --from, obstacles and outputs in that frame");
   cmd->add_option("-o,--output", args->output, "Plan to write (JSON, formats/plan.md)")->required();
   cmd->add_option("--png", args->png, "Picture of the plan to write (.png)");
   cmd->add_option("--goal", args->goal, "Aim at the region's task point or its entrance: task | entrance (default task)");

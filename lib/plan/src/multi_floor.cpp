@@ -117,11 +117,49 @@ const char* ToString(RouteTermination termination) {
   return "?";
 }
 
-core::Result<RoutePlan> PlanRoute(const graph::RegionGraph& graph,
+core::Result<graph::RegionGraph> GraphInWorld(const graph::RegionGraph& graph,
+                                              const core::Pose3& T_world_sketch) {
+  SKETCHNAV_ASSIGN_OR_RETURN(const core::Pose2 T, LevelPose2(T_world_sketch));
+  graph::RegionGraph g = graph;
+  const double dz = T_world_sketch.translation_m.z();
+  for (graph::Floor& f : g.floors) f.elevation_m += dz;
+  for (graph::Region& r : g.regions) {
+    for (core::Vec2& p : r.polygon.outer) p = T * p;
+    for (core::Ring& hole : r.polygon.holes) {
+      for (core::Vec2& p : hole) p = T * p;
+    }
+    r.task_point = T * r.task_point;
+  }
+  for (graph::Portal& p : g.portals) {
+    p.p0 = T * p.p0;
+    p.p1 = T * p.p1;
+  }
+  for (graph::Wall& w : g.walls) {
+    for (core::Vec2& p : w.points) p = T * p;
+  }
+  return g;
+}
+
+core::Result<RoutePlan> PlanRoute(const graph::RegionGraph& graph_in,
                                   const std::vector<FloorMap>& maps, const core::Vec2& start_m,
                                   const std::string& start_floor, const std::string& goal_region,
                                   const RouteOptions& options) {
   SKETCHNAV_RETURN_IF_ERROR(options.Validate());
+  // The maps say where the graph lies in the world; plan on the graph in that frame.
+  const core::Pose3 T_world_sketch =
+      maps.empty() ? core::Pose3::Identity() : maps.front().T_world_sketch;
+  for (const FloorMap& m : maps) {
+    if (m.T_world_sketch.Matrix() != T_world_sketch.Matrix()) {
+      return core::BadInput("maps: floor " + m.floor + " is placed by another T_world_sketch than floor " +
+                            maps.front().floor);
+    }
+  }
+  graph::RegionGraph world;
+  const bool identity = T_world_sketch.Matrix() == Eigen::Matrix4d::Identity();
+  if (!identity) {
+    SKETCHNAV_ASSIGN_OR_RETURN(world, GraphInWorld(graph_in, T_world_sketch));
+  }
+  const graph::RegionGraph& graph = identity ? graph_in : world;
   if (!start_m.allFinite()) return core::BadInput("start " + PointText(start_m) + ": not finite");
   if (graph.FindFloor(start_floor) == nullptr) {
     std::vector<std::string> ids;

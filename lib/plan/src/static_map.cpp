@@ -5,6 +5,7 @@
 #include <utility>
 
 #include "format.hpp"
+#include "sketchnav/core/format.hpp"
 #include "sketchnav/core/json_util.hpp"
 #include "sketchnav/plan/pipeline.hpp"
 
@@ -118,19 +119,48 @@ core::Status StaticMapOptions::Validate() const {
   return core::Status::Ok();
 }
 
+core::Result<core::Pose2> LevelPose2(const core::Pose3& T) {
+  const Eigen::Vector4d q = T.rotation.coeffs();
+  if (!T.translation_m.allFinite() || !q.allFinite() || !(q.norm() > 0.0)) {
+    return core::BadInput("T_world_sketch: not finite");
+  }
+  const Eigen::Matrix3d R = T.rotation.normalized().toRotationMatrix();
+  // The tilt: the angle between the rotated z axis and z.
+  const double tilt = std::acos(std::clamp(R(2, 2), -1.0, 1.0));
+  if (tilt > 1e-9) {
+    return core::BadInput("T_world_sketch: tilts the floors by " + core::FormatNumber(tilt) +
+                          " rad; only rotations about z are allowed");
+  }
+  core::Pose2 p;
+  p.x_m = T.translation_m.x();
+  p.y_m = T.translation_m.y();
+  p.yaw_rad = std::atan2(R(1, 0), R(0, 0));
+  return p;
+}
+
 core::Result<FloorMap> BuildFloorMap(const graph::RegionGraph& graph, const std::string& floor,
                                      const std::vector<StaticObstacle>& obstacles,
                                      const StaticMapOptions& options) {
+  return BuildFloorMap(graph, floor, obstacles, core::Pose3::Identity(), options);
+}
+
+core::Result<FloorMap> BuildFloorMap(const graph::RegionGraph& graph, const std::string& floor,
+                                     const std::vector<StaticObstacle>& obstacles,
+                                     const core::Pose3& T_world_sketch,
+                                     const StaticMapOptions& options) {
   SKETCHNAV_RETURN_IF_ERROR(options.Validate());
+  SKETCHNAV_ASSIGN_OR_RETURN(const core::Pose2 planar, LevelPose2(T_world_sketch));
   FloorMap m;
   m.floor = floor;
-  SKETCHNAV_ASSIGN_OR_RETURN(
-      m.structural, map::BuildStructuralLayer(graph, floor, core::Pose2::Identity(), options.structural));
+  m.T_world_sketch = T_world_sketch;
+  SKETCHNAV_ASSIGN_OR_RETURN(m.structural,
+                             map::BuildStructuralLayer(graph, floor, planar, options.structural));
   const graph::Floor* f = graph.FindFloor(floor);
   SKETCHNAV_CHECK(f != nullptr);  // BuildStructuralLayer refused unknown floors
-  m.floor_z_m = f->elevation_m;
-  m.ceiling_z_m = f->elevation_m + f->ceiling_m;
-  m.flight_z_m = f->elevation_m + f->flight_height_m;
+  const double z0 = T_world_sketch.translation_m.z();
+  m.floor_z_m = z0 + f->elevation_m;
+  m.ceiling_z_m = z0 + f->elevation_m + f->ceiling_m;
+  m.flight_z_m = z0 + f->elevation_m + f->flight_height_m;
 
   const float lethal = static_cast<float>(options.structural.c_lethal);
   m.occupied = m.structural.cost;

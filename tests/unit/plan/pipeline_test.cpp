@@ -5,6 +5,10 @@
 #include <cmath>
 #include <memory>
 
+#include "sketchnav/plan/multi_floor.hpp"
+#include "sketchnav/plan/static_map.hpp"
+#include "unit/graph/test_graphs.hpp"
+
 namespace sketchnav::plan {
 namespace {
 
@@ -268,6 +272,100 @@ TEST(PlanTrajectoryTest, BadInputs) {
   auto nofield = PlanTrajectory({Vec2(0, 0), Vec2(1, 0)}, 1.0, {}, {}, {}, limits, 0.0);
   ASSERT_FALSE(nofield.ok());
   EXPECT_EQ(nofield.status().message(), "field: not set");
+}
+
+// The static map in a world frame: T_world_sketch = yaw 90 deg, (10, -2, 0.5). A sketch point
+// (x, y) is at world (10 - y, -2 + x), z + 0.5. The translation is a multiple of the 5 cm cell
+// and the rotation a quarter turn, so the world grid is the sketch grid moved cell for cell.
+core::Pose3 QuarterTurn() {
+  core::Pose3 T;
+  T.translation_m = Vec3(10.0, -2.0, 0.5);
+  T.rotation = Eigen::Quaterniond(Eigen::AngleAxisd(M_PI / 2, Vec3::UnitZ()));
+  return T;
+}
+
+Vec2 Moved(const Vec2& p) { return Vec2(10.0 - p.y(), -2.0 + p.x()); }
+
+TEST(StaticMapFrameTest, FloorMapInAWorldFrame) {
+  const graph::RegionGraph g = graph::testing::TwoByTwo();
+  auto sketch = BuildFloorMap(g, "f0", {});
+  auto world = BuildFloorMap(g, "f0", {}, QuarterTurn(), StaticMapOptions{});
+  ASSERT_TRUE(sketch.ok()) << sketch.status().ToString();
+  ASSERT_TRUE(world.ok()) << world.status().ToString();
+  EXPECT_TRUE(world->T_world_sketch.Matrix().isApprox(QuarterTurn().Matrix()));
+  EXPECT_DOUBLE_EQ(world->floor_z_m, 0.5);
+  EXPECT_DOUBLE_EQ(world->flight_z_m, 2.0);   // 0.5 + flight height 1.5
+  EXPECT_DOUBLE_EQ(world->ceiling_z_m, 3.5);  // 0.5 + ceiling 3
+  // Room centres, door midpoints, the shared edge of r3 and r4 beside d4, next to and outside
+  // the outer wall.
+  const std::vector<Vec2> points = {Vec2(2, 6),   Vec2(6, 6),   Vec2(2, 2), Vec2(6, 2),
+                                    Vec2(4, 6),   Vec2(2, 4),   Vec2(6, 4), Vec2(4, 2),
+                                    Vec2(4, 3.2), Vec2(0.1, 1), Vec2(-0.3, 2)};
+  for (const Vec2& p : points) {
+    const map::Cell cs = sketch->c_plan.geometry().WorldToCell(p);
+    const map::Cell cw = world->c_plan.geometry().WorldToCell(Moved(p));
+    ASSERT_TRUE(sketch->c_plan.geometry().InBounds(cs)) << p.transpose();
+    ASSERT_TRUE(world->c_plan.geometry().InBounds(cw)) << p.transpose();
+    EXPECT_EQ(world->c_plan.at(cw), sketch->c_plan.at(cs)) << p.transpose();
+    const double ds = sketch->field(Vec3(p.x(), p.y(), 1.5)).distance_m;
+    const Vec2 q = Moved(p);
+    const double dw = world->field(Vec3(q.x(), q.y(), 2.0)).distance_m;
+    EXPECT_NEAR(dw, ds, 1e-6) << p.transpose();
+  }
+  // Outside the building is lethal, a room centre is not (so the comparison above can fail).
+  EXPECT_GE(world->c_plan.at(world->c_plan.geometry().WorldToCell(Moved(Vec2(-0.3, 2)))),
+            map::kDefaultLethalCost);
+  EXPECT_LT(world->c_plan.at(world->c_plan.geometry().WorldToCell(Moved(Vec2(2, 2)))),
+            map::kDefaultLethalCost);
+}
+
+TEST(StaticMapFrameTest, TiltedTransformIsBadInput) {
+  core::Pose3 T;
+  T.rotation = Eigen::Quaterniond(Eigen::AngleAxisd(0.1, Vec3::UnitX()));
+  auto m = BuildFloorMap(graph::testing::TwoByTwo(), "f0", {}, T, StaticMapOptions{});
+  ASSERT_FALSE(m.ok());
+  EXPECT_EQ(m.status().message(),
+            "T_world_sketch: tilts the floors by 0.1 rad; only rotations about z are allowed");
+  auto p = LevelPose2(QuarterTurn());
+  ASSERT_TRUE(p.ok());
+  EXPECT_NEAR(p->yaw_rad, M_PI / 2, 1e-12);
+  EXPECT_DOUBLE_EQ(p->x_m, 10.0);
+  EXPECT_DOUBLE_EQ(p->y_m, -2.0);
+}
+
+TEST(StaticMapFrameTest, GraphInWorldAndRouteInTheWorldFrame) {
+  const graph::RegionGraph g = graph::testing::TwoByTwo();
+  auto w = GraphInWorld(g, QuarterTurn());
+  ASSERT_TRUE(w.ok());
+  EXPECT_TRUE(w->regions[0].task_point.isApprox(Vec2(4.0, 0.0)));  // r1's (2, 6)
+  EXPECT_TRUE(w->portals[0].p0.isApprox(Vec2(4.5, 2.0)));          // d1's (4, 5.5)
+  EXPECT_NEAR(core::Area(w->regions[0].polygon), 16.0, 1e-9);      // still CCW, same area
+  EXPECT_DOUBLE_EQ(w->floors[0].elevation_m, 0.5);
+  // A route from r3's centre to r2 planned on the world maps: the same regions, world points.
+  std::vector<FloorMap> sketch_maps, world_maps;
+  sketch_maps.push_back(*BuildFloorMap(g, "f0", {}));
+  world_maps.push_back(*BuildFloorMap(g, "f0", {}, QuarterTurn(), StaticMapOptions{}));
+  auto rs = PlanRoute(g, sketch_maps, Vec2(2, 2), "f0", "r2");
+  auto rw = PlanRoute(g, world_maps, Moved(Vec2(2, 2)), "f0", "r2");
+  ASSERT_TRUE(rs.ok() && rw.ok());
+  ASSERT_TRUE(rs->found()) << rs->message;
+  ASSERT_TRUE(rw->found()) << rw->message;
+  EXPECT_EQ(rw->regions, rs->regions);
+  EXPECT_EQ(rw->portals, rs->portals);
+  ASSERT_EQ(rw->legs.size(), 1u);
+  const Vec3 to = rw->legs[0].to_m;
+  const Vec2 expect = Moved(rs->legs[0].to_m.head<2>());
+  EXPECT_NEAR(to.x(), expect.x(), 1e-9);
+  EXPECT_NEAR(to.y(), expect.y(), 1e-9);
+  EXPECT_DOUBLE_EQ(to.z(), 2.0);
+  EXPECT_NEAR(rw->length_m, rs->length_m, 1e-6);
+  // Maps placed differently cannot be mixed.
+  std::vector<FloorMap> mixed = {sketch_maps[0], world_maps[0]};
+  mixed[1].floor = "f1";
+  auto bad = PlanRoute(g, mixed, Vec2(2, 2), "f0", "r2");
+  ASSERT_FALSE(bad.ok());
+  EXPECT_EQ(bad.status().message(),
+            "maps: floor f1 is placed by another T_world_sketch than floor f0");
 }
 
 }  // namespace

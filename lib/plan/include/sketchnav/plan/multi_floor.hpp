@@ -8,7 +8,8 @@
 /// transition point of the portal: the footprint's midpoint, or the cell nearest to it that is
 /// free on both floors. The result is one ordered list of legs. The goal on the last floor comes
 /// from goal selection (plan::SelectGoal): the target region's task point, or its entrance.
-/// World frame = graph frame. Deterministic.
+/// The world frame is the maps' (FloorMap::T_world_sketch places the graph in it; identity: the
+/// graph frame): start, legs and goal are in the world frame. Deterministic.
 
 #include <string>
 #include <vector>
@@ -101,9 +102,17 @@ struct RoutePlan {
   bool found() const { return termination == RouteTermination::kFound; }
 };
 
-/// Plans from `start_m` on `start_floor` to region `goal_region`. `maps` holds a FloorMap for
-/// every floor the route may visit (e.g. one per floor of the graph; a floor the route needs but
-/// `maps` lacks is BadInput). The start's region is the region containing it, or, in a door gap,
+/// The graph with every point mapped into the world frame by `T_world_sketch` (a level
+/// transform, LevelPose2): region polygons (outer rings and holes), task points, portal
+/// segments and walls; floor elevations raised by its z. Ids, areas and widths unchanged.
+/// BadInput for a tilted or non-finite transform.
+core::Result<graph::RegionGraph> GraphInWorld(const graph::RegionGraph& graph,
+                                              const core::Pose3& T_world_sketch);
+
+/// Plans from `start_m` (world frame) on `start_floor` to region `goal_region`. `maps` holds a
+/// FloorMap for every floor the route may visit (e.g. one per floor of the graph; a floor the
+/// route needs but `maps` lacks is BadInput), all placed by the same T_world_sketch (else
+/// BadInput); the graph is taken into that frame (GraphInWorld). The start's region is the region containing it, or, in a door gap,
 /// the nearest region of its floor. BadInput for invalid options, an unknown floor or region
 /// (naming the valid ids), or a non-finite start. Everything else is a termination.
 core::Result<RoutePlan> PlanRoute(const graph::RegionGraph& graph,

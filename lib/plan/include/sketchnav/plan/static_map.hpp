@@ -59,10 +59,15 @@ struct StaticMapOptions {
   core::Status Validate() const;
 };
 
-/// The static map of one floor, world frame (= graph frame; T_world_sketch is the identity).
+/// The static map of one floor in the world frame: the graph (sketch) frame placed by
+/// T_world_sketch (identity unless given, e.g. from an alignment file).
 struct FloorMap {
   std::string floor;
-  /// Floor level, ceiling and flight height as absolute z, metres.
+  /// Maps graph-frame points into the world frame: a rotation about z (yaw) and a translation
+  /// (x, y, z); z adds to the floor's elevation.
+  core::Pose3 T_world_sketch = core::Pose3::Identity();
+  /// Floor level, ceiling and flight height as absolute world z, metres (the graph's elevation,
+  /// ceiling and flight height plus T_world_sketch's z).
   double floor_z_m = 0.0;
   double ceiling_z_m = 3.0;
   double flight_z_m = 1.5;
@@ -80,11 +85,25 @@ struct FloorMap {
   DistanceField field;
 };
 
-/// Builds the map of `floor`. Obstacles of other floors are ignored; a disc fills the cells whose
-/// centres lie within its radius, a box those whose centres lie inside it. BadInput for invalid
-/// options, an unknown floor or a floor without regions (map::BuildStructuralLayer's errors).
+/// Builds the map of `floor` in the graph frame (T_world_sketch = identity). Obstacles of other
+/// floors are ignored; a disc fills the cells whose centres lie within its radius, a box those
+/// whose centres lie inside it. BadInput for invalid options, an unknown floor or a floor without
+/// regions (map::BuildStructuralLayer's errors).
 core::Result<FloorMap> BuildFloorMap(const graph::RegionGraph& graph, const std::string& floor,
                                      const std::vector<StaticObstacle>& obstacles,
                                      const StaticMapOptions& options = {});
+/// As above, with the graph placed in the world frame by `T_world_sketch` (map::
+/// BuildStructuralLayer rasterises the transformed polygons on a world-axis-aligned grid; the
+/// obstacles are in the world frame). BadInput also when T_world_sketch is not finite or
+/// rotates about another axis than z (roll or pitch above 1e-9 rad): floors stay level.
+core::Result<FloorMap> BuildFloorMap(const graph::RegionGraph& graph, const std::string& floor,
+                                     const std::vector<StaticObstacle>& obstacles,
+                                     const core::Pose3& T_world_sketch,
+                                     const StaticMapOptions& options);
+
+/// The planar part of a level transform: x, y and yaw of T (its z is the height offset).
+/// BadInput when T is not finite or not a rotation about z (tilt above 1e-9 rad), naming the
+/// tilt.
+core::Result<core::Pose2> LevelPose2(const core::Pose3& T);
 
 }  // namespace sketchnav::plan
