@@ -358,9 +358,10 @@ int main(int argc, char** argv) {
                        pre->points.size(), near_in, near_out, far_in, far_out);
         }
         if (r.ok()) {
-          std::fprintf(stderr, " -> (%.2f, %.2f, %.1f deg) fit %.3f%s, %zu alternatives",
+          std::fprintf(stderr, " -> (%.2f, %.2f, %.1f deg) fit %.3f%s z %.1f, %zu alternatives",
                        r->best.x_m, r->best.y_m, r->best.yaw_rad * 180 / kPi, r->best.fitness,
-                       r->ambiguous ? " AMBIGUOUS" : "", r->alternatives.size());
+                       r->ambiguous ? " AMBIGUOUS" : "", r->evidence_z.value_or(-1.0),
+                       r->alternatives.size());
           for (const align::AlignmentEstimate& e : r->alternatives) {
             std::fprintf(stderr, " [(%.2f, %.2f, %.1f) fit %.3f]", e.x_m, e.y_m,
                          e.yaw_rad * 180 / kPi, e.fitness);

@@ -112,6 +112,58 @@ double SightViolations(const WallModel& model, const std::vector<Vec2>& points_c
   return static_cast<double>(violations) / static_cast<double>(pts.size());
 }
 
+// Paired evidence between two poses of the same scan, point by point on the ranking's own
+// score: u = max(0, 1 - (d / inlier_dist_m)^2), less 1 when the line-of-sight evidence holds
+// and the point is seen through a wall. Under a symmetry of the building the differences
+// D = u_best - u_other split evenly about 0; z = sum D / sqrt(sum D^2) (a paired sign-type
+// statistic; points on one feature are not independent, hence the high bar) says whether the
+// best is better beyond chance.
+constexpr int kEvidencePoints = 1000;
+constexpr double kMinEvidenceZ = 4.0;
+
+std::vector<double> PointScores(const WallModel& model, const std::vector<Vec2>& pts,
+                                const AlignmentEstimate& e, bool use_sight,
+                                double inlier_dist_m) {
+  const Eigen::Matrix2d sr = e.scale * Eigen::Rotation2Dd(e.yaw_rad).matrix();
+  const Vec2 t(e.x_m, e.y_m);
+  std::vector<double> out(pts.size(), 0.0);
+  for (std::size_t i = 0; i < pts.size(); ++i) {
+    const Vec2 q = sr * pts[i] + t;
+    const int k = model.Nearest(q);
+    if (k >= 0) {
+      const graph::WallSegment& s = model.segments[static_cast<std::size_t>(k)];
+      const double d = core::PointSegmentDistance(q, s.a, s.b);
+      if (d <= inlier_dist_m) out[i] = 1.0 - (d * d) / (inlier_dist_m * inlier_dist_m);
+    }
+    if (use_sight) {
+      const Vec2 v = q - t;
+      const double len = v.norm();
+      if (len > 2.0 * kSightMarginM) {
+        const Vec2 end = t + v * ((len - kSightMarginM) / len);
+        for (const graph::WallSegment& w : model.segments) {
+          if (SegmentsCross(t, end, w.a, w.b)) {
+            out[i] -= 1.0;
+            break;
+          }
+        }
+      }
+    }
+  }
+  return out;
+}
+
+// The paired z of `best` over `other` (see kMinEvidenceZ); 0 when no point tells them apart.
+double EvidenceZ(const std::vector<double>& best, const std::vector<double>& other) {
+  double sum = 0.0;
+  double sum_sq = 0.0;
+  for (std::size_t i = 0; i < best.size(); ++i) {
+    const double d = best[i] - other[i];
+    sum += d;
+    sum_sq += d * d;
+  }
+  return sum_sq > 0.0 ? sum / std::sqrt(sum_sq) : 0.0;
+}
+
 }  // namespace
 
 core::Status AlignOptions::Validate() const {
@@ -281,7 +333,8 @@ core::Result<AlignmentResult> Align(const graph::RegionGraph& graph, const std::
   // cloud is a single scan from its origin (the ambiguity test below uses the same number).
   double min_sight = 1.0;
   for (const Candidate& c : candidates) min_sight = std::min(min_sight, c.sight);
-  if (min_sight <= kSightSingleScanMax) {
+  const bool use_sight = result.global_search && min_sight <= kSightSingleScanMax;
+  if (use_sight) {
     for (Candidate& c : candidates) c.score -= c.sight;
   }
   std::sort(candidates.begin(), candidates.end(), [](const Candidate& a, const Candidate& b) {
@@ -301,9 +354,21 @@ core::Result<AlignmentResult> Align(const graph::RegionGraph& graph, const std::
   for (std::size_t i = 1; i < distinct.size(); ++i)
     result.alternatives.push_back(distinct[i].estimate);
   // Ambiguous when a second, distinct pose explains the scan nearly as well, on the ranking's
-  // own score.
-  result.ambiguous = distinct.size() > 1 &&
-                     distinct[1].score >= (1.0 - options.ambiguity_score_margin) * best.score;
+  // own score, and the points that tell the two apart do not favour the best clearly.
+  const std::vector<Vec2> evidence_pts = Subsample(pre.points, kEvidencePoints);
+  std::vector<double> best_explained;
+  for (std::size_t i = 1; i < distinct.size() && !result.ambiguous; ++i) {
+    if (distinct[i].score < (1.0 - options.ambiguity_score_margin) * best.score) continue;
+    if (best_explained.empty()) {
+      best_explained =
+          PointScores(model, evidence_pts, best.estimate, use_sight, options.inlier_dist_m);
+    }
+    const std::vector<double> other =
+        PointScores(model, evidence_pts, distinct[i].estimate, use_sight, options.inlier_dist_m);
+    const double z = EvidenceZ(best_explained, other);
+    if (!result.evidence_z.has_value() || z < *result.evidence_z) result.evidence_z = z;
+    result.ambiguous = z < kMinEvidenceZ;
+  }
 
   const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eig(best.translation_information);
   const double lmin = eig.eigenvalues()(0);

@@ -222,6 +222,9 @@ TEST(AlignTest, SymmetricBuildingIsAmbiguous) {
   const auto r = Align(Symmetric(), "f0", cloud, AlignOptions{});
   ASSERT_TRUE(r.ok()) << r.status().ToString();
   EXPECT_TRUE(r->ambiguous);
+  // Point by point, the twin explains the scan as well as the truth: no evidence either way.
+  ASSERT_TRUE(r->evidence_z.has_value());
+  EXPECT_LT(std::abs(*r->evidence_z), 4.0);
   ASSERT_FALSE(r->alternatives.empty());
   // The truth and its 180 deg twin about (4, 2) are the two answers, in some order.
   const Pose2 twin = Pose2{8.0, 4.0, 3.14159265358979323846} * spec.T_sketch_cloud;

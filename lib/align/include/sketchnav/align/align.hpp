@@ -64,7 +64,8 @@ struct AlignOptions {
   int max_hypotheses = 5;
   /// Two hypotheses whose final scores differ by less than this fraction of the best, and whose
   /// poses differ by more than ambiguity_min_distance_m or ambiguity_min_angle_rad, make the
-  /// result ambiguous; in [0, 1). Default 0.05. The score is the ranking's: the smooth inlier
+  /// result ambiguous unless the points that tell them apart favour the best clearly
+  /// (AlignmentResult::evidence_z); in [0, 1). Default 0.05. The score is the ranking's: the smooth inlier
   /// score (FitScore::score) less, after a global search, the share of points whose line of
   /// sight from the cloud's origin (the sensor) crosses a sketch wall. A global search keeps up
   /// to 4 x max_hypotheses when the scan's bounding box is small against the building's.
@@ -157,6 +158,12 @@ struct AlignmentResult {
   /// True when the runner-up is nearly as good as the best but far from it in pose (a symmetric
   /// building): the caller must not trust `best` alone.
   bool ambiguous = false;
+  /// Evidence for `best` over the closest rival (a distinct pose whose score is within
+  /// ambiguity_score_margin): with b scan points explained (within inlier_dist_m of a wall, not
+  /// seen through one) by best only and c by the rival only, z = (b - c) / sqrt(b + c). The
+  /// result is ambiguous when z < 4 (a symmetric building splits such points evenly). Unset
+  /// when no rival came within the margin.
+  std::optional<double> evidence_z;
   /// True when the refinement is weakly constrained along one direction (a long corridor).
   bool degenerate = false;
   /// Unit direction (sketch frame, x y [z]) of the weakest constraint when degenerate.
