@@ -211,7 +211,8 @@ struct OptimizerResult {
   /// Whether time was stretched (time_scale > 1).
   bool time_scaled = false;
   /// Peak speed and acceleration of the optimiser's solution before scaling and of `trajectory`
-  /// (after), on the limit check's sampling.
+  /// (after), on the limit check's sampling. With a moving head each stretch is re-solved with
+  /// the head state kept and checked again, at most 8 times: `peaks` then says what is left.
   LimitPeaks peaks_before;
   LimitPeaks peaks;
   /// The limits the check used: v_max_mps and a_max_mps2, raised to the head's and tail's speed
