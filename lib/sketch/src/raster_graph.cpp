@@ -643,7 +643,7 @@ Result<SketchResult> RasterToGraph(const std::string& path, const RasterOptions&
   // Portals: one per opening between two regions; openings narrower than min_door_width_m are
   // cracks in a wall (broken SLAM walls), not doors.
   std::sort(edges.begin(), edges.end());
-  const cv::Mat ink = in.rule.map_server ? cv::Mat() : cv::Mat(classes == raster::kOccupied);
+  cv::Mat ink;  // the occupied pixels as drawn, made when the first drawn portal needs them
   // Portals move at most this far (pixels) to the narrowest cross-section of their opening,
   // staying well within a wall's half thickness of the region boundaries.
   const int max_snap_px = std::max(1, static_cast<int>(std::floor(0.1 / res + 1e-9)));
@@ -672,8 +672,12 @@ Result<SketchResult> RasterToGraph(const std::string& path, const RasterOptions&
         // a gap of a door's width there).
         bool door = false;
         if (width <= options.max_door_width_m) {
-          door = in.rule.map_server ? width <= options.grid_door_max_width_m
-                                    : DoorSymbolAt(ink, q0, q1, seg.wall_thickness_px);
+          if (in.rule.map_server) {
+            door = width <= options.grid_door_max_width_m;
+          } else {
+            if (ink.empty()) ink = classes == raster::kOccupied;
+            door = DoorSymbolAt(ink, q0, q1, seg.wall_thickness_px);
+          }
         }
         portal.kind = door ? graph::PortalKind::kDoor : graph::PortalKind::kOpening;
         portal.p0 = frame.PixelToMetres(q0.x(), q0.y());

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <map>
 #include <numeric>
 #include <opencv2/imgproc.hpp>
@@ -203,52 +204,6 @@ void RestoreWallStrokes(const cv::Mat& before, int min_length_px, int min_run_px
   }
 }
 
-// Clears from `ink` (CV_8U 0/255) every 8-connected component at most `max_extent_px` long
-// (bounding box) of whose ink as drawn (`drawn`, before pockets were filled: the counters of
-// letters) an opening by `open_px` keeps less than half: a free-standing drawing made of thin
-// lines (a letter of a coarse plan keeps a few pixels where its strokes meet).
-void RemoveThinDrawings(int max_extent_px, int open_px, const cv::Mat& drawn, cv::Mat& ink) {
-  cv::Mat thick = drawn.clone();
-  Open(thick, open_px);
-  cv::Mat lab;
-  cv::Mat stats;
-  cv::Mat centroids;
-  const int n = cv::connectedComponentsWithStats(ink, lab, stats, centroids, 8, CV_32S);
-  std::vector<uint8_t> drop(static_cast<size_t>(n), 0);
-  bool any = false;
-  for (int i = 1; i < n; ++i) {
-    if (std::max(stats.at<int>(i, cv::CC_STAT_WIDTH), stats.at<int>(i, cv::CC_STAT_HEIGHT)) <=
-        max_extent_px) {
-      drop[static_cast<size_t>(i)] = 1;
-      any = true;
-    }
-  }
-  if (!any) return;
-  std::vector<int> kept(static_cast<size_t>(n), 0);
-  std::vector<int> drawn_px(static_cast<size_t>(n), 0);
-  for (int r = 0; r < ink.rows; ++r) {
-    const int* l = lab.ptr<int>(r);
-    const uint8_t* th = thick.ptr<uint8_t>(r);
-    const uint8_t* dr = drawn.ptr<uint8_t>(r);
-    for (int c = 0; c < ink.cols; ++c) {
-      if (th[c]) ++kept[static_cast<size_t>(l[c])];
-      if (dr[c]) ++drawn_px[static_cast<size_t>(l[c])];
-    }
-  }
-  for (int i = 1; i < n; ++i) {
-    if (2 * kept[static_cast<size_t>(i)] >= drawn_px[static_cast<size_t>(i)]) {
-      drop[static_cast<size_t>(i)] = 0;
-    }
-  }
-  for (int r = 0; r < ink.rows; ++r) {
-    const int* l = lab.ptr<int>(r);
-    uint8_t* m = ink.ptr<uint8_t>(r);
-    for (int c = 0; c < ink.cols; ++c) {
-      if (drop[static_cast<size_t>(l[c])]) m[c] = 0;
-    }
-  }
-}
-
 // Collects the component of nonzero pixels of `mask` (CV_8U, continuous) containing pixel
 // index `seed` (4- or 8-connected, within the image), clearing them in `mask` as it goes; the
 // pixel indices go to `out` (cleared first) in breadth-first order. Cost: the component's size.
@@ -278,17 +233,20 @@ void TakeComponent(cv::Mat& mask, int seed, int connectivity, std::vector<int>* 
   }
 }
 
-// Sets `value` in `target` (CV_8U, continuous, same size as `mask`) on every connected component
+// Calls fn(pixel indices, bounding box) for every connected component (4- or 8-connected) of the
+// nonzero pixels of `mask` (CV_8U, continuous) whose bounding box is narrower than `max_px` both
+// ways and whose area is below `max_area_px` (see SetSmallComponents).
+// SetSmallComponents: sets `value` in `target` (CV_8U, continuous, same size as `mask`) on every connected component
 // (4- or 8-connected) of the nonzero pixels of `mask` whose bounding box is narrower than
 // `max_px` both ways and whose area is below `max_area_px`; with `skip_border`, components
 // touching the image border are left. Only pixels whose horizontal and vertical runs in `mask`
 // are both shorter than `max_px` can lie in such a component, so the search visits those alone:
 // two linear scans plus the candidates (much cheaper than labelling every component).
-void SetSmallComponents(const cv::Mat& mask, int max_px, int connectivity, bool skip_border,
-                        int64_t max_area_px, cv::Mat& target, uint8_t value) {
+template <typename Fn>
+void ForSmallComponents(const cv::Mat& mask, int max_px, int connectivity, bool skip_border,
+                        int64_t max_area_px, Fn&& fn) {
   const int rows = mask.rows;
   const int cols = mask.cols;
-  SKETCHNAV_CHECK(target.isContinuous() && target.size() == mask.size());
   // Bits: 1 = in the mask, 2 = its horizontal run is short, 4 = its vertical run is short; a
   // candidate has all three (7). Only short runs are written, so the strided column pass touches
   // few pixels.
@@ -311,7 +269,6 @@ void SetSmallComponents(const cv::Mat& mask, int max_px, int connectivity, bool 
   SKETCHNAV_CHECK(cand.isContinuous() && todo.isContinuous());
   const uint8_t* cd = cand.ptr<uint8_t>(0);
   uint8_t* td = todo.ptr<uint8_t>(0);
-  uint8_t* out = target.ptr<uint8_t>(0);
   std::vector<int> comp;
   const int npx = rows * cols;
   for (int i = 0; i < npx; ++i) {
@@ -341,8 +298,46 @@ void SetSmallComponents(const cv::Mat& mask, int max_px, int connectivity, bool 
       }
     }
     if (!small || r1 - r0 + 1 >= max_px || c1 - c0 + 1 >= max_px) continue;
-    for (const int p : comp) out[p] = value;
+    fn(comp, cv::Rect(c0, r0, c1 - c0 + 1, r1 - r0 + 1));
   }
+}
+
+void SetSmallComponents(const cv::Mat& mask, int max_px, int connectivity, bool skip_border,
+                        int64_t max_area_px, cv::Mat& target, uint8_t value) {
+  SKETCHNAV_CHECK(target.isContinuous() && target.size() == mask.size());
+  uint8_t* out = target.ptr<uint8_t>(0);
+  ForSmallComponents(mask, max_px, connectivity, skip_border, max_area_px,
+                     [&](const std::vector<int>& comp, const cv::Rect&) {
+                       for (const int p : comp) out[p] = value;
+                     });
+}
+
+// Clears from `ink` (CV_8U 0/255, continuous) every 8-connected component at most
+// `max_extent_px` long (bounding box) of whose ink as drawn (`drawn`, before pockets were filled:
+// the counters of letters) an opening by `open_px` keeps less than half: a free-standing drawing
+// made of thin lines (a letter of a coarse plan keeps a few pixels where its strokes meet). Only
+// the small components are visited, each in its bounding box.
+void RemoveThinDrawings(int max_extent_px, int open_px, const cv::Mat& drawn, cv::Mat& ink) {
+  SKETCHNAV_CHECK(drawn.isContinuous() && ink.isContinuous());
+  const int cols = ink.cols;
+  const uint8_t* dp = drawn.ptr<uint8_t>(0);
+  std::vector<int> drop;
+  ForSmallComponents(ink, max_extent_px + 1, 8, false, std::numeric_limits<int64_t>::max(),
+                     [&](const std::vector<int>& comp, const cv::Rect& box) {
+                       cv::Mat own(box.height + 2, box.width + 2, CV_8U, cv::Scalar(0));
+                       int drawn_px = 0;
+                       for (const int p : comp) {
+                         if (!dp[p]) continue;
+                         ++drawn_px;
+                         own.at<uint8_t>(p / cols - box.y + 1, p % cols - box.x + 1) = 255;
+                       }
+                       Open(own, open_px);
+                       if (2 * cv::countNonZero(own) < drawn_px) {
+                         drop.insert(drop.end(), comp.begin(), comp.end());
+                       }
+                     });
+  uint8_t* ip = ink.ptr<uint8_t>(0);
+  for (const int p : drop) ip[p] = 0;
 }
 
 // 1D squared distance transform of f (lower envelope of parabolas, Felzenszwalb & Huttenlocher

@@ -83,9 +83,15 @@ struct RasterOptions {
   /// Solid, compact clutter up to this size (m, longer side, >= 0) is a pillar: a hole in its
   /// region's polygon and label 0. 0 = no pillar holes (everything is furniture). Default 1.0.
   double max_pillar_size_m = 1.0;
-  /// Drawing lines (door swings and leaves, furniture outlines) at most this thick (m, >= 0) are
-  /// dropped when the plan's walls are at least twice as thick; windows and hatching in walls are
-  /// closed first. 0 = keep every line. Default 0.05.
+  /// Drawing lines (door swings and leaves, furniture outlines, words) at most this thick (m,
+  /// >= 0) are dropped when the plan's walls are thicker; windows and hatching in walls are
+  /// closed first. In a drawing (plain image) a line is at least one pixel wide at any
+  /// resolution, and walls need to be one pixel thicker than lines (then the long straight or
+  /// orthogonal strokes a wall loses where it is a pixel thinner are kept); in an occupancy grid
+  /// (map_server YAML) lines are at most floor(max_line_width_m / resolution) cells (none on
+  /// coarser grids) and walls need two cells more. Free-standing drawings of thin lines only
+  /// (words, furniture outlines) are dropped before wall gaps are closed. 0 = keep every line.
+  /// Default 0.05.
   double max_line_width_m = 0.05;
   /// The room segmentation (clearance flooding, door detection) runs on a grid of about this
   /// resolution (m per cell, > 0): plans finer than half of it are segmented on cells of
