@@ -50,6 +50,10 @@ struct Candidate {
 // max_hypotheses * min(4, ceil(sqrt(k))) are kept.
 constexpr int kMaxHypothesisFactor = 4;
 
+// Hypotheses refined by Ceres: ranking score after ICP at least this share of the best's.
+constexpr double kRefineShare = 0.8;
+constexpr double kRefineShareSim2 = 0.5;
+
 // Extra starting scales of the sim2 refinement (besides 1).
 constexpr double kSim2StartScales[] = {0.97, 1.03, 0.94, 1.06};
 
@@ -292,8 +296,40 @@ core::Result<AlignmentResult> Align(const graph::RegionGraph& graph, const std::
       if (s >= options.min_scale && s <= options.max_scale) start_scales.push_back(s);
     }
   }
+  // ICP from every hypothesis; Ceres only from those whose ICP pose can still win: a ranking
+  // score (smooth score less the line-of-sight share, same rule as below) within kRefineShare
+  // of the best ICP pose's (Ceres moves a converged ICP pose by centimetres; sim2's search and
+  // ICP ran at scale 1, hence the wider share there).
+  std::vector<IcpResult> icps;
+  std::vector<double> icp_scores;
+  std::vector<double> icp_sights;
+  const std::vector<Vec2> rank_pts = Subsample(pre.points, kEvidencePoints);
+  for (const PoseHypothesis& h : hypotheses) {
+    icps.push_back(RunIcp(model, pre.points, h.T_sketch_cloud, options));
+    AlignmentEstimate e;
+    const core::Pose2& T = icps.back().converged ? icps.back().T_sketch_cloud : h.T_sketch_cloud;
+    e.x_m = T.x_m;
+    e.y_m = T.y_m;
+    e.yaw_rad = T.yaw_rad;
+    icp_scores.push_back(ScoreEstimate(model, rank_pts, e, options).score);
+    icp_sights.push_back(result.global_search ? SightViolations(model, pre.points, e) : 0.0);
+  }
+  std::vector<char> refine(hypotheses.size(), 1);
+  if (hypotheses.size() > 1) {
+    const double min_icp_sight = *std::min_element(icp_sights.begin(), icp_sights.end());
+    double best_icp = -1.0;
+    for (std::size_t i = 0; i < icps.size(); ++i) {
+      if (min_icp_sight <= kSightSingleScanMax) icp_scores[i] -= icp_sights[i];
+      best_icp = std::max(best_icp, icp_scores[i]);
+    }
+    const double share = options.mode == AlignMode::kSim2 ? kRefineShareSim2 : kRefineShare;
+    for (std::size_t i = 0; i < icps.size(); ++i) {
+      refine[i] = best_icp <= 0.0 || icp_scores[i] >= share * best_icp ? 1 : 0;
+    }
+  }
   for (std::size_t i = 0; i < hypotheses.size(); ++i) {
-    const IcpResult icp = RunIcp(model, pre.points, hypotheses[i].T_sketch_cloud, options);
+    if (!refine[i]) continue;
+    const IcpResult& icp = icps[i];
     for (double start_scale : start_scales) {
       const core::Pose2 start =
           icp.converged && start_scale == 1.0 ? icp.T_sketch_cloud : hypotheses[i].T_sketch_cloud;

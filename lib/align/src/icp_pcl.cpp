@@ -182,7 +182,7 @@ IcpResult RunIcp(const WallModel& model, const std::vector<Vec2>& points_cloud,
       pcl::registration::CorrespondenceRejector::Ptr(new MedianRejector(3.0)));
   icp.setMaxCorrespondenceDistance(options.icp_max_correspondence_m);
   icp.setMaximumIterations(options.icp_max_iterations);
-  icp.setTransformationEpsilon(1e-10);
+  icp.setTransformationEpsilon(1e-8);  // 0.1 mm per iteration: ICP is the coarse stage
   icp.setEuclideanFitnessEpsilon(1e-10);
   Eigen::Matrix4d guess = Eigen::Matrix4d::Identity();
   guess.block<2, 2>(0, 0) = initial.Rotation();

@@ -171,7 +171,7 @@ RefineResult RefineCeres(const WallModel& model, const PreprocessedCloud& cloud,
       }
     }
     ceres::Solver::Options solver_options;
-    solver_options.linear_solver_type = ceres::DENSE_QR;
+    solver_options.linear_solver_type = ceres::DENSE_NORMAL_CHOLESKY;  // 3 or 4 parameters
     solver_options.num_threads = 1;
     solver_options.max_num_iterations = options.refine_max_iterations;
     solver_options.logging_type = ceres::SILENT;

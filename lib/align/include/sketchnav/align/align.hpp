@@ -106,8 +106,8 @@ struct AlignOptions {
   /// Pairs farther apart than this are rejected, metres; > 0. Default 0.5 m.
   double icp_max_correspondence_m = 0.5;
   /// Points used by ICP (evenly spaced subset; ICP is the coarse stage, Ceres the fine one);
-  /// >= 10. Default 1000.
-  int icp_max_points = 1000;
+  /// >= 10. Default 500 (ICP runs from every hypothesis: its cost is most of Align's).
+  int icp_max_points = 500;
 
   // --- Ceres refinement (point-to-line residuals). ---
   RobustLoss refine_loss = RobustLoss::kHuber;
