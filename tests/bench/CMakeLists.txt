@@ -49,3 +49,9 @@ add_executable(align_quality align_quality.cpp)
 target_link_libraries(align_quality PRIVATE sketchnav::align sketchnav::sim sketchnav::sketch)
 target_compile_definitions(align_quality PRIVATE SKETCHNAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 sketchnav_set_warnings(align_quality)
+
+# Change-detection quality table over simulated scans of changed buildings (issue 3).
+add_executable(changes_quality changes_quality.cpp)
+target_link_libraries(changes_quality PRIVATE sketchnav::align sketchnav::sim sketchnav::sketch)
+target_compile_definitions(changes_quality PRIVATE SKETCHNAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+sketchnav_set_warnings(changes_quality)

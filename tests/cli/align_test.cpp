@@ -228,7 +228,7 @@ TEST_F(AlignCliTest, HelpNamesEveryFlagWithDefaultAndUnit) {
   ASSERT_EQ(r.exit_code, 0);
   for (const char* flag : {"--graph", "--cloud", "--floor", "--init", "--mode TEXT=se2", "--band",
                            "--voxel FLOAT=0.05", "--inlier-dist FLOAT=0.1", "--overlay",
-                           "--changes", "--min-scale FLOAT=0.5", "--max-scale FLOAT=2", "locate"}) {
+                           "--changes", "--merged", "--min-scale FLOAT=0.5", "--max-scale FLOAT=2", "locate"}) {
     EXPECT_THAT(r.out, HasSubstr(flag));
   }
   const RunResult l = Run({"align", "locate", "--help"});
@@ -315,6 +315,9 @@ TEST_F(AlignCliTest, BadFlagValuesAreUsageErrors) {
   ExpectFailure({"align", "--graph", "b.graph.json", "--cloud", "scan.xyz", "-o", "a.json",
                  "--overlay", "o.jpg"},
                 2, "--overlay o.jpg: the extension must be .png");
+  ExpectFailure({"align", "--graph", "b.graph.json", "--cloud", "scan.xyz", "-o", "a.json",
+                 "--merged"},
+                2, "--merged describes the cloud for --changes: give --changes too");
 }
 
 TEST_F(AlignCliTest, Sim2ScaleThatDivergesIsReportedNotWritten) {

@@ -40,6 +40,7 @@ struct AlignArgs {
   std::string output;
   std::string overlay;
   std::string changes;
+  bool merged = false;  // --merged: the cloud is not one scan from its origin
 };
 
 struct LocateArgs {
@@ -119,6 +120,9 @@ core::Status RunAlign(const AlignArgs& args) {
   if (args.graph.empty()) return core::UsageError("--graph is required");
   if (args.cloud.empty()) return core::UsageError("--cloud is required");
   if (args.output.empty()) return core::UsageError("-o is required (the alignment file to write)");
+  if (args.merged && args.changes.empty()) {
+    return core::UsageError("--merged describes the cloud for --changes: give --changes too");
+  }
   if (!args.overlay.empty() && core::LowerExtension(args.overlay) != "png") {
     return core::UsageError("--overlay " + args.overlay + ": the extension must be .png");
   }
@@ -166,8 +170,10 @@ core::Status RunAlign(const AlignArgs& args) {
   if (!args.overlay.empty() || !args.changes.empty()) {
     SKETCHNAV_ASSIGN_OR_RETURN(const std::vector<graph::WallSegment> walls,
                                graph::FloorWallSegments(g, floor_id));
-    const align::Cloud in_sketch = align::TransformCloud(
-        align::SelectBand(loaded.cloud, *floor, options.band_half_m), res.best.T_sketch_cloud);
+    // The band is the floor's, in the sketch frame: select after the transform (in xyz-yaw mode
+    // the cloud's own z is the sensor's, not the floor's).
+    const align::Cloud in_sketch = align::SelectBand(
+        align::TransformCloud(loaded.cloud, res.best.T_sketch_cloud), *floor, options.band_half_m);
     if (!args.overlay.empty()) {
       const std::vector<bool> flags =
           align::InlierFlags(in_sketch.points, walls, options.inlier_dist_m);
@@ -183,7 +189,8 @@ core::Status RunAlign(const AlignArgs& args) {
       outputs.Add(args.overlay, std::move(png));
     }
     if (!args.changes.empty()) {
-      const align::ChangeOptions change_options;
+      align::ChangeOptions change_options;
+      change_options.single_scan = !args.merged;
       const Eigen::Vector4d origin = res.best.T_sketch_cloud * Eigen::Vector4d(0, 0, 0, 1);
       SKETCHNAV_ASSIGN_OR_RETURN(
           const align::ChangeReport report,
@@ -316,6 +323,9 @@ void RegisterAlign(CLI::App& app, Outcome& outcome) {
                   "outliers red)");
   cmd->add_option("--changes", args->changes,
                   "Also write the changes: obstacles, removed walls, blocked portals (.json)");
+  cmd->add_flag("--merged", args->merged,
+                "With --changes: the cloud is a map merged from several poses, not one scan from "
+                "its origin (no removed-wall or occlusion tests; formats/changes.md)");
 
   CLI::App* locate = cmd->add_subcommand(
       "locate",

@@ -158,6 +158,10 @@ Status ChangeOptions::Validate() const {
     return core::UsageError("portal_blocked_fraction = " +
                             core::FormatNumber(portal_blocked_fraction) + ": must be in (0, 1]");
   }
+  if (!(max_see_through > 0.0 && max_see_through <= 1.0)) {
+    return core::UsageError(core::FieldMessage("max_see_through", max_see_through,
+                                               "must be in (0, 1]"));
+  }
   return Status::Ok();
 }
 
@@ -251,7 +255,58 @@ Result<ChangeReport> DetectChanges(const graph::RegionGraph& graph, const std::s
     }
   }
 
-  // Obstacles: free-space points far from every wall, clustered.
+  // Every point by its bearing from the scan origin (for the ray tests below).
+  std::vector<std::pair<double, int>> by_bearing;
+  by_bearing.reserve(pts.size());
+  for (size_t i = 0; i < pts.size(); ++i) {
+    const Vec2 d = pts[i].head<2>() - scan_origin_m;
+    by_bearing.push_back({std::atan2(d.y(), d.x()), static_cast<int>(i)});
+  }
+  std::sort(by_bearing.begin(), by_bearing.end());
+  // The points whose bearing lies in [lo, hi] (radians, lo <= hi, hi - lo < 2 pi; either end
+  // may be beyond +-pi), by `visit(index)`.
+  auto for_bearings = [&](double lo, double hi, const auto& visit) {
+    auto run = [&](double a, double b) {
+      auto it = std::lower_bound(by_bearing.begin(), by_bearing.end(), std::make_pair(a, -1));
+      for (; it != by_bearing.end() && it->first <= b; ++it) visit(static_cast<size_t>(it->second));
+    };
+    if (lo < -M_PI) {
+      run(-M_PI, hi);
+      run(lo + 2.0 * M_PI, M_PI);
+    } else if (hi > M_PI) {
+      run(lo, M_PI);
+      run(-M_PI, hi - 2.0 * M_PI);
+    } else {
+      run(lo, hi);
+    }
+  };
+  // How much of what lies around a point's ray the point hides: among the returns whose bearing
+  // is within a few centimetres (laterally, at the point's range; at most 5 deg) of the point's
+  // and whose height is within the clustering distance of it, the share farther from the origin
+  // than the point by more than the clustering distance. A point on a real object is the first
+  // return of its neighbours' rays too (share ~0; ~0.5 at the object's silhouette); a spurious
+  // return in mid-air lets its neighbours' rays pass (share ~1).
+  constexpr double kNeighbourhoodM = 0.05;
+  constexpr double kMaxWindowRad = 5.0 * M_PI / 180.0;
+  auto see_through_at = [&](const Eigen::Vector3d& p) {
+    const Vec2 d = p.head<2>() - scan_origin_m;
+    const double range = d.norm();
+    if (!(range > 0.0)) return 0.0;
+    const double bearing = std::atan2(d.y(), d.x());
+    const double w = std::min(kMaxWindowRad, std::atan2(kNeighbourhoodM, range));
+    const double tol = options.cluster_tolerance_m;
+    size_t around = 0, beyond = 0;
+    for_bearings(bearing - w, bearing + w, [&](size_t i) {
+      const Eigen::Vector3d& q = pts[i];
+      if (std::abs(q.z() - p.z()) > tol) return;
+      ++around;
+      if ((q.head<2>() - scan_origin_m).norm() > range + tol) ++beyond;
+    });
+    return around == 0 ? 0.0 : static_cast<double>(beyond) / static_cast<double>(around);
+  };
+
+  // Obstacles: free-space points far from every wall, clustered; in a single scan, only the
+  // clusters that hide what is behind them.
   const graph::GraphIndex index(graph);
   const WallBuckets near_wall(walls, options.wall_clearance_m);
   std::vector<Eigen::Vector3d> free_pts;
@@ -268,6 +323,12 @@ Result<ChangeReport> DetectChanges(const graph::RegionGraph& graph, const std::s
   for (const std::vector<int>& c : Clusters(free_pts, options)) {
     Obstacle o;
     o.points = c.size();
+    if (options.single_scan) {
+      double sum = 0.0;
+      for (int k : c) sum += see_through_at(free_pts[static_cast<size_t>(k)]);
+      o.see_through = sum / static_cast<double>(c.size());
+      if (o.see_through > options.max_see_through) continue;
+    }
     o.min_m = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity());
     o.max_m = -o.min_m;
     Eigen::Vector2d sum = Eigen::Vector2d::Zero();
@@ -309,13 +370,6 @@ Result<ChangeReport> DetectChanges(const graph::RegionGraph& graph, const std::s
     }
     return false;
   };
-  std::vector<std::pair<double, int>> by_bearing;
-  by_bearing.reserve(pts.size());
-  for (size_t i = 0; i < pts.size(); ++i) {
-    const Vec2 d = pts[i].head<2>() - scan_origin_m;
-    by_bearing.push_back({std::atan2(d.y(), d.x()), static_cast<int>(i)});
-  }
-  std::sort(by_bearing.begin(), by_bearing.end());
   auto rays_through = [&](const Vec2& pa, const Vec2& pb) {
     const double ta = std::atan2(pa.y() - scan_origin_m.y(), pa.x() - scan_origin_m.x());
     const double span = core::WrapAngle(
@@ -325,25 +379,12 @@ Result<ChangeReport> DetectChanges(const graph::RegionGraph& graph, const std::s
     const double lo = (span >= 0.0 ? ta : ta + span) - 1e-9;
     const double hi = lo + std::abs(span) + 2e-9;
     size_t rays = 0;
-    auto count = [&](double a, double b) {
-      auto it = std::lower_bound(by_bearing.begin(), by_bearing.end(), std::make_pair(a, -1));
-      for (; it != by_bearing.end() && it->first <= b; ++it) {
-        const Vec2 q = pts[static_cast<size_t>(it->second)].head<2>();
-        if (core::SegmentsIntersect(scan_origin_m, q, pa, pb)) ++rays;
-      }
-    };
-    if (lo < -M_PI) {
-      count(-M_PI, hi);
-      count(lo + 2.0 * M_PI, M_PI);
-    } else if (hi > M_PI) {
-      count(lo, M_PI);
-      count(-M_PI, hi - 2.0 * M_PI);
-    } else {
-      count(lo, hi);
-    }
+    for_bearings(lo, hi, [&](size_t i) {
+      if (core::SegmentsIntersect(scan_origin_m, pts[i].head<2>(), pa, pb)) ++rays;
+    });
     return rays;
   };
-  for (size_t w = 0; w < walls.size(); ++w) {
+  for (size_t w = 0; options.single_scan && w < walls.size(); ++w) {
     const Vec2 a = walls[w].a;
     const Vec2 b = walls[w].b;
     const double len = (b - a).norm();
@@ -409,7 +450,9 @@ Json ChangesToJson(const ChangeReport& report, const SourceFile& graph_file,
                       {"min_removed_length_m", RoundMetres(options.min_removed_length_m)},
                       {"portal_band_m", RoundMetres(options.portal_band_m)},
                       {"portal_bin_m", RoundMetres(options.portal_bin_m)},
-                      {"portal_blocked_fraction", RoundMetres(options.portal_blocked_fraction)}};
+                      {"portal_blocked_fraction", RoundMetres(options.portal_blocked_fraction)},
+                      {"single_scan", options.single_scan},
+                      {"max_see_through", RoundMetres(options.max_see_through)}};
   j["points_analysed"] = report.points_analysed;
   j["points_free"] = report.points_free;
   j["scan_origin_m"] = P2(report.scan_origin_m);
@@ -422,7 +465,8 @@ Json ChangesToJson(const ChangeReport& report, const SourceFile& graph_file,
              {"region", o.region.empty() ? Json() : Json(o.region)},
              {"centroid_m", P2(o.centroid_m)},
              {"box2_m", Json{{"min", P2(o.min_m.head<2>())}, {"max", P2(o.max_m.head<2>())}}},
-             {"box3_m", Json{{"min", P3(o.min_m)}, {"max", P3(o.max_m)}}}});
+             {"box3_m", Json{{"min", P3(o.min_m)}, {"max", P3(o.max_m)}}},
+             {"see_through", RoundMetres(o.see_through)}});
   }
   j["obstacles"] = obstacles;
   Json removed = Json::array();

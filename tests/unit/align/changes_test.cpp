@@ -76,6 +76,9 @@ TEST(ChangeOptionsTest, BadOptionsAreNamed) {
   o = ChangeOptions();
   o.min_cluster_points = 0;
   EXPECT_EQ(o.Validate().message(), "min_cluster_points = 0: must be >= 1");
+  o = ChangeOptions();
+  o.max_see_through = 0.0;
+  EXPECT_EQ(o.Validate().message(), "max_see_through = 0: must be in (0, 1]");
 }
 
 TEST(ChangesTest, ObstaclesAreClusteredInFirstIndexOrder) {
@@ -131,6 +134,75 @@ TEST(ChangesTest, AWallTheScanSawThroughIsRemoved) {
       DetectChanges(g, "f0", Walls(g), only_r2, {6.0, 2.0}, ChangeOptions());
   ASSERT_TRUE(unseen.ok());
   EXPECT_TRUE(unseen->removed_walls.empty());
+}
+
+// One scan from (2, 2) in r1 of TwoRooms(false): the walls of r1 (the shared wall x = 4 with
+// points every 2 cm) and, when `box`, the face x = 2.85, y 1.85..2.15 of a box in front of it
+// and not what the box hides of x = 4.
+Cloud ScanOfRoomOne(bool box) {
+  Cloud c;
+  AddLine(c, {0, 0}, {4, 0}, 1.5);
+  AddLine(c, {4, 4}, {0, 4}, 1.5);
+  AddLine(c, {0, 4}, {0, 0}, 1.5);
+  Cloud shared;
+  AddLine(shared, {4, 0}, {4, 4}, 1.5, 0.02);
+  for (const Eigen::Vector3d& p : shared.points) {
+    // The face spans bearings atan(0.15 / 0.85) each side of +x: it hides y in 2 -+ 0.353.
+    if (!box || std::abs(p.y() - 2.0) > 0.36) c.points.push_back(p);
+  }
+  if (box) AddLine(c, {2.85, 1.85}, {2.85, 2.15}, 1.5, 0.02);
+  return c;
+}
+
+TEST(ChangesTest, AnObjectHidesWhatIsBehindItASprayOfReturnsDoesNot) {
+  const graph::RegionGraph g = TwoRooms(false);
+  const core::Result<ChangeReport> box =
+      DetectChanges(g, "f0", Walls(g), ScanOfRoomOne(true), {2.0, 2.0}, ChangeOptions());
+  ASSERT_TRUE(box.ok()) << box.status().ToString();
+  ASSERT_EQ(box->obstacles.size(), 1u);
+  EXPECT_NEAR(box->obstacles[0].centroid_m.x(), 2.85, 1e-9);
+  // Only the points within 5 cm of the face's ends see past it, on one side of their rays
+  // (the silhouette): ~0.5 there, 0 elsewhere.
+  EXPECT_LT(box->obstacles[0].see_through, 0.25);
+
+  // 16 spurious returns 0.4-0.8 m in front of the sensor, a 0.12 m grid (one cluster), and the
+  // wall behind them fully seen: beside each one's ray lie ~10-17 wall points 2 cm apart.
+  Cloud spray = ScanOfRoomOne(false);
+  for (int i = 0; i < 4; ++i) {
+    for (int k = 0; k < 4; ++k) spray.points.emplace_back(2.4 + 0.12 * i, 1.82 + 0.12 * k, 1.5);
+  }
+  const core::Result<ChangeReport> r =
+      DetectChanges(g, "f0", Walls(g), spray, {2.0, 2.0}, ChangeOptions());
+  ASSERT_TRUE(r.ok());
+  EXPECT_TRUE(r->obstacles.empty());
+  EXPECT_EQ(r->points_free, 16u);
+
+  // A merged map has no single origin: the spray is an obstacle and see_through is not tested.
+  ChangeOptions merged;
+  merged.single_scan = false;
+  const core::Result<ChangeReport> m = DetectChanges(g, "f0", Walls(g), spray, {2.0, 2.0}, merged);
+  ASSERT_TRUE(m.ok());
+  ASSERT_EQ(m->obstacles.size(), 1u);
+  EXPECT_EQ(m->obstacles[0].points, 16u);
+  EXPECT_EQ(m->obstacles[0].see_through, 0.0);
+
+  // The threshold: at 1 nothing is rejected.
+  ChangeOptions lenient;
+  lenient.max_see_through = 1.0;
+  const core::Result<ChangeReport> l = DetectChanges(g, "f0", Walls(g), spray, {2.0, 2.0}, lenient);
+  ASSERT_TRUE(l.ok());
+  ASSERT_EQ(l->obstacles.size(), 1u);
+  EXPECT_GT(l->obstacles[0].see_through, 0.7);
+}
+
+TEST(ChangesTest, MergedCloudsReportNoRemovedWalls) {
+  const graph::RegionGraph g = TwoRooms(false);
+  ChangeOptions merged;
+  merged.single_scan = false;
+  const core::Result<ChangeReport> r =
+      DetectChanges(g, "f0", Walls(g), OuterWalls(), {2.0, 2.0}, merged);
+  ASSERT_TRUE(r.ok());
+  EXPECT_TRUE(r->removed_walls.empty());  // single_scan would find the missing x = 4 (above)
 }
 
 TEST(ChangesTest, ABlockedDoorIsReportedAndNotAnObstacle) {

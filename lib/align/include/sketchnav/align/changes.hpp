@@ -4,7 +4,8 @@
 /// `formats/changes.md`, `formats/changes.schema.json`):
 /// - obstacles: points in free space (inside a region of the floor) farther than
 ///   `wall_clearance_m` from every wall and not in a portal opening, clustered by PCL Euclidean
-///   clustering, with 2D / 3D bounding boxes, point count and the region they stand in;
+///   clustering, kept when they occlude what is behind them (single scans), with 2D / 3D
+///   bounding boxes, point count and the region they stand in;
 /// - removed walls: wall pieces with no point near them although the scan saw through them
 ///   (rays from the scan origin to points beyond the piece cross it);
 /// - blocked portals: horizontal portals whose opening is covered by points.
@@ -71,6 +72,18 @@ struct ChangeOptions {
   /// A portal is blocked when at least this share of its bins is covered; in (0, 1].
   /// Default 0.5.
   double portal_blocked_fraction = 0.5;
+  /// The cloud is one scan taken from the scan origin (a LiDAR sweep), so the ray from the origin
+  /// to each point crossed free space: the evidence of removed walls and of occlusion. False for
+  /// a map merged from several poses: removed walls are then not looked for and clusters are not
+  /// tested for occlusion. Default true.
+  bool single_scan = true;
+  /// With single_scan, a cluster is an obstacle only if its points hide what is behind them: for
+  /// each point, the share of the returns beside its ray (bearing within 5 cm at its range, at
+  /// most 5 deg; height within cluster_tolerance_m) that lie farther than the point by more than
+  /// cluster_tolerance_m; averaged over the cluster, at most this. A real object is the first
+  /// return of its neighbours' rays too; a spray of spurious returns in mid-air (dust, rotor wash,
+  /// range outliers around the sensor) is not. In (0, 1], 1 = no test. Default 0.5.
+  double max_see_through = 0.5;
   /// Ok, or the first violated rule: "<field> = <value>: <rule>".
   core::Status Validate() const;
 };
@@ -83,6 +96,9 @@ struct Obstacle {
   Eigen::Vector2d centroid_m = Eigen::Vector2d::Zero();
   std::string region;       ///< Region containing the centroid ("" when none).
   std::size_t first_index;  ///< Smallest index of its points in the analysed cloud (the order).
+  /// Mean over its points of the share of returns beside their rays that lie beyond them, [0, 1]
+  /// (ChangeOptions::max_see_through; 0 when not tested: single_scan false).
+  double see_through = 0.0;
 };
 
 /// A stretch of sketch wall that the scan saw through.
