@@ -38,6 +38,13 @@ if [[ -x "$BIN/align_quality" ]]; then
   ALIGN_MD="$TMP/align.md"
 fi
 
+echo "== change detection on simulated scans of changed buildings"
+CHANGES_MD=""
+if [[ -x "$BIN/changes_quality" ]]; then
+  "$BIN/changes_quality" | tee "$TMP/changes.md"
+  CHANGES_MD="$TMP/changes.md"
+fi
+
 # Other benchmark programs of the folder: run with their defaults, results kept as JSON.
 others=()
 for prog in "$BIN"/*_bench; do
@@ -53,7 +60,7 @@ NPROC=$(nproc)
 DATE=$(date -u +%F)
 COMMIT=$(git -C "$ROOT" rev-parse --short HEAD 2>/dev/null || echo unknown)
 
-ALIGN_MD="$ALIGN_MD" "$PY" - "$TMP" "$OUT" "$CPU" "$NPROC" "$DATE" "$COMMIT" "${others[@]}" <<'EOF'
+ALIGN_MD="$ALIGN_MD" CHANGES_MD="$CHANGES_MD" "$PY" - "$TMP" "$OUT" "$CPU" "$NPROC" "$DATE" "$COMMIT" "${others[@]}" <<'EOF'
 import json, os, sys
 tmp, out, cpu, nproc, date, commit = sys.argv[1:7]
 others = sys.argv[7:]
@@ -139,6 +146,23 @@ if align_md:
     w("wrong; median <= 2 cm / 0.2 deg; refinement <= 10 ms, global initialisation <= 200 ms.")
     w("")
     with open(align_md) as f:
+        lines.extend(f.read().rstrip("\n").split("\n"))
+changes_md = os.environ.get("CHANGES_MD", "")
+if changes_md:
+    w("")
+    w("## Change detection (issue 3, \"Changes\")")
+    w("")
+    w("`changes_quality` (tests/bench/changes_quality.cpp): simulated 2D scans (VLP-16 in the last")
+    w("case; 10 % outliers, 2 cm noise) of the samples where the building differs from the sketch:")
+    w("one box (0.4-1.2 m) and two people (r 0.2-0.3 m) per region; an interior wall next to the")
+    w("scanned room gone (both faces); a doorway of the scanned room closed by a box. DetectChanges")
+    w("runs at the true pose (the stage alone) and at Align's pose from no guess (the chain of")
+    w("`sketchnav align --changes`). A truth obstacle is visible when >= 10 returns hit it; found")
+    w("when a reported box (grown 0.1 m) overlaps its footprint; precision = reported obstacles")
+    w("overlapping a truth one. change found = the gone wall reported as removed / the closed")
+    w("doorway reported as blocked. False reports are per scan.")
+    w("")
+    with open(changes_md) as f:
         lines.extend(f.read().rstrip("\n").split("\n"))
 for path in others:
     name = os.path.basename(path)[len("other_"):-len(".json")]
