@@ -5,8 +5,6 @@
 // Usage: align_quality [POSES_PER_CASE [FILTER]]   (default 25 poses; FILTER: only the cases whose
 // "map: case" contains it; samples found via SKETCHNAV_SOURCE_DIR).
 
-#include <time.h>
-
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -15,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "bench_util.hpp"
 #include "sketchnav/align/align.hpp"
 #include "sketchnav/align/stages.hpp"
 #include "sketchnav/core/geometry.hpp"
@@ -26,21 +25,6 @@ namespace {
 
 using namespace sketchnav;  // NOLINT: a benchmark program
 constexpr double kPi = 3.14159265358979323846;
-
-double CpuSeconds() {
-  timespec ts{};
-  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
-  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
-}
-
-double Quantile(std::vector<double> v, double q) {
-  if (v.empty()) return std::nan("");
-  std::sort(v.begin(), v.end());
-  const double pos = q * static_cast<double>(v.size() - 1);
-  const std::size_t i = static_cast<std::size_t>(pos);
-  const double f = pos - static_cast<double>(i);
-  return i + 1 < v.size() ? v[i] * (1 - f) + v[i + 1] * f : v[i];
-}
 
 enum class View { kFull, kOneRoom, kTwoRooms, kCorridor };
 
@@ -56,34 +40,11 @@ struct Case {
   bool se2_3d = false;       // 3D scan given at floor level and aligned in se2 (not xyz-yaw)
 };
 
-struct Sample {
-  std::string key;
-  graph::RegionGraph graph;
-  std::string floor;
-};
-
-/// Horizontal portals touching region `id`.
-std::vector<const graph::Portal*> PortalsOf(const graph::RegionGraph& g, const std::string& id) {
-  std::vector<const graph::Portal*> out;
-  for (const graph::Portal& p : g.portals) {
-    if (!graph::IsVertical(p.kind) && (p.a == id || p.b == id)) out.push_back(&p);
-  }
-  return out;
-}
-
-/// A point inside `r` at least `clearance` from its boundary (rejection sampling), or the task
-/// point.
-core::Vec2 PointIn(const graph::Region& r, core::Rng& rng, double clearance) {
-  const core::Box2 b = core::BoundingBox(r.polygon.outer);
-  for (int k = 0; k < 200; ++k) {
-    const core::Vec2 p(rng.Uniform(b.min.x(), b.max.x()), rng.Uniform(b.min.y(), b.max.y()));
-    if (core::PolygonContains(r.polygon, p) &&
-        core::PolygonBoundaryDistance(r.polygon, p) >= clearance) {
-      return p;
-    }
-  }
-  return r.task_point;
-}
+using bench::CpuSeconds;
+using bench::PointIn;
+using bench::PortalsOf;
+using bench::Quantile;
+using Sample = bench::SampleGraph;
 
 struct Trial {
   bool ok = false;  // Align returned a result
@@ -108,31 +69,19 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "usage: align_quality [POSES_PER_CASE >= 1]\n");
     return 2;
   }
-  const std::string root = std::string(SKETCHNAV_SOURCE_DIR) + "/samples/";
+  const std::string root = std::string(SKETCHNAV_SOURCE_DIR) + "/samples";
   std::vector<Sample> samples;
-  auto load_dxf = [&](const std::string& key, const std::string& path) -> bool {
-    const core::Result<sketch::SketchResult> r = sketch::DxfToGraph(root + path, {});
-    if (!r.ok()) {
-      std::fprintf(stderr, "align_quality: %s\n", r.status().ToString().c_str());
-      return false;
+  for (const auto& [key, path] : std::vector<std::pair<std::string, std::string>>{
+           {"six-rooms", "six-rooms/six-rooms.dxf"},
+           {"narrow-room", "narrow-room/narrow-room.dxf"},
+           {"two-floors/first", "two-floors/first.dxf"},
+           {"slam-office", "slam-office/slam-office.yaml"}}) {
+    core::Result<Sample> s = bench::LoadSampleGraph(root, key, path);
+    if (!s.ok()) {
+      std::fprintf(stderr, "align_quality: %s\n", s.status().ToString().c_str());
+      return 1;
     }
-    samples.push_back({key, r->graph, r->graph.floors.front().id});
-    return true;
-  };
-  auto load_raster = [&](const std::string& key, const std::string& path) -> bool {
-    const core::Result<sketch::SketchResult> r = sketch::RasterToGraph(root + path, {});
-    if (!r.ok()) {
-      std::fprintf(stderr, "align_quality: %s\n", r.status().ToString().c_str());
-      return false;
-    }
-    samples.push_back({key, r->graph, r->graph.floors.front().id});
-    return true;
-  };
-  if (!load_dxf("six-rooms", "six-rooms/six-rooms.dxf") ||
-      !load_dxf("narrow-room", "narrow-room/narrow-room.dxf") ||
-      !load_dxf("two-floors/first", "two-floors/first.dxf") ||
-      !load_raster("slam-office", "slam-office/slam-office.yaml")) {
-    return 1;
+    samples.push_back(std::move(s).value());
   }
   auto find_sample = [&](const std::string& key) -> const Sample& {
     for (const Sample& s : samples) {
