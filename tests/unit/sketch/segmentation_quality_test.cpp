@@ -75,7 +75,8 @@ TEST(PortalKinds, MatchTheGeneratorsTruth) {
         ++grid_portals;
         const bool door = p.width_m <= options.grid_door_max_width_m &&
                           p.width_m <= options.max_door_width_m;
-        EXPECT_EQ(graph::ToString(p.kind), door ? "door" : "opening") << p.id << " " << p.width_m;
+        EXPECT_EQ(std::string(graph::ToString(p.kind)), door ? "door" : "opening")
+            << p.id << " " << p.width_m;
       }
       continue;
     }
