@@ -76,7 +76,7 @@ TEST(WallsTest, TwoRoomsWithDoorShareTheirEdgeOnceAndOpenTheDoor) {
 
 TEST(WallsTest, PortalOffTheEdgeLineDoesNotCutIt) {
   RegionGraph g = TwoRooms();
-  g.portals[0].p0 = {4.2, 1.5};  // 0.2 m off the line: beyond the 0.05 m tolerance
+  g.portals[0].p0 = {4.2, 1.5};  // 0.2 m off the line: beyond the 0.15 m tolerance
   const auto segs = FloorWallSegments(g, "f0");
   ASSERT_TRUE(segs.ok());
   EXPECT_NEAR(TotalLength(*segs), 28.0, 1e-9);
@@ -85,6 +85,23 @@ TEST(WallsTest, PortalOffTheEdgeLineDoesNotCutIt) {
   const auto cut = FloorWallSegments(g, "f0", o);
   ASSERT_TRUE(cut.ok());
   EXPECT_NEAR(TotalLength(*cut), 27.0, 1e-9);
+}
+
+TEST(WallsTest, PortalOnTheWallCentreCutsTheFacesOfBothRooms) {
+  // A raster plan: rooms r1 [0, 3.9] and r2 [4.1, 8] on either side of a 0.2 m wall, the door's
+  // portal on the wall's centre line x = 4, 0.1 m from each face.
+  RegionGraph g;
+  g.floors.push_back(MakeFloor("f0"));
+  g.regions.push_back(MakeRegion("r1", "f0", {Rect(0, 0, 3.9, 4), {}}));
+  g.regions.push_back(MakeRegion("r2", "f0", {Rect(4.1, 0, 8, 4), {}}));
+  g.portals.push_back(MakePortal("d1", "r1", "r2", {4, 1.5}, {4, 2.5}, 1.0));
+  const auto segs = FloorWallSegments(g, "f0");
+  ASSERT_TRUE(segs.ok());
+  EXPECT_NEAR(TotalLength(*segs), 2 * (3.9 + 4) * 2 - 2.0, 1e-9);  // both faces open 1 m
+  // r1's east face x = 3.9 runs north to south (CCW ring): 4 -> 2.5, then 1.5 -> 0.
+  EXPECT_TRUE(HasSegment(*segs, {3.9, 1.5}, {3.9, 0}));
+  EXPECT_TRUE(HasSegment(*segs, {3.9, 4}, {3.9, 2.5}));
+  EXPECT_TRUE(HasSegment(*segs, {4.1, 0}, {4.1, 1.5}));
 }
 
 TEST(WallsTest, ShortPiecesAreDropped) {

@@ -20,8 +20,10 @@ struct WallSegment {
 /// Parameters of FloorWallSegments.
 struct WallSegmentOptions {
   /// A portal cuts a region edge when both its end points lie within this distance of the edge's
-  /// line, metres; > 0. Default 0.05 m.
-  double portal_tolerance_m = 0.05;
+  /// line, metres; > 0. Default 0.15 m, the tolerance within which validation requires a portal
+  /// to lie on both regions' boundaries (ValidationOptions::portal_tolerance_m): a raster plan's
+  /// portal runs along the wall's centre line, its regions' edges along the wall faces.
+  double portal_tolerance_m = 0.15;
   /// Pieces shorter than this after cutting are dropped, metres; >= 0. Default 0.02 m.
   double min_length_m = 0.02;
   /// Ok, or the first violated rule: "<field> = <value>: <rule>".
