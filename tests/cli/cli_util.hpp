@@ -81,6 +81,24 @@ class CliTest : public ::testing::Test {
 };
 
 /// Number of lines in `s` (a trailing newline does not start a new line).
+/// A 10 m x 6 m two-room plan at 5 cm/px as a binary PGM (220 x 140 px): 4 px outer walls and
+/// a dividing wall at x 5.4-5.6 m with a 1 m door (rows 60..80) whose open leaf is drawn, a 1 px
+/// line from the hinge jamb as long as the gap (a bare gap would be an `opening`).
+inline std::string TwoRoomPgm() {
+  std::string s = "P5\n220 140\n255\n";
+  for (int r = 0; r < 140; ++r) {
+    for (int c = 0; c < 220; ++c) {
+      const bool outer = (c >= 10 && c < 14) || (c >= 206 && c < 210) || (r >= 10 && r < 14) ||
+                         (r >= 126 && r < 130);
+      const bool inside_box = c >= 10 && c < 210 && r >= 10 && r < 130;
+      const bool divider = c >= 108 && c < 112 && !(r >= 60 && r < 80);
+      const bool leaf = r == 60 && c >= 112 && c < 132;
+      s.push_back(static_cast<char>((inside_box && (outer || divider || leaf)) ? 0 : 255));
+    }
+  }
+  return s;
+}
+
 inline int LineCount(const std::string& s) {
   int n = 0;
   for (char c : s) n += (c == '\n');

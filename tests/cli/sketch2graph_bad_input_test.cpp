@@ -24,17 +24,6 @@ std::string Pgm(int w, int h, Fill fill) {
   return s;
 }
 
-// A 10 m x 6 m two-room plan at 5 cm/px: outer walls, a dividing wall with a 1 m door.
-std::string TwoRoomPgm() {
-  return Pgm(220, 140, [](int c, int r) {
-    const bool outer = (c >= 10 && c < 14) || (c >= 206 && c < 210) || (r >= 10 && r < 14) ||
-                       (r >= 126 && r < 130);
-    const bool inside_box = c >= 10 && c < 210 && r >= 10 && r < 130;
-    const bool divider = c >= 108 && c < 112 && !(r >= 60 && r < 80);
-    return (inside_box && (outer || divider)) ? 0 : 255;
-  });
-}
-
 uint32_t Crc32(const std::string& data) {
   uint32_t crc = 0xFFFFFFFFu;
   for (unsigned char ch : data) {

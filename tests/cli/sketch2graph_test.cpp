@@ -14,21 +14,6 @@ namespace {
 
 using ::testing::HasSubstr;
 
-// 10 m x 6 m, 5 cm/px: two 5 m rooms split by a wall with a 1 m door.
-std::string TwoRoomPgm() {
-  std::string s = "P5\n220 140\n255\n";
-  for (int r = 0; r < 140; ++r) {
-    for (int c = 0; c < 220; ++c) {
-      const bool outer = (c >= 10 && c < 14) || (c >= 206 && c < 210) || (r >= 10 && r < 14) ||
-                         (r >= 126 && r < 130);
-      const bool inside_box = c >= 10 && c < 210 && r >= 10 && r < 130;
-      const bool divider = c >= 108 && c < 112 && !(r >= 60 && r < 80);
-      s.push_back(static_cast<char>((inside_box && (outer || divider)) ? 0 : 255));
-    }
-  }
-  return s;
-}
-
 class Sketch2GraphRun : public CliTest {};
 
 TEST_F(Sketch2GraphRun, TwoRoomsAllOutputs) {
