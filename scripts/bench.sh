@@ -24,6 +24,7 @@ echo "== generating plans"
 for size in 1000 4000; do
   echo "== RasterToGraph ${size} x ${size} px (one core, own process for peak memory)"
   "$BIN/sketch_bench" --plans "$TMP" --benchmark_filter="BM_RasterToGraph/${size}" \
+    --benchmark_repetitions=3 \
     --benchmark_out="$TMP/raster_${size}.json" --benchmark_out_format=json
 done
 
@@ -81,8 +82,9 @@ w("canvas; time per conversion including reading and decoding the PNG; peak memo
 w("process's `ru_maxrss` (one process per size). Recall / precision score the plan's own")
 w("segmentation against the generator's ground truth (Bormann et al. 2016).")
 w("")
-w("`met` compares the CPU time of the (single-threaded) conversion with the target; the wall time")
-w("is shown beside it and is larger when other jobs share the machine while the benchmark runs.")
+w("`met` compares the CPU time of the (single-threaded) conversion with the target (the median of")
+w("three repetitions, each the mean of its iterations); the wall time is shown beside it and is")
+w("larger when other jobs share the machine while the benchmark runs.")
 w("")
 w("| plan | resolution | GT rooms | regions | CPU time (s) | wall time (s) | target (s) | met | peak memory (MB) | recall | precision | iterations |")
 w("|---|---|---|---|---|---|---|---|---|---|---|---|")
@@ -91,9 +93,11 @@ for size in (1000, 4000):
     path = os.path.join(tmp, f"raster_{size}.json")
     with open(path) as f:
         data = json.load(f)
-    for b in data["benchmarks"]:
-        if b.get("run_type") == "aggregate":
-            continue
+    # Three repetitions in one process: the median's row (a VM's page-fault and reclaim cost
+    # swings single runs by tens of per cent); a run without aggregates gives its one row.
+    rows = [b for b in data["benchmarks"] if b.get("aggregate_name") == "median"]
+    rows = rows or [b for b in data["benchmarks"] if b.get("run_type") != "aggregate"]
+    for b in rows:
         if "error_message" in b:
             w(f"| {size} x {size} px | | | error: {b['error_message']} | | | {targets[size]} | no | | | | |")
             continue
