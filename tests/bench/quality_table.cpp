@@ -36,6 +36,32 @@ namespace {
 
 using namespace sketchnav;  // NOLINT: a benchmark program
 
+/// One case run: the generated plan written to `dir`, RasterToGraph on it (the drawing's own
+/// resolution for plain images; a SLAM map's YAML gives its own), and the conversion's time.
+struct CaseRun {
+  sketch::SynthCaseOutput gen;
+  core::Result<sketch::SketchResult> result = core::InternalError("not run");
+  double ms = 0.0;
+  double target = 0.95;  ///< The case's quality target (0.90 with clutter).
+};
+
+/// Runs `c`; false (with the error printed) when the plan cannot be written.
+bool RunCase(const sketch::SynthCase& c, const std::string& dir, CaseRun& run) {
+  run.gen = sketch::RenderCase(c);
+  const core::Result<std::string> path = sketch::WriteCasePlan(c, run.gen.render, dir);
+  if (!path.ok()) {
+    std::fprintf(stderr, "sketch_quality: %s\n", path.status().ToString().c_str());
+    return false;
+  }
+  sketch::RasterOptions options;
+  if (!c.slam) options.resolution_m = c.resolution_m;
+  const auto t0 = std::chrono::steady_clock::now();
+  run.result = sketch::RasterToGraph(*path, options);
+  run.ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  run.target = c.clutter ? 0.90 : 0.95;
+  return true;
+}
+
 int DefaultTable(const std::string& dir) {
   std::printf("| map | drawing | clutter | size (px) | GT rooms | regions | recall | precision | "
               "target | met | time (ms) |\n");
@@ -43,19 +69,12 @@ int DefaultTable(const std::string& dir) {
   double sum_r[2] = {0, 0}, sum_p[2] = {0, 0};
   int count[2] = {0, 0}, met_count = 0, total = 0;
   for (const sketch::SynthCase& c : sketch::QualityTestSet()) {
-    const sketch::SynthCaseOutput gen = sketch::RenderCase(c);
-    const core::Result<std::string> path = sketch::WriteCasePlan(c, gen.render, dir);
-    if (!path.ok()) {
-      std::fprintf(stderr, "sketch_quality: %s\n", path.status().ToString().c_str());
-      return 1;
-    }
-    sketch::RasterOptions options;
-    if (!c.slam) options.resolution_m = c.resolution_m;
-    const auto t0 = std::chrono::steady_clock::now();
-    const core::Result<sketch::SketchResult> r = sketch::RasterToGraph(*path, options);
-    const double ms =
-        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-    const double target = c.clutter ? 0.90 : 0.95;
+    CaseRun run;
+    if (!RunCase(c, dir, run)) return 1;
+    const sketch::SynthCaseOutput& gen = run.gen;
+    const core::Result<sketch::SketchResult>& r = run.result;
+    const double ms = run.ms;
+    const double target = run.target;
     ++total;
     if (!r.ok()) {
       std::printf("| %s | %s | %s | %dx%d | %zu | error: %s | | | %.2f / %.2f | no | |\n",
@@ -218,19 +237,12 @@ int WideTable(const std::string& dir, int n, uint64_t seed) {
   for (int i = 0; i < n; ++i) {
     const WideCase w = MakeWideCase(seed, i);
     const sketch::SynthCase& c = w.c;
-    const sketch::SynthCaseOutput gen = sketch::RenderCase(c);
-    const core::Result<std::string> path = sketch::WriteCasePlan(c, gen.render, dir);
-    if (!path.ok()) {
-      std::fprintf(stderr, "sketch_quality: %s\n", path.status().ToString().c_str());
-      return 1;
-    }
-    sketch::RasterOptions options;
-    if (!c.slam) options.resolution_m = c.resolution_m;
-    const auto t0 = std::chrono::steady_clock::now();
-    const core::Result<sketch::SketchResult> r = sketch::RasterToGraph(*path, options);
-    const double ms =
-        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-    const double target = c.clutter ? 0.90 : 0.95;
+    CaseRun run;
+    if (!RunCase(c, dir, run)) return 1;
+    const sketch::SynthCaseOutput& gen = run.gen;
+    const core::Result<sketch::SketchResult>& r = run.result;
+    const double ms = run.ms;
+    const double target = run.target;
     const std::string group = w.kind + (c.clutter ? ", clutter" : ", no clutter");
     Acc& acc = by_group[group];
     ++acc.count;
