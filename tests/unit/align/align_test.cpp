@@ -423,6 +423,16 @@ TEST(AlignTest, Sim2FromGlobalSearchRecoversThreePercentScale) {
   EXPECT_LT(TranslationError(r->best, spec.T_sketch_cloud), 0.02);
 }
 
+// The wall points of a 2D scan stacked at 15 heights, -1.4 .. 1.4 m every 0.2 m about the
+// sensor: walls seen from near the floor to near the ceiling, no floor or ceiling returns.
+Cloud WallLevels(const Cloud& flat) {
+  Cloud cloud;
+  for (const Eigen::Vector3d& p : flat.points) {
+    for (double h = -1.4; h < 1.45; h += 0.2) cloud.points.emplace_back(p.x(), p.y(), h);
+  }
+  return cloud;
+}
+
 TEST(AlignTest, WallRingsAreNotAFloor) {
   // A 3D scan of walls only (e.g. a VLP-16 in a small room): 15 height levels of 6.7 % of the
   // points each, no floor or ceiling returns. No level may be taken for the floor; the band
@@ -433,10 +443,7 @@ TEST(AlignTest, WallRingsAreNotAFloor) {
   spec.outlier_share = 0.0;
   spec.spacing_m = 0.1;
   const Cloud flat = MakeScan(g, spec);
-  Cloud cloud;
-  for (const Eigen::Vector3d& p : flat.points) {
-    for (double h = -1.4; h < 1.45; h += 0.2) cloud.points.emplace_back(p.x(), p.y(), h);
-  }
+  Cloud cloud = WallLevels(flat);
   AlignOptions o;
   o.mode = AlignMode::kXyzYaw;
   o.band_half_m = 0.5;
@@ -459,10 +466,7 @@ TEST(AlignTest, WallColumnsDropFurnitureAndStrayReturns) {
   spec.outlier_share = 0.0;
   spec.spacing_m = 0.1;
   const Cloud flat = MakeScan(g, spec);
-  Cloud cloud;
-  for (const Eigen::Vector3d& p : flat.points) {
-    for (double h = -1.4; h < 1.45; h += 0.2) cloud.points.emplace_back(p.x(), p.y(), h);
-  }
+  Cloud cloud = WallLevels(flat);
   const Pose2 inv = spec.T_sketch_cloud.Inverse();
   std::size_t box_in_band = 0;
   for (double x = 3.0; x < 3.5; x += 0.05) {
