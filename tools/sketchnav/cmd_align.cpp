@@ -223,8 +223,9 @@ core::Status RunAlign(const AlignArgs& args) {
                 res.weak_direction.x(), res.weak_direction.y());
   }
   if (res.ambiguous) {
-    std::printf("AMBIGUOUS: %zu other poses fit nearly as well; do not trust the best alone:\n",
-                res.alternatives.size());
+    std::printf("AMBIGUOUS: %zu other poses fit nearly as well (evidence z %.2f < 4); do not "
+                "trust the best alone:\n",
+                res.alternatives.size(), res.evidence_z.value_or(0.0));
     for (const align::AlignmentEstimate& e : res.alternatives) {
       std::printf("  %s, fitness %.3f\n", PoseText(e, res.mode).c_str(), e.fitness);
     }

@@ -318,6 +318,14 @@ Result<AlignmentRecord> RecordIn(const Json& json) {
     return BadInput("weak_direction: must be null when degenerate is false");
   }
   SKETCHNAV_ASSIGN_OR_RETURN(res.ambiguous, RequiredBool(o, "ambiguous"));
+  if (o.Has("evidence_z")) {  // optional: files written before it was recorded lack it
+    SKETCHNAV_ASSIGN_OR_RETURN(const Json* z, o.Get("evidence_z"));
+    if (z->is_number() && std::isfinite(z->get<double>())) {
+      res.evidence_z = z->get<double>();
+    } else if (!z->is_null()) {
+      return BadInput("evidence_z: expected a finite number or null");
+    }
+  }
   SKETCHNAV_ASSIGN_OR_RETURN(const Json* alts, o.Get("alternatives"));
   if (!alts->is_array()) return BadInput("alternatives: expected an array");
   for (size_t i = 0; i < alts->size(); ++i) {
@@ -364,6 +372,7 @@ Json AlignmentToJson(const AlignmentRecord& record) {
                                                       RoundRadians(res.weak_direction.z())})
                                        : Json();
   j["ambiguous"] = res.ambiguous;
+  j["evidence_z"] = res.evidence_z ? Json(RoundMetres(*res.evidence_z)) : Json();  // to 1e-6
   Json alts = Json::array();
   for (const AlignmentEstimate& e : res.alternatives) alts.push_back(EstimateOut(e, res.mode));
   j["alternatives"] = alts;

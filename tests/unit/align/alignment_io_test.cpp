@@ -43,6 +43,7 @@ AlignmentRecord Sim2Record() {
   r.result.best = Estimate(1.25, -2.5, 0.3, 1.03, 4);
   r.result.alternatives.push_back(Estimate(7.0, 3.0, 0.3 + M_PI - 2 * M_PI, 1.0, 4));
   r.result.ambiguous = true;
+  r.result.evidence_z = 1.23456789;
   r.result.degenerate = true;
   r.result.weak_direction = Eigen::Vector3d(0.6, 0.8, 0.0);
   r.result.global_search = true;
@@ -73,6 +74,8 @@ TEST(AlignmentIoTest, RoundTripIsByteStable) {
   EXPECT_DOUBLE_EQ(r.best.covariance(1, 0), -3.3e-9);
   ASSERT_EQ(r.alternatives.size(), 1u);
   EXPECT_TRUE(r.ambiguous);
+  ASSERT_TRUE(r.evidence_z.has_value());
+  EXPECT_DOUBLE_EQ(*r.evidence_z, 1.234568);  // rounded to 1e-6
   EXPECT_TRUE(r.degenerate);
   EXPECT_DOUBLE_EQ(r.weak_direction.y(), 0.8);
   EXPECT_EQ(r.points_used, 4000u);
@@ -149,6 +152,11 @@ TEST(AlignmentIoTest, BadDocumentsAreNamed) {
             "a.json: weak_direction: expected [x, y, z] when degenerate is true");
   EXPECT_EQ(ErrorOf([](core::Json& j) { j.erase("ambiguous"); }),
             "a.json: ambiguous: missing");
+  EXPECT_EQ(ErrorOf([](core::Json& j) { j["evidence_z"] = "high"; }),
+            "a.json: evidence_z: expected a finite number or null");
+  // Files written before evidence_z was recorded (and a null one) still read.
+  EXPECT_EQ(ErrorOf([](core::Json& j) { j.erase("evidence_z"); }), "ok");
+  EXPECT_EQ(ErrorOf([](core::Json& j) { j["evidence_z"] = nullptr; }), "ok");
   EXPECT_EQ(ErrorOf([](core::Json& j) { j["cloud"]["points_used"] = -1; }),
             "a.json: cloud.points_used = -1: must be >= 0");
 }

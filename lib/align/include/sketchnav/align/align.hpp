@@ -159,10 +159,10 @@ struct AlignmentResult {
   /// building): the caller must not trust `best` alone.
   bool ambiguous = false;
   /// Evidence for `best` over the closest rival (a distinct pose whose score is within
-  /// ambiguity_score_margin): with b scan points explained (within inlier_dist_m of a wall, not
-  /// seen through one) by best only and c by the rival only, z = (b - c) / sqrt(b + c). The
-  /// result is ambiguous when z < 4 (a symmetric building splits such points evenly). Unset
-  /// when no rival came within the margin.
+  /// ambiguity_score_margin): on up to 1000 scan points, D = the point's ranking score under
+  /// best minus under the rival (u = max(0, 1 - (d / inlier_dist_m)^2), less 1 when seen through
+  /// a wall), z = sum D / sqrt(sum D^2). The result is ambiguous when z < 4 (under a symmetry of
+  /// the building the D split evenly about 0). Unset when no rival came within the margin.
   std::optional<double> evidence_z;
   /// True when the refinement is weakly constrained along one direction (a long corridor).
   bool degenerate = false;
