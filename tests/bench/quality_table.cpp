@@ -71,10 +71,7 @@ int DefaultTable(const std::string& dir) {
   for (const sketch::SynthCase& c : sketch::QualityTestSet()) {
     CaseRun run;
     if (!RunCase(c, dir, run)) return 1;
-    const sketch::SynthCaseOutput& gen = run.gen;
-    const core::Result<sketch::SketchResult>& r = run.result;
-    const double ms = run.ms;
-    const double target = run.target;
+    const auto& [gen, r, ms, target] = run;
     ++total;
     if (!r.ok()) {
       std::printf("| %s | %s | %s | %dx%d | %zu | error: %s | | | %.2f / %.2f | no | |\n",
@@ -239,10 +236,7 @@ int WideTable(const std::string& dir, int n, uint64_t seed) {
     const sketch::SynthCase& c = w.c;
     CaseRun run;
     if (!RunCase(c, dir, run)) return 1;
-    const sketch::SynthCaseOutput& gen = run.gen;
-    const core::Result<sketch::SketchResult>& r = run.result;
-    const double ms = run.ms;
-    const double target = run.target;
+    const auto& [gen, r, ms, target] = run;
     const std::string group = w.kind + (c.clutter ? ", clutter" : ", no clutter");
     Acc& acc = by_group[group];
     ++acc.count;

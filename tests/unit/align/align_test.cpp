@@ -423,6 +423,15 @@ TEST(AlignTest, Sim2FromGlobalSearchRecoversThreePercentScale) {
   EXPECT_LT(TranslationError(r->best, spec.T_sketch_cloud), 0.02);
 }
 
+// The 2D scan WallLevels stacks: no outliers, a point every 0.1 m, T_sketch_cloud (2, 1, 0.3).
+ScanSpec WallLevelsSpec() {
+  ScanSpec spec;
+  spec.T_sketch_cloud = {2.0, 1.0, 0.3};
+  spec.outlier_share = 0.0;
+  spec.spacing_m = 0.1;
+  return spec;
+}
+
 // The wall points of a 2D scan stacked at 15 heights, -1.4 .. 1.4 m every 0.2 m about the
 // sensor: walls seen from near the floor to near the ceiling, no floor or ceiling returns.
 Cloud WallLevels(const Cloud& flat) {
@@ -438,10 +447,7 @@ TEST(AlignTest, WallRingsAreNotAFloor) {
   // points each, no floor or ceiling returns. No level may be taken for the floor; the band
   // is then taken about the cloud's origin (the sensor at the flight height).
   const RegionGraph g = Office();
-  ScanSpec spec;
-  spec.T_sketch_cloud = {2.0, 1.0, 0.3};
-  spec.outlier_share = 0.0;
-  spec.spacing_m = 0.1;
+  const ScanSpec spec = WallLevelsSpec();
   const Cloud flat = MakeScan(g, spec);
   Cloud cloud = WallLevels(flat);
   AlignOptions o;
@@ -461,10 +467,7 @@ TEST(AlignTest, WallColumnsDropFurnitureAndStrayReturns) {
   // Walls seen from floor to near the ceiling (15 levels), a 0.5 x 0.5 m box 1.4 m lower than
   // the walls' top, and single stray returns in the band: only the walls' band points remain.
   const RegionGraph g = Office();
-  ScanSpec spec;
-  spec.T_sketch_cloud = {2.0, 1.0, 0.3};
-  spec.outlier_share = 0.0;
-  spec.spacing_m = 0.1;
+  const ScanSpec spec = WallLevelsSpec();
   const Cloud flat = MakeScan(g, spec);
   Cloud cloud = WallLevels(flat);
   const Pose2 inv = spec.T_sketch_cloud.Inverse();
