@@ -25,6 +25,13 @@ constexpr double kWallColumnM = 0.5;    // a column with points this close above
 constexpr double kSlabGapM = 0.1;       // ... ignoring points closer than this to the slab
 constexpr double kMaxWallShare = 0.5;   // a plane slab has fewer of its points on such columns
 
+// Key of the xy cell of side `cell` (m) holding (x, y): sorts by x cell, then y cell.
+std::uint64_t CellKey(double x, double y, double cell) {
+  const auto kx = static_cast<std::int64_t>(std::floor(x / cell)) + (std::int64_t{1} << 31);
+  const auto ky = static_cast<std::int64_t>(std::floor(y / cell)) + (std::int64_t{1} << 31);
+  return static_cast<std::uint64_t>(kx) * (std::uint64_t{1} << 32) + static_cast<std::uint64_t>(ky);
+}
+
 struct Planes {
   bool has_floor = false;
   bool has_ceiling = false;
@@ -60,11 +67,7 @@ Planes DetectPlanes(const std::vector<Eigen::Vector3d>& pts) {
   // in a small room sees little floor). A slab point lies on a wall when its 0.1 m xy column
   // holds another point 0.1 to 0.5 m above or below the slab.
   std::vector<std::pair<std::uint64_t, double>> columns(pts.size());
-  auto column_key = [](const Eigen::Vector3d& p) {
-    const auto kx = static_cast<std::int64_t>(std::floor(p.x() / kColumnM)) + (std::int64_t{1} << 31);
-    const auto ky = static_cast<std::int64_t>(std::floor(p.y() / kColumnM)) + (std::int64_t{1} << 31);
-    return static_cast<std::uint64_t>(kx) * (std::uint64_t{1} << 32) + static_cast<std::uint64_t>(ky);
-  };
+  auto column_key = [](const Eigen::Vector3d& p) { return CellKey(p.x(), p.y(), kColumnM); };
   for (std::size_t i = 0; i < pts.size(); ++i) columns[i] = {column_key(pts[i]), pts[i].z()};
   std::sort(columns.begin(), columns.end());
   // Whether p's column holds a point between kSlabGapM and kWallColumnM above or below the
@@ -143,12 +146,6 @@ constexpr double kMinColumnSpanShare = 0.5;
 constexpr double kMinColumnCountShare = 0.05;
 constexpr double kMinWallColumnShare = 0.1;  // fewer band points on wall columns: keep all
 constexpr std::size_t kMinWallColumnPoints = 50;
-
-std::uint64_t CellKey(double x, double y, double cell) {
-  const auto kx = static_cast<std::int64_t>(std::floor(x / cell)) + (std::int64_t{1} << 31);
-  const auto ky = static_cast<std::int64_t>(std::floor(y / cell)) + (std::int64_t{1} << 31);
-  return static_cast<std::uint64_t>(kx) * (std::uint64_t{1} << 32) + static_cast<std::uint64_t>(ky);
-}
 
 // Sorted keys of the wall columns.
 std::vector<std::uint64_t> WallColumns(const std::vector<Eigen::Vector3d>& pts,
