@@ -93,6 +93,19 @@ bool SegmentsCross(const Vec2& p0, const Vec2& p1, const Vec2& q0, const Vec2& q
   return t > 0.0 && t < 1.0 && u >= 0.0 && u <= 1.0;
 }
 
+// Whether the line of sight from `origin` to `q` (sketch frame) crosses a sketch wall more than
+// kSightMarginM before q; points within 2 kSightMarginM of the origin never do.
+bool SeenThroughWall(const WallModel& model, const Vec2& origin, const Vec2& q) {
+  const Vec2 d = q - origin;
+  const double len = d.norm();
+  if (len <= 2.0 * kSightMarginM) return false;
+  const Vec2 end = origin + d * ((len - kSightMarginM) / len);
+  for (const graph::WallSegment& w : model.segments) {
+    if (SegmentsCross(origin, end, w.a, w.b)) return true;
+  }
+  return false;
+}
+
 double SightViolations(const WallModel& model, const std::vector<Vec2>& points_cloud,
                        const AlignmentEstimate& e) {
   const std::vector<Vec2> pts = Subsample(points_cloud, kSightPoints);
@@ -100,19 +113,7 @@ double SightViolations(const WallModel& model, const std::vector<Vec2>& points_c
   const Eigen::Matrix2d sr = e.scale * Eigen::Rotation2Dd(e.yaw_rad).matrix();
   const Vec2 t(e.x_m, e.y_m);
   int violations = 0;
-  for (const Vec2& p : pts) {
-    const Vec2 q = sr * p + t;
-    const Vec2 d = q - t;
-    const double len = d.norm();
-    if (len <= 2.0 * kSightMarginM) continue;
-    const Vec2 end = t + d * ((len - kSightMarginM) / len);
-    for (const graph::WallSegment& w : model.segments) {
-      if (SegmentsCross(t, end, w.a, w.b)) {
-        ++violations;
-        break;
-      }
-    }
-  }
+  for (const Vec2& p : pts) violations += SeenThroughWall(model, t, sr * p + t) ? 1 : 0;
   return static_cast<double>(violations) / static_cast<double>(pts.size());
 }
 
@@ -139,19 +140,7 @@ std::vector<double> PointScores(const WallModel& model, const std::vector<Vec2>&
       const double d = core::PointSegmentDistance(q, s.a, s.b);
       if (d <= inlier_dist_m) out[i] = 1.0 - (d * d) / (inlier_dist_m * inlier_dist_m);
     }
-    if (use_sight) {
-      const Vec2 v = q - t;
-      const double len = v.norm();
-      if (len > 2.0 * kSightMarginM) {
-        const Vec2 end = t + v * ((len - kSightMarginM) / len);
-        for (const graph::WallSegment& w : model.segments) {
-          if (SegmentsCross(t, end, w.a, w.b)) {
-            out[i] -= 1.0;
-            break;
-          }
-        }
-      }
-    }
+    if (use_sight && SeenThroughWall(model, t, q)) out[i] -= 1.0;
   }
   return out;
 }
