@@ -25,8 +25,13 @@ using PointCloud = pcl::PointCloud<pcl::PointXYZ>;
 // PCL's k-d tree interface answered from the model's nearest-wall field: the nearest model
 // point of a query is the sample of its cell's nearest segment closest to the query's
 // projection. FLANN answers single queries through an OpenMP region each (measured: ~6 us per
-// query, most of it in libgomp); this lookup is O(1) and single-threaded. Queries farther than
-// the field's range, and k > 1, go to the FLANN tree.
+// query, most of it in libgomp); this lookup is O(1) and single-threaded. A query whose cell has
+// no wall within the field's range (or that lies outside the field) is at least
+// max_distance_m - resolution_m from every model point: it is answered with model point 0 at its
+// true distance, which is no nearer than the nearest, so ICP rejects the pair exactly as it would
+// with the true nearest point as long as its correspondence distance stays below that bound
+// (RunIcp checks; an outlier otherwise costs a FLANN query, most of ICP's time). k > 1 goes to
+// the FLANN tree.
 class FieldSearch : public pcl::search::KdTree<pcl::PointXYZ> {
  public:
   explicit FieldSearch(const WallModel& m)
@@ -61,18 +66,25 @@ class FieldSearch : public pcl::search::KdTree<pcl::PointXYZ> {
           const Vec2 d = w.b - w.a;
           const double t = std::clamp(d.dot(q - w.a) / d.squaredNorm(), 0.0, 1.0);
           const int i = first_[s] + static_cast<int>(std::lround(t * (count_[s] - 1)));
-          const Vec2& m = points_[static_cast<std::size_t>(i)];
-          k_indices.assign(1, i);
-          k_sqr_distances.assign(1, static_cast<float>((q - m).squaredNorm()));
-          return 1;
+          return Answer(i, q, k_indices, k_sqr_distances);
         }
       }
+      return Answer(0, Vec2(point.x, point.y), k_indices, k_sqr_distances);  // far: see above
     }
     return pcl::search::KdTree<pcl::PointXYZ>::nearestKSearch(point, k, k_indices,
                                                              k_sqr_distances);
   }
 
  private:
+  // Model point `i` at its distance from `q`, as the single neighbour.
+  int Answer(int i, const Vec2& q, pcl::Indices& k_indices,
+             std::vector<float>& k_sqr_distances) const {
+    k_indices.assign(1, i);
+    k_sqr_distances.assign(
+        1, static_cast<float>((q - points_[static_cast<std::size_t>(i)]).squaredNorm()));
+    return 1;
+  }
+
   Vec2 origin_;
   double resolution_;
   int width_, height_;
@@ -144,7 +156,9 @@ class Icp : public pcl::IterativeClosestPoint<pcl::PointXYZ, pcl::PointXYZ, doub
 
 struct IcpTarget {
   PointCloud::Ptr cloud;
+  /// FieldSearch: exact for correspondence distances up to far_bound_m (see FieldSearch).
   pcl::search::KdTree<pcl::PointXYZ>::Ptr tree;
+  double far_bound_m = 0.0;
 };
 
 namespace internal {
@@ -154,6 +168,7 @@ std::shared_ptr<const IcpTarget> BuildIcpTarget(const WallModel& model) {
   target->cloud = ToPcl(model.points);
   target->tree.reset(new FieldSearch(model));
   target->tree->setInputCloud(target->cloud);
+  target->far_bound_m = model.max_distance_m - model.resolution_m;
   return target;
 }
 
@@ -173,7 +188,14 @@ IcpResult RunIcp(const WallModel& model, const std::vector<Vec2>& points_cloud,
   Icp icp;
   icp.setInputSource(source);
   icp.setInputTarget(model.icp_target->cloud);
-  icp.setSearchMethodTarget(model.icp_target->tree, true);
+  if (options.icp_max_correspondence_m < model.icp_target->far_bound_m) {
+    icp.setSearchMethodTarget(model.icp_target->tree, true);
+  } else {
+    // A correspondence distance near the field's range: far pairs need the true nearest point.
+    pcl::search::KdTree<pcl::PointXYZ>::Ptr exact(new pcl::search::KdTree<pcl::PointXYZ>);
+    exact->setInputCloud(model.icp_target->cloud);
+    icp.setSearchMethodTarget(exact, true);
+  }
   icp.setTransformationEstimation(
       pcl::registration::TransformationEstimation2D<pcl::PointXYZ, pcl::PointXYZ, double>::Ptr(
           new pcl::registration::TransformationEstimation2D<pcl::PointXYZ, pcl::PointXYZ,

@@ -7,7 +7,8 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
-#include <memory>
+#include <utility>
+#include <vector>
 
 #include "sketchnav/align/stages.hpp"
 #include "stages_internal.hpp"
@@ -15,13 +16,63 @@
 namespace sketchnav::align {
 namespace {
 
-// r = n . (s R(yaw) p + t - a): signed distance of the mapped point to the wall's line.
-// Parameters: pose = (x, y, yaw), and for sim2 scale = (s).
-class PointToLine final : public ceres::CostFunction {
+// The robust loss is folded into the residuals: each point-to-line distance r becomes
+// v = sign(r) sqrt(rho(r^2)), so that the plain sum of squares Ceres minimises is the robust cost
+// sum rho(r_i^2) (rho as Ceres' HuberLoss / CauchyLoss with a = refine_loss_scale_m), and
+// dv/dr = rho'(r^2) r / v (-> 1 at r = 0). All residuals then form one Ceres residual block,
+// evaluated with one sin / cos of the yaw: per-point blocks with a LossFunction each spent most of
+// the refinement in Ceres' per-block bookkeeping, allocation and a sin / cos per residual.
+struct Robust {
+  double value;
+  double slope;  // dv / dr
+};
+
+Robust Robustify(double r, RobustLoss loss, double a) {
+  const double s = r * r;
+  const double b = a * a;
+  double rho = s;
+  double rho1 = 1.0;
+  if (loss == RobustLoss::kHuber) {
+    if (s > b) {
+      const double root = std::sqrt(s);
+      rho = 2.0 * a * root - b;
+      rho1 = a / root;
+    }
+  } else {
+    rho = b * std::log1p(s / b);
+    rho1 = 1.0 / (1.0 + s / b);
+  }
+  if (rho == s) return {r, 1.0};  // Huber's quadratic zone, or r = 0
+  const double v = std::copysign(std::sqrt(rho), r);
+  return {v, v != 0.0 ? rho1 * r / v : 1.0};
+}
+
+struct Association {
+  Vec2 p;         // cloud frame, less the scan's centroid
+  Vec2 n;         // wall normal, sketch frame
+  double offset;  // n . (a point of the wall)
+};
+
+// Residual i and its derivatives by (x, y, yaw, s) given R p_i (rp) and the scale.
+Robust LineResidual(const Association& as, const Vec2& rp, double x, double y, double scale,
+                    const AlignOptions& options, double* jacobian4) {
+  const double r = as.n.x() * (scale * rp.x() + x) + as.n.y() * (scale * rp.y() + y) - as.offset;
+  const Robust v = Robustify(r, options.refine_loss, options.refine_loss_scale_m);
+  if (jacobian4 != nullptr) {
+    jacobian4[0] = v.slope * as.n.x();
+    jacobian4[1] = v.slope * as.n.y();
+    jacobian4[2] = v.slope * scale * (as.n.y() * rp.x() - as.n.x() * rp.y());  // n . d(R p)/d yaw
+    jacobian4[3] = v.slope * as.n.dot(rp);
+  }
+  return v;
+}
+
+// All point-to-line residuals: parameter blocks pose = (x, y, yaw) and, for sim2, scale = (s).
+class PointToLines final : public ceres::CostFunction {
  public:
-  PointToLine(const Vec2& p, const Vec2& n, const Vec2& a, bool with_scale)
-      : p_(p), n_(n), a_(a), with_scale_(with_scale) {
-    set_num_residuals(1);
+  PointToLines(const std::vector<Association>& assoc, bool with_scale, const AlignOptions& options)
+      : assoc_(assoc), with_scale_(with_scale), options_(options) {
+    set_num_residuals(static_cast<int>(assoc_.size()));
     mutable_parameter_block_sizes()->push_back(3);
     if (with_scale_) mutable_parameter_block_sizes()->push_back(1);
   }
@@ -32,39 +83,51 @@ class PointToLine final : public ceres::CostFunction {
     const double s = with_scale_ ? parameters[1][0] : 1.0;
     const double c = std::cos(pose[2]);
     const double sn = std::sin(pose[2]);
-    const Vec2 rp(c * p_.x() - sn * p_.y(), sn * p_.x() + c * p_.y());
-    const Vec2 q = s * rp + Vec2(pose[0], pose[1]);
-    residuals[0] = n_.dot(q - a_);
-    if (jacobians != nullptr) {
-      if (jacobians[0] != nullptr) {
-        const Vec2 drp(-rp.y(), rp.x());  // d(R p) / d yaw
-        jacobians[0][0] = n_.x();
-        jacobians[0][1] = n_.y();
-        jacobians[0][2] = s * n_.dot(drp);
-      }
-      if (with_scale_ && jacobians[1] != nullptr) jacobians[1][0] = n_.dot(rp);
+    double* j_pose = jacobians != nullptr ? jacobians[0] : nullptr;
+    double* j_scale = jacobians != nullptr && with_scale_ ? jacobians[1] : nullptr;
+    double j[4] = {0.0, 0.0, 0.0, 0.0};
+    for (std::size_t i = 0; i < assoc_.size(); ++i) {
+      const Vec2& p = assoc_[i].p;
+      const Vec2 rp(c * p.x() - sn * p.y(), sn * p.x() + c * p.y());
+      const bool need_j = j_pose != nullptr || j_scale != nullptr;
+      residuals[i] =
+          LineResidual(assoc_[i], rp, pose[0], pose[1], s, options_, need_j ? j : nullptr).value;
+      if (j_pose != nullptr) std::copy(j, j + 3, j_pose + 3 * i);
+      if (j_scale != nullptr) j_scale[i] = j[3];
     }
     return true;
   }
 
  private:
-  Vec2 p_, n_, a_;
+  const std::vector<Association>& assoc_;
   bool with_scale_;
+  const AlignOptions& options_;
 };
 
-// r = z_cloud + z - z_plane: a floor / ceiling point against the sketch's floor / ceiling.
-class PlaneHeight final : public ceres::SizedCostFunction<1, 1> {
+// r_i = z_cloud_i + z - z_plane_i (floor / ceiling points against the sketch's floor / ceiling),
+// robustified as above; parameter block (z).
+class PlaneHeights final : public ceres::CostFunction {
  public:
-  PlaneHeight(double z_cloud, double z_plane) : offset_(z_cloud - z_plane) {}
+  PlaneHeights(std::vector<double> offsets, const AlignOptions& options)
+      : offsets_(std::move(offsets)), options_(options) {
+    set_num_residuals(static_cast<int>(offsets_.size()));
+    mutable_parameter_block_sizes()->push_back(1);
+  }
+
   bool Evaluate(double const* const* parameters, double* residuals,
                 double** jacobians) const override {
-    residuals[0] = parameters[0][0] + offset_;
-    if (jacobians != nullptr && jacobians[0] != nullptr) jacobians[0][0] = 1.0;
+    for (std::size_t i = 0; i < offsets_.size(); ++i) {
+      const Robust v = Robustify(parameters[0][0] + offsets_[i], options_.refine_loss,
+                                 options_.refine_loss_scale_m);
+      residuals[i] = v.value;
+      if (jacobians != nullptr && jacobians[0] != nullptr) jacobians[0][i] = v.slope;
+    }
     return true;
   }
 
  private:
-  double offset_;
+  std::vector<double> offsets_;
+  const AlignOptions& options_;
 };
 
 // IRLS weight of the robust loss at residual r (what Ceres' loss does to J^T J).
@@ -74,23 +137,23 @@ double RobustWeight(double r, const AlignOptions& options) {
   return 1.0 / (1.0 + (r / d) * (r / d));
 }
 
-std::unique_ptr<ceres::LossFunction> MakeLoss(const AlignOptions& options) {
-  if (options.refine_loss == RobustLoss::kHuber) {
-    return std::make_unique<ceres::HuberLoss>(options.refine_loss_scale_m);
-  }
-  return std::make_unique<ceres::CauchyLoss>(options.refine_loss_scale_m);
-}
-
 // Rotation and scale changes are judged by what they move a point this far away, metres.
 constexpr double kLeverM = 10.0;
 
-struct Association {
-  Vec2 p;  // cloud frame
-  Vec2 n;  // wall normal, sketch frame
-  Vec2 a;  // a point of the wall
-};
-
 }  // namespace
+
+RefineResidual EvaluateRefineResidual(const Vec2& p, const Vec2& n, const Vec2& a,
+                                      const Eigen::Vector4d& x_y_yaw_s,
+                                      const AlignOptions& options) {
+  const double c = std::cos(x_y_yaw_s(2));
+  const double sn = std::sin(x_y_yaw_s(2));
+  const Vec2 rp(c * p.x() - sn * p.y(), sn * p.x() + c * p.y());
+  RefineResidual out;
+  out.value = LineResidual({p, n, n.dot(a)}, rp, x_y_yaw_s(0), x_y_yaw_s(1), x_y_yaw_s(3), options,
+                           out.jacobian.data())
+                  .value;
+  return out;
+}
 
 RefineResult RefineCeres(const WallModel& model, const PreprocessedCloud& cloud,
                          const core::Pose2& initial, const AlignOptions& options,
@@ -124,7 +187,19 @@ RefineResult RefineCeres(const WallModel& model, const PreprocessedCloud& cloud,
       z = model.elevation_m - *cloud.band_floor_z_m;  // no plane: held at the assumed offset
     }
   }
-  const std::unique_ptr<ceres::LossFunction> loss = MakeLoss(options);
+  std::vector<Vec2> wall_normals;
+  wall_normals.reserve(model.segments.size());
+  for (const graph::WallSegment& s : model.segments) {
+    const Vec2 d = (s.b - s.a).normalized();
+    wall_normals.emplace_back(-d.y(), d.x());
+  }
+  std::vector<double> z_offsets;
+  if (z_free) {
+    for (double zc : cloud.floor_z_samples) z_offsets.push_back(zc - model.elevation_m);
+    for (double zc : cloud.ceiling_z_samples) {
+      z_offsets.push_back(zc - (model.elevation_m + model.ceiling_m));
+    }
+  }
   std::vector<Association> assoc;
   bool usable = true;
   for (int round = 0; round < options.refine_rounds; ++round) {
@@ -137,23 +212,19 @@ RefineResult RefineCeres(const WallModel& model, const PreprocessedCloud& cloud,
       if (k < 0) continue;
       const graph::WallSegment& s = model.segments[static_cast<std::size_t>(k)];
       if (core::PointSegmentDistance(q, s.a, s.b) > options.refine_gate_m) continue;
-      const Vec2 d = (s.b - s.a).normalized();
-      assoc.push_back({p, Vec2(-d.y(), d.x()), s.a});
+      const Vec2& n = wall_normals[static_cast<std::size_t>(k)];
+      assoc.push_back({p, n, n.dot(s.a)});
     }
     if (assoc.size() < 3) {
       usable = false;
       break;
     }
-    ceres::Problem::Options problem_options;
-    problem_options.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
-    ceres::Problem problem(problem_options);
-    for (const Association& as : assoc) {
-      auto* cost = new PointToLine(as.p, as.n, as.a, with_scale);
-      if (with_scale) {
-        problem.AddResidualBlock(cost, loss.get(), pose, &scale);
-      } else {
-        problem.AddResidualBlock(cost, loss.get(), pose);
-      }
+    ceres::Problem problem;
+    auto* lines = new PointToLines(assoc, with_scale, options);
+    if (with_scale) {
+      problem.AddResidualBlock(lines, nullptr, pose, &scale);
+    } else {
+      problem.AddResidualBlock(lines, nullptr, pose);
     }
     if (with_scale) {
       // Wide bounds only keep the solver finite; leaving [min_scale, max_scale] is judged by
@@ -161,14 +232,8 @@ RefineResult RefineCeres(const WallModel& model, const PreprocessedCloud& cloud,
       problem.SetParameterLowerBound(&scale, 0, 0.25 * options.min_scale);
       problem.SetParameterUpperBound(&scale, 0, 4.0 * options.max_scale);
     }
-    if (z_free) {
-      for (double zc : cloud.floor_z_samples) {
-        problem.AddResidualBlock(new PlaneHeight(zc, model.elevation_m), loss.get(), &z);
-      }
-      for (double zc : cloud.ceiling_z_samples) {
-        problem.AddResidualBlock(new PlaneHeight(zc, model.elevation_m + model.ceiling_m),
-                                 loss.get(), &z);
-      }
+    if (z_free && !z_offsets.empty()) {
+      problem.AddResidualBlock(new PlaneHeights(z_offsets, options), nullptr, &z);
     }
     ceres::Solver::Options solver_options;
     solver_options.linear_solver_type = ceres::DENSE_NORMAL_CHOLESKY;  // 3 or 4 parameters
@@ -216,7 +281,7 @@ RefineResult RefineCeres(const WallModel& model, const PreprocessedCloud& cloud,
   // AlignmentEstimate::covariance: se2 (x, y, yaw), sim2 (x, y, yaw, s), xyz-yaw (x, y, z, yaw).
   const int dim = with_scale || with_z ? 4 : 3;
   const int iyaw = with_z ? 3 : 2;
-  Eigen::MatrixXd H = Eigen::MatrixXd::Zero(dim, dim);
+  Eigen::Matrix4d H4 = Eigen::Matrix4d::Zero();
   double weighted_sq = 0.0;
   int count = 0;
   if (result.converged) {
@@ -224,29 +289,29 @@ RefineResult RefineCeres(const WallModel& model, const PreprocessedCloud& cloud,
     const double sn = std::sin(pose[2]);
     for (const Association& as : assoc) {
       const Vec2 rp(c * as.p.x() - sn * as.p.y(), sn * as.p.x() + c * as.p.y());
-      const double r = as.n.dot(scale * rp + Vec2(pose[0], pose[1]) - as.a);
+      const double r = as.n.dot(scale * rp + Vec2(pose[0], pose[1])) - as.offset;
       const double w = RobustWeight(r, options);
-      Eigen::VectorXd J = Eigen::VectorXd::Zero(dim);
+      Eigen::Vector4d J = Eigen::Vector4d::Zero();
       J(0) = as.n.x();
       J(1) = as.n.y();
       J(iyaw) = scale * as.n.dot(Vec2(-rp.y(), rp.x()));
       if (with_scale) J(3) = as.n.dot(rp);
-      H += w * J * J.transpose();
+      H4.selfadjointView<Eigen::Lower>().rankUpdate(J, w);
       weighted_sq += w * r * r;
       ++count;
     }
     if (z_free) {
-      auto add_z = [&](double zc, double plane) {
-        const double r = zc + z - plane;
+      for (double offset : z_offsets) {
+        const double r = z + offset;
         const double w = RobustWeight(r, options);
-        H(2, 2) += w;
+        H4(2, 2) += w;
         weighted_sq += w * r * r;
         ++count;
-      };
-      for (double zc : cloud.floor_z_samples) add_z(zc, model.elevation_m);
-      for (double zc : cloud.ceiling_z_samples) add_z(zc, model.elevation_m + model.ceiling_m);
+      }
     }
   }
+  const Eigen::Matrix4d H_full = H4.selfadjointView<Eigen::Lower>();
+  const Eigen::MatrixXd H = H_full.topLeftCorner(dim, dim);
   const int free_params = dim - (with_z && !z_free ? 1 : 0);
   const double sigma2 = count > free_params ? weighted_sq / (count - free_params) : 1.0;
   // Pseudo-inverse through the eigen decomposition: a direction without information gets the

@@ -33,6 +33,12 @@ struct PreprocessedCloud {
   /// Unit normals of `points` from a PCA of their neighbours within 3 voxels (sign: towards the
   /// cloud origin); (0, 0) where too few neighbours.
   std::vector<Vec2> normals;
+  /// Per point of `points`: 0 when the normals' disc holds >= 3 points that do not lie along a
+  /// line (the smaller PCA eigenvalue over 0.3 x the larger: scattered clutter such as range
+  /// outliers in a dense patch, foliage, people; or a corner), else 1 (a line, or too few
+  /// neighbours to tell). Align counts only line points as support for a pose (see
+  /// AlignOptions::ambiguity_score_margin).
+  std::vector<char> on_line;
   std::size_t points_input = 0;    ///< Finite points given.
   std::size_t points_in_band = 0;  ///< After the height band.
   /// Band points kept because their xy column is a wall's (AlignOptions::wall_column_margin_m);
@@ -163,6 +169,22 @@ struct RefineResult {
 RefineResult RefineCeres(const WallModel& model, const PreprocessedCloud& cloud,
                          const core::Pose2& initial, const AlignOptions& options,
                          double initial_scale = 1.0);
+
+/// One residual of RefineCeres with its derivatives (for finite-difference tests): the signed
+/// distance r = n . (s R(yaw) p + (x, y)) - n . a of `p` (cloud frame, less the scan's centroid)
+/// to the wall line through `a` with unit normal `n` (sketch frame), metres, with the robust loss
+/// folded in: value = sign(r) sqrt(rho(r^2)), rho as Ceres' HuberLoss / CauchyLoss of scale
+/// options.refine_loss_scale_m, so that RefineCeres' sum of squares is the robust cost.
+struct RefineResidual {
+  double value = 0.0;  ///< Metres.
+  /// d value / d (x, y, yaw, s): (1, 1, m / rad, m).
+  Eigen::Vector4d jacobian = Eigen::Vector4d::Zero();
+};
+
+/// Evaluates one RefineResidual at x_y_yaw_s = (x m, y m, yaw rad, scale).
+RefineResidual EvaluateRefineResidual(const Vec2& p, const Vec2& n, const Vec2& a,
+                                      const Eigen::Vector4d& x_y_yaw_s,
+                                      const AlignOptions& options);
 
 /// How well a pose explains the points.
 struct FitScore {
