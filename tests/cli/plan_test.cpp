@@ -234,6 +234,7 @@ TEST_F(PlanRun, WorldFrameFromAnAlignment) {
   const nlohmann::json T = {{0.0, 1.0, 0.0, 3.0}, {-1.0, 0.0, 0.0, 20.0}, {0.0, 0.0, 1.0, 0.0},
                             {0.0, 0.0, 0.0, 1.0}};
   EXPECT_EQ(jw["frame"]["T_world_sketch"], T);
+  EXPECT_EQ(jw["frame"]["scale"], 1.0);
   // The same route and goal, in world coordinates; the profile starts at the world start.
   EXPECT_EQ(jw["route"]["regions"], jg["route"]["regions"]);
   EXPECT_EQ(jw["route"]["portals"], jg["route"]["portals"]);
@@ -252,6 +253,48 @@ TEST_F(PlanRun, WorldFrameFromAnAlignment) {
   EXPECT_NEAR(jw["summary"]["length_m"].get<double>(), jg["summary"]["length_m"].get<double>(),
               0.05);
   EXPECT_LE(jw["summary"]["max_speed_mps"].get<double>(), 1.5);
+}
+
+// --align with a sim2 alignment (the sketch not drawn to scale): T_sketch_cloud = [s R | t] with
+// s = 0.5, yaw 90 deg, t = (20, -3), so a sketch point p is at world 2 R(-90) (p - t): the
+// building is twice the size of its sketch. The start (16.4, 7.4) is then (20.8, 7.2), the task
+// point of r4 (2.475, 2.425) is (10.85, 35.05) and the crossing of door d3 (13.075, 7.475) is
+// (20.95, 13.85).
+TEST_F(PlanRun, Sim2AlignmentScalesTheSketchIntoTheWorld) {
+  SixRooms();
+  const std::string sha = core::Sha256Hex(Slurp(Path("six.graph.json")));
+  Write("s.align.json", AlignmentJson(sha, 20.0, -3.0, M_PI / 2, 0.5));
+  const RunResult w = Run({"plan", "--graph", "six.graph.json", "--from", "20.8,7.2", "--to",
+                           "r4", "--align", "s.align.json", "-o", "world.json", "--png", "w.png"});
+  ASSERT_EQ(w.exit_code, 0) << w.err;
+  EXPECT_THAT(w.out, HasSubstr("goal: task of r4 at (10.85, 35.05), entering through d2\n"));
+  EXPECT_EQ(ValidateAgainstSchema("plan.schema.json", {Path("world.json")}), 0);
+  const nlohmann::json jw = nlohmann::json::parse(Slurp(Path("world.json")));
+  // T_world_sketch = [R(-90) / s | -R(-90) t / s] = [[0 2 | 6], [-2 0 | 40]].
+  const nlohmann::json T = {{0.0, 2.0, 0.0, 6.0}, {-2.0, 0.0, 0.0, 40.0}, {0.0, 0.0, 1.0, 0.0},
+                            {0.0, 0.0, 0.0, 1.0}};
+  EXPECT_EQ(jw["frame"]["T_world_sketch"], T);
+  EXPECT_EQ(jw["frame"]["scale"], 2.0);
+  const nlohmann::json& s0 = jw["profile"]["samples"].front();
+  EXPECT_NEAR(s0[1].get<double>(), 20.8, 1e-6);
+  EXPECT_NEAR(s0[2].get<double>(), 7.2, 1e-6);
+  const nlohmann::json& s1 = jw["profile"]["samples"].back();
+  EXPECT_NEAR(s1[1].get<double>(), 10.85, 1e-6);
+  EXPECT_NEAR(s1[2].get<double>(), 35.05, 1e-6);
+  // The guide crosses the (twice as wide) door d3 where the graph-frame guide crosses it, moved,
+  // to within a grid cell: the grid is rasterised in the world frame.
+  EXPECT_EQ(jw["legs"][0]["crossings"][0]["portal"], "d3");
+  EXPECT_NEAR(jw["legs"][0]["crossings"][0]["point"][0].get<double>(), 20.95, 0.05);
+  EXPECT_NEAR(jw["legs"][0]["crossings"][0]["point"][1].get<double>(), 13.85, 0.05);
+  // Twice the graph-frame route (the UAV's clearance does not scale, so not exactly twice).
+  const RunResult g = Run({"plan", "--graph", "six.graph.json", "--from", "16.4,7.4", "--to",
+                           "r4", "-o", "graph.json"});
+  ASSERT_EQ(g.exit_code, 0) << g.err;
+  const nlohmann::json jg = nlohmann::json::parse(Slurp(Path("graph.json")));
+  EXPECT_EQ(jw["route"]["portals"], jg["route"]["portals"]);
+  EXPECT_NEAR(jw["summary"]["length_m"].get<double>(),
+              2.0 * jg["summary"]["length_m"].get<double>(),
+              0.05 * jg["summary"]["length_m"].get<double>());
 }
 
 TEST_F(PlanRun, BadAlignmentFileFailsWithOneLineAndNoOutput) {
@@ -274,12 +317,6 @@ TEST_F(PlanRun, BadAlignmentFileFailsWithOneLineAndNoOutput) {
   ExpectFailure(plan("other.json"), 3,
                 "other.json: aligned to another graph (six.graph.json, sha256 000000000000...), "
                 "not six.graph.json (sha256 " + sha.substr(0, 12) + "...)",
-                in);
-  Write("sim2.json", AlignmentJson(sha, 20.0, -3.0, M_PI / 2, 0.97));
-  in.push_back("sim2.json");
-  ExpectFailure(plan("sim2.json"), 3,
-                "sim2.json: best.pose.scale = 0.97: plan places the sketch by a rigid transform "
-                "(scale 1); rescale the floor plan or align with --mode se2 / xyz-yaw",
                 in);
 }
 

@@ -119,12 +119,23 @@ Json MatrixJson(const Eigen::Matrix4d& m) {
   return rows;
 }
 
-// Where the sketch lies in the world (the cloud frame of an alignment file):
-// T_world_sketch = T_sketch_cloud^-1, a level rigid transform (se2, xyz-yaw, or sim2 at scale 1).
+// Where the sketch lies in the world (the cloud frame of an alignment file): the inverse of
+// T_sketch_cloud. A sim2 alignment (T_sketch_cloud = [s R | t]) places the sketch by a
+// similarity, T_world_sketch = [R^T / s | -R^T t / s]: the graph is first scaled by 1 / s about
+// its origin (graph::ScaledGraph, so every length, width and the map's resolution are in world
+// metres), then moved by the rigid part [R^T | -R^T t / s]. se2 and xyz-yaw have s = 1.
 struct Placement {
-  core::Pose3 T_world_sketch = core::Pose3::Identity();
+  core::Pose3 T_world_sketch = core::Pose3::Identity();  ///< the rigid part
+  double sketch_scale = 1.0;                              ///< 1 / s, applied to the graph first
   std::string file;
   std::string sha256;
+
+  /// The whole similarity, graph-frame points -> world (what plan.json records).
+  Eigen::Matrix4d Matrix() const {
+    Eigen::Matrix4d m = T_world_sketch.Matrix();
+    m.block<3, 2>(0, 0) *= sketch_scale;
+    return m;
+  }
 };
 
 core::Result<Placement> ReadPlacement(const std::string& path, const std::string& graph_path,
@@ -137,16 +148,13 @@ core::Result<Placement> ReadPlacement(const std::string& path, const std::string
                           graph_path + " (sha256 " + graph_sha256.substr(0, 12) + "...)");
   }
   const align::AlignmentEstimate& best = record.result.best;
-  if (std::abs(best.scale - 1.0) > 1e-9) {
-    return core::BadInput(path + ": best.pose.scale = " + core::FormatNumber(best.scale) +
-                          ": plan places the sketch by a rigid transform (scale 1); rescale the "
-                          "floor plan or align with --mode se2 / xyz-yaw");
-  }
+  // ReadAlignmentFile checks scale > 0; the scaled sketch's translation is t / s.
   core::Pose3 T_sketch_cloud;
-  T_sketch_cloud.translation_m = Vec3(best.x_m, best.y_m, best.z_m);
+  T_sketch_cloud.translation_m = Vec3(best.x_m / best.scale, best.y_m / best.scale, best.z_m);
   T_sketch_cloud.rotation = Eigen::Quaterniond(Eigen::AngleAxisd(best.yaw_rad, Vec3::UnitZ()));
   Placement p;
   p.T_world_sketch = T_sketch_cloud.Inverse();
+  p.sketch_scale = 1.0 / best.scale;
   p.file = path;
   p.sha256 = core::Sha256Hex(bytes);
   return p;
@@ -195,12 +203,12 @@ core::Status Run(const PlanArgs& args) {
   if (core::Status s = render.Validate(); !s.ok()) return core::UsageError("--scale: " + s.message());
 
   SKETCHNAV_ASSIGN_OR_RETURN(const std::string graph_bytes, core::ReadFile(args.graph));
-  SKETCHNAV_ASSIGN_OR_RETURN(const graph::RegionGraph g, graph::ReadGraphFile(args.graph));
-  if (g.floors.empty()) return core::BadInput(args.graph + ": the graph has no floors");
-  const std::string start_floor = from.floor.empty() ? g.floors.front().id : from.floor;
-  if (g.FindFloor(start_floor) == nullptr) {
+  SKETCHNAV_ASSIGN_OR_RETURN(const graph::RegionGraph g_file, graph::ReadGraphFile(args.graph));
+  if (g_file.floors.empty()) return core::BadInput(args.graph + ": the graph has no floors");
+  const std::string start_floor = from.floor.empty() ? g_file.floors.front().id : from.floor;
+  if (g_file.FindFloor(start_floor) == nullptr) {
     std::string floors;
-    for (const graph::Floor& f : g.floors) floors += (floors.empty() ? "" : ", ") + f.id;
+    for (const graph::Floor& f : g_file.floors) floors += (floors.empty() ? "" : ", ") + f.id;
     return core::BadInput("--from: floor \"" + start_floor + "\" is not in " + args.graph +
                           " (floors: " + floors + ")");
   }
@@ -209,6 +217,10 @@ core::Status Run(const PlanArgs& args) {
   if (!args.align.empty()) {
     SKETCHNAV_ASSIGN_OR_RETURN(placement, ReadPlacement(args.align, args.graph, graph_sha256));
   }
+  // The graph in world metres (only a sim2 placement changes it), placed by the rigid part.
+  const graph::RegionGraph g = placement.sketch_scale == 1.0
+                                   ? g_file
+                                   : graph::ScaledGraph(g_file, placement.sketch_scale);
   std::vector<plan::StaticObstacle> obstacles;
   if (!args.obstacles.empty()) {
     SKETCHNAV_ASSIGN_OR_RETURN(obstacles, plan::ReadObstaclesFile(args.obstacles, g));
@@ -344,7 +356,8 @@ core::Status Run(const PlanArgs& args) {
   j["graph"] = {{"file", args.graph}, {"sha256", graph_sha256}};
   // Everything below is in this frame: the graph's, or the world (cloud) frame of --align.
   j["frame"] = {{"name", args.align.empty() ? "graph" : "world"},
-                {"T_world_sketch", MatrixJson(placement.T_world_sketch.Matrix())},
+                {"T_world_sketch", MatrixJson(placement.Matrix())},
+                {"scale", R6(placement.sketch_scale)},
                 {"alignment", args.align.empty()
                                   ? Json(nullptr)
                                   : Json{{"file", placement.file}, {"sha256", placement.sha256}}}};

@@ -1,6 +1,9 @@
 #include "sketchnav/graph/region_graph.hpp"
 
 #include <cmath>
+#include <vector>
+
+#include "sketchnav/core/check.hpp"
 
 namespace sketchnav::graph {
 
@@ -92,6 +95,33 @@ int RegionGraph::RegionIndex(const std::string& id) const {
     if (regions[i].id == id) return static_cast<int>(i);
   }
   return -1;
+}
+
+RegionGraph ScaledGraph(const RegionGraph& graph, double factor) {
+  SKETCHNAV_CHECK(std::isfinite(factor) && factor > 0.0);
+  RegionGraph g = graph;
+  const auto scale = [factor](std::vector<Vec2>& points) {
+    for (Vec2& p : points) p *= factor;
+  };
+  for (Floor& f : g.floors) {
+    f.frame.resolution_m *= factor;
+    f.frame.origin.x_m *= factor;
+    f.frame.origin.y_m *= factor;
+    f.frame.unit_scale_m *= factor;
+  }
+  for (Region& r : g.regions) {
+    scale(r.polygon.outer);
+    for (core::Ring& hole : r.polygon.holes) scale(hole);
+    r.task_point *= factor;
+    r.area_m2 *= factor * factor;
+  }
+  for (Portal& p : g.portals) {
+    p.p0 *= factor;
+    p.p1 *= factor;
+    p.width_m *= factor;
+  }
+  for (Wall& w : g.walls) scale(w.points);
+  return g;
 }
 
 }  // namespace sketchnav::graph

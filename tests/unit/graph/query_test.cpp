@@ -179,5 +179,32 @@ TEST(ShortestRouteTest, UnknownAndUnreachable) {
   EXPECT_THAT(r.regions, IsEmpty());
 }
 
+// ScaledGraph: every horizontal length times the factor, heights kept, the source frame still
+// maps pixels onto the scaled geometry.
+TEST(ScaledGraphTest, ScalesLengthsAreasAndTheSourceFrame) {
+  RegionGraph g = TwoByTwo();
+  g.floors[0].ceiling_m = 2.8;
+  g.floors[0].frame.resolution_m = 0.05;
+  g.floors[0].frame.height_px = 200;
+  g.floors[0].frame.origin = core::Pose2{1.0, -2.0, 0.5};
+  g.walls.push_back(Wall{"f0", {{0, 0}, {8, 0}}});
+  const RegionGraph s = ScaledGraph(g, 2.5);
+  EXPECT_EQ(s.regions[1].polygon.outer, (core::Ring{{10, 10}, {20, 10}, {20, 20}, {10, 20}}));
+  EXPECT_DOUBLE_EQ(s.regions[1].area_m2, 100.0);  // 16 m^2 * 2.5^2
+  EXPECT_EQ(s.regions[1].task_point, Vec2(15, 15));
+  EXPECT_EQ(s.portals[2].p0, Vec2(14, 10));
+  EXPECT_EQ(s.portals[2].p1, Vec2(16, 10));
+  EXPECT_DOUBLE_EQ(s.portals[2].width_m, 2.0);
+  EXPECT_EQ(s.walls[0].points[1], Vec2(20, 0));
+  EXPECT_EQ(s.floors[0].ceiling_m, 2.8);
+  EXPECT_EQ(s.floors[0].elevation_m, 0.0);
+  EXPECT_DOUBLE_EQ(s.floors[0].frame.resolution_m, 0.125);
+  const Vec2 before = g.floors[0].frame.PixelToMetres(17, 40);
+  const Vec2 after = s.floors[0].frame.PixelToMetres(17, 40);
+  EXPECT_NEAR(after.x(), 2.5 * before.x(), 1e-12);
+  EXPECT_NEAR(after.y(), 2.5 * before.y(), 1e-12);
+  EXPECT_EQ(s.floors[0].frame.origin.yaw_rad, 0.5);
+}
+
 }  // namespace
 }  // namespace sketchnav::graph

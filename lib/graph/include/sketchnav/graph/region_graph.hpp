@@ -111,4 +111,13 @@ struct RegionGraph {
   int RegionIndex(const std::string& id) const;
 };
 
+/// `graph` scaled by `factor` about the graph origin in the horizontal plane: every polygon,
+/// task point, portal end, portal width, wall point and area (by factor^2), and each floor's
+/// source frame (resolution, origin translation, unit scale) so that pixels still map onto the
+/// scaled geometry. Heights (elevation, ceiling, flight height) are kept: a sketch not drawn to
+/// scale is wrong in plan, not in height. Used to place a sketch by a `sim2` alignment
+/// (formats/alignment.md), whose T_sketch_cloud has a scale. Precondition: factor finite and
+/// > 0 (checked).
+RegionGraph ScaledGraph(const RegionGraph& graph, double factor);
+
 }  // namespace sketchnav::graph
