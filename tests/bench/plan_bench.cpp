@@ -1,6 +1,9 @@
 // Google Benchmark programs for lib/plan (issue 4, "Speed"). Not run by `make test`.
 //   BM_AStar1000/<kind>: A* corner to corner on a 1000 x 1000 grid (5 cm cells, 50 m x 50 m);
-//   the counter expansions_per_s is the figure of merit (target >= 10 M/s).
+//   the counter expansions_per_s is the figure of merit (target >= 10 M/s). No cost bound is
+//   given, so each search first scans the grid for its smallest cost (O(cells)).
+//   BM_AStar1000Bound/<kind>: the same with AStarOptions::cost_lower_bound = 1 (the grids'
+//   smallest cost, as the agent passes the neutral cost c_n): same searches, no O(cells) set-up.
 //   BM_MincoCostGradient: MINCO solve + jerk energy + gradient propagation for 10 pieces.
 //   BM_OptimizeTrajectory: one full guide-driven optimisation (4 pieces, a pillar beside the
 //   guide).
@@ -45,12 +48,12 @@ CostGrid MakeGrid(int kind) {
   return c;
 }
 
-void BM_AStar1000(benchmark::State& state) {
+void AStar1000(benchmark::State& state, const sketchnav::plan::AStarOptions& options) {
   const CostGrid grid = MakeGrid(static_cast<int>(state.range(0)));
   std::int64_t expansions = 0;
   sketchnav::plan::AStarPlanner planner;  // buffers reused, as in a replanning loop
   for (auto _ : state) {
-    auto r = planner.Plan(grid, {0, 0}, {999, 999});
+    auto r = planner.Plan(grid, {0, 0}, {999, 999}, options);
     if (!r.ok() || !r->found()) {
       state.SkipWithError("no path");
       return;
@@ -63,7 +66,15 @@ void BM_AStar1000(benchmark::State& state) {
   state.counters["expansions_per_s"] =
       benchmark::Counter(static_cast<double>(expansions), benchmark::Counter::kIsRate);
 }
+void BM_AStar1000(benchmark::State& state) { AStar1000(state, {}); }
 BENCHMARK(BM_AStar1000)->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
+
+void BM_AStar1000Bound(benchmark::State& state) {
+  sketchnav::plan::AStarOptions options;
+  options.cost_lower_bound = 1.0;  // MakeGrid's smallest cost
+  AStar1000(state, options);
+}
+BENCHMARK(BM_AStar1000Bound)->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
 
 void BM_MincoCostGradient(benchmark::State& state) {
   using sketchnav::core::Vec3;

@@ -38,35 +38,84 @@ std::uint64_t TieKey(double h, std::int32_t index) {
 // True when a should be popped before b: (f_bits, tie) compared as one 128-bit integer, which
 // compiles to a branch-free cmp + sbb (heap comparisons are unpredictable; this was the search's
 // bottleneck).
+// The search loop is one large function; GCC's size limits otherwise leave the heap operations
+// and the heuristic out of line (measured ~30 % slower).
+#define SKETCHNAV_ASTAR_INLINE [[gnu::always_inline]] inline
+#define SKETCHNAV_ASTAR_LAMBDA_INLINE __attribute__((always_inline))
+
 __extension__ using Key128 = unsigned __int128;  // GCC / Clang: one cmp + sbb per comparison
 inline Key128 Key(const OpenEntry& e) { return (static_cast<Key128>(e.f_bits) << 64) | e.tie; }
 inline bool Before(const OpenEntry& a, const OpenEntry& b) { return Key(a) < Key(b); }
 
-// An indexed binary min-heap on Before with decrease-key: each open cell has exactly one entry
-// (no stale duplicates to pop and skip), and nodes[cell].heap_slot is its slot. (A 4-ary heap
-// executed as many instructions and measured 10-25 % slower on the 1000 x 1000 benchmark.)
+// An indexed binary min-heap on Before with decrease-key, behind a one-entry front slot: each
+// open cell has exactly one entry (no stale duplicates to pop and skip), and nodes[cell].heap_slot
+// is its slot (kInFront for the front entry). The front entry, when present, is smaller than every
+// heap entry, so the pop order is the heap's alone; but a pushed entry that would be popped next
+// (most often a successor of the cell just expanded, on a good heuristic) never enters the heap.
+// (A 4-ary heap executed as many instructions and measured 10-25 % slower on the 1000 x 1000
+// benchmark.)
 class OpenList {
  public:
   OpenList(std::vector<OpenEntry>& storage, internal::SearchNode* nodes)
       : heap_(storage), nodes_(nodes) {
     heap_.clear();
   }
-  bool empty() const { return heap_.empty(); }
+  bool empty() const { return !has_front_ && heap_.empty(); }
   static std::int32_t CellOf(const OpenEntry& e) {
     return static_cast<std::int32_t>(e.tie & 0xffffffffu);
   }
   void Push(const OpenEntry& e) {
+    if (has_front_) {
+      if (Before(e, front_)) {
+        HeapPush(front_);
+        SetFront(e);
+      } else {
+        HeapPush(e);
+      }
+    } else if (heap_.empty() || Before(e, heap_.front())) {
+      SetFront(e);
+    } else {
+      HeapPush(e);
+    }
+  }
+  // The entry of `cell` (open) gets the smaller priority `e`.
+  void Decrease(std::int32_t cell, const OpenEntry& e) {
+    const std::int32_t slot = nodes_[cell].heap_slot;
+    if (slot == kInFront) {
+      front_ = e;
+      return;
+    }
+    SiftUp(static_cast<std::size_t>(slot), e);
+    if (has_front_ && Before(heap_.front(), front_)) {  // e is now the smallest of all
+      const OpenEntry old_front = front_;
+      SetFront(HeapPop());
+      HeapPush(old_front);
+    }
+  }
+  SKETCHNAV_ASTAR_INLINE OpenEntry Pop() {
+    if (has_front_) {
+      has_front_ = false;
+      return front_;
+    }
+    return HeapPop();
+  }
+
+ private:
+  static constexpr std::int32_t kInFront = -1;
+
+  SKETCHNAV_ASTAR_INLINE void SetFront(const OpenEntry& e) {
+    front_ = e;
+    has_front_ = true;
+    nodes_[CellOf(e)].heap_slot = kInFront;
+  }
+  SKETCHNAV_ASTAR_INLINE void HeapPush(const OpenEntry& e) {
     heap_.push_back(e);
     SiftUp(heap_.size() - 1, e);
-  }
-  // The entry of `cell` (in the heap) gets the smaller priority `e`.
-  void Decrease(std::int32_t cell, const OpenEntry& e) {
-    SiftUp(static_cast<std::size_t>(nodes_[cell].heap_slot), e);
   }
   // Bottom-up deletion: the hole left by the minimum moves down to a leaf along the smaller
   // children (one comparison per level instead of two), then the last entry sifts up from there
   // (usually zero or one level: it came from the bottom).
-  OpenEntry Pop() {
+  SKETCHNAV_ASTAR_INLINE OpenEntry HeapPop() {
     OpenEntry* heap = heap_.data();
     const OpenEntry top = heap[0];
     const std::size_t n = heap_.size() - 1;
@@ -76,7 +125,8 @@ class OpenList {
     std::size_t i = 0;
     while (2 * i + 2 < n) {
       const std::size_t first = 2 * i + 1;
-      const std::size_t c = Before(heap[first + 1], heap[first]) ? first + 1 : first;
+      // Branch-free (an add, not a select the compiler may turn into a mispredicted branch).
+      const std::size_t c = first + static_cast<std::size_t>(Before(heap[first + 1], heap[first]));
       Place(i, heap[c]);
       i = c;
     }
@@ -87,13 +137,11 @@ class OpenList {
     SiftUp(i, last);
     return top;
   }
-
- private:
-  void Place(std::size_t i, const OpenEntry& e) {
+  SKETCHNAV_ASTAR_INLINE void Place(std::size_t i, const OpenEntry& e) {
     heap_.data()[i] = e;
     nodes_[CellOf(e)].heap_slot = static_cast<std::int32_t>(i);
   }
-  void SiftUp(std::size_t i, const OpenEntry& e) {
+  SKETCHNAV_ASTAR_INLINE void SiftUp(std::size_t i, const OpenEntry& e) {
     const OpenEntry* heap = heap_.data();
     while (i > 0) {
       const std::size_t p = (i - 1) / 2;
@@ -106,10 +154,53 @@ class OpenList {
 
   std::vector<OpenEntry>& heap_;
   internal::SearchNode* nodes_;
+  OpenEntry front_{0, 0};
+  bool has_front_ = false;
 };
 
 std::string CellText(const map::Cell& c) {
   return "(" + std::to_string(c.x) + ", " + std::to_string(c.y) + ")";
+}
+
+// The smallest cost < lethal of cost[0, n) (+inf if none; NaN is not < lethal). Branch-free with
+// kLanes independent minima so it vectorises; min is exact, so the order in which the lanes are
+// combined does not matter.
+float MinFreeCost(const float* cost, std::size_t n, float lethal) {
+  constexpr float kInfF = std::numeric_limits<float>::infinity();
+  constexpr std::size_t kLanes = 16;
+  float lane_min[kLanes];
+  std::fill(lane_min, lane_min + kLanes, kInfF);
+  std::size_t i = 0;
+  for (; i + kLanes <= n; i += kLanes) {
+#pragma GCC unroll 16
+    for (std::size_t l = 0; l < kLanes; ++l) {
+      const float c = cost[i + l];
+      const float m = c < lethal ? c : kInfF;
+      lane_min[l] = m < lane_min[l] ? m : lane_min[l];
+    }
+  }
+  for (; i < n; ++i) {
+    const float c = cost[i];
+    const float m = c < lethal ? c : kInfF;
+    lane_min[0] = m < lane_min[0] ? m : lane_min[0];
+  }
+  float min_cost = kInfF;
+  for (float m : lane_min) min_cost = std::min(min_cost, m);
+  return min_cost;
+}
+
+// The BadInput of a search that looked at cell `index` (into `costs`), whose cost is negative or
+// below the caller's bound.
+core::Status BelowFloor(const map::CostGrid& costs, std::int32_t index, double bound) {
+  const map::Cell b = costs.geometry().CellOf(static_cast<std::size_t>(index));
+  const float cb = costs[static_cast<std::size_t>(index)];
+  if (cb < 0.0f) {
+    return core::BadInput("cell " + CellText(b) + " has negative cost " + internal::Num(cb) +
+                          ": costs must be >= 0");
+  }
+  return core::BadInput(FieldMessage("cost_lower_bound", bound,
+                                     "must not exceed any non-lethal cell cost (cell " +
+                                         CellText(b) + " costs " + internal::Num(cb) + ")"));
 }
 
 }  // namespace
@@ -120,6 +211,10 @@ core::Status AStarOptions::Validate() const {
   }
   if (!(c_lethal > 0.0) || !std::isfinite(c_lethal)) {
     return core::BadInput(FieldMessage("c_lethal", c_lethal, "must be > 0 and finite"));
+  }
+  if (!(cost_lower_bound < c_lethal)) {
+    return core::BadInput(FieldMessage("cost_lower_bound", cost_lower_bound,
+                                       "must be < c_lethal (" + internal::Num(c_lethal) + ")"));
   }
   if (max_expansions < 0) {
     return core::BadInput(
@@ -162,7 +257,7 @@ core::Result<AStarResult> AStarPlanner::Plan(const map::CostGrid& costs, const m
                      std::to_string(geo.width) + " x " + std::to_string(geo.height) + " grid";
     return result;
   }
-  if (costs.at(start) >= lethal) {
+  if (!(costs.at(start) < lethal)) {  // lethal or NaN
     result.termination = AStarTermination::kStartBlocked;
     result.message = "start cell " + CellText(start) + " is lethal (cost " +
                      internal::Num(costs.at(start)) + ")";
@@ -174,7 +269,7 @@ core::Result<AStarResult> AStarPlanner::Plan(const map::CostGrid& costs, const m
                      std::to_string(geo.width) + " x " + std::to_string(geo.height) + " grid";
     return result;
   }
-  if (costs.at(goal) >= lethal) {
+  if (!(costs.at(goal) < lethal)) {  // lethal or NaN
     result.termination = AStarTermination::kGoalBlocked;
     result.message =
         "goal cell " + CellText(goal) + " is lethal (cost " + internal::Num(costs.at(goal)) + ")";
@@ -192,53 +287,51 @@ core::Result<AStarResult> AStarPlanner::Plan(const map::CostGrid& costs, const m
   // One byte per cell (the hot array stays in cache): bits 0-1 the state, bits 2-4 the direction
   // of the step that reached the cell (its parent is the cell minus that step's offset). g and
   // the heap slot are only read for cells that are open or closed, so they need no set-up.
-  constexpr std::uint8_t kUnseen = 0;
+  // kUnknown cells have not been looked at by this search; a look classifies them as lethal
+  // (kBlocked) or opens them, and adds them to touched_, which the next search resets.
+  constexpr std::uint8_t kUnknown = 0;
   constexpr std::uint8_t kOpen = 1;
   constexpr std::uint8_t kClosed = 2;
   constexpr std::uint8_t kBlocked = 3;
   constexpr std::uint8_t kStateMask = 3;
-  std::vector<std::uint8_t>& state = state_;
-  state.resize(np);
-  // The smallest step cost per metre keeps the octile heuristic admissible and consistent. The
-  // set-up is the only O(cells) work of a search (all of it on an open grid), so it is written to
-  // vectorise: branch-free, with kLanes independent minima (min is exact, so the order in which
-  // the lanes are combined does not matter).
-  constexpr float kInfF = std::numeric_limits<float>::infinity();
-  constexpr int kLanes = 16;
-  float lane_min[kLanes];
-  std::fill(lane_min, lane_min + kLanes, kInfF);
-  std::fill(state.begin(), state.begin() + pw, kBlocked);
-  std::fill(state.end() - pw, state.end(), kBlocked);
-  for (int y = 0; y < h; ++y) {
-    const float* row = &costs[static_cast<std::size_t>(y) * static_cast<std::size_t>(w)];
-    std::uint8_t* srow = &state[static_cast<std::size_t>(y + 1) * static_cast<std::size_t>(pw) + 1];
-    srow[-1] = kBlocked;
-    srow[w] = kBlocked;
-    int x = 0;
-    for (; x + kLanes <= w; x += kLanes) {
-      for (int l = 0; l < kLanes; ++l) {
-        const float c = row[x + l];
-        const bool free = c < lethal;
-        srow[x + l] = free ? kUnseen : kBlocked;
-        const float m = free ? c : kInfF;
-        lane_min[l] = m < lane_min[l] ? m : lane_min[l];
-      }
+  if (pw != padded_width_ || state_.size() != np) {
+    touched_.resize(np);  // each cell is added at most once per search
+    state_.assign(np, kUnknown);
+    std::fill(state_.begin(), state_.begin() + pw, kBlocked);
+    std::fill(state_.end() - pw, state_.end(), kBlocked);
+    for (std::size_t y = 1; y + 1 < np / static_cast<std::size_t>(pw); ++y) {
+      state_[y * static_cast<std::size_t>(pw)] = kBlocked;
+      state_[y * static_cast<std::size_t>(pw) + static_cast<std::size_t>(pw) - 1] = kBlocked;
     }
-    for (; x < w; ++x) {
-      const float c = row[x];
-      const bool free = c < lethal;
-      srow[x] = free ? kUnseen : kBlocked;
-      const float m = free ? c : kInfF;
-      lane_min[0] = m < lane_min[0] ? m : lane_min[0];
+    padded_width_ = pw;
+  } else {
+    for (std::size_t i = 0; i < touched_count_; ++i) {
+      state_[static_cast<std::size_t>(touched_[i])] = kUnknown;
     }
   }
-  float min_cost = kInfF;
-  for (float m : lane_min) min_cost = std::min(min_cost, m);
-  const double h_scale = res * std::max(0.0, static_cast<double>(min_cost));
+  touched_count_ = 0;
+  std::uint8_t* state = state_.data();
+  // touched_ through a local pointer and count (kept in registers: the byte stores to `state`
+  // may alias any member), written back on every return.
+  std::int32_t* const touched = touched_.data();
+  std::size_t n_touched = 0;
+  struct WriteBack {
+    std::size_t& to;
+    const std::size_t& from;
+    ~WriteBack() { to = from; }
+  } write_back{touched_count_, n_touched};
+  const float* cost = costs.data().data();
+  // The heuristic's cost floor: the caller's bound, or the smallest non-lethal cost of the grid
+  // (O(cells)). Negative costs are refused when the search looks at them (below), so the floor
+  // is kept >= 0.
+  const float floor_cost = options.cost_lower_bound >= 0.0
+                               ? static_cast<float>(options.cost_lower_bound)
+                               : std::max(0.0f, MinFreeCost(cost, geo.Size(), lethal));
+  const double h_scale = res * static_cast<double>(floor_cost);
   const double eps = options.eps;
   const int gx = goal.x;
   const int gy = goal.y;
-  auto heuristic = [h_scale, gx, gy](int x, int y) {
+  auto heuristic = [h_scale, gx, gy](int x, int y) SKETCHNAV_ASTAR_LAMBDA_INLINE {
     const int dx = std::abs(x - gx);
     const int dy = std::abs(y - gy);
     const int lo = std::min(dx, dy);
@@ -248,18 +341,19 @@ core::Result<AStarResult> AStarPlanner::Plan(const map::CostGrid& costs, const m
   if (nodes_.size() < np) nodes_.resize(np);
   internal::SearchNode* node = nodes_.data();
   OpenList open(open_, node);
-  const float* cost = costs.data().data();
 
   const std::int32_t start_p = (start.y + 1) * pw + start.x + 1;
   const std::int32_t goal_p = (goal.y + 1) * pw + goal.x + 1;
   node[start_p].g = 0.0f;
   state[start_p] = kOpen;
+  touched[n_touched++] = start_p;
   {
     const double h0 = heuristic(start.x, start.y);
     open.Push({DoubleBits(eps * h0), TieKey(h0, start_p)});
   }
   // Orthogonal steps first, then diagonals; (dx, dy), the padded offset and the offset in
-  // `costs` of each.
+  // `costs` of each. The orthogonal steps of an expansion classify every orthogonal neighbour,
+  // so the diagonal steps' corner test reads classified states.
   static constexpr int kDx[8] = {1, -1, 0, 0, 1, 1, -1, -1};
   static constexpr int kDy[8] = {0, 0, 1, -1, 1, -1, 1, -1};
   std::int32_t offset[8];
@@ -272,6 +366,7 @@ core::Result<AStarResult> AStarPlanner::Plan(const map::CostGrid& costs, const m
   const std::int64_t max_expansions = options.max_expansions > 0
                                           ? options.max_expansions
                                           : std::numeric_limits<std::int64_t>::max();
+  std::int32_t below_floor = -1;  // a cell (index into `costs`) below floor_cost: BadInput
   bool found = false;
   while (!open.empty()) {
     const std::int32_t u = OpenList::CellOf(open.Pop());
@@ -292,7 +387,7 @@ core::Result<AStarResult> AStarPlanner::Plan(const map::CostGrid& costs, const m
     const double gu = node[u].g;
     // One step k; instantiated for each of the 8 steps so direction, length and the diagonal
     // test are compile-time constants.
-    auto relax = [&](auto step) {
+    auto relax = [&](auto step) SKETCHNAV_ASTAR_LAMBDA_INLINE {
       constexpr int k = decltype(step)::value;
       constexpr bool kDiagonal = k >= 4;
       const std::int32_t v = u + offset[k];
@@ -303,15 +398,24 @@ core::Result<AStarResult> AStarPlanner::Plan(const map::CostGrid& costs, const m
                         ((state[u + offset[k] - kDx[k]] & kStateMask) == kBlocked))) {
         return;
       }
+      const float cv = cost[u_orig + cost_offset[k]];
+      if (sv == kUnknown) {
+        touched[n_touched++] = v;
+        if (!(cv < lethal)) {  // lethal (or NaN)
+          state[v] = kBlocked;
+          return;
+        }
+        if (cv < floor_cost) below_floor = u_orig + cost_offset[k];
+      }
       // METHOD.md sec. 4, c_acc: summed Cbar
-      const float gv = static_cast<float>(gu + step_m[kDiagonal] * cost[u_orig + cost_offset[k]]);
-      if (sv == kUnseen || gv < node[v].g) {
+      const float gv = static_cast<float>(gu + step_m[kDiagonal] * cv);
+      if (sv == kUnknown || gv < node[v].g) {
         node[v].g = gv;
         state[v] = static_cast<std::uint8_t>((k << 2) | kOpen);
         const double hv = heuristic(ux + kDx[k], uy + kDy[k]);
         // METHOD.md sec. 4, f = c_acc + eps h
         const OpenEntry e{DoubleBits(gv + eps * hv), TieKey(hv, v)};
-        if (sv == kUnseen) {
+        if (sv == kUnknown) {
           open.Push(e);
         } else {
           open.Decrease(v, e);
@@ -326,6 +430,7 @@ core::Result<AStarResult> AStarPlanner::Plan(const map::CostGrid& costs, const m
     relax(std::integral_constant<int, 5>{});
     relax(std::integral_constant<int, 6>{});
     relax(std::integral_constant<int, 7>{});
+    if (below_floor >= 0) return BelowFloor(costs, below_floor, options.cost_lower_bound);
   }
   if (!found) {
     result.termination = AStarTermination::kNoPath;

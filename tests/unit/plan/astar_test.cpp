@@ -2,12 +2,14 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <functional>
 #include <limits>
 #include <queue>
 #include <utility>
+#include <vector>
 
 #include "sketchnav/core/rng.hpp"
 
@@ -86,6 +88,13 @@ TEST(AStarTest, ValidateNamesFieldValueAndRule) {
   o = AStarOptions{};
   o.max_expansions = -1;
   EXPECT_EQ(o.Validate().message(), "max_expansions = -1: must be >= 0");
+  o = AStarOptions{};
+  o.cost_lower_bound = 300.0;
+  EXPECT_EQ(o.Validate().message(), "cost_lower_bound = 300: must be < c_lethal (254)");
+  o.cost_lower_bound = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_EQ(o.Validate().message(), "cost_lower_bound = nan: must be < c_lethal (254)");
+  o.cost_lower_bound = 0.0;
+  EXPECT_TRUE(o.Validate().ok());
   AStarOptions bad;
   bad.eps = 0.5;
   auto r = PlanAStar(Uniform(3, 3, 1.0f), {0, 0}, {2, 2}, bad);
@@ -158,6 +167,52 @@ TEST(AStarTest, NoPathThroughAWall) {
   EXPECT_EQ(PlanAStar(d, {0, 0}, {1, 1})->termination, AStarTermination::kNoPath);
 }
 
+TEST(AStarTest, CellsBelowTheBoundOrNegativeAreRefused) {
+  CostGrid row = Uniform(4, 1, 1.0f);
+  row.at(1, 0) = 3.0f;
+  row.at(2, 0) = 1.5f;
+  AStarOptions o;
+  o.cost_lower_bound = 2.0;
+  // The first cell the search looks at below the bound is named: (1, 0) costs 3 >= 2 passes,
+  // (2, 0) costs 1.5 does not (the start's own cost is never used).
+  AStarPlanner planner;
+  auto r = planner.Plan(row, {0, 0}, {3, 0}, o);
+  ASSERT_FALSE(r.ok());
+  EXPECT_EQ(r.status().message(),
+            "cost_lower_bound = 2: must not exceed any non-lethal cell cost (cell (2, 0) costs "
+            "1.5)");
+  // A bound at or below every cell: found, with the cost of the unbounded search.
+  o.cost_lower_bound = 1.0;
+  r = planner.Plan(row, {0, 0}, {3, 0}, o);
+  ASSERT_TRUE(r.ok());
+  ASSERT_TRUE(r->found());
+  EXPECT_DOUBLE_EQ(r->cost, 3.0 + 1.5 + 1.0);
+  // A negative cost the search would enter, with or without a bound.
+  row.at(2, 0) = -1.0f;
+  r = planner.Plan(row, {0, 0}, {3, 0});
+  EXPECT_EQ(r.status().message(), "cell (2, 0) has negative cost -1: costs must be >= 0");
+  o.cost_lower_bound = 0.0;
+  r = planner.Plan(row, {0, 0}, {3, 0}, o);
+  EXPECT_EQ(r.status().message(), "cell (2, 0) has negative cost -1: costs must be >= 0");
+  // One it never reaches is not looked at.
+  r = planner.Plan(row, {0, 0}, {1, 0}, o);
+  ASSERT_TRUE(r.ok());
+  EXPECT_TRUE(r->found());
+}
+
+TEST(AStarTest, NaNCostIsLethalAndBlocksCorners) {
+  CostGrid c = Uniform(2, 2, 1.0f);
+  c.at(1, 0) = std::numeric_limits<float>::quiet_NaN();
+  auto r = PlanAStar(c, {0, 0}, {1, 1});
+  ASSERT_TRUE(r.ok());
+  ASSERT_TRUE(r->found());
+  EXPECT_EQ(r->path_cells, (std::vector<Cell>{{0, 0}, {0, 1}, {1, 1}}));  // no squeeze past NaN
+  EXPECT_DOUBLE_EQ(r->cost, 2.0);
+  r = PlanAStar(c, {0, 0}, {1, 0});
+  EXPECT_EQ(r->termination, AStarTermination::kGoalBlocked);
+  EXPECT_EQ(r->message, "goal cell (1, 0) is lethal (cost nan)");
+}
+
 TEST(AStarTest, ExpansionLimit) {
   AStarOptions o;
   o.max_expansions = 3;
@@ -196,6 +251,20 @@ TEST(AStarTest, OptimalOnRandomGridsAgainstDijkstra) {
     // Both sum the same doubles along (possibly different) optimal paths: rounding only.
     EXPECT_NEAR(r->cost, ref, 1e-9 * ref) << "trial " << trial;
     ExpectValidPath(c, *r, s, t);
+    // A bound equal to the smallest cost is the same search; a smaller one is still optimal.
+    float min_cost = 254.0f;
+    for (std::size_t i = 0; i < c.size(); ++i) min_cost = std::min(min_cost, c[i]);
+    AStarOptions bounded;
+    bounded.cost_lower_bound = min_cost;
+    auto rb = PlanAStar(c, s, t, bounded);
+    ASSERT_TRUE(rb.ok());
+    EXPECT_EQ(rb->path_cells, r->path_cells) << "trial " << trial;
+    EXPECT_EQ(rb->expansions, r->expansions) << "trial " << trial;
+    bounded.cost_lower_bound = 0.5;
+    rb = PlanAStar(c, s, t, bounded);
+    ASSERT_TRUE(rb.ok() && rb->found()) << "trial " << trial;
+    EXPECT_NEAR(rb->cost, ref, 1e-9 * ref) << "trial " << trial;
+    EXPECT_GE(rb->expansions, r->expansions) << "trial " << trial;  // a weaker heuristic
     AStarOptions o;
     o.eps = 2.0;
     auto rw = PlanAStar(c, s, t, o);
@@ -263,6 +332,41 @@ TEST(AStarTest, ReusedPlannerMatchesFreshSearches) {
     EXPECT_EQ(fresh->path_cells, reused->path_cells) << "trial " << trial;
     EXPECT_EQ(fresh->cost, reused->cost) << "trial " << trial;
     EXPECT_EQ(fresh->expansions, reused->expansions) << "trial " << trial;
+  }
+}
+
+// The planner resets only the cells the previous search touched: searches on same-size grids
+// whose contents change, after searches that ended early (limit, BadInput, no path), with and
+// without a bound, match fresh searches.
+TEST(AStarTest, ReusedPlannerOnChangingGridsOfOneSize) {
+  core::Rng rng(31, 4);
+  AStarPlanner planner;
+  for (int trial = 0; trial < 40; ++trial) {
+    CostGrid c = Uniform(25, 18, 1.0f, 0.1);
+    const double p_lethal = rng.Uniform(0.0, 0.45);
+    for (std::size_t i = 0; i < c.size(); ++i) {
+      c[i] = rng.Bernoulli(p_lethal) ? 254.0f : static_cast<float>(rng.Uniform(1.0, 4.0));
+    }
+    if (trial % 7 == 3) c[rng.UniformInt(0, static_cast<std::int64_t>(c.size()) - 1)] = -2.0f;
+    const Cell s{static_cast<int>(rng.UniformInt(0, 24)), static_cast<int>(rng.UniformInt(0, 17))};
+    const Cell t{static_cast<int>(rng.UniformInt(0, 24)), static_cast<int>(rng.UniformInt(0, 17))};
+    c.at(s) = 1.0f;
+    c.at(t) = 1.0f;
+    AStarOptions o;
+    if (trial % 5 == 1) o.max_expansions = 20;
+    if (trial % 2 == 0) o.cost_lower_bound = 1.0;
+    if (trial % 3 == 0) o.eps = 1.5;
+    auto fresh = PlanAStar(c, s, t, o);
+    auto reused = planner.Plan(c, s, t, o);
+    ASSERT_EQ(fresh.ok(), reused.ok()) << "trial " << trial;
+    if (!fresh.ok()) {
+      EXPECT_EQ(fresh.status().message(), reused.status().message()) << "trial " << trial;
+      continue;
+    }
+    ASSERT_EQ(fresh->termination, reused->termination) << "trial " << trial;
+    EXPECT_EQ(fresh->path_cells, reused->path_cells) << "trial " << trial;
+    EXPECT_EQ(fresh->expansions, reused->expansions) << "trial " << trial;
+    EXPECT_EQ(fresh->message, reused->message) << "trial " << trial;
   }
 }
 

@@ -6,12 +6,17 @@
 /// diagonal) adds l * Cbar(v) to c_acc, so path costs are in cost units x metres and a free cell of
 /// cost c_n costs c_n per metre. Lethal cells (cost >= c_lethal) are never expanded or entered,
 /// and a diagonal step is allowed only when both cells it squeezes between are non-lethal (no
-/// corner cutting). The heuristic is the octile distance to the goal (metres) times the smallest
-/// non-lethal cell cost of the grid, so it is consistent and, with eps = 1, the returned cost is
-/// optimal up to rounding: the search keeps c_acc in float (half the memory traffic), so paths
-/// whose costs differ by less than float precision (~1e-7 relative) may be taken for equal;
+/// corner cutting). The heuristic is the octile distance to the goal (metres) times a lower bound
+/// of the non-lethal cell costs (AStarOptions::cost_lower_bound, or the smallest non-lethal cell
+/// cost of the grid when no bound is given), so it is consistent and, with eps = 1, the returned
+/// cost is optimal up to rounding: the search keeps c_acc in float (half the memory traffic), so
+/// paths whose costs differ by less than float precision (~1e-7 relative) may be taken for equal;
 /// AStarResult::cost is then summed in double along the returned path. Ties in f are broken by
 /// smaller h, then smaller cell index: the result is a pure function of the inputs.
+///
+/// Costs are >= 0 (lib/map's convention); a negative or NaN cost is treated as follows: NaN is
+/// lethal; a negative cost the search would enter is refused (BadInput), as it would make the
+/// heuristic inadmissible.
 
 #include <cstdint>
 #include <string>
@@ -32,6 +37,15 @@ struct AStarOptions {
   double c_lethal = map::kDefaultLethalCost;
   /// Stop after this many expansions (0: no limit). Default 0.
   std::int64_t max_expansions = 0;
+  /// A known lower bound of every non-lethal cell cost of the grid (cost units; e.g. the
+  /// neutral cost c_n that map::PlanCost adds to every cell), compared after rounding to float
+  /// as the grid stores costs. It scales the heuristic; a bound equal to the grid's smallest
+  /// non-lethal cost gives the same search as no bound. Negative: unknown, and each search
+  /// first scans the whole grid for the minimum (O(cells); with a bound the set-up of a search
+  /// is O(cells touched)). A cell the search reads below the bound makes the search return
+  /// BadInput naming it (cells it does not read are not checked: the bound is the caller's
+  /// promise). Must be < c_lethal. Default -1 (unknown).
+  double cost_lower_bound = -1.0;
 
   /// Ok, or "<field> = <value>: <rule>" (e.g. "eps = 0.5: must be >= 1").
   core::Status Validate() const;
@@ -81,8 +95,10 @@ struct SearchNode {
 }  // namespace internal
 
 /// The search of PlanAStar with buffers kept between calls: repeated searches (a replanning loop)
-/// skip the O(cells) allocations and the page faults of fresh memory. Results are identical to
-/// PlanAStar's. Not thread-safe: use one planner per thread.
+/// skip the O(cells) allocations and the page faults of fresh memory, and reset only the cells
+/// the previous search touched (the per-call set-up is O(cells) only on the first call, when the
+/// grid's cell count changes, or when no AStarOptions::cost_lower_bound is given). Results are
+/// identical to PlanAStar's. Not thread-safe: use one planner per thread.
 class AStarPlanner {
  public:
   /// As PlanAStar.
@@ -90,13 +106,19 @@ class AStarPlanner {
                                  const map::Cell& goal, const AStarOptions& options = {});
 
  private:
-  std::vector<std::uint8_t> state_;  // per padded cell: state and the direction to the parent
+  std::int32_t padded_width_ = 0;  // the padded grid state_ is laid out for (0: none yet)
+  // Per padded cell: state and the direction to the parent. The one-cell border is blocked;
+  // inside, cells not in touched_ are 0 (not looked at by this search).
+  std::vector<std::uint8_t> state_;
+  std::vector<std::int32_t> touched_;  // [0, touched_count_): padded cells whose state_ is not 0
+  std::size_t touched_count_ = 0;
   std::vector<internal::SearchNode> nodes_;  // per padded cell; valid for open / closed cells
   std::vector<internal::OpenEntry> open_;
 };
 
-/// Searches from `start` to `goal` on `costs`. Returns BadInput only for invalid options; blocked
-/// or unreachable endpoints are terminations with a message. Memory O(cells). Deterministic.
+/// Searches from `start` to `goal` on `costs`. Returns BadInput for invalid options, a negative
+/// cost, or a cell below options.cost_lower_bound; blocked or unreachable endpoints are
+/// terminations with a message. Memory O(cells). Deterministic.
 core::Result<AStarResult> PlanAStar(const map::CostGrid& costs, const map::Cell& start,
                                     const map::Cell& goal, const AStarOptions& options = {});
 
