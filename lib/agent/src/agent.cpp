@@ -462,12 +462,8 @@ core::Result<AgentOutputs> Agent::Step(const AgentInputs& in) {
   map::DynamicObservation obs;
   obs.t_s = t;
   obs.sensor_origin_m = in.cloud ? in.cloud->origin_m : p3;
-  if (in.cloud) {
-    obs.points_m.reserve(in.cloud->points_m.size());
-    for (const Eigen::Vector3d& q : in.cloud->points_m) {
-      if (q.allFinite()) obs.points_m.push_back(q);
-    }
-  }
+  // The cloud is read in place (both map updates skip points that are not finite).
+  if (in.cloud) obs.points_view = &in.cloud->points_m;
   if (in.radio_up) {
     for (const auto& [uav, tp] : s.neighbours) {
       if (t - tp.first <= o.neighbour_timeout_s) obs.neighbours_m.push_back(tp.second);
@@ -478,7 +474,7 @@ core::Result<AgentOutputs> Agent::Step(const AgentInputs& in) {
   if (in.cloud) {
     s.local->Clear();  // before Recenter, which then has nothing to carry over
     s.local->Recenter(p3);
-    s.local->InsertPoints(obs.points_m);
+    s.local->InsertPoints(in.cloud->points_m);
     s.local->UpdateDistanceField();
   }
 

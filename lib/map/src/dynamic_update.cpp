@@ -137,7 +137,7 @@ DynamicMapUpdater::DynamicMapUpdater(const GridGeometry& geometry, DynamicLayer 
     : options_(options),
       sensed_(geometry, 0),
       occupancy_(geometry, 0),
-      last_seen_s_(geometry.Size(), 0.0),
+      last_seen_s_(options.decay_s > 0.0 ? geometry.Size() : 0, 0.0),
       listed_(options.decay_s > 0.0 ? geometry.Size() : 0, 0),
       ray_stamp_(geometry.Size(), 0),
       layer_(std::move(layer)) {}
@@ -196,9 +196,11 @@ core::Result<DynamicUpdateStats> DynamicMapUpdater::Update(const DynamicObservat
   std::vector<Cell>& used_cells = used_cells_;  // RawCell of each used point
   // Whether a point is in the band is unpredictable: every finite point is written to the next
   // slot and the count advances only for a used one (no branch on the band).
-  used.resize(obs.points_m.size());
+  const std::vector<Eigen::Vector3d>& points =
+      obs.points_view != nullptr ? *obs.points_view : obs.points_m;
+  used.resize(points.size());
   std::size_t n_used = 0;
-  for (const Eigen::Vector3d& p : obs.points_m) {
+  for (const Eigen::Vector3d& p : points) {
     if (!p.allFinite()) continue;
     const core::Vec2 q = p.head<2>();
     const bool in_band = (p.z() >= z_lo) & (p.z() <= z_hi);
@@ -246,17 +248,37 @@ core::Result<DynamicUpdateStats> DynamicMapUpdater::Update(const DynamicObservat
     sensed_[i] = 0;
     ++st.cells_decayed;
   }
+  // The first point of each in-grid hit cell, in input order: it gets the cell's ray, and the
+  // hits are marked cell by cell in that order (the later points of a cell would find it marked
+  // already). In-grid hit cells are recognised by a per-cell stamp (stamped cells are repeats;
+  // the test is unpredictable, so the list is built branch-free); the (rare) hits outside the
+  // grid are listed apart.
+  if (++stamp_ == 0) {  // wrapped: forget every old stamp
+    std::fill(ray_stamp_.begin(), ray_stamp_.end(), 0);
+    stamp_ = 1;
+  }
+  std::vector<std::size_t>& outside = ray_ends_;
+  outside.clear();
+  std::vector<std::size_t>& rays = rays_;
+  rays.resize(used.size());
+  std::size_t n_rays = 0;
+  for (std::size_t k = 0; k < used.size(); ++k) {
+    const Cell c = used_cells[k];
+    if (!g.InBounds(c)) {
+      outside.push_back(k);
+      continue;
+    }
+    const std::size_t i = g.Index(c);
+    const bool fresh = ray_stamp_[i] != stamp_;
+    ray_stamp_[i] = stamp_;
+    rays[n_rays] = k;
+    n_rays += fresh ? 1 : 0;
+  }
+  rays.resize(n_rays);
   if (options_.clear_by_raycast && !used.empty()) {
     // One ray per hit cell, to its first point in input order: dense clouds put many points in a
     // cell, and rays to the same cell clear almost the same cells. Clearing is idempotent, so the
-    // order of the rays does not matter. In-grid hit cells are recognised by a per-cell stamp;
-    // the (rare) hits outside the grid are sorted.
-    if (++stamp_ == 0) {  // wrapped: forget every old stamp
-      std::fill(ray_stamp_.begin(), ray_stamp_.end(), 0);
-      stamp_ = 1;
-    }
-    std::vector<std::size_t>& outside = ray_ends_;
-    outside.clear();
+    // order of the rays does not matter.
     const std::int64_t width = g.width;
     std::uint8_t* const sensed = sensed_.data().data();
     // Clearing an occupied cell is rare on a ray; out of line, so the walk stays in registers.
@@ -273,24 +295,6 @@ core::Result<DynamicUpdateStats> DynamicMapUpdater::Update(const DynamicObservat
         if (!last) clear_cell(static_cast<std::int64_t>(c.y) * width + c.x);
       });
     };
-    // The first point of each in-grid hit cell gets the ray (stamped cells are repeats; the test
-    // is unpredictable, so the list is built branch-free).
-    std::vector<std::size_t>& rays = rays_;
-    rays.resize(used.size());
-    std::size_t n_rays = 0;
-    for (std::size_t k = 0; k < used.size(); ++k) {
-      const Cell c = used_cells[k];
-      if (!g.InBounds(c)) {
-        outside.push_back(k);
-        continue;
-      }
-      const std::size_t i = g.Index(c);
-      const bool fresh = ray_stamp_[i] != stamp_;
-      ray_stamp_[i] = stamp_;
-      rays[n_rays] = k;
-      n_rays += fresh ? 1 : 0;
-    }
-    rays.resize(n_rays);
     for (std::size_t k : rays) cast(used[k]);
     std::stable_sort(outside.begin(), outside.end(), [&](std::size_t a, std::size_t b) {
       const Cell ca = used_cells[a];
@@ -303,8 +307,8 @@ core::Result<DynamicUpdateStats> DynamicMapUpdater::Update(const DynamicObservat
     }
   }
   const bool keep_list = options_.decay_s > 0.0;
-  for (const Cell& c : used_cells) {
-    if (!g.InBounds(c)) continue;
+  for (const std::size_t k : rays) {
+    const Cell c = used_cells[k];
     const std::size_t i = g.Index(c);
     if (sensed_[i] == 0) {
       ++st.cells_marked;
@@ -315,9 +319,9 @@ core::Result<DynamicUpdateStats> DynamicMapUpdater::Update(const DynamicObservat
         sensed_list_.push_back(static_cast<std::uint32_t>(i));
       }
     }
-    last_seen_s_[i] = obs.t_s;
-    ++st.points_used;
+    if (keep_list) last_seen_s_[i] = obs.t_s;
   }
+  st.points_used = static_cast<int>(used.size() - outside.size());
   const CellWindow b = st.bounds;
   const std::size_t width = static_cast<std::size_t>(g.width);
   for (int y = b.y_min; y < b.y_max; ++y) {

@@ -57,7 +57,7 @@ TEST(DynamicUpdateTest, RayClearingMatchesOneRayAtATime) {
   std::vector<std::uint8_t> model(g.Size(), 0);
   core::Rng rng(31);
   std::vector<Cell> cells;
-  for (int frame = 0; frame < 30; ++frame) {
+  for (int frame = 0; frame < 300; ++frame) {  // past the wrap of the one-byte hit stamps (255)
     DynamicObservation obs;
     obs.t_s = 0.1 * frame;
     // Origins mostly inside the 8 m x 4 m grid, some outside it.
@@ -365,6 +365,43 @@ TEST(DynamicUpdateTest, RepeatedScanChangesNothingButStepsTheTrend) {
   EXPECT_EQ(u.layer().ValidScores({30, 20}), 1);
   EXPECT_DOUBLE_EQ(u.layer().Score({30, 20}), 0.0);
   EXPECT_FLOAT_EQ(u.layer().dyn().at(30, 20), 254.0f);
+}
+
+// points_view reads the cloud in place and ignores points_m; over 300 updates (the per-update
+// hit stamps wrap at 255) the occupancy, the stats and C_dyn equal an updater given the copy.
+TEST(DynamicUpdateTest, PointsViewGivesTheSameUpdatesAsACopy) {
+  DynamicUpdateOptions opt;
+  opt.decay_s = 0.35;
+  auto a = DynamicMapUpdater::Create(Geometry8x4(), LayerOptions(), opt);
+  auto b = DynamicMapUpdater::Create(Geometry8x4(), LayerOptions(), opt);
+  ASSERT_TRUE(a.ok() && b.ok());
+  core::Rng rng(77);
+  for (int frame = 0; frame < 300; ++frame) {
+    DynamicObservation copy;
+    copy.t_s = 0.1 * frame;
+    copy.sensor_origin_m = Vector3d(rng.Uniform(0.0, 8.0), rng.Uniform(0.0, 4.0), 1.5);
+    const int n = static_cast<int>(rng.UniformInt(0, 40));
+    for (int k = 0; k < n; ++k) {
+      copy.points_m.emplace_back(rng.Uniform(-1.0, 9.0), rng.Uniform(-1.0, 5.0),
+                                 rng.Uniform(1.1, 1.9));
+    }
+    if (frame % 7 == 0) copy.points_m.emplace_back(std::nan(""), 1.0, 1.5);
+    DynamicObservation view = copy;
+    const std::vector<Vector3d> cloud = copy.points_m;
+    view.points_m = Line(1.05, 0.05, 30);  // ignored
+    view.points_view = &cloud;
+    auto sa = a->Update(copy);
+    auto sb = b->Update(view);
+    ASSERT_TRUE(sa.ok() && sb.ok());
+    EXPECT_EQ(sa->points_used, sb->points_used) << "frame " << frame;
+    EXPECT_EQ(sa->cells_marked, sb->cells_marked) << "frame " << frame;
+    EXPECT_EQ(sa->cells_cleared, sb->cells_cleared) << "frame " << frame;
+    EXPECT_EQ(sa->cells_decayed, sb->cells_decayed) << "frame " << frame;
+    for (std::size_t i = 0; i < a->occupancy().size(); ++i) {
+      ASSERT_EQ(a->occupancy()[i], b->occupancy()[i]) << "frame " << frame << " cell " << i;
+      ASSERT_TRUE(SameBits(a->layer().dyn()[i], b->layer().dyn()[i]));
+    }
+  }
 }
 
 }  // namespace

@@ -50,6 +50,9 @@ struct DynamicObservation {
   Eigen::Vector3d sensor_origin_m = Eigen::Vector3d::Zero();
   /// Point cloud, metres (world frame).
   std::vector<Eigen::Vector3d> points_m;
+  /// When not null, the point cloud is read from here and `points_m` is ignored: a caller's cloud
+  /// without a copy. Not owned; read only during the Update call.
+  const std::vector<Eigen::Vector3d>* points_view = nullptr;
   /// Neighbour UAV positions received over the radio (x, y), metres; empty when the radio is
   /// down (the neighbours are then seen, if at all, in the point cloud).
   std::vector<core::Vec2> neighbours_m;
@@ -113,14 +116,15 @@ class DynamicMapUpdater {
   DynamicUpdateOptions options_;
   OccupancyGrid sensed_;     // 1 where a point was last seen
   OccupancyGrid occupancy_;  // sensed | neighbour discs (value 2)
-  std::vector<double> last_seen_s_;
+  std::vector<double> last_seen_s_;  // per cell; only kept (and read) when decay is on
   // Cells marked since the last decay pass (a superset of the sensed cells; only kept when decay
   // is on), and a per-cell flag saying a cell is in that list.
   std::vector<std::uint32_t> sensed_list_;
   std::vector<std::uint8_t> listed_;
-  // Per-cell stamp of the update that cast a ray to the cell (one ray per hit cell).
-  std::vector<std::uint32_t> ray_stamp_;
-  std::uint32_t stamp_ = 0;
+  // Per-cell stamp of the update in which a point hit the cell (one ray per hit cell, the hits
+  // marked once per cell); one byte, so the random accesses stay in cache (cleared on wrap).
+  std::vector<std::uint8_t> ray_stamp_;
+  std::uint8_t stamp_ = 0;
   std::vector<std::size_t> neighbour_cells_;
   // Scratch reused across updates.
   std::vector<core::Vec2> used_;
@@ -128,7 +132,7 @@ class DynamicMapUpdater {
   std::vector<std::size_t> discs_;
   std::vector<std::size_t> decayed_;
   std::vector<std::size_t> ray_ends_;
-  std::vector<std::size_t> rays_;
+  std::vector<std::size_t> rays_;  // first point of each in-grid hit cell, input order
   DynamicLayer layer_;
   double last_t_s_ = -1e300;
 };
