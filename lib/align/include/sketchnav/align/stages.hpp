@@ -33,12 +33,6 @@ struct PreprocessedCloud {
   /// Unit normals of `points` from a PCA of their neighbours within 3 voxels (sign: towards the
   /// cloud origin); (0, 0) where too few neighbours.
   std::vector<Vec2> normals;
-  /// Per point of `points`: 0 when the normals' disc holds >= 3 points that do not lie along a
-  /// line (the smaller PCA eigenvalue over 0.3 x the larger: scattered clutter such as range
-  /// outliers in a dense patch, foliage, people; or a corner), else 1 (a line, or too few
-  /// neighbours to tell). Align counts only line points as support for a pose (see
-  /// AlignOptions::ambiguity_score_margin).
-  std::vector<char> on_line;
   std::size_t points_input = 0;    ///< Finite points given.
   std::size_t points_in_band = 0;  ///< After the height band.
   /// Band points kept because their xy column is a wall's (AlignOptions::wall_column_margin_m);
