@@ -47,20 +47,21 @@ __extension__ using Key128 = unsigned __int128;  // GCC / Clang: one cmp + sbb p
 inline Key128 Key(const OpenEntry& e) { return (static_cast<Key128>(e.f_bits) << 64) | e.tie; }
 inline bool Before(const OpenEntry& a, const OpenEntry& b) { return Key(a) < Key(b); }
 
-// An indexed binary min-heap on Before with decrease-key, behind a one-entry front slot: each
+// An indexed 4-ary min-heap on Before with decrease-key, behind a one-entry front slot: each
 // open cell has exactly one entry (no stale duplicates to pop and skip), and nodes[cell].heap_slot
 // is its slot (kInFront for the front entry). The front entry, when present, is smaller than every
 // heap entry, so the pop order is the heap's alone; but a pushed entry that would be popped next
 // (most often a successor of the cell just expanded, on a good heuristic) never enters the heap.
-// (A 4-ary heap executed as many instructions and measured 10-25 % slower on the 1000 x 1000
-// benchmark.)
+// Pops are bound by the latency of the loads down the tree: the 4 children of an entry share one
+// 64-byte cache line (the heap starts 3 entries before a line boundary), so a 4-ary heap has half
+// the levels of a binary one and one line per level.
 class OpenList {
  public:
   OpenList(std::vector<OpenEntry>& storage, internal::SearchNode* nodes)
-      : heap_(storage), nodes_(nodes) {
-    heap_.clear();
+      : storage_(storage), nodes_(nodes) {
+    Reserve(1024);
   }
-  bool empty() const { return !has_front_ && heap_.empty(); }
+  bool empty() const { return !has_front_ && size_ == 0; }
   static std::int32_t CellOf(const OpenEntry& e) {
     return static_cast<std::int32_t>(e.tie & 0xffffffffu);
   }
@@ -72,7 +73,7 @@ class OpenList {
       } else {
         HeapPush(e);
       }
-    } else if (heap_.empty() || Before(e, heap_.front())) {
+    } else if (size_ == 0 || Before(e, heap_[0])) {
       SetFront(e);
     } else {
       HeapPush(e);
@@ -86,7 +87,7 @@ class OpenList {
       return;
     }
     SiftUp(static_cast<std::size_t>(slot), e);
-    if (has_front_ && Before(heap_.front(), front_)) {  // e is now the smallest of all
+    if (has_front_ && Before(heap_[0], front_)) {  // e is now the smallest of all
       const OpenEntry old_front = front_;
       SetFront(HeapPop());
       HeapPush(old_front);
@@ -103,48 +104,73 @@ class OpenList {
  private:
   static constexpr std::int32_t kInFront = -1;
 
+  // Room for `capacity` entries; keeps the entries (their slots are logical indices).
+  void Reserve(std::size_t capacity) {
+    const std::size_t old_offset =
+        heap_ == nullptr ? 0 : static_cast<std::size_t>(heap_ - storage_.data());
+    if (storage_.size() < capacity + 8) storage_.resize(capacity + 8);
+    OpenEntry* data = storage_.data();
+    // The first k >= 0 with data + k + 4 on a 64-byte boundary (none if data is not 16-byte
+    // aligned: then 0, which only costs speed).
+    std::size_t k = 0;
+    while (k < 4 && (reinterpret_cast<std::uintptr_t>(data + k + 4) & 63u) != 0) ++k;
+    if (k == 4) k = 0;
+    const std::size_t offset = k + 3;  // heap_[0] at data + k + 3: children 4j+1.. line up
+    if (size_ > 0 && offset != old_offset) {
+      std::memmove(data + offset, data + old_offset, size_ * sizeof(OpenEntry));
+    }
+    heap_ = data + offset;
+    capacity_ = storage_.size() - offset;
+  }
   SKETCHNAV_ASTAR_INLINE void SetFront(const OpenEntry& e) {
     front_ = e;
     has_front_ = true;
     nodes_[CellOf(e)].heap_slot = kInFront;
   }
   SKETCHNAV_ASTAR_INLINE void HeapPush(const OpenEntry& e) {
-    heap_.push_back(e);
-    SiftUp(heap_.size() - 1, e);
+    if (size_ == capacity_) Reserve(2 * capacity_);
+    ++size_;
+    SiftUp(size_ - 1, e);
   }
-  // Bottom-up deletion: the hole left by the minimum moves down to a leaf along the smaller
-  // children (one comparison per level instead of two), then the last entry sifts up from there
+  // Bottom-up deletion: the hole left by the minimum moves down to a leaf along the smallest
+  // children (3 comparisons per level instead of 4), then the last entry sifts up from there
   // (usually zero or one level: it came from the bottom).
   SKETCHNAV_ASTAR_INLINE OpenEntry HeapPop() {
-    OpenEntry* heap = heap_.data();
+    OpenEntry* heap = heap_;
     const OpenEntry top = heap[0];
-    const std::size_t n = heap_.size() - 1;
+    const std::size_t n = --size_;
     const OpenEntry last = heap[n];
-    heap_.pop_back();
     if (n == 0) return top;
     std::size_t i = 0;
-    while (2 * i + 2 < n) {
-      const std::size_t first = 2 * i + 1;
-      // Branch-free (an add, not a select the compiler may turn into a mispredicted branch).
-      const std::size_t c = first + static_cast<std::size_t>(Before(heap[first + 1], heap[first]));
-      Place(i, heap[c]);
-      i = c;
+    std::size_t c = 1;
+    while (c + 3 < n) {
+      // Branch-free (adds, not selects the compiler may turn into mispredicted branches).
+      const std::size_t a = c + static_cast<std::size_t>(Before(heap[c + 1], heap[c]));
+      const std::size_t b = c + 2 + static_cast<std::size_t>(Before(heap[c + 3], heap[c + 2]));
+      const std::size_t m = a + (b - a) * static_cast<std::size_t>(Before(heap[b], heap[a]));
+      Place(i, heap[m]);
+      i = m;
+      c = 4 * i + 1;
     }
-    if (2 * i + 1 < n) {
-      Place(i, heap[2 * i + 1]);
-      i = 2 * i + 1;
+    if (c < n) {  // the last level: 1 to 3 children
+      std::size_t m = c;
+      for (std::size_t k = c + 1; k < n; ++k) {
+        if (Before(heap[k], heap[m])) m = k;
+      }
+      Place(i, heap[m]);
+      i = m;
     }
     SiftUp(i, last);
     return top;
   }
   SKETCHNAV_ASTAR_INLINE void Place(std::size_t i, const OpenEntry& e) {
-    heap_.data()[i] = e;
+    heap_[i] = e;
     nodes_[CellOf(e)].heap_slot = static_cast<std::int32_t>(i);
   }
   SKETCHNAV_ASTAR_INLINE void SiftUp(std::size_t i, const OpenEntry& e) {
-    const OpenEntry* heap = heap_.data();
+    const OpenEntry* heap = heap_;
     while (i > 0) {
-      const std::size_t p = (i - 1) / 2;
+      const std::size_t p = (i - 1) / 4;
       if (!Before(e, heap[p])) break;
       Place(i, heap[p]);
       i = p;
@@ -152,8 +178,11 @@ class OpenList {
     Place(i, e);
   }
 
-  std::vector<OpenEntry>& heap_;
+  std::vector<OpenEntry>& storage_;
   internal::SearchNode* nodes_;
+  OpenEntry* heap_ = nullptr;  // heap_[0, size_): the heap; in storage_
+  std::size_t size_ = 0;
+  std::size_t capacity_ = 0;
   OpenEntry front_{0, 0};
   bool has_front_ = false;
 };
@@ -363,6 +392,15 @@ core::Result<AStarResult> AStarPlanner::Plan(const map::CostGrid& costs, const m
     cost_offset[k] = kDy[k] * w + kDx[k];
   }
   const double step_m[2] = {res, kSqrt2 * res};
+  // u / pw for 0 <= u < 2^31 as a multiply and a shift (the division was on the critical path of
+  // every expansion): m = floor(2^(31 + l) / pw) + 1 with 2^l >= pw gives floor(u * m / 2^(31 + l))
+  // = floor(u / pw) exactly, since the error u * (m - 2^(31 + l) / pw) / 2^(31 + l) is below
+  // 1 / pw for u < 2^31; u * m < 2^31 * 2^33 fits in 64 bits.
+  int div_pw_l = 0;
+  while ((std::int64_t{1} << div_pw_l) < pw) ++div_pw_l;
+  const int div_pw_shift = 31 + div_pw_l;
+  const std::uint64_t div_pw_mul =
+      ((std::uint64_t{1} << div_pw_shift) / static_cast<std::uint64_t>(pw)) + 1;
   const std::int64_t max_expansions = options.max_expansions > 0
                                           ? options.max_expansions
                                           : std::numeric_limits<std::int64_t>::max();
@@ -381,7 +419,8 @@ core::Result<AStarResult> AStarPlanner::Plan(const map::CostGrid& costs, const m
       result.message = "stopped after " + std::to_string(result.expansions) + " expansions";
       return result;
     }
-    const int uy = u / pw - 1;
+    const int uy =
+        static_cast<int>((static_cast<std::uint64_t>(u) * div_pw_mul) >> div_pw_shift) - 1;
     const int ux = u - (uy + 1) * pw - 1;
     const std::int32_t u_orig = uy * w + ux;  // index into `costs`
     const double gu = node[u].g;
