@@ -43,41 +43,25 @@ int CountOccupied(const OccupancyGrid& g, std::uint8_t value) {
 
 bool SameBits(float a, float b) { return std::memcmp(&a, &b, sizeof a) == 0; }
 
-// The updater's occupancy against a plain model of its documented rules, on random clouds with
-// origins inside and outside the grid: ray per hit cell (first point of the cell), every ray cell
-// but the hit cell cleared (TraverseCells: one walk at a time), then hits marked. The updater
-// walks many rays interleaved; the occupancy and the counts must be the same.
-TEST(DynamicUpdateTest, RayClearingMatchesOneRayAtATime) {
-  const GridGeometry g = Geometry8x4();
-  DynamicUpdateOptions opt;
-  opt.max_range_m = 5.0;
+// The updater's occupancy against a plain model of its documented rules: ray per hit cell (first
+// point of the cell), every ray cell but the hit cell cleared (TraverseCells: one walk at a
+// time), then hits marked. The updater dedupes the hits with per-cell stamps and marks them once
+// per cell; the occupancy and the counts must be the same.
+void ExpectModelOccupancy(const GridGeometry& g, const DynamicUpdateOptions& opt,
+                          const std::vector<DynamicObservation>& frames) {
   auto made = DynamicMapUpdater::Create(g, LayerOptions(), opt);
   ASSERT_TRUE(made.ok());
   DynamicMapUpdater& u = *made;
   std::vector<std::uint8_t> model(g.Size(), 0);
-  core::Rng rng(31);
   std::vector<Cell> cells;
-  for (int frame = 0; frame < 300; ++frame) {  // past the wrap of the one-byte hit stamps (255)
-    DynamicObservation obs;
-    obs.t_s = 0.1 * frame;
-    // Origins mostly inside the 8 m x 4 m grid, some outside it.
-    obs.sensor_origin_m = Vector3d(rng.Uniform(-1.0, 9.0), rng.Uniform(-1.0, 5.0), 1.5);
-    const int n = static_cast<int>(rng.UniformInt(0, 400));
-    for (int k = 0; k < n; ++k) {
-      // Clustered points (many per cell), some out of the band or the grid.
-      obs.points_m.emplace_back(rng.Uniform(-1.0, 9.0), rng.Uniform(-1.0, 5.0),
-                                rng.Uniform(1.0, 2.0));
-      const Vector3d base = obs.points_m.back();
-      for (int r = 0; r < 3; ++r) {
-        obs.points_m.emplace_back(base.x() + rng.Uniform(-0.05, 0.05),
-                                  base.y() + rng.Uniform(-0.05, 0.05), 1.5);
-      }
-    }
-    // The model.
+  const double z_lo = opt.flight_height_m - opt.band_below_m;
+  const double z_hi = opt.flight_height_m + opt.band_above_m;
+  for (std::size_t frame = 0; frame < frames.size(); ++frame) {
+    const DynamicObservation& obs = frames[frame];
     const core::Vec2 o = obs.sensor_origin_m.head<2>();
     std::vector<core::Vec2> used;
     for (const Vector3d& p : obs.points_m) {
-      if (p.z() < 1.2 || p.z() > 1.8 || (p.head<2>() - o).norm() > opt.max_range_m) continue;
+      if (p.z() < z_lo || p.z() > z_hi || (p.head<2>() - o).norm() > opt.max_range_m) continue;
       used.push_back(p.head<2>());
     }
     std::vector<Cell> seen;
@@ -114,6 +98,82 @@ TEST(DynamicUpdateTest, RayClearingMatchesOneRayAtATime) {
     for (std::size_t i = 0; i < g.Size(); ++i) {
       ASSERT_EQ(u.occupancy()[i], model[i]) << "frame " << frame << " cell " << i;
     }
+  }
+}
+
+// Random clouds with origins inside and outside the grid, 300 frames (past the wrap of the
+// one-byte hit stamps at 255).
+TEST(DynamicUpdateTest, RayClearingMatchesOneRayAtATime) {
+  DynamicUpdateOptions opt;
+  opt.max_range_m = 5.0;
+  core::Rng rng(31);
+  std::vector<DynamicObservation> frames(300);
+  for (std::size_t frame = 0; frame < frames.size(); ++frame) {
+    DynamicObservation& obs = frames[frame];
+    obs.t_s = 0.1 * static_cast<double>(frame);
+    // Origins mostly inside the 8 m x 4 m grid, some outside it.
+    obs.sensor_origin_m = Vector3d(rng.Uniform(-1.0, 9.0), rng.Uniform(-1.0, 5.0), 1.5);
+    const int n = static_cast<int>(rng.UniformInt(0, 400));
+    for (int k = 0; k < n; ++k) {
+      // Clustered points (many per cell), some out of the band or the grid.
+      obs.points_m.emplace_back(rng.Uniform(-1.0, 9.0), rng.Uniform(-1.0, 5.0),
+                                rng.Uniform(1.0, 2.0));
+      const Vector3d base = obs.points_m.back();
+      for (int r = 0; r < 3; ++r) {
+        obs.points_m.emplace_back(base.x() + rng.Uniform(-0.05, 0.05),
+                                  base.y() + rng.Uniform(-0.05, 0.05), 1.5);
+      }
+    }
+  }
+  ExpectModelOccupancy(Geometry8x4(), opt, frames);
+}
+
+// Rays whose step keys tie or nearly tie (a ray through cell corners, where the walk's x-first
+// rule decides): origins and points on cell corners, centres and edges, slopes 0, +-1, +-2,
+// +-1/2, +-1/3, +-3, 5/3, at resolutions 0.125 m (exact in binary) and 0.1 m (rounded), each
+// frame after a dense field of hits that its rays then clear.
+TEST(DynamicUpdateTest, RayClearingMatchesOneRayAtATimeOnAlignedRays) {
+  for (const double res : {0.125, 0.1}) {
+    GridGeometry g;
+    g.resolution_m = res;
+    g.width = 64;
+    g.height = 48;
+    DynamicUpdateOptions opt;
+    opt.max_range_m = 20.0;
+    std::vector<DynamicObservation> frames;
+    const double offsets[] = {0.0, 0.5, 0.25};  // corner, centre, edge (in cells)
+    const int slopes[][2] = {{1, 0}, {0, 1}, {1, 1}, {1, -1}, {2, 1}, {1, 2}, {-2, 1},
+                             {1, -2}, {3, 1}, {1, 3}, {-3, -1}, {-1, -3}, {5, 3}};
+    int frame = 0;
+    for (const double oo : offsets) {
+      for (const double po : offsets) {
+        DynamicObservation obs;
+        obs.t_s = 0.1 * frame++;
+        const double ox = (31 + oo) * res;
+        const double oy = (23 + oo) * res;
+        obs.sensor_origin_m = Vector3d(ox, oy, 1.5);
+        for (const auto& sl : slopes) {
+          for (int k = 1; k <= 9; ++k) {
+            for (const int sign : {1, -1}) {
+              obs.points_m.emplace_back(ox + (sign * sl[0] * k + po - oo) * res,
+                                        oy + (sign * sl[1] * k + po - oo) * res, 1.5);
+            }
+          }
+        }
+        // First a dense wall of hits in every direction, then the rays of this frame clear it.
+        DynamicObservation wall;
+        wall.t_s = obs.t_s - 0.05;
+        wall.sensor_origin_m = obs.sensor_origin_m;
+        for (int y = 0; y < g.height; ++y) {
+          for (int x = 0; x < g.width; ++x) {
+            if ((x + y) % 3 == 0) wall.points_m.emplace_back((x + 0.5) * res, (y + 0.5) * res, 1.5);
+          }
+        }
+        frames.push_back(wall);
+        frames.push_back(obs);
+      }
+    }
+    ExpectModelOccupancy(g, opt, frames);
   }
 }
 
