@@ -156,8 +156,10 @@ struct RefineResult {
 
 /// Ceres refinement from `initial` (x, y, yaw; scale 1; z from the floor / ceiling planes in
 /// xyz-yaw, else 0): point-to-line residuals n . (s R p + t - a) against the nearest model
-/// segment (re-associated options.refine_rounds times), robust loss options.refine_loss, one
-/// thread. Covariance = sigma^2 (J^T J)^-1 with sigma^2 the residual variance.
+/// segment (re-associated options.refine_rounds times), robust loss options.refine_loss folded
+/// into the residuals (EvaluateRefineResidual; one Ceres residual block per round), one
+/// thread. Covariance = sigma^2 (J^T W J)^-1 with W the robust (IRLS) weights and sigma^2 the
+/// weighted residual variance.
 /// `initial_scale` (sim2 only; > 0) starts the scale there, applied about the scan's centroid so
 /// that the centroid stays where `initial` puts it.
 RefineResult RefineCeres(const WallModel& model, const PreprocessedCloud& cloud,
