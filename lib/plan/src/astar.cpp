@@ -191,30 +191,32 @@ std::string CellText(const map::Cell& c) {
   return "(" + std::to_string(c.x) + ", " + std::to_string(c.y) + ")";
 }
 
-// The smallest cost < lethal of cost[0, n) (+inf if none; NaN is not < lethal). Branch-free with
-// kLanes independent minima so it vectorises; min is exact, so the order in which the lanes are
-// combined does not matter.
-float MinFreeCost(const float* cost, std::size_t n, float lethal) {
+// The smallest cost < lethal of cost[0, n) (+inf if none; NaN is not < lethal), 16 floats per
+// step in four independent vectors (GCC / Clang vector extensions: the loop vectoriser leaves the
+// scalar form alone); min is exact, so the order in which the lanes are combined does not matter.
+// Not inlined: inside the search function it compiled to scalar code 5x slower.
+[[gnu::noinline]] float MinFreeCost(const float* cost, std::size_t n, float lethal) {
   constexpr float kInfF = std::numeric_limits<float>::infinity();
-  constexpr std::size_t kLanes = 16;
-  float lane_min[kLanes];
-  std::fill(lane_min, lane_min + kLanes, kInfF);
+  typedef float V4 __attribute__((vector_size(16)));
+  const V4 inf = {kInfF, kInfF, kInfF, kInfF};
+  const V4 lim = {lethal, lethal, lethal, lethal};
+  V4 acc[4] = {inf, inf, inf, inf};
   std::size_t i = 0;
-  for (; i + kLanes <= n; i += kLanes) {
-#pragma GCC unroll 16
-    for (std::size_t l = 0; l < kLanes; ++l) {
-      const float c = cost[i + l];
-      const float m = c < lethal ? c : kInfF;
-      lane_min[l] = m < lane_min[l] ? m : lane_min[l];
+  for (; i + 16 <= n; i += 16) {
+    for (int l = 0; l < 4; ++l) {
+      V4 c;
+      std::memcpy(&c, cost + i + 4 * l, sizeof c);
+      const V4 m = c < lim ? c : inf;
+      acc[l] = m < acc[l] ? m : acc[l];
     }
   }
-  for (; i < n; ++i) {
-    const float c = cost[i];
-    const float m = c < lethal ? c : kInfF;
-    lane_min[0] = m < lane_min[0] ? m : lane_min[0];
-  }
   float min_cost = kInfF;
-  for (float m : lane_min) min_cost = std::min(min_cost, m);
+  for (int l = 0; l < 4; ++l) {
+    for (int j = 0; j < 4; ++j) min_cost = std::min(min_cost, acc[l][j]);
+  }
+  for (; i < n; ++i) {
+    if (cost[i] < lethal) min_cost = std::min(min_cost, cost[i]);
+  }
   return min_cost;
 }
 
@@ -324,7 +326,11 @@ core::Result<AStarResult> AStarPlanner::Plan(const map::CostGrid& costs, const m
   constexpr std::uint8_t kBlocked = 3;
   constexpr std::uint8_t kStateMask = 3;
   if (pw != padded_width_ || state_.size() != np) {
-    touched_.resize(np);  // each cell is added at most once per search
+    // Not initialised: a fresh planner touches only the pages of the cells it reaches. Each cell
+    // is added to touched_ at most once per search, and node data is read only for open or
+    // closed cells.
+    touched_.reset(new std::int32_t[np]);
+    nodes_.reset(new internal::SearchNode[np]);
     state_.assign(np, kUnknown);
     std::fill(state_.begin(), state_.begin() + pw, kBlocked);
     std::fill(state_.end() - pw, state_.end(), kBlocked);
@@ -342,8 +348,9 @@ core::Result<AStarResult> AStarPlanner::Plan(const map::CostGrid& costs, const m
   std::uint8_t* state = state_.data();
   // touched_ through a local pointer and count (kept in registers: the byte stores to `state`
   // may alias any member), written back on every return.
-  std::int32_t* const touched = touched_.data();
+  std::int32_t* const touched = touched_.get();
   std::size_t n_touched = 0;
+  auto touch = [&](std::int32_t p) SKETCHNAV_ASTAR_LAMBDA_INLINE { touched[n_touched++] = p; };
   struct WriteBack {
     std::size_t& to;
     const std::size_t& from;
@@ -367,15 +374,14 @@ core::Result<AStarResult> AStarPlanner::Plan(const map::CostGrid& costs, const m
     const int hi = std::max(dx, dy);
     return h_scale * ((hi - lo) + kSqrt2 * lo);
   };
-  if (nodes_.size() < np) nodes_.resize(np);
-  internal::SearchNode* node = nodes_.data();
+  internal::SearchNode* node = nodes_.get();
   OpenList open(open_, node);
 
   const std::int32_t start_p = (start.y + 1) * pw + start.x + 1;
   const std::int32_t goal_p = (goal.y + 1) * pw + goal.x + 1;
   node[start_p].g = 0.0f;
   state[start_p] = kOpen;
-  touched[n_touched++] = start_p;
+  touch(start_p);
   {
     const double h0 = heuristic(start.x, start.y);
     open.Push({DoubleBits(eps * h0), TieKey(h0, start_p)});
@@ -439,7 +445,7 @@ core::Result<AStarResult> AStarPlanner::Plan(const map::CostGrid& costs, const m
       }
       const float cv = cost[u_orig + cost_offset[k]];
       if (sv == kUnknown) {
-        touched[n_touched++] = v;
+        touch(v);
         if (!(cv < lethal)) {  // lethal (or NaN)
           state[v] = kBlocked;
           return;

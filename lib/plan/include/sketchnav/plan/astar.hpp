@@ -18,7 +18,9 @@
 /// lethal; a negative cost the search would enter is refused (BadInput), as it would make the
 /// heuristic inadmissible.
 
+#include <cstddef>
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -110,9 +112,11 @@ class AStarPlanner {
   // Per padded cell: state and the direction to the parent. The one-cell border is blocked;
   // inside, cells not in touched_ are 0 (not looked at by this search).
   std::vector<std::uint8_t> state_;
-  std::vector<std::int32_t> touched_;  // [0, touched_count_): padded cells whose state_ is not 0
+  // [0, touched_count_): the padded cells whose state_ is not 0 (room for every cell).
+  std::unique_ptr<std::int32_t[]> touched_;
   std::size_t touched_count_ = 0;
-  std::vector<internal::SearchNode> nodes_;  // per padded cell; valid for open / closed cells
+  // Per padded cell; valid for open / closed cells only.
+  std::unique_ptr<internal::SearchNode[]> nodes_;
   std::vector<internal::OpenEntry> open_;
 };
 
