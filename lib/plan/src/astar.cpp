@@ -35,14 +35,14 @@ std::uint64_t TieKey(double h, std::int32_t index) {
   return (static_cast<std::uint64_t>(b) << 32) | static_cast<std::uint32_t>(index);
 }
 
-// True when a should be popped before b: (f_bits, tie) compared as one 128-bit integer, which
-// compiles to a branch-free cmp + sbb (heap comparisons are unpredictable; this was the search's
-// bottleneck).
 // The search loop is one large function; GCC's size limits otherwise leave the heap operations
 // and the heuristic out of line (measured ~30 % slower).
 #define SKETCHNAV_ASTAR_INLINE [[gnu::always_inline]] inline
 #define SKETCHNAV_ASTAR_LAMBDA_INLINE __attribute__((always_inline))
 
+// True when a should be popped before b: (f_bits, tie) compared as one 128-bit integer, which
+// compiles to a branch-free cmp + sbb (heap comparisons are unpredictable; this was the search's
+// bottleneck).
 __extension__ using Key128 = unsigned __int128;  // GCC / Clang: one cmp + sbb per comparison
 inline Key128 Key(const OpenEntry& e) { return (static_cast<Key128>(e.f_bits) << 64) | e.tie; }
 inline bool Before(const OpenEntry& a, const OpenEntry& b) { return Key(a) < Key(b); }
@@ -52,9 +52,9 @@ inline bool Before(const OpenEntry& a, const OpenEntry& b) { return Key(a) < Key
 // is its slot (kInFront for the front entry). The front entry, when present, is smaller than every
 // heap entry, so the pop order is the heap's alone; but a pushed entry that would be popped next
 // (most often a successor of the cell just expanded, on a good heuristic) never enters the heap.
-// Pops are bound by the latency of the loads down the tree: the 4 children of an entry share one
-// 64-byte cache line (the heap starts 3 entries before a line boundary), so a 4-ary heap has half
-// the levels of a binary one and one line per level.
+// The 4 children of an entry share one 64-byte cache line (the heap starts 3 entries before a
+// line boundary), so a pop walks half the levels of a binary heap, one line per level (measured:
+// as fast as the binary heap on the dense 1000 x 1000 searches, faster on short ones).
 class OpenList {
  public:
   OpenList(std::vector<OpenEntry>& storage, internal::SearchNode* nodes)
