@@ -65,7 +65,7 @@ class OpenList {
   static std::int32_t CellOf(const OpenEntry& e) {
     return static_cast<std::int32_t>(e.tie & 0xffffffffu);
   }
-  void Push(const OpenEntry& e) {
+  SKETCHNAV_ASTAR_INLINE void Push(const OpenEntry& e) {
     if (has_front_) {
       if (Before(e, front_)) {
         HeapPush(front_);
@@ -485,7 +485,8 @@ core::Result<AStarResult> AStarPlanner::Plan(const map::CostGrid& costs, const m
     return result;
   }
   for (std::int32_t i = goal_p;; i -= offset[state[i] >> 2]) {
-    result.path_cells.push_back({i % pw - 1, i / pw - 1});
+    const int y = static_cast<int>((static_cast<std::uint64_t>(i) * div_pw_mul) >> div_pw_shift);
+    result.path_cells.push_back({i - y * pw - 1, y - 1});
     if (i == start_p) break;
   }
   std::reverse(result.path_cells.begin(), result.path_cells.end());
