@@ -198,8 +198,10 @@ int main(int argc, char** argv) {
             InteriorWallsOf(g, sample->floor, room, *walls);
         const std::size_t chosen =
             candidates[static_cast<std::size_t>(rng.UniformInt(0, candidates.size() - 1))];
-        // The whole wall goes: every sketch wall piece parallel to the chosen one, within a wall
-        // thickness of it and overlapping it along its length (a thick wall's other face).
+        // The whole wall goes: every sketch wall piece parallel to the chosen one (within 5 deg:
+        // the edges of raster polygons traced from a scan are a little off each other), within
+        // a wall thickness of it at both ends and overlapping it along its length (a thick
+        // wall's other face, the pieces a raster edge was broken into).
         const graph::WallSegment& w = (*walls)[chosen];
         const core::Vec2 u = (w.b - w.a).normalized();
         const core::Vec2 n(-u.y(), u.x());
@@ -209,8 +211,10 @@ int main(int argc, char** argv) {
           const graph::WallSegment& o = (*walls)[i];
           const core::Vec2 ou = (o.b - o.a).normalized();
           const double ta = u.dot(o.a - w.a), tb = u.dot(o.b - w.a);
-          const bool same_wall = std::abs(ou.dot(n)) < 1e-3 && std::abs(n.dot(o.a - w.a)) < 0.45 &&
-                                 std::max(ta, tb) > 0.05 && std::min(ta, tb) < len - 0.05;
+          const bool same_wall = std::abs(ou.dot(n)) < std::sin(5.0 * kPi / 180.0) &&
+                                 std::abs(n.dot(o.a - w.a)) < 0.45 &&
+                                 std::abs(n.dot(o.b - w.a)) < 0.45 && std::max(ta, tb) > 0.05 &&
+                                 std::min(ta, tb) < len - 0.05;
           if (same_wall) {
             gone.push_back(i);
           } else {
@@ -341,9 +345,11 @@ int main(int argc, char** argv) {
           } else {
             ++t.false_walls;
             if (std::getenv("CHANGES_QUALITY_VERBOSE") != nullptr) {
-              std::fprintf(stderr, "%s %s scan %d: false removed wall (%.2f %.2f)-(%.2f %.2f)\n",
+              std::fprintf(stderr,
+                           "%s %s scan %d: false removed wall (%.2f %.2f)-(%.2f %.2f); sensor at "
+                           "%.3f %.3f (true %.3f %.3f)\n",
                            c.sample.c_str(), c.name.c_str(), k, w.a.x(), w.a.y(), w.b.x(),
-                           w.b.y());
+                           w.b.y(), origin.x(), origin.y(), xy.x(), xy.y());
             }
           }
         }
@@ -362,6 +368,16 @@ int main(int argc, char** argv) {
         if (c.change != Change::kObstacles) {
           ++t.changed;
           t.changed_found += found ? 1 : 0;
+          if (!found && std::getenv("CHANGES_QUALITY_VERBOSE") != nullptr) {
+            std::fprintf(stderr, "%s %s scan %d: missed; sensor at %.2f %.2f;", c.sample.c_str(),
+                         c.name.c_str(), k, origin.x(), origin.y());
+            for (std::size_t i : gone) {
+              std::fprintf(stderr, " gone (%.2f %.2f)-(%.2f %.2f)", (*walls)[i].a.x(),
+                           (*walls)[i].a.y(), (*walls)[i].b.x(), (*walls)[i].b.y());
+            }
+            if (!blocked.empty()) std::fprintf(stderr, " portal %s", blocked.c_str());
+            std::fprintf(stderr, "\n");
+          }
         }
       }
     }

@@ -88,17 +88,43 @@ class WallBuckets {
 
   // True when a wall lies within radius_m of p (the radius given at construction).
   bool AnyWithin(const Vec2& p) const {
-    if (cells_.empty()) return false;
-    const double fx = (p.x() - origin_.x()) / cell_m_;
-    const double fy = (p.y() - origin_.y()) / cell_m_;
-    if (!(fx >= 0.0 && fy >= 0.0 && fx < nx_ && fy < ny_)) return false;  // beyond every wall
-    for (int k : cells_[static_cast<size_t>(fy) * nx_ + static_cast<size_t>(fx)]) {
+    for (int k : CellOf(p)) {
       if (core::PointSegmentDistance(p, walls_[k].a, walls_[k].b) <= radius_m_) return true;
     }
     return false;
   }
 
+  // Index of the wall nearest to p if it lies within radius_m, else -1; also -1 when two walls
+  // are equally near (a point exactly at a junction belongs to neither).
+  int UniqueNearest(const Vec2& p) const {
+    int best = -1;
+    double best_d = std::numeric_limits<double>::infinity();
+    bool tie = false;
+    for (int k : CellOf(p)) {
+      const double d = core::PointSegmentDistance(p, walls_[k].a, walls_[k].b);
+      if (d > radius_m_) continue;
+      if (d < best_d) {
+        best = k;
+        best_d = d;
+        tie = false;
+      } else if (d == best_d) {
+        tie = true;
+      }
+    }
+    return tie ? -1 : best;
+  }
+
  private:
+  // The walls listed for p's cell; none beyond every wall.
+  const std::vector<int>& CellOf(const Vec2& p) const {
+    static const std::vector<int> kNone;
+    if (cells_.empty()) return kNone;
+    const double fx = (p.x() - origin_.x()) / cell_m_;
+    const double fy = (p.y() - origin_.y()) / cell_m_;
+    if (!(fx >= 0.0 && fy >= 0.0 && fx < nx_ && fy < ny_)) return kNone;
+    return cells_[static_cast<size_t>(fy) * nx_ + static_cast<size_t>(fx)];
+  }
+
   int CellX(double x) const {
     return std::clamp(static_cast<int>((x - origin_.x()) / cell_m_), 0, nx_ - 1);
   }
@@ -346,17 +372,25 @@ Result<ChangeReport> DetectChanges(const graph::RegionGraph& graph, const std::s
   }
 
   // Removed walls: pieces without support that rays from the scan origin passed through.
-  // Support: a point within wall_support_m of the piece (points bucketed by cell). Rays: the
-  // points whose ray from the scan origin crosses the piece; only points whose bearing lies in
-  // the piece's angular interval can, so points are sorted by bearing and the interval is
-  // searched (the crossing itself is then tested exactly, as before).
+  // Support: a point within wall_support_m of the piece whose nearest wall is the piece's own
+  // (points bucketed by cell). A point on a standing wall that meets the piece (a cross wall, the
+  // outer wall at its end) is that wall's evidence, not the piece's: otherwise a removed wall
+  // keeps its end pieces wherever it met a standing one, and a short one (a closet's, a
+  // partition between two cross walls) is never reported. Rays: the points whose ray from the
+  // scan origin crosses the piece; only points whose bearing lies in the piece's angular
+  // interval can, so points are sorted by bearing and the interval is searched (the crossing
+  // itself is then tested exactly, as before).
   const double support = options.wall_support_m;
+  const WallBuckets owners(walls, support);
+  std::vector<int> owner(pts.size());
   std::map<std::pair<int, int>, std::vector<int>> point_cells;
   auto cell_of = [&](double v) { return static_cast<int>(std::floor(v / support)); };
   for (size_t i = 0; i < pts.size(); ++i) {
+    owner[i] = owners.UniqueNearest(pts[i].head<2>());
+    if (owner[i] < 0) continue;
     point_cells[{cell_of(pts[i].x()), cell_of(pts[i].y())}].push_back(static_cast<int>(i));
   }
-  auto supported_piece = [&](const Vec2& pa, const Vec2& pb) {
+  auto supported_piece = [&](const Vec2& pa, const Vec2& pb, size_t wall) {
     const Vec2 lo = pa.cwiseMin(pb);
     const Vec2 hi = pa.cwiseMax(pb);
     for (int cy = cell_of(lo.y() - support); cy <= cell_of(hi.y() + support); ++cy) {
@@ -364,7 +398,10 @@ Result<ChangeReport> DetectChanges(const graph::RegionGraph& graph, const std::s
         const auto it = point_cells.find({cx, cy});
         if (it == point_cells.end()) continue;
         for (int k : it->second) {
-          if (core::PointSegmentDistance(pts[k].head<2>(), pa, pb) <= support) return true;
+          if (owner[static_cast<size_t>(k)] == static_cast<int>(wall) &&
+              core::PointSegmentDistance(pts[k].head<2>(), pa, pb) <= support) {
+            return true;
+          }
         }
       }
     }
@@ -379,8 +416,13 @@ Result<ChangeReport> DetectChanges(const graph::RegionGraph& graph, const std::s
     const double lo = (span >= 0.0 ? ta : ta + span) - 1e-9;
     const double hi = lo + std::abs(span) + 2e-9;
     size_t rays = 0;
+    // A ray counts when it ends beyond the support band: one ending on the wall itself (noise,
+    // a small pose error, grazing incidence) crosses its line without seeing through it.
     for_bearings(lo, hi, [&](size_t i) {
-      if (core::SegmentsIntersect(scan_origin_m, pts[i].head<2>(), pa, pb)) ++rays;
+      if (core::SegmentsIntersect(scan_origin_m, pts[i].head<2>(), pa, pb) &&
+          core::PointSegmentDistance(pts[i].head<2>(), pa, pb) > support) {
+        ++rays;
+      }
     });
     return rays;
   };
@@ -400,7 +442,8 @@ Result<ChangeReport> DetectChanges(const graph::RegionGraph& graph, const std::s
       const Vec2 pb = a + (b - a) * (static_cast<double>(k + 1) / pieces);
       bool removed = false;
       size_t rays = 0;
-      if (core::PointSegmentDistance(scan_origin_m, pa, pb) > support && !supported_piece(pa, pb)) {
+      if (core::PointSegmentDistance(scan_origin_m, pa, pb) > support &&
+          !supported_piece(pa, pb, w)) {
         rays = rays_through(pa, pb);
         removed = rays >= static_cast<size_t>(options.min_rays_through);
       }

@@ -117,12 +117,13 @@ TEST(ChangesTest, AWallTheScanSawThroughIsRemoved) {
   ASSERT_TRUE(r.ok()) << r.status().ToString();
   ASSERT_EQ(r->removed_walls.size(), 1u);
   const RemovedWall& w = r->removed_walls[0];
-  // The end pieces touch the outer walls' points (support), the six in between are removed.
+  // All of it: the outer walls' points near its ends are theirs (nearer to them), not support
+  // for the shared wall's end pieces.
   EXPECT_NEAR(w.a.x(), 4.0, 1e-9);
   EXPECT_NEAR(w.b.x(), 4.0, 1e-9);
-  EXPECT_NEAR(std::min(w.a.y(), w.b.y()), 0.5, 1e-9);
-  EXPECT_NEAR(std::max(w.a.y(), w.b.y()), 3.5, 1e-9);
-  EXPECT_NEAR(w.length_m, 3.0, 1e-9);
+  EXPECT_NEAR(std::min(w.a.y(), w.b.y()), 0.0, 1e-9);
+  EXPECT_NEAR(std::max(w.a.y(), w.b.y()), 4.0, 1e-9);
+  EXPECT_NEAR(w.length_m, 4.0, 1e-9);
   EXPECT_GT(w.rays_through, 100u);
 
   // Seen from inside r2 with nothing of r1 visible, no ray crosses x = 4: nothing is removed.
@@ -134,6 +135,27 @@ TEST(ChangesTest, AWallTheScanSawThroughIsRemoved) {
       DetectChanges(g, "f0", Walls(g), only_r2, {6.0, 2.0}, ChangeOptions());
   ASSERT_TRUE(unseen.ok());
   EXPECT_TRUE(unseen->removed_walls.empty());
+}
+
+// A 1.2 m partition between two 4 m x 1.2 m rooms, gone, met at both ends by the standing outer
+// walls: both of its 0.6 m pieces are seen through, and the outer walls' points next to its
+// ends (within wall_support_m of it) are theirs, so all 1.2 m are reported.
+TEST(ChangesTest, AShortWallBetweenStandingWallsIsRemovedWhole) {
+  graph::RegionGraph g;
+  g.floors.push_back(MakeFloor("f0"));
+  g.regions.push_back(MakeRegion("r1", "f0", {Rect(0, 0, 4, 1.2), {}}));
+  g.regions.push_back(MakeRegion("r2", "f0", {Rect(4, 0, 8, 1.2), {}}));
+  Cloud c;
+  AddLine(c, {0, 0}, {8, 0}, 1.5);
+  AddLine(c, {8, 0}, {8, 1.2}, 1.5);
+  AddLine(c, {8, 1.2}, {0, 1.2}, 1.5);
+  AddLine(c, {0, 1.2}, {0, 0}, 1.5);
+  const core::Result<ChangeReport> r =
+      DetectChanges(g, "f0", Walls(g), c, {2.0, 0.6}, ChangeOptions());
+  ASSERT_TRUE(r.ok()) << r.status().ToString();
+  ASSERT_EQ(r->removed_walls.size(), 1u);
+  EXPECT_NEAR(r->removed_walls[0].a.x(), 4.0, 1e-9);
+  EXPECT_NEAR(r->removed_walls[0].length_m, 1.2, 1e-9);
 }
 
 // One scan from (2, 2) in r1 of TwoRooms(false): the walls of r1 (the shared wall x = 4 with

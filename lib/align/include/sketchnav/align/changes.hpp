@@ -56,7 +56,9 @@ struct ChangeOptions {
   int min_cluster_points = 10;
   /// Length of the wall pieces examined for removal, metres; > 0. Default 0.5 m.
   double wall_piece_m = 0.5;
-  /// A point within this distance of a wall piece supports it, metres; > 0. Default 0.15 m.
+  /// A point within this distance of a wall piece supports it, if no other wall segment is
+  /// nearer to the point (a cross wall's points do not hold up the wall they meet), metres;
+  /// > 0. Default 0.15 m.
   double wall_support_m = 0.15;
   /// A piece is "seen" when at least this many rays (scan origin -> point) cross it and end
   /// farther than wall_support_m beyond it; >= 1. Default 5.
