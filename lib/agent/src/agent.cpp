@@ -123,7 +123,8 @@ struct Agent::State {
   map::StructuralLayer structural;
   map::CostGrid struct_cost;  // C_struct + the walls' inflation, saturated
   std::shared_ptr<const map::Grid2D<float>> wall_dist;  // to the nearest wall cell's edge, m
-  plan::DistanceField static_field;                     // wall_dist extruded floor..ceiling
+  double floor_z = 0.0;                                 // wall_dist extruded floor_z..ceiling_z
+  double ceiling_z = 0.0;
   std::vector<plan::GuideCrossing> crossings;           // the floor's portals, world frame
   std::optional<map::DynamicMapUpdater> updater;
   std::optional<map::LocalMap3D> local;
@@ -160,7 +161,7 @@ struct Agent::State {
   // between floor and ceiling) and the local 3D map's obstacles, minus the UAV radius (so 0 is
   // contact).
   plan::DistanceSample SampleField(const Vec3& p) const {
-    plan::DistanceSample d = static_field(p);
+    plan::DistanceSample d = plan::SampleExtrudedDistance(*wall_dist, floor_z, ceiling_z, p);
     Eigen::Vector3d g3;
     const double d3 = local->Distance(p, &g3);
     if (d3 < d.distance_m) d = {d3, g3};
@@ -358,8 +359,10 @@ core::Result<Agent> Agent::Create(const graph::RegionGraph& graph,
     s->struct_cost[i] = static_cast<float>(std::min(c, lethal));
   }
   s->wall_dist = wall_dist;
-  s->static_field = plan::MakeExtrudedDistanceField(wall_dist, floor->elevation_m,
-                                                    floor->elevation_m + floor->ceiling_m);
+  // plan::MakeExtrudedDistanceField's field, sampled in place by SampleField.
+  s->floor_z = floor->elevation_m;
+  s->ceiling_z = floor->elevation_m + floor->ceiling_m;
+  SKETCHNAV_CHECK(s->floor_z < s->ceiling_z);
   for (const graph::Portal& portal : graph.portals) {
     if (portal.kind == graph::PortalKind::kStair || portal.kind == graph::PortalKind::kElevator ||
         portal.kind == graph::PortalKind::kShaft) {

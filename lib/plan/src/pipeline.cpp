@@ -216,48 +216,53 @@ map::Grid2D<float> LethalDistance(const map::CostGrid& costs, double c_lethal) {
   return d;
 }
 
+DistanceSample SampleExtrudedDistance(const map::Grid2D<float>& distance_m, double floor_z_m,
+                                      double ceiling_z_m, const core::Vec3& p) {
+  const map::GridGeometry& geo = distance_m.geometry();
+  const double res = geo.resolution_m;
+  // Bilinear between cell centres; coordinates clamped to the centres of the border cells.
+  const double fx = std::clamp((p.x() - geo.origin_m.x()) / res - 0.5, 0.0, geo.width - 1.0);
+  const double fy = std::clamp((p.y() - geo.origin_m.y()) / res - 0.5, 0.0, geo.height - 1.0);
+  const bool inside_x = (p.x() - geo.origin_m.x()) / res - 0.5 == fx;
+  const bool inside_y = (p.y() - geo.origin_m.y()) / res - 0.5 == fy;
+  const int x0 = std::min(static_cast<int>(fx), std::max(0, geo.width - 2));
+  const int y0 = std::min(static_cast<int>(fy), std::max(0, geo.height - 2));
+  const int x1 = std::min(x0 + 1, geo.width - 1);
+  const int y1 = std::min(y0 + 1, geo.height - 1);
+  const double tx = fx - x0;
+  const double ty = fy - y0;
+  const double d00 = distance_m.at(x0, y0);
+  const double d10 = distance_m.at(x1, y0);
+  const double d01 = distance_m.at(x0, y1);
+  const double d11 = distance_m.at(x1, y1);
+  DistanceSample s;
+  if (std::isfinite(d00) && std::isfinite(d10) && std::isfinite(d01) && std::isfinite(d11)) {
+    s.distance_m = (1 - tx) * (1 - ty) * d00 + tx * (1 - ty) * d10 + (1 - tx) * ty * d01 +
+                   tx * ty * d11;
+    const double gx = ((1 - ty) * (d10 - d00) + ty * (d11 - d01)) / res;
+    const double gy = ((1 - tx) * (d01 - d00) + tx * (d11 - d10)) / res;
+    s.gradient = core::Vec3(inside_x ? gx : 0.0, inside_y ? gy : 0.0, 0.0);
+  } else {
+    s.distance_m = std::numeric_limits<double>::infinity();
+  }
+  const double below = p.z() - floor_z_m;
+  const double above = ceiling_z_m - p.z();
+  if (below < s.distance_m && below <= above) {
+    s.distance_m = below;
+    s.gradient = core::Vec3(0.0, 0.0, 1.0);
+  } else if (above < s.distance_m) {
+    s.distance_m = above;
+    s.gradient = core::Vec3(0.0, 0.0, -1.0);
+  }
+  return s;
+}
+
 DistanceField MakeExtrudedDistanceField(std::shared_ptr<const map::Grid2D<float>> distance_m,
                                         double floor_z_m, double ceiling_z_m) {
   SKETCHNAV_CHECK(distance_m != nullptr);
   SKETCHNAV_CHECK(floor_z_m < ceiling_z_m);
   return [grid = std::move(distance_m), floor_z_m, ceiling_z_m](const core::Vec3& p) {
-    const map::GridGeometry& geo = grid->geometry();
-    const double res = geo.resolution_m;
-    // Bilinear between cell centres; coordinates clamped to the centres of the border cells.
-    const double fx = std::clamp((p.x() - geo.origin_m.x()) / res - 0.5, 0.0, geo.width - 1.0);
-    const double fy = std::clamp((p.y() - geo.origin_m.y()) / res - 0.5, 0.0, geo.height - 1.0);
-    const bool inside_x = (p.x() - geo.origin_m.x()) / res - 0.5 == fx;
-    const bool inside_y = (p.y() - geo.origin_m.y()) / res - 0.5 == fy;
-    const int x0 = std::min(static_cast<int>(fx), std::max(0, geo.width - 2));
-    const int y0 = std::min(static_cast<int>(fy), std::max(0, geo.height - 2));
-    const int x1 = std::min(x0 + 1, geo.width - 1);
-    const int y1 = std::min(y0 + 1, geo.height - 1);
-    const double tx = fx - x0;
-    const double ty = fy - y0;
-    const double d00 = grid->at(x0, y0);
-    const double d10 = grid->at(x1, y0);
-    const double d01 = grid->at(x0, y1);
-    const double d11 = grid->at(x1, y1);
-    DistanceSample s;
-    if (std::isfinite(d00) && std::isfinite(d10) && std::isfinite(d01) && std::isfinite(d11)) {
-      s.distance_m = (1 - tx) * (1 - ty) * d00 + tx * (1 - ty) * d10 + (1 - tx) * ty * d01 +
-                     tx * ty * d11;
-      const double gx = ((1 - ty) * (d10 - d00) + ty * (d11 - d01)) / res;
-      const double gy = ((1 - tx) * (d01 - d00) + tx * (d11 - d10)) / res;
-      s.gradient = core::Vec3(inside_x ? gx : 0.0, inside_y ? gy : 0.0, 0.0);
-    } else {
-      s.distance_m = std::numeric_limits<double>::infinity();
-    }
-    const double below = p.z() - floor_z_m;
-    const double above = ceiling_z_m - p.z();
-    if (below < s.distance_m && below <= above) {
-      s.distance_m = below;
-      s.gradient = core::Vec3(0.0, 0.0, 1.0);
-    } else if (above < s.distance_m) {
-      s.distance_m = above;
-      s.gradient = core::Vec3(0.0, 0.0, -1.0);
-    }
-    return s;
+    return SampleExtrudedDistance(*grid, floor_z_m, ceiling_z_m, p);
   };
 }
 

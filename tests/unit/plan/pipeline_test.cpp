@@ -182,6 +182,13 @@ TEST(ExtrudedFieldTest, BilinearBetweenCentresAndClampedByFloorAndCeiling) {
   s = f(Vec3(1.5, 1.0, 9.0));
   EXPECT_DOUBLE_EQ(s.distance_m, 1.0);
   EXPECT_EQ(s.gradient, Vec3(0, 0, -1));
+  // The same samples in place (the agent's field).
+  s = SampleExtrudedDistance(*grid, 0.0, 10.0, Vec3(0.75, 1.0, 5.0));
+  EXPECT_DOUBLE_EQ(s.distance_m, 1.5);
+  EXPECT_EQ(s.gradient, Vec3(2, 0, 0));
+  s = SampleExtrudedDistance(*grid, 0.0, 10.0, Vec3(1.5, 1.0, 0.4));
+  EXPECT_DOUBLE_EQ(s.distance_m, 0.4);
+  EXPECT_EQ(s.gradient, Vec3(0, 0, 1));
 }
 
 TEST(ResampleGuideTest, EqualArcLengthsOnAnLShape) {
