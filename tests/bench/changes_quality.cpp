@@ -65,6 +65,7 @@ struct Tally {
   int false_walls = 0;     // removed walls reported where the wall stands
   int false_portals = 0;   // blocked portals reported where the opening is free
   int failed = 0;          // Align or DetectChanges returned an error
+  int ambiguous = 0;       // Align flagged its pose ambiguous
   std::vector<double> cpu_ms;
 };
 
@@ -126,8 +127,8 @@ int main(int argc, char** argv) {
   std::printf(
       "| map | case | pose | scans | visible obstacles | obstacle recall | obstacle precision | "
       "change found | false removed walls / scan | false blocked portals / scan | "
-      "DetectChanges CPU median (ms) |\n");
-  std::printf("|---|---|---|---|---|---|---|---|---|---|---|\n");
+      "Align flagged ambiguous | DetectChanges CPU median (ms) |\n");
+  std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|\n");
   const align::ChangeOptions change_options;
   int case_index = 0;
   for (const Case& c : cases) {
@@ -296,6 +297,7 @@ int main(int argc, char** argv) {
             continue;
           }
           T_sketch_cloud = a->best.T_sketch_cloud;
+          t.ambiguous += a->ambiguous ? 1 : 0;
           cloud = &sensor_cloud;
         }
         // The scan origin in the sketch frame: the sensor (the world cloud's frame is the
@@ -391,12 +393,13 @@ int main(int argc, char** argv) {
       };
       std::string pose = source == 0 ? "true" : "Align";
       if (t.failed > 0) pose += " (" + std::to_string(t.failed) + " failed)";
-      std::printf("| %s | %s | %s | %d | %d | %s | %s | %s | %.2f | %.2f | %.1f |\n",
+      std::printf("| %s | %s | %s | %d | %d | %s | %s | %s | %.2f | %.2f | %s | %.1f |\n",
                   c.sample.c_str(), c.name.c_str(), pose.c_str(), t.scans, t.visible,
                   pct(t.found, t.visible).c_str(), pct(t.reported_true, t.reported).c_str(),
                   pct(t.changed_found, t.changed).c_str(),
                   static_cast<double>(t.false_walls) / t.scans,
                   static_cast<double>(t.false_portals) / t.scans,
+                  source == 0 ? "-" : pct(t.ambiguous, t.scans).c_str(),
                   bench::Quantile(t.cpu_ms, 0.5));
     }
     std::fflush(stdout);
