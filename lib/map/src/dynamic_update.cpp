@@ -31,11 +31,14 @@ using internal::FloorDiv;
 // +-2^30 so the int conversion is defined for any finite point. FloorDiv: the floor of the
 // quotient by the resolution, exactly, mostly without the division; inv = 1 / resolution.
 inline Cell RawCell(const GridGeometry& g, double inv, const core::Vec2& p) {
-  auto to_int = [&](double v) {
-    return static_cast<int>(
-        std::clamp(FloorDiv(v, g.resolution_m, inv), -1073741824.0, 1073741824.0));
+  double fx = 0.0;
+  double fy = 0.0;
+  internal::FloorDiv2(p.x() - g.origin_m.x(), p.y() - g.origin_m.y(), g.resolution_m, inv, &fx,
+                      &fy);
+  auto to_int = [](double f) {
+    return static_cast<int>(std::clamp(f, -1073741824.0, 1073741824.0));
   };
-  return {to_int(p.x() - g.origin_m.x()), to_int(p.y() - g.origin_m.y())};
+  return {to_int(fx), to_int(fy)};
 }
 
 // RawCell from the point already in cell units, (p - origin) / resolution.

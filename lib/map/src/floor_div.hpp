@@ -2,6 +2,8 @@
 // Private helpers of the map's point binning: floor and floor of a quotient, exactly as
 // std::floor(x) and std::floor(x / d), faster.
 
+#include <emmintrin.h>
+
 #include <cmath>
 
 namespace sketchnav::map::internal {
@@ -29,6 +31,28 @@ inline double FloorDiv(double x, double d, double inv_d) {
     if (frac > 1e-9 && frac < 1.0 - 1e-9) return f;
   }
   return Floor(x / d);
+}
+
+/// FloorDiv of two values at once, *f0 = FloorDiv(x0, d, inv_d) and *f1 = FloorDiv(x1, d, inv_d)
+/// exactly: the same multiply, truncation (to int32, exact below the 1e6 bound), correction and
+/// margin test as FloorDiv in the two lanes of SSE2 registers (baseline x86-64); a lane that
+/// fails the range or margin test takes the scalar FloorDiv.
+inline void FloorDiv2(double x0, double x1, double d, double inv_d, double* f0, double* f1) {
+  const __m128d q = _mm_mul_pd(_mm_set_pd(x1, x0), _mm_set1_pd(inv_d));
+  const __m128d in_range =
+      _mm_and_pd(_mm_cmpgt_pd(q, _mm_set1_pd(-1.0e6)), _mm_cmplt_pd(q, _mm_set1_pd(1.0e6)));
+  const __m128d qs = _mm_and_pd(q, in_range);  // out-of-range lanes truncate 0 (unused)
+  const __m128d t = _mm_cvtepi32_pd(_mm_cvttpd_epi32(qs));
+  const __m128d f = _mm_sub_pd(t, _mm_and_pd(_mm_cmpgt_pd(t, qs), _mm_set1_pd(1.0)));
+  const __m128d frac = _mm_sub_pd(q, f);
+  const __m128d ok = _mm_and_pd(
+      in_range, _mm_and_pd(_mm_cmpgt_pd(frac, _mm_set1_pd(1e-9)),
+                           _mm_cmplt_pd(frac, _mm_set1_pd(1.0 - 1e-9))));
+  const int m = _mm_movemask_pd(ok);
+  double lanes[2];
+  _mm_storeu_pd(lanes, f);
+  *f0 = (m & 1) != 0 ? lanes[0] : FloorDiv(x0, d, inv_d);
+  *f1 = (m & 2) != 0 ? lanes[1] : FloorDiv(x1, d, inv_d);
 }
 
 }  // namespace sketchnav::map::internal

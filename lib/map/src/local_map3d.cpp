@@ -135,10 +135,13 @@ int LocalMap3D::InsertPoints(const std::vector<Eigen::Vector3d>& points_m) {
   for (const Eigen::Vector3d& p : points_m) {
     std::uint64_t l[3];
     std::uint64_t inside = p.allFinite() ? 1 : 0;
+    double fl[3];
+    internal::FloorDiv2(p.x(), p.y(), res, inv_res, &fl[0], &fl[1]);  // = FloorDiv per axis
+    fl[2] = FloorDiv(p.z(), res, inv_res);
     for (int a = 0; a < 3; ++a) {
       // max(-1e9, .) first: a NaN (not finite, already outside) becomes -1e9, so the int
       // conversion is defined.
-      const double c = std::min(1e9, std::max(-1e9, FloorDiv(p[a], res, inv_res))) - o[a];
+      const double c = std::min(1e9, std::max(-1e9, fl[a])) - o[a];
       l[a] = static_cast<std::uint64_t>(static_cast<std::int64_t>(c));
       inside &= l[a] < size[a] ? 1 : 0;  // negative values wrap to huge
     }
