@@ -7,6 +7,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <vector>
 
 #include "sketchnav/align/align.hpp"
@@ -212,6 +214,7 @@ BENCHMARK(BM_AlignGlobal)->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime(
 void BM_SuccessSweep(benchmark::State& state) {
   const bool partial = state.range(0) == 1;
   const int runs = 50;
+  const bool verbose = std::getenv("ALIGN_SWEEP_VERBOSE") != nullptr;
   for (auto _ : state) {
     int success = 0, ambiguous = 0, wrong_confident = 0;
     std::vector<double> et, ey;
@@ -238,6 +241,44 @@ void BM_SuccessSweep(benchmark::State& state) {
       const double t = std::hypot(r->best.x_m - truth.x_m, r->best.y_m - truth.y_m);
       const double y = std::abs(core::WrapAngle(r->best.yaw_rad - truth.yaw_rad));
       const bool ok = t < 0.10 && y < kPi / 180.0;
+      if (verbose) {  // per-run lines on stderr (ALIGN_SWEEP_VERBOSE set)
+        AlignOptions at_truth;
+        at_truth.init = truth;
+        const auto rt = Align(g, "f0", c, at_truth);
+        std::fprintf(stderr, "[truth refined: fit %.3f] ", rt.ok() ? rt->best.fitness : -1.0);
+        // Wall points and outliers (Scan appends n / 10 outliers) scored apart, truth vs best.
+        std::vector<Vec2> wall_pts, out_pts;
+        const std::size_t outliers = 20000 / 10;
+        for (std::size_t k = 0; k < c.points.size(); ++k) {
+          (k + outliers < c.points.size() ? wall_pts : out_pts)
+              .emplace_back(c.points[k].x(), c.points[k].y());
+        }
+        const WallModel m = BuildWallModel(g, "f0", AlignOptions{}).value();
+        AlignmentEstimate te;
+        te.x_m = truth.x_m;
+        te.y_m = truth.y_m;
+        te.yaw_rad = truth.yaw_rad;
+        int found = -1;  // the alternative at the truth, if any
+        for (std::size_t k = 0; k < r->alternatives.size(); ++k) {
+          const AlignmentEstimate& e = r->alternatives[k];
+          if (found < 0 && std::hypot(e.x_m - truth.x_m, e.y_m - truth.y_m) < 0.1) {
+            found = static_cast<int>(k);
+          }
+        }
+        std::fprintf(stderr, "[truth: alternative %d of %zu] ", found, r->alternatives.size());
+        std::fprintf(stderr, "[walls truth %.3f best %.3f; outliers truth %.3f best %.3f] ",
+                     ScoreEstimate(m, wall_pts, te, AlignOptions{}).fitness,
+                     ScoreEstimate(m, wall_pts, r->best, AlignOptions{}).fitness,
+                     ScoreEstimate(m, out_pts, te, AlignOptions{}).fitness,
+                     ScoreEstimate(m, out_pts, r->best, AlignOptions{}).fitness);
+        std::fprintf(stderr,
+                     "sweep %d #%d: truth (%.2f, %.2f, %.1f deg) -> (%.2f, %.2f, %.1f deg) fit %.3f "
+                     "z %.1f%s%s\n",
+                     static_cast<int>(state.range(0)), i, truth.x_m, truth.y_m,
+                     truth.yaw_rad * 180 / kPi, r->best.x_m, r->best.y_m,
+                     r->best.yaw_rad * 180 / kPi, r->best.fitness, r->evidence_z.value_or(-1.0),
+                     r->ambiguous ? " AMBIGUOUS" : "", ok ? "" : " MISS");
+      }
       success += ok;
       ambiguous += r->ambiguous;
       wrong_confident += !ok && !r->ambiguous;

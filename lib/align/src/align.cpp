@@ -117,29 +117,157 @@ double SightViolations(const WallModel& model, const std::vector<Vec2>& points_c
   return static_cast<double>(violations) / static_cast<double>(pts.size());
 }
 
+// The sketch's doorways as places that a scan point may lie in. A portal of the sketch is an
+// opening in the wall model, but in the building its door may be shut (or the opening blocked
+// by a partition, a curtain, a cabinet): a scan point in the doorway is explained by the sketch
+// in part (kShutDoorWeight). "In the doorway": within the doorway's half depth of the portal
+// segment (a shut leaf may sit anywhere across the wall's thickness: flush with either face or
+// in the middle), the half depth being the distance from the portal's line to the walls just
+// beyond its ends (the jambs' faces; 0 for a portal drawn on a shared region edge), at most
+// kMaxDoorwayHalfDepthM. Without this, the true pose of a scan whose doors are shut
+// loses every point on them, while a wrong pose that lays the same doors onto solid walls
+// elsewhere (a twin room with fewer doorways) keeps them and wins; and a true pose is never
+// contradicted by a shut door. Used by the ranking and the evidence only (ICP and Ceres drop
+// such points by their gates; the reported fitness stays the share of points near walls).
+// Vertical portals (stairs, elevators) are footprints, not wall openings, and are left out.
+// The validation's tolerance between a portal and its regions' boundaries
+// (graph::WallSegmentOptions::portal_tolerance_m): no doorway is deeper than twice this.
+constexpr double kMaxDoorwayHalfDepthM = 0.15;
+// The jambs' faces are probed this far beyond the portal's ends, along the portal.
+constexpr double kJambProbeM = 0.1;
+
+// Exact distance from q to the nearest model wall (the field's nearest segment), capped at the
+// field's range.
+double WallDistance(const WallModel& model, const Vec2& q) {
+  const int k = model.Nearest(q);
+  if (k < 0) return model.max_distance_m;
+  const graph::WallSegment& s = model.segments[static_cast<std::size_t>(k)];
+  return core::PointSegmentDistance(q, s.a, s.b);
+}
+
+class PortalLines {
+ public:
+  PortalLines(const graph::RegionGraph& graph, const std::string& floor_id,
+              const WallModel& model, double reach_m)
+      : reach_m_(reach_m) {
+    for (const graph::Portal& p : graph.portals) {
+      if (graph::IsVertical(p.kind)) continue;
+      if (std::find(p.floors.begin(), p.floors.end(), floor_id) == p.floors.end()) continue;
+      const double len = (p.p1 - p.p0).norm();
+      if (!(len > 0.0)) continue;
+      const Vec2 t = (p.p1 - p.p0) / len;
+      const double half_depth =
+          std::min({kMaxDoorwayHalfDepthM, WallDistance(model, p.p0 - kJambProbeM * t),
+                    WallDistance(model, p.p1 + kJambProbeM * t)});
+      segments_.push_back({p.p0, p.p1});
+      half_depths_.push_back(half_depth);
+      box_.Extend(p.p0);
+      box_.Extend(p.p1);
+    }
+    if (segments_.empty()) return;
+    // A uniform grid of kCellM cells, each listing the portals within reach of it (a floor
+    // holds tens to hundreds of portals; a lookup then tests a few).
+    box_ = box_.Inflated(reach_m_ + kMaxDoorwayHalfDepthM);
+    width_ = static_cast<int>(std::ceil((box_.max.x() - box_.min.x()) / kCellM)) + 1;
+    height_ = static_cast<int>(std::ceil((box_.max.y() - box_.min.y()) / kCellM)) + 1;
+    cells_.assign(static_cast<std::size_t>(width_) * height_, {});
+    for (std::size_t k = 0; k < segments_.size(); ++k) {
+      core::Box2 b;
+      b.Extend(segments_[k].a);
+      b.Extend(segments_[k].b);
+      b = b.Inflated(reach_m_ + half_depths_[k]);
+      const int i0 = CellX(b.min.x()), i1 = CellX(b.max.x());
+      const int j0 = CellY(b.min.y()), j1 = CellY(b.max.y());
+      for (int j = j0; j <= j1; ++j) {
+        for (int i = i0; i <= i1; ++i) {
+          cells_[static_cast<std::size_t>(j) * width_ + i].push_back(static_cast<int>(k));
+        }
+      }
+    }
+  }
+
+  /// Distance (metres) from `q` (sketch frame) to the nearest doorway (0 inside one), or
+  /// reach_m when none is nearer.
+  double Distance(const Vec2& q) const {
+    if (segments_.empty() || !box_.Contains(q)) return reach_m_;
+    double best = reach_m_;
+    for (int k : cells_[static_cast<std::size_t>(CellY(q.y())) * width_ + CellX(q.x())]) {
+      const auto i = static_cast<std::size_t>(k);
+      const graph::WallSegment& s = segments_[i];
+      best = std::min(best,
+                      std::max(0.0, core::PointSegmentDistance(q, s.a, s.b) - half_depths_[i]));
+    }
+    return best;
+  }
+
+ private:
+  static constexpr double kCellM = 1.0;
+  int CellX(double x) const {
+    return std::clamp(static_cast<int>(std::floor((x - box_.min.x()) / kCellM)), 0, width_ - 1);
+  }
+  int CellY(double y) const {
+    return std::clamp(static_cast<int>(std::floor((y - box_.min.y()) / kCellM)), 0, height_ - 1);
+  }
+
+  double reach_m_ = 0.1;
+  std::vector<graph::WallSegment> segments_;
+  std::vector<double> half_depths_;  // metres, per segment
+  core::Box2 box_;
+  int width_ = 0;
+  int height_ = 0;
+  std::vector<std::vector<int>> cells_;
+};
+
+// A point in a doorway counts this much of a point on a wall: the sketch does not say whether
+// the door is shut, so the doorway neither supports nor refutes the pose fully. (Counted as
+// wall, doorways would excuse every wrong pose that puts wall points into them, and the
+// through-door views that tell rooms apart would lose their force; counted as nothing, the true
+// pose of a scan whose doors are shut loses those points and a twin room with fewer doorways
+// wins: six-rooms, a scan of r1 + r2 with their doors shut was placed in r4 + r5.)
+constexpr double kShutDoorWeight = 0.5;
+
+// How well the sketch explains one point q (sketch frame), in [0, 1]: u(d) = max(0, 1 -
+// (d / inlier_dist_m)^2) of the distance d to the nearest wall, or kShutDoorWeight x u of the
+// distance to the nearest doorway (see PortalLines) when that is more.
+double Explained(const WallModel& model, const PortalLines& portals, const Vec2& q,
+                 double inlier_dist_m) {
+  auto u = [&](double d) {
+    return d <= inlier_dist_m ? 1.0 - (d * d) / (inlier_dist_m * inlier_dist_m) : 0.0;
+  };
+  return std::max(u(WallDistance(model, q)), kShutDoorWeight * u(portals.Distance(q)));
+}
+
+// Mean of Explained over `points_cloud` mapped by `e`: the ranking's inlier term (like
+// FitScore::score, with portals counted as walls).
+double RankingScore(const WallModel& model, const PortalLines& portals,
+                    const std::vector<Vec2>& points_cloud, const AlignmentEstimate& e,
+                    double inlier_dist_m) {
+  if (points_cloud.empty()) return 0.0;
+  const Eigen::Matrix2d sr = e.scale * Eigen::Rotation2Dd(e.yaw_rad).matrix();
+  const Vec2 t(e.x_m, e.y_m);
+  double sum = 0.0;
+  for (const Vec2& p : points_cloud) sum += Explained(model, portals, sr * p + t, inlier_dist_m);
+  return sum / static_cast<double>(points_cloud.size());
+}
+
 // Paired evidence between two poses of the same scan, point by point on the ranking's own
-// score: u = max(0, 1 - (d / inlier_dist_m)^2), less 1 when the line-of-sight evidence holds
-// and the point is seen through a wall. Under a symmetry of the building the differences
+// score: u = Explained(q), less 1 when the line-of-sight evidence holds and the point is seen
+// through a wall. Under a symmetry of the building the differences
 // D = u_best - u_other split evenly about 0; z = sum D / sqrt(sum D^2) (a paired sign-type
 // statistic; points on one feature are not independent, hence the high bar) says whether the
 // best is better beyond chance.
 constexpr int kEvidencePoints = 1000;
 constexpr double kMinEvidenceZ = 4.0;
 
-std::vector<double> PointScores(const WallModel& model, const std::vector<Vec2>& pts,
-                                const AlignmentEstimate& e, bool use_sight,
-                                double inlier_dist_m) {
+std::vector<double> PointScores(const WallModel& model, const PortalLines& portals,
+                                const std::vector<Vec2>& pts, const AlignmentEstimate& e,
+                                bool use_sight, double inlier_dist_m) {
   const Eigen::Matrix2d sr = e.scale * Eigen::Rotation2Dd(e.yaw_rad).matrix();
   const Vec2 t(e.x_m, e.y_m);
   std::vector<double> out(pts.size(), 0.0);
   for (std::size_t i = 0; i < pts.size(); ++i) {
     const Vec2 q = sr * pts[i] + t;
-    const int k = model.Nearest(q);
-    if (k >= 0) {
-      const graph::WallSegment& s = model.segments[static_cast<std::size_t>(k)];
-      const double d = core::PointSegmentDistance(q, s.a, s.b);
-      if (d <= inlier_dist_m) out[i] = 1.0 - (d * d) / (inlier_dist_m * inlier_dist_m);
-    }
+    out[i] = Explained(model, portals, q, inlier_dist_m);
     if (use_sight && SeenThroughWall(model, t, q)) out[i] -= 1.0;
   }
   return out;
@@ -251,6 +379,7 @@ core::Result<AlignmentResult> Align(const graph::RegionGraph& graph, const std::
   const graph::Floor* floor = graph.FindFloor(floor_id);
   SKETCHNAV_CHECK(floor != nullptr);
   SKETCHNAV_ASSIGN_OR_RETURN(const PreprocessedCloud pre, PreprocessCloud(cloud, *floor, options));
+  const PortalLines portals(graph, floor_id, model, options.inlier_dist_m);
 
   AlignmentResult result;
   result.mode = options.mode;
@@ -300,7 +429,7 @@ core::Result<AlignmentResult> Align(const graph::RegionGraph& graph, const std::
     e.x_m = T.x_m;
     e.y_m = T.y_m;
     e.yaw_rad = T.yaw_rad;
-    icp_scores.push_back(ScoreEstimate(model, rank_pts, e, options).score);
+    icp_scores.push_back(RankingScore(model, portals, rank_pts, e, options.inlier_dist_m));
     icp_sights.push_back(result.global_search ? SightViolations(model, pre.points, e) : 0.0);
   }
   std::vector<char> refine(hypotheses.size(), 1);
@@ -335,7 +464,7 @@ core::Result<AlignmentResult> Align(const graph::RegionGraph& graph, const std::
       const FitScore fit = ScoreEstimate(model, pre.points, c.estimate, options);
       c.estimate.fitness = fit.fitness;
       c.estimate.inlier_rmse_m = fit.inlier_rmse_m;
-      c.score = fit.score;
+      c.score = RankingScore(model, portals, pre.points, c.estimate, options.inlier_dist_m);
       c.sight = result.global_search ? SightViolations(model, pre.points, c.estimate) : 0.0;
       c.index = static_cast<int>(i);
       c.icp_iterations = icp.iterations;
@@ -380,16 +509,18 @@ core::Result<AlignmentResult> Align(const graph::RegionGraph& graph, const std::
     result.alternatives.push_back(distinct[i].estimate);
   // Ambiguous when a second, distinct pose explains the scan nearly as well, on the ranking's
   // own score, and the points that tell the two apart do not favour the best clearly.
-  const std::vector<Vec2> evidence_pts = Subsample(pre.points, kEvidencePoints);
+  const std::vector<Vec2>& evidence_pts = rank_pts;
   std::vector<double> best_explained;
   for (std::size_t i = 1; i < distinct.size() && !result.ambiguous; ++i) {
     if (distinct[i].score < (1.0 - options.ambiguity_score_margin) * best.score) continue;
     if (best_explained.empty()) {
       best_explained =
-          PointScores(model, evidence_pts, best.estimate, use_sight, options.inlier_dist_m);
+          PointScores(model, portals, evidence_pts, best.estimate, use_sight,
+                      options.inlier_dist_m);
     }
     const std::vector<double> other =
-        PointScores(model, evidence_pts, distinct[i].estimate, use_sight, options.inlier_dist_m);
+        PointScores(model, portals, evidence_pts, distinct[i].estimate, use_sight,
+                    options.inlier_dist_m);
     const double z = EvidenceZ(best_explained, other);
     if (!result.evidence_z.has_value() || z < *result.evidence_z) result.evidence_z = z;
     result.ambiguous = z < kMinEvidenceZ;

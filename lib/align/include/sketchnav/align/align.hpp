@@ -62,14 +62,20 @@ struct AlignOptions {
   double model_spacing_m = 0.05;
   /// Hypotheses kept from the global search and refined; >= 1. Default 5.
   int max_hypotheses = 5;
-  /// Two hypotheses whose final scores differ by less than this fraction of the best, and whose
-  /// poses differ by more than ambiguity_min_distance_m or ambiguity_min_angle_rad, make the
-  /// result ambiguous unless the points that tell them apart favour the best clearly
-  /// (AlignmentResult::evidence_z); in [0, 1). Default 0.05. The score is the ranking's: the smooth inlier
-  /// score (FitScore::score) less, after a global search, the share of points whose line of
-  /// sight from the cloud's origin (the sensor) crosses a sketch wall. A global search keeps up
-  /// to 4 x max_hypotheses when the scan's bounding box is small against the building's.
-  double ambiguity_score_margin = 0.05;
+  /// Rivals tested for ambiguity: a distinct refined pose (apart by more than
+  /// ambiguity_min_distance_m or ambiguity_min_angle_rad) whose ranking score is at least
+  /// (1 - ambiguity_score_margin) x the best's makes the result ambiguous unless the points that
+  /// tell the two apart favour the best clearly (AlignmentResult::evidence_z); in [0, 1).
+  /// Default 0.5: the paired test decides, the margin only skips rivals too poor to matter. (A
+  /// narrow margin trusts a small score gap, and a score gap can come from clutter or shut doors
+  /// rather than from the walls: a wrong pose that lays more sketch walls through a cluttered
+  /// part of the scan collects more clutter points as inliers.) The score is the ranking's: the
+  /// mean over the points of u = max(0, 1 - (d / inlier_dist_m)^2), d the distance to the
+  /// nearest wall (a point in a doorway counts half: its door may be shut), less, after
+  /// a global search, the share of points whose line of sight from the cloud's origin (the
+  /// sensor) crosses a sketch wall. A global search keeps up to 4 x max_hypotheses when the
+  /// scan's bounding box is small against the building's.
+  double ambiguity_score_margin = 0.5;
   double ambiguity_min_distance_m = 0.5;
   double ambiguity_min_angle_rad = 0.1745;  // 10 degrees
   /// Scale bounds for sim2; a refinement that leaves them has diverged (Infeasible).
@@ -160,9 +166,10 @@ struct AlignmentResult {
   bool ambiguous = false;
   /// Evidence for `best` over the closest rival (a distinct pose whose score is within
   /// ambiguity_score_margin): on up to 1000 scan points, D = the point's ranking score under
-  /// best minus under the rival (u = max(0, 1 - (d / inlier_dist_m)^2), less 1 when seen through
-  /// a wall), z = sum D / sqrt(sum D^2). The result is ambiguous when z < 4 (under a symmetry of
-  /// the building the D split evenly about 0). Unset when no rival came within the margin.
+  /// best minus under the rival (u = max(0, 1 - (d / inlier_dist_m)^2), d to the nearest wall;
+  /// a point in a doorway counts half; less 1 when seen through a wall), z = sum D /
+  /// sqrt(sum D^2). The result is ambiguous when z < 4 (under a symmetry of the building the D
+  /// split evenly about 0). Unset when no rival came within the margin.
   std::optional<double> evidence_z;
   /// True when the refinement is weakly constrained along one direction (a long corridor).
   bool degenerate = false;
