@@ -235,6 +235,57 @@ TEST(AlignTest, SymmetricBuildingIsAmbiguous) {
   EXPECT_LT(TranslationError(b, best_is_truth ? twin : spec.T_sketch_cloud), 0.02);
 }
 
+// Two equal 4 x 3 m rooms, A above B, and two 3 x 3 m rooms C, D right of them. A has two
+// doorways (to B and to C), B only the one to A:
+//   A [0,4]x[3,6]  C [4,7]x[3,6]
+//   B [0,4]x[0,3]  D [4,7]x[0,3]
+RegionGraph TwinRooms() {
+  RegionGraph g = WithFloor();
+  g.regions.push_back(Room("r1", Rect(0, 3, 4, 6)));
+  g.regions.push_back(Room("r2", Rect(0, 0, 4, 3)));
+  g.regions.push_back(Room("r3", Rect(4, 3, 7, 6)));
+  g.regions.push_back(Room("r4", Rect(4, 0, 7, 3)));
+  g.portals.push_back(Door("d1", "r1", "r2", {1, 3}, {2, 3}));
+  g.portals.push_back(Door("d2", "r1", "r3", {4, 4}, {4, 5}));
+  g.portals.push_back(Door("d3", "r3", "r4", {5, 3}, {6, 3}));
+  return g;
+}
+
+// A scan of room A with both its doors shut (points along the two doorways): B, one room down,
+// explains it as well (its one doorway lies where A has a wall, A's doors where B has walls), so
+// nothing tells A from B. Counted as no wall, the shut doors would make B explain more points
+// than the truth and win with confidence.
+TEST(AlignTest, ShutDoorsDoNotHandTheScanToATwinWithFewerDoorways) {
+  ScanSpec spec;
+  spec.T_sketch_cloud = {1.2, 4.1, 0.7};  // the sensor stands in A
+  spec.visible.Extend({-0.05, 2.95});
+  spec.visible.Extend({4.05, 6.05});
+  Cloud cloud = MakeScan(TwinRooms(), spec);
+  core::Rng rng(11);
+  const Pose2 inv = spec.T_sketch_cloud.Inverse();
+  for (int i = 0; i < 50; ++i) {  // the shut doors, 2 cm apart
+    const double s = (i + 0.5) / 50.0;
+    for (const Vec2& q : {Vec2(1.0 + s, 3.0 + rng.Normal(0.0, 0.02)),
+                          Vec2(4.0 + rng.Normal(0.0, 0.02), 4.0 + s)}) {
+      const Vec2 p = inv * q;
+      cloud.points.emplace_back(p.x(), p.y(), 0.0);
+    }
+  }
+  const auto r = Align(TwinRooms(), "f0", cloud, AlignOptions{});
+  ASSERT_TRUE(r.ok()) << r.status().ToString();
+  const bool found = TranslationError(r->best, spec.T_sketch_cloud) < 0.02 &&
+                     YawError(r->best, spec.T_sketch_cloud) < 0.2 * kDeg;
+  EXPECT_TRUE(found || r->ambiguous) << r->best.x_m << " " << r->best.y_m << " "
+                                     << r->best.yaw_rad << " z " << r->evidence_z.value_or(-1);
+  // The twin in B is among the answers: the truth moved 3 m down, or the truth itself.
+  bool twin = false;
+  for (const AlignmentEstimate& e : r->alternatives) {
+    twin = twin || TranslationError(e, Pose2{1.2, 1.1, 0.7}) < 0.02 ||
+           TranslationError(e, spec.T_sketch_cloud) < 0.02;
+  }
+  EXPECT_TRUE(twin);
+}
+
 TEST(AlignTest, CorridorIsDegenerateAlongItsAxis) {
   ScanSpec spec;
   spec.T_sketch_cloud = {12.0, 0.5, 0.2};
