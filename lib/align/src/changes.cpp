@@ -255,32 +255,6 @@ Result<ChangeReport> DetectChanges(const graph::RegionGraph& graph, const std::s
   report.points_analysed = pts.size();
   report.scan_origin_m = scan_origin_m;
 
-  // Blocked portals; points in a portal opening are explained by it, not obstacles.
-  std::vector<bool> in_portal(pts.size(), false);
-  for (const graph::Portal& portal : graph.portals) {
-    if (graph::IsVertical(portal.kind)) continue;
-    if (std::find(portal.floors.begin(), portal.floors.end(), floor_id) == portal.floors.end()) {
-      continue;
-    }
-    const double len = (portal.p1 - portal.p0).norm();
-    const int bins = std::max(1, static_cast<int>(std::ceil(len / options.portal_bin_m)));
-    std::vector<bool> covered(static_cast<size_t>(bins), false);
-    size_t near = 0;
-    for (size_t i = 0; i < pts.size(); ++i) {
-      const Projection pr = Project(pts[i].head<2>(), portal.p0, portal.p1);
-      if (pr.dist > options.portal_band_m || pr.u < 0.0 || pr.u > len) continue;
-      in_portal[i] = true;
-      ++near;
-      const int bin = std::min(bins - 1, static_cast<int>(pr.u / options.portal_bin_m));
-      covered[static_cast<size_t>(bin)] = true;
-    }
-    const double fraction =
-        static_cast<double>(std::count(covered.begin(), covered.end(), true)) / bins;
-    if (near > 0 && fraction >= options.portal_blocked_fraction) {
-      report.blocked_portals.push_back(BlockedPortal{portal.id, fraction, near});
-    }
-  }
-
   // Every point by its bearing from the scan origin (for the ray tests below).
   std::vector<std::pair<double, int>> by_bearing;
   by_bearing.reserve(pts.size());
@@ -306,6 +280,62 @@ Result<ChangeReport> DetectChanges(const graph::RegionGraph& graph, const std::s
       run(lo, hi);
     }
   };
+  // Blocked portals; points in a portal opening are explained by it, not obstacles.
+  std::vector<bool> in_portal(pts.size(), false);
+  for (const graph::Portal& portal : graph.portals) {
+    if (graph::IsVertical(portal.kind)) continue;
+    if (std::find(portal.floors.begin(), portal.floors.end(), floor_id) == portal.floors.end()) {
+      continue;
+    }
+    const double len = (portal.p1 - portal.p0).norm();
+    const int bins = std::max(1, static_cast<int>(std::ceil(len / options.portal_bin_m)));
+    auto bin_of = [&](double u) {
+      return static_cast<size_t>(std::clamp(static_cast<int>(u / options.portal_bin_m), 0, bins - 1));
+    };
+    std::vector<int> stopped(static_cast<size_t>(bins), 0);
+    size_t near = 0;
+    for (size_t i = 0; i < pts.size(); ++i) {
+      const Projection pr = Project(pts[i].head<2>(), portal.p0, portal.p1);
+      if (pr.dist > options.portal_band_m || pr.u < 0.0 || pr.u > len) continue;
+      in_portal[i] = true;
+      ++near;
+      ++stopped[bin_of(pr.u)];
+    }
+    // One scan from its origin: a bin is covered only when more returns stop in it than rays pass
+    // through it (cross the opening there and end beyond the band). A closed door stops every ray
+    // that reaches it; the few spurious returns in mid-air among the many rays through an open
+    // one (dust, rotor wash, mixed pixels at a jamb, a 3D sensor's outliers) do not close it.
+    std::vector<int> passed(static_cast<size_t>(bins), 0);
+    if (options.single_scan &&
+        core::PointSegmentDistance(scan_origin_m, portal.p0, portal.p1) > options.portal_band_m) {
+      const Vec2 o = scan_origin_m;
+      const double ta = std::atan2(portal.p0.y() - o.y(), portal.p0.x() - o.x());
+      const double span =
+          core::WrapAngle(std::atan2(portal.p1.y() - o.y(), portal.p1.x() - o.x()) - ta);
+      const double lo = (span >= 0.0 ? ta : ta + span) - 1e-9;
+      const Vec2 s_dir = portal.p1 - portal.p0;
+      auto cross = [](const Vec2& a, const Vec2& b) { return a.x() * b.y() - a.y() * b.x(); };
+      for_bearings(lo, lo + std::abs(span) + 2e-9, [&](size_t i) {
+        const Vec2 q = pts[i].head<2>();
+        if (!core::SegmentsIntersect(o, q, portal.p0, portal.p1) ||
+            core::PointSegmentDistance(q, portal.p0, portal.p1) <= options.portal_band_m) {
+          return;
+        }
+        const double denom = cross(s_dir, q - o);
+        if (denom == 0.0) return;  // along the opening: crosses no bin
+        ++passed[bin_of(cross(o - portal.p0, q - o) / denom * len)];
+      });
+    }
+    int covered = 0;
+    for (int k = 0; k < bins; ++k) {
+      covered += stopped[static_cast<size_t>(k)] > passed[static_cast<size_t>(k)] ? 1 : 0;
+    }
+    const double fraction = static_cast<double>(covered) / bins;
+    if (near > 0 && fraction >= options.portal_blocked_fraction) {
+      report.blocked_portals.push_back(BlockedPortal{portal.id, fraction, near});
+    }
+  }
+
   // How much of what lies around a point's ray the point hides: among the returns whose bearing
   // is within a few centimetres (laterally, at the point's range; at most 5 deg) of the point's
   // and whose height is within the clustering distance of it, the share farther from the origin

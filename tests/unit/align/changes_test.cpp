@@ -227,6 +227,17 @@ TEST(ChangesTest, MergedCloudsReportNoRemovedWalls) {
   EXPECT_TRUE(r->removed_walls.empty());  // single_scan would find the missing x = 4 (above)
 }
 
+// What a scan from (2, 2) in r1 of TwoRooms(true) sees with door d1 (x = 4, y 1.5..2.5) shut:
+// `open_scan` less the points behind the door, plus the door leaf.
+Cloud ShutDoorScan(const Cloud& open_scan) {
+  Cloud c;
+  for (const Eigen::Vector3d& p : open_scan.points) {
+    if (!core::SegmentsIntersect({2.0, 2.0}, p.head<2>(), {4, 1.5}, {4, 2.5})) c.points.push_back(p);
+  }
+  AddLine(c, {4, 1.55}, {4, 2.45}, 1.5);
+  return c;
+}
+
 TEST(ChangesTest, ABlockedDoorIsReportedAndNotAnObstacle) {
   const graph::RegionGraph g = TwoRooms(true);
   Cloud c = OuterWalls();
@@ -236,9 +247,16 @@ TEST(ChangesTest, ABlockedDoorIsReportedAndNotAnObstacle) {
       DetectChanges(g, "f0", Walls(g), c, {2.0, 2.0}, ChangeOptions());
   ASSERT_TRUE(open.ok());
   EXPECT_TRUE(open->blocked_portals.empty());
-  AddLine(c, {4, 1.55}, {4, 2.45}, 1.5);  // the door is shut
+  // Spurious returns in mid-air across the open door, one in each of 12 of its 20 bins: the
+  // rays through it to r2's walls outnumber them, so the door stays open.
+  Cloud noisy = c;
+  for (int k = 0; k < 12; ++k) noisy.points.emplace_back(4.03, 1.52 + 0.05 * k, 1.5);
+  const core::Result<ChangeReport> dusty =
+      DetectChanges(g, "f0", Walls(g), noisy, {2.0, 2.0}, ChangeOptions());
+  ASSERT_TRUE(dusty.ok());
+  EXPECT_TRUE(dusty->blocked_portals.empty());
   const core::Result<ChangeReport> shut =
-      DetectChanges(g, "f0", Walls(g), c, {2.0, 2.0}, ChangeOptions());
+      DetectChanges(g, "f0", Walls(g), ShutDoorScan(c), {2.0, 2.0}, ChangeOptions());
   ASSERT_TRUE(shut.ok());
   ASSERT_EQ(shut->blocked_portals.size(), 1u);
   EXPECT_EQ(shut->blocked_portals[0].portal, "d1");
@@ -249,9 +267,8 @@ TEST(ChangesTest, ABlockedDoorIsReportedAndNotAnObstacle) {
 
 TEST(ChangesTest, JsonKnownFieldsAndSchema) {
   const graph::RegionGraph g = TwoRooms(true);
-  Cloud c = OuterWalls();
-  AddLine(c, {4, 1.55}, {4, 2.45}, 1.5);
-  AddBlob(c, 6.0, 2.0, 1.0);
+  Cloud c = ShutDoorScan(OuterWalls());
+  AddBlob(c, 1.0, 1.0, 1.0);
   const core::Result<ChangeReport> r =
       DetectChanges(g, "f0", Walls(g), c, {2.0, 2.0}, ChangeOptions());
   ASSERT_TRUE(r.ok());
@@ -259,8 +276,8 @@ TEST(ChangesTest, JsonKnownFieldsAndSchema) {
                                      {"c.xyz", std::string(64, 'b')}, "f0", ChangeOptions());
   EXPECT_EQ(j["format"], "sketchnav.changes");
   EXPECT_EQ(j["obstacles"][0]["id"], "o1");
-  EXPECT_EQ(j["obstacles"][0]["region"], "r2");
-  EXPECT_EQ(j["obstacles"][0]["box3_m"]["min"], core::Json({5.85, 1.85, 1.0}));
+  EXPECT_EQ(j["obstacles"][0]["region"], "r1");
+  EXPECT_EQ(j["obstacles"][0]["box3_m"]["min"], core::Json({0.85, 0.85, 1.0}));
   EXPECT_EQ(j["blocked_portals"][0]["portal"], "d1");
   sketchnav::testing::TempDir dir;
   const std::string path = dir.File("c.json");

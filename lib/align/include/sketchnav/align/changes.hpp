@@ -66,8 +66,9 @@ struct ChangeOptions {
   /// Removed pieces shorter in total than this (merged along their wall) are not reported,
   /// metres; >= 0. Default 0.5 m.
   double min_removed_length_m = 0.5;
-  /// A point within this distance of a portal segment covers the opening there, metres; > 0.
-  /// Default 0.15 m.
+  /// A point within this distance of a portal segment stops in the opening there, metres; > 0.
+  /// A bin of the opening is covered when more points stop in it than rays pass through it (with
+  /// single_scan; formats/changes.md). Default 0.15 m.
   double portal_band_m = 0.15;
   /// Bin width along a portal's opening, metres; > 0. Default 0.05 m.
   double portal_bin_m = 0.05;
