@@ -78,10 +78,8 @@ core::Result<WallModel> BuildWallModel(const graph::RegionGraph& graph, const st
   const std::size_t cells = static_cast<std::size_t>(m.width) * m.height;
   m.distance_m.assign(cells, static_cast<float>(m.max_distance_m));
   m.nearest.assign(cells, -1);
+  std::vector<double> best(cells, m.max_distance_m);
   // Each segment updates only the cells within max_distance_m of it: O(wall length x range).
-  // Distances are compared as stored (float): the stored minimum is the same as with double
-  // comparisons (rounding is monotonic); only segments tied within float precision can swap
-  // (ties keep the lower index either way), and no third array of the field's size is touched.
   for (std::size_t k = 0; k < m.segments.size(); ++k) {
     const graph::WallSegment& s = m.segments[k];
     core::Box2 sb;
@@ -94,23 +92,19 @@ core::Result<WallModel> BuildWallModel(const graph::RegionGraph& graph, const st
         std::min(m.width - 1, static_cast<int>((sb.max.x() - m.origin.x()) / m.resolution_m));
     const int j1 =
         std::min(m.height - 1, static_cast<int>((sb.max.y() - m.origin.y()) / m.resolution_m));
-    // core::PointSegmentDistance, inlined (same arithmetic): it is most of the model's cost.
-    const Vec2 ab = s.b - s.a;
-    const double len2 = ab.squaredNorm();
     for (int j = j0; j <= j1; ++j) {
-      float* dist_row = m.distance_m.data() + static_cast<std::size_t>(j) * m.width;
-      int* nearest_row = m.nearest.data() + static_cast<std::size_t>(j) * m.width;
       for (int i = i0; i <= i1; ++i) {
         const Vec2 c = m.origin + Vec2(i + 0.5, j + 0.5) * m.resolution_m;
-        const double t = len2 > 0.0 ? std::clamp((c - s.a).dot(ab) / len2, 0.0, 1.0) : 0.0;
-        const auto d = static_cast<float>((c - (s.a + t * ab)).norm());
-        if (d < dist_row[i]) {  // strict: ties keep the lower segment index
-          dist_row[i] = d;
-          nearest_row[i] = static_cast<int>(k);
+        const double d = core::PointSegmentDistance(c, s.a, s.b);
+        const std::size_t idx = static_cast<std::size_t>(j) * m.width + i;
+        if (d < best[idx]) {  // strict: ties keep the lower segment index
+          best[idx] = d;
+          m.nearest[idx] = static_cast<int>(k);
         }
       }
     }
   }
+  for (std::size_t i = 0; i < cells; ++i) m.distance_m[i] = static_cast<float>(best[i]);
   m.icp_target = internal::BuildIcpTarget(m);
   return m;
 }

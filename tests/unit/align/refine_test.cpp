@@ -149,10 +149,10 @@ TEST(RefineTest, Se2RecoversNoiseFreePoseFromSeveralStarts) {
     // Noise-free points on the walls; what is left comes from points within a field cell
     // (5 cm) of a corner or door jamb paired with the perpendicular wall: below a millimetre.
     EXPECT_LT(TranslationError(r.estimate, truth), 1e-3) << "start " << start.x_m;
-    EXPECT_LT(std::abs(core::WrapAngle(r.estimate.yaw_rad - truth.yaw_rad)), 3e-4);  // 0.02 deg
+    EXPECT_LT(std::abs(core::WrapAngle(r.estimate.yaw_rad - truth.yaw_rad)), 1e-4);
     EXPECT_EQ(r.estimate.scale, 1.0);
     EXPECT_NEAR(r.estimate.T_sketch_cloud(0, 3), truth.x_m, 1e-3);
-    EXPECT_NEAR(r.estimate.T_sketch_cloud(1, 0), std::sin(truth.yaw_rad), 3e-4);
+    EXPECT_NEAR(r.estimate.T_sketch_cloud(1, 0), std::sin(truth.yaw_rad), 1e-4);
   }
 }
 
@@ -228,7 +228,8 @@ TEST(RefineTest, SameInputSameOutput) {
 }
 
 // The distance / nearest-wall field against a brute-force minimum over all segments per cell
-// centre (float distances; the nearest index where the minimum is below the cap, else -1).
+// centre (double comparisons, ties to the lower index; the nearest index where the minimum is
+// below the cap, else -1; the distance stored as float).
 TEST(WallModelTest, FieldMatchesBruteForce) {
   const graph::RegionGraph g = TwoRooms();
   const AlignOptions o;
@@ -240,18 +241,17 @@ TEST(WallModelTest, FieldMatchesBruteForce) {
   for (int j = 0; j < m.height; ++j) {
     for (int i = 0; i < m.width; ++i) {
       const Vec2 c = m.origin + Vec2(i + 0.5, j + 0.5) * m.resolution_m;
-      float best = static_cast<float>(m.max_distance_m);
+      double best = m.max_distance_m;
       int best_k = -1;
       for (std::size_t k = 0; k < m.segments.size(); ++k) {
-        const auto d =
-            static_cast<float>(core::PointSegmentDistance(c, m.segments[k].a, m.segments[k].b));
+        const double d = core::PointSegmentDistance(c, m.segments[k].a, m.segments[k].b);
         if (d < best) {
           best = d;
           best_k = static_cast<int>(k);
         }
       }
       const std::size_t idx = static_cast<std::size_t>(j) * m.width + i;
-      mismatched += m.distance_m[idx] != best || m.nearest[idx] != best_k;
+      mismatched += m.distance_m[idx] != static_cast<float>(best) || m.nearest[idx] != best_k;
       near_cells += best_k >= 0;
     }
   }
