@@ -329,6 +329,14 @@ core::Result<Agent> Agent::Create(const graph::RegionGraph& graph,
   s->safety = options.safety;
   s->safety.velocity = options.velocity;
   s->guide_opts.astar = options.astar;
+  // Every C_plan cell is float(w_s C_struct + w_d C_dyn + c_n) with both layers >= 0, so none is
+  // below float(c_n) (rounding to float is monotone): a floor of the cell costs that spares A*
+  // its scan of the grid for the minimum. Where some cell costs just c_n (free space away from
+  // everything) the heuristic, and so the search, is the same as with the scan.
+  if (s->guide_opts.astar.cost_lower_bound < 0.0 && options.plan_cost.c_n > 0.0) {
+    s->guide_opts.astar.cost_lower_bound =
+        static_cast<double>(static_cast<float>(options.plan_cost.c_n));
+  }
   s->guide_opts.prune = options.prune;
   s->guide_opts.smooth = options.smooth;
   s->traj_opts.waypoint_spacing_m = options.waypoint_spacing_m;
