@@ -280,6 +280,24 @@ Result<ChangeReport> DetectChanges(const graph::RegionGraph& graph, const std::s
       run(lo, hi);
     }
   };
+  // The points whose ray from the scan origin crosses segment a-b and that end more than
+  // `band_m` beyond it (a ray ending on the segment itself, by noise, a small pose error or
+  // grazing incidence, crosses its line without seeing through it), by `visit(index)`. Only
+  // points whose bearing lies in the segment's angular interval can: [lo, lo + |span|] (less
+  // than pi: the origin is off the segment), widened a little so that rounding never drops a
+  // crossing point; the crossing itself is then tested exactly.
+  auto for_rays_through = [&](const Vec2& a, const Vec2& b, double band_m, const auto& visit) {
+    const Vec2 o = scan_origin_m;
+    const double ta = std::atan2(a.y() - o.y(), a.x() - o.x());
+    const double span = core::WrapAngle(std::atan2(b.y() - o.y(), b.x() - o.x()) - ta);
+    const double lo = (span >= 0.0 ? ta : ta + span) - 1e-9;
+    for_bearings(lo, lo + std::abs(span) + 2e-9, [&](size_t i) {
+      const Vec2 q = pts[i].head<2>();
+      if (core::SegmentsIntersect(o, q, a, b) && core::PointSegmentDistance(q, a, b) > band_m) {
+        visit(i);
+      }
+    });
+  };
   // Blocked portals; points in a portal opening are explained by it, not obstacles.
   std::vector<bool> in_portal(pts.size(), false);
   for (const graph::Portal& portal : graph.portals) {
@@ -309,18 +327,10 @@ Result<ChangeReport> DetectChanges(const graph::RegionGraph& graph, const std::s
     if (options.single_scan &&
         core::PointSegmentDistance(scan_origin_m, portal.p0, portal.p1) > options.portal_band_m) {
       const Vec2 o = scan_origin_m;
-      const double ta = std::atan2(portal.p0.y() - o.y(), portal.p0.x() - o.x());
-      const double span =
-          core::WrapAngle(std::atan2(portal.p1.y() - o.y(), portal.p1.x() - o.x()) - ta);
-      const double lo = (span >= 0.0 ? ta : ta + span) - 1e-9;
       const Vec2 s_dir = portal.p1 - portal.p0;
       auto cross = [](const Vec2& a, const Vec2& b) { return a.x() * b.y() - a.y() * b.x(); };
-      for_bearings(lo, lo + std::abs(span) + 2e-9, [&](size_t i) {
+      for_rays_through(portal.p0, portal.p1, options.portal_band_m, [&](size_t i) {
         const Vec2 q = pts[i].head<2>();
-        if (!core::SegmentsIntersect(o, q, portal.p0, portal.p1) ||
-            core::PointSegmentDistance(q, portal.p0, portal.p1) <= options.portal_band_m) {
-          return;
-        }
         const double denom = cross(s_dir, q - o);
         if (denom == 0.0) return;  // along the opening: crosses no bin
         ++passed[bin_of(cross(o - portal.p0, q - o) / denom * len)];
@@ -406,10 +416,8 @@ Result<ChangeReport> DetectChanges(const graph::RegionGraph& graph, const std::s
   // (points bucketed by cell). A point on a standing wall that meets the piece (a cross wall, the
   // outer wall at its end) is that wall's evidence, not the piece's: otherwise a removed wall
   // keeps its end pieces wherever it met a standing one, and a short one (a closet's, a
-  // partition between two cross walls) is never reported. Rays: the points whose ray from the
-  // scan origin crosses the piece; only points whose bearing lies in the piece's angular
-  // interval can, so points are sorted by bearing and the interval is searched (the crossing
-  // itself is then tested exactly, as before).
+  // partition between two cross walls) is never reported. Rays: for_rays_through the piece,
+  // ending beyond the support band.
   const double support = options.wall_support_m;
   const WallBuckets owners(walls, support);
   std::vector<int> owner(pts.size());
@@ -438,22 +446,8 @@ Result<ChangeReport> DetectChanges(const graph::RegionGraph& graph, const std::s
     return false;
   };
   auto rays_through = [&](const Vec2& pa, const Vec2& pb) {
-    const double ta = std::atan2(pa.y() - scan_origin_m.y(), pa.x() - scan_origin_m.x());
-    const double span = core::WrapAngle(
-        std::atan2(pb.y() - scan_origin_m.y(), pb.x() - scan_origin_m.x()) - ta);
-    // The piece seen from the origin: bearings [lo, lo + |span|] (less than pi: the origin is
-    // off the piece), widened a little so that rounding never drops a crossing point.
-    const double lo = (span >= 0.0 ? ta : ta + span) - 1e-9;
-    const double hi = lo + std::abs(span) + 2e-9;
     size_t rays = 0;
-    // A ray counts when it ends beyond the support band: one ending on the wall itself (noise,
-    // a small pose error, grazing incidence) crosses its line without seeing through it.
-    for_bearings(lo, hi, [&](size_t i) {
-      if (core::SegmentsIntersect(scan_origin_m, pts[i].head<2>(), pa, pb) &&
-          core::PointSegmentDistance(pts[i].head<2>(), pa, pb) > support) {
-        ++rays;
-      }
-    });
+    for_rays_through(pa, pb, support, [&](size_t) { ++rays; });
     return rays;
   };
   for (size_t w = 0; options.single_scan && w < walls.size(); ++w) {
