@@ -183,7 +183,6 @@ core::Result<DynamicUpdateStats> DynamicMapUpdater::Update(const DynamicObservat
       if (obs.t_s - last_seen_s_[i] > options_.decay_s) {
         decayed.push_back(i);
         Extend(&bounds, g.CellOf(i));
-        Extend(&changed, g.CellOf(i));
       }
     }
     sensed_list_.resize(kept);
@@ -240,11 +239,17 @@ core::Result<DynamicUpdateStats> DynamicMapUpdater::Update(const DynamicObservat
   std::sort(discs.begin(), discs.end());
   discs.erase(std::unique(discs.begin(), discs.end()), discs.end());
   for (std::size_t i : discs) Extend(&bounds, g.CellOf(i));
-  if (discs != neighbour_cells_) {
-    for (std::size_t i : neighbour_cells_) Extend(&changed, g.CellOf(i));
-    for (std::size_t i : discs) Extend(&changed, g.CellOf(i));
-  }
   st.bounds = g.Clip(bounds);
+  // Cells whose occupancy may change in this update; `changed` is the bounding box of those whose
+  // value really differs afterwards. A ray that grazes a wall clears cells that its own scan marks
+  // again: those are unchanged, and C_base depends on the final occupancy only.
+  std::vector<std::size_t>& touched = touched_;
+  touched.clear();
+  touched.insert(touched.end(), decayed.begin(), decayed.end());
+  if (discs != neighbour_cells_) {
+    touched.insert(touched.end(), neighbour_cells_.begin(), neighbour_cells_.end());
+    touched.insert(touched.end(), discs.begin(), discs.end());
+  }
 
   // (2) Occupancy: decay, clear along rays, mark hits, neighbour discs.
   for (std::size_t i : decayed) {
@@ -287,7 +292,7 @@ core::Result<DynamicUpdateStats> DynamicMapUpdater::Update(const DynamicObservat
     // Clearing an occupied cell is rare on a ray; out of line, so the walk stays in registers.
     auto clear = [&](std::int64_t i) __attribute__((noinline)) {
       sensed[i] = 0;
-      Extend(&changed, Cell{static_cast<int>(i % width), static_cast<int>(i / width)});
+      touched.push_back(static_cast<std::size_t>(i));
       ++st.cells_cleared;
     };
     auto clear_cell = [sensed, &clear](std::int64_t i) {
@@ -315,7 +320,7 @@ core::Result<DynamicUpdateStats> DynamicMapUpdater::Update(const DynamicObservat
     const std::size_t i = g.Index(c);
     if (sensed_[i] == 0) {
       ++st.cells_marked;
-      Extend(&changed, c);
+      touched.push_back(i);
       sensed_[i] = 1;
       if (keep_list && listed_[i] == 0) {
         listed_[i] = 1;
@@ -325,6 +330,10 @@ core::Result<DynamicUpdateStats> DynamicMapUpdater::Update(const DynamicObservat
     if (keep_list) last_seen_s_[i] = obs.t_s;
   }
   st.points_used = static_cast<int>(used.size() - outside.size());
+  // occupancy_ still holds the previous update's values: keep those of the touched cells.
+  std::vector<std::uint8_t>& before = touched_before_;
+  before.resize(touched.size());
+  for (std::size_t k = 0; k < touched.size(); ++k) before[k] = occupancy_[touched[k]];
   const CellWindow b = st.bounds;
   const std::size_t width = static_cast<std::size_t>(g.width);
   for (int y = b.y_min; y < b.y_max; ++y) {
@@ -335,6 +344,9 @@ core::Result<DynamicUpdateStats> DynamicMapUpdater::Update(const DynamicObservat
   }
   for (std::size_t i : discs) occupancy_[i] = 2;
   neighbour_cells_.swap(discs);
+  for (std::size_t k = 0; k < touched.size(); ++k) {
+    if (occupancy_[touched[k]] != before[k]) Extend(&changed, g.CellOf(touched[k]));
+  }
   st.changed = g.Clip(changed);
 
   // (3) Costs: one time step of the layer over the bounds grown by the inflation margin, C_base

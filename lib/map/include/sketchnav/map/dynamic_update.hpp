@@ -68,8 +68,9 @@ struct DynamicUpdateStats {
   /// `bounds` grown by the inflation margin, clipped: the cells that took a time step of the
   /// dynamic layer (C_trend, C_dyn).
   CellWindow cost_window;
-  /// The bounding box of the cells whose occupancy may have changed (marked, cleared, decayed,
-  /// old and new neighbour discs when those moved); empty when nothing changed. C_base was
+  /// The bounding box of the cells whose occupancy changed (its value after the update differs
+  /// from the value before: a cell cleared by a ray and marked again by a hit of the same update
+  /// did not change); empty when nothing changed. C_base was
   /// recomputed only within the inflation margin of it (inside cost_window): elsewhere it cannot
   /// have changed.
   CellWindow changed;
@@ -133,6 +134,8 @@ class DynamicMapUpdater {
   std::vector<std::size_t> decayed_;
   std::vector<std::size_t> ray_ends_;
   std::vector<std::size_t> rays_;  // first point of each in-grid hit cell, input order
+  std::vector<std::size_t> touched_;          // cells whose occupancy may change in an update
+  std::vector<std::uint8_t> touched_before_;  // their occupancy before it
   DynamicLayer layer_;
   double last_t_s_ = -1e300;
 };
