@@ -4,10 +4,13 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstdlib>
 #include <functional>
 #include <limits>
 #include <queue>
+#include <string>
+#include <tuple>
 #include <utility>
 #include <vector>
 
@@ -74,6 +77,125 @@ void ExpectValidPath(const CostGrid& c, const AStarResult& r, const Cell& s, con
     EXPECT_EQ(c.geometry().WorldToCell(r.path_m[i]), r.path_cells[i]);
   }
   EXPECT_NEAR(CellPathCost(c, r.path_cells), r.cost, 1e-9 * (1.0 + r.cost));
+}
+
+// A plain A* with the rules PlanAStar documents, written for clarity (std::priority_queue with
+// lazy deletion): the same arithmetic (c_acc in float, f = c_acc + eps h in double, the octile h
+// scaled by the cost floor), the same expansion order ((f, float(h), cell index), smallest first),
+// the same step order (+x, -x, +y, -y, then the diagonals (1,1), (1,-1), (-1,1), (-1,-1)), no
+// corner cutting, lethal = !(cost < c_lethal), the expansion limit checked after the goal test,
+// and the BadInput of an expansion that looked at a new cell below the floor (the last such cell
+// of that expansion). Its outcome is compared field by field with the planner's.
+struct ReferenceOutcome {
+  bool bad_input = false;
+  Cell bad_cell{-1, -1};  // the cell the BadInput names (bad_input only)
+  AStarTermination termination = AStarTermination::kNoPath;
+  std::vector<Cell> path;
+  std::int64_t expansions = 0;
+};
+
+ReferenceOutcome ReferenceAStar(const CostGrid& c, const Cell& s, const Cell& t,
+                                const AStarOptions& o) {
+  ReferenceOutcome out;
+  const int w = c.width(), h = c.height();
+  const float lethal = static_cast<float>(o.c_lethal);
+  auto in = [&](int x, int y) { return x >= 0 && y >= 0 && x < w && y < h; };
+  auto free_cell = [&](int x, int y) { return c.at(x, y) < lethal; };
+  if (!in(s.x, s.y) || !free_cell(s.x, s.y)) {
+    out.termination = AStarTermination::kStartBlocked;
+    return out;
+  }
+  if (!in(t.x, t.y) || !free_cell(t.x, t.y)) {
+    out.termination = AStarTermination::kGoalBlocked;
+    return out;
+  }
+  float floor_cost = static_cast<float>(o.cost_lower_bound);
+  if (o.cost_lower_bound < 0.0) {
+    floor_cost = std::numeric_limits<float>::infinity();
+    for (std::size_t i = 0; i < c.size(); ++i) {
+      if (c[i] < lethal) floor_cost = std::min(floor_cost, c[i]);
+    }
+    floor_cost = std::max(0.0f, floor_cost);
+  }
+  const double res = c.resolution_m();
+  const double h_scale = res * static_cast<double>(floor_cost);
+  auto heuristic = [&](int x, int y) {
+    const int dx = std::abs(x - t.x), dy = std::abs(y - t.y);
+    return h_scale * ((std::max(dx, dy) - std::min(dx, dy)) + std::sqrt(2.0) * std::min(dx, dy));
+  };
+  enum State : std::uint8_t { kUnknown, kOpen, kClosed };
+  std::vector<std::uint8_t> state(c.size(), kUnknown);
+  std::vector<float> g(c.size(), 0.0f);
+  std::vector<int> parent(c.size(), -1);
+  using Item = std::tuple<double, float, int>;  // f, float(h), cell index
+  std::priority_queue<Item, std::vector<Item>, std::greater<Item>> open;
+  const int si = s.y * w + s.x, ti = t.y * w + t.x;
+  state[si] = kOpen;
+  open.push({o.eps * heuristic(s.x, s.y), static_cast<float>(heuristic(s.x, s.y)), si});
+  static constexpr int kDx[8] = {1, -1, 0, 0, 1, 1, -1, -1};
+  static constexpr int kDy[8] = {0, 0, 1, -1, 1, -1, 1, -1};
+  const double step_m[2] = {res, std::sqrt(2.0) * res};
+  while (!open.empty()) {
+    const int u = std::get<2>(open.top());
+    open.pop();
+    if (state[u] == kClosed) continue;  // a stale entry
+    state[u] = kClosed;
+    ++out.expansions;
+    if (u == ti) {
+      out.termination = AStarTermination::kFound;
+      for (int i = u; i >= 0; i = parent[i]) out.path.push_back({i % w, i / w});
+      std::reverse(out.path.begin(), out.path.end());
+      return out;
+    }
+    if (o.max_expansions > 0 && out.expansions >= o.max_expansions) {
+      out.termination = AStarTermination::kExpansionLimit;
+      return out;
+    }
+    const int ux = u % w, uy = u / w;
+    int below = -1;
+    for (int k = 0; k < 8; ++k) {
+      const int vx = ux + kDx[k], vy = uy + kDy[k];
+      if (!in(vx, vy) || !free_cell(vx, vy)) continue;
+      const int v = vy * w + vx;
+      if (state[v] == kClosed) continue;
+      if (k >= 4 && (!free_cell(vx, uy) || !free_cell(ux, vy))) continue;
+      const float cv = c.at(vx, vy);
+      if (state[v] == kUnknown && cv < floor_cost) below = v;
+      const float gv = static_cast<float>(static_cast<double>(g[u]) + step_m[k >= 4] * cv);
+      if (state[v] == kUnknown || gv < g[v]) {
+        state[v] = kOpen;
+        g[v] = gv;
+        parent[v] = u;
+        const double hv = heuristic(vx, vy);
+        open.push({gv + o.eps * hv, static_cast<float>(hv), v});
+      }
+    }
+    if (below >= 0) {
+      out.bad_input = true;
+      out.bad_cell = {below % w, below / w};
+      return out;
+    }
+  }
+  out.termination = AStarTermination::kNoPath;
+  return out;
+}
+
+// The planner's outcome equals the reference's: BadInput naming the same cell, or the same
+// termination, expansions and path (so the same cost).
+void ExpectSameAsReference(const core::Result<AStarResult>& r, const ReferenceOutcome& ref,
+                           const std::string& what) {
+  if (ref.bad_input) {
+    ASSERT_FALSE(r.ok()) << what;
+    const std::string cell =
+        "cell (" + std::to_string(ref.bad_cell.x) + ", " + std::to_string(ref.bad_cell.y) + ")";
+    EXPECT_NE(r.status().message().find(cell), std::string::npos)
+        << what << ": " << r.status().message() << " should name " << cell;
+    return;
+  }
+  ASSERT_TRUE(r.ok()) << what << ": " << r.status().message();
+  EXPECT_EQ(r->termination, ref.termination) << what << ": " << r->message;
+  EXPECT_EQ(r->expansions, ref.expansions) << what;
+  EXPECT_EQ(r->path_cells, ref.path) << what;
 }
 
 TEST(AStarTest, DefaultOptionsAreValid) { EXPECT_TRUE(AStarOptions{}.Validate().ok()); }
@@ -367,6 +489,104 @@ TEST(AStarTest, ReusedPlannerOnChangingGridsOfOneSize) {
     EXPECT_EQ(fresh->path_cells, reused->path_cells) << "trial " << trial;
     EXPECT_EQ(fresh->expansions, reused->expansions) << "trial " << trial;
     EXPECT_EQ(fresh->message, reused->message) << "trial " << trial;
+  }
+}
+
+// The planner (one reused planner, and fresh ones) against ReferenceAStar on 3000 random grids:
+// sizes 1..40 (the planner's buffers are laid out anew when the size changes), continuous costs,
+// few distinct integer costs and uniform costs (exact ties in f), zero costs (h = 0), NaN and
+// over-lethal cells, negative cells, eps in [1, 3], with and without a bound (exact, smaller, too
+// large), expansion limits.
+TEST(AStarTest, SameSearchAsAPlainReferenceOnRandomGrids) {
+  core::Rng rng(4242, 5);
+  AStarPlanner planner;
+  int found = 0, limited = 0, bad = 0, no_path = 0;
+  for (int trial = 0; trial < 3000; ++trial) {
+    const int w = static_cast<int>(rng.UniformInt(1, 40));
+    const int h = static_cast<int>(rng.UniformInt(1, 40));
+    // Resolutions 1 and 0.5 with integer costs make exact ties in f (broken by h, then index).
+    const int res_mode = static_cast<int>(rng.UniformInt(0, 2));
+    CostGrid c = Uniform(w, h, 1.0f,
+                         res_mode == 0   ? 1.0
+                         : res_mode == 1 ? 0.5
+                                         : rng.Uniform(0.05, 1.0));
+    const double p_lethal = rng.Uniform(0.0, 0.4);
+    const int mode = static_cast<int>(rng.UniformInt(0, 4));
+    for (std::size_t i = 0; i < c.size(); ++i) {
+      float v = 0.0f;
+      if (mode == 0) v = static_cast<float>(rng.Uniform(1.0, 20.0));
+      if (mode == 1) v = static_cast<float>(rng.UniformInt(1, 3));
+      if (mode == 2) v = static_cast<float>(rng.UniformInt(0, 2));
+      if (mode == 3) v = static_cast<float>(rng.Uniform(0.5, 250.0));
+      if (mode == 4) v = 1.0f;
+      c[i] = rng.Bernoulli(p_lethal) ? (rng.Bernoulli(0.5) ? 254.0f : 1e6f) : v;
+      if (rng.Bernoulli(0.002)) c[i] = std::numeric_limits<float>::quiet_NaN();
+    }
+    if (trial % 97 == 5) c[rng.UniformInt(0, static_cast<std::int64_t>(c.size()) - 1)] = -1.0f;
+    const Cell s{static_cast<int>(rng.UniformInt(0, w - 1)),
+                 static_cast<int>(rng.UniformInt(0, h - 1))};
+    const Cell t{static_cast<int>(rng.UniformInt(0, w - 1)),
+                 static_cast<int>(rng.UniformInt(0, h - 1))};
+    if (!rng.Bernoulli(0.05)) c.at(s) = 1.0f;
+    if (!rng.Bernoulli(0.05)) c.at(t) = 1.0f;
+    AStarOptions o;
+    const int eps_mode = static_cast<int>(rng.UniformInt(0, 3));
+    o.eps = eps_mode == 0 ? 1.0 : eps_mode == 1 ? 2.0 : rng.Uniform(1.0, 3.0);
+    const int bound_mode = static_cast<int>(rng.UniformInt(0, 3));
+    if (bound_mode == 1) o.cost_lower_bound = 0.0;
+    if (bound_mode == 2) o.cost_lower_bound = mode == 3 ? 0.5 : mode == 2 ? 0.0 : 1.0;
+    if (bound_mode == 3) o.cost_lower_bound = 1.5;  // too large for most grids: BadInput
+    if (rng.Bernoulli(0.1)) o.max_expansions = rng.UniformInt(1, 50);
+    const ReferenceOutcome ref = ReferenceAStar(c, s, t, o);
+    const std::string what = "trial " + std::to_string(trial);
+    ExpectSameAsReference(planner.Plan(c, s, t, o), ref, what + " (reused planner)");
+    if (trial % 10 == 0) ExpectSameAsReference(PlanAStar(c, s, t, o), ref, what + " (fresh)");
+    if (HasFailure()) return;
+    if (ref.bad_input) {
+      ++bad;
+    } else if (ref.termination == AStarTermination::kFound) {
+      ++found;
+    } else if (ref.termination == AStarTermination::kExpansionLimit) {
+      ++limited;
+    } else if (ref.termination == AStarTermination::kNoPath) {
+      ++no_path;
+    }
+  }
+  // Every kind of outcome is exercised.
+  EXPECT_GE(found, 1000);
+  EXPECT_GE(limited, 50);
+  EXPECT_GE(bad, 50);
+  EXPECT_GE(no_path, 50);
+}
+
+// Larger grids like the benchmark's (random costs 1-10 or uniform, 15 % lethal), corner to
+// corner with eps 1 and 1.5: long searches whose open list is thousands of cells.
+TEST(AStarTest, SameSearchAsAPlainReferenceOnLargerGrids) {
+  AStarPlanner planner;
+  for (int kind = 0; kind < 2; ++kind) {
+    CostGrid c = Uniform(300, 250, 1.0f, 0.05);
+    core::Rng rng(1000, static_cast<std::uint64_t>(kind));
+    for (std::size_t i = 0; i < c.size(); ++i) {
+      if (rng.Bernoulli(0.15)) {
+        c[i] = 254.0f;
+      } else if (kind == 0) {
+        c[i] = static_cast<float>(rng.Uniform(1.0, 10.0));
+      }
+    }
+    c.at(0, 0) = 1.0f;
+    c.at(299, 249) = 1.0f;
+    for (const double eps : {1.0, 1.5}) {
+      AStarOptions o;
+      o.eps = eps;
+      const ReferenceOutcome ref = ReferenceAStar(c, {0, 0}, {299, 249}, o);
+      ASSERT_EQ(ref.termination, AStarTermination::kFound);
+      ExpectSameAsReference(planner.Plan(c, {0, 0}, {299, 249}, o), ref,
+                            "kind " + std::to_string(kind) + " eps " + std::to_string(eps));
+      o.cost_lower_bound = 1.0;
+      ExpectSameAsReference(
+          planner.Plan(c, {0, 0}, {299, 249}, o), ref,
+          "kind " + std::to_string(kind) + " eps " + std::to_string(eps) + " bound");
+    }
   }
 }
 
