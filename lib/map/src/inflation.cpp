@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <limits>
 #include <vector>
 
@@ -269,6 +270,7 @@ DynamicLayer::DynamicLayer(const GridGeometry& geometry, const DynamicLayerOptio
       valid_(geometry.Size(), 0),
       head_(geometry.Size(), 0),
       nonzero_(geometry.Size(), 0),
+      rest_(geometry.Size(), 0),
       margin_(InflationMarginCells(geometry, options)),
       base_table_(BaseCostTable(geometry.resolution_m, margin_, options)) {}
 
@@ -340,6 +342,7 @@ void DynamicLayer::Step(const CellWindow& window, const CellWindow& region,
   const double k_d = options_.k_d;
   const double k_t = options_.k_t;
   const double c_lethal = options_.c_lethal;
+  const std::uint32_t all_valid = W == 32 ? ~0u : (1u << W) - 1u;
   // One time step of cell i with C_base c (METHOD.md sec. 2). Scores of exactly 0 (a cell whose
   // C_base did not change: almost every cell of a typical update) are not stored; only the
   // `nonzero_` bit says so. Summing only the non-zero valid scores gives the same bits as summing
@@ -355,6 +358,7 @@ void DynamicLayer::Step(const CellWindow& window, const CellWindow& region,
       head_[i] = static_cast<std::uint8_t>(slot + 1 == W ? 0 : slot + 1);
       trend_[i] = 0.0f;
       dyn_[i] = static_cast<float>(std::min(c_lethal, static_cast<double>(c)));
+      rest_[i] = valid_[i] == all_valid ? 1 : 0;
       return;
     }
     float* ring = &scores_[i * static_cast<std::size_t>(W)];
@@ -372,15 +376,19 @@ void DynamicLayer::Step(const CellWindow& window, const CellWindow& region,
       valid_[i] &= ~bit;  // a cell's first observation has no score
       nonzero_[i] &= ~bit;
     }
-    head_[i] = static_cast<std::uint8_t>(slot + 1 == W ? 0 : slot + 1);
+    const int next = slot + 1 == W ? 0 : slot + 1;
+    head_[i] = static_cast<std::uint8_t>(next);
     observed_[i] = 1;
     base_[i] = c;
-    // METHOD.md sec. 2, S, Sbar (mean of the valid scores), C_trend, C_dyn.
+    // METHOD.md sec. 2, S, Sbar (mean of the valid scores), C_trend, C_dyn. S sums the ring in
+    // chronological order, oldest score (the new head) first: a cell at rest skips its steps
+    // without advancing its head (see below), which rotates its ring of zeros but not the order
+    // in which its later scores are summed.
     double c_trend = 0.0;
     const std::uint32_t nz = nonzero_[i];
     if (nz != 0) {
       double s = 0.0;
-      for (int k = 0; k < W; ++k) {
+      for (int j = 0, k = next; j < W; ++j, k = k + 1 == W ? 0 : k + 1) {
         if ((nz >> k) & 1u) s += ring[k];
       }
       int n_valid = 0;
@@ -389,7 +397,14 @@ void DynamicLayer::Step(const CellWindow& window, const CellWindow& region,
     }
     trend_[i] = static_cast<float>(c_trend);
     dyn_[i] = static_cast<float>(std::min(c_lethal, static_cast<double>(c) + c_trend));
+    rest_[i] = nz == 0 && valid_[i] == all_valid ? 1 : 0;
   };
+  // A cell at rest (observed, every score of its window valid and zero) whose C_base does not
+  // change would take a step that changes nothing but its head: valid and zero again, C_trend 0,
+  // C_dyn = min(C_lethal, C_base) as it already is. It is skipped; outside the recomputed region
+  // (C_base unchanged) whole runs of such cells are skipped eight at a time.
+  const std::uint8_t* rest = rest_.data();
+  constexpr std::uint64_t kAllRest = 0x0101010101010101ull;
   // One call site, so step_cell is inlined; the region test is two compares per cell.
   const int rnx = region.x_max - region.x_min;
   for (int y = window.y_min; y < window.y_max; ++y) {
@@ -401,9 +416,25 @@ void DynamicLayer::Step(const CellWindow& window, const CellWindow& region,
         in_rows ? region_base + static_cast<std::size_t>(y - region.y_min) *
                                     static_cast<std::size_t>(rnx)
                 : nullptr;
-    for (int x = window.x_min; x < window.x_max; ++x) {
+    int x = window.x_min;
+    while (x < window.x_max) {
       const std::size_t i = row + static_cast<std::size_t>(x);
-      step_cell(i, x >= rx0 && x < rx1 ? rb[x - rx0] : base_[i]);
+      if (x >= rx0 && x < rx1) {
+        const float c = rb[x - rx0];
+        if (rest[i] == 0 || c != base_[i]) step_cell(i, c);
+        ++x;
+        continue;
+      }
+      if (x + 8 <= window.x_max && (x + 8 <= rx0 || x >= rx1)) {
+        std::uint64_t eight;
+        std::memcpy(&eight, rest + i, sizeof(eight));
+        if (eight == kAllRest) {
+          x += 8;
+          continue;
+        }
+      }
+      if (rest[i] == 0) step_cell(i, base_[i]);
+      ++x;
     }
   }
 }
@@ -411,9 +442,11 @@ void DynamicLayer::Step(const CellWindow& window, const CellWindow& region,
 double DynamicLayer::Score(const Cell& c) const {
   const std::size_t i = geometry().Index(c);
   const float* ring = &scores_[i * static_cast<std::size_t>(options_.window)];
+  // Zero scores are not stored; chronological order from the head, as Step sums them.
+  const int W = options_.window;
   double s = 0.0;
-  for (int k = 0; k < options_.window; ++k) {
-    if ((nonzero_[i] >> k) & 1u) s += ring[k];  // zero scores are not stored (see Step)
+  for (int j = 0, k = head_[i]; j < W; ++j, k = k + 1 == W ? 0 : k + 1) {
+    if ((nonzero_[i] >> k) & 1u) s += ring[k];
   }
   return s;
 }

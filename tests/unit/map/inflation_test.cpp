@@ -2,8 +2,11 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
+#include <utility>
+#include <vector>
 
 #include "sketchnav/core/rng.hpp"
 
@@ -304,6 +307,80 @@ TEST(DynamicLayerTest, EmptyChangeWindowStepsWithUnchangedBase) {
   EXPECT_FLOAT_EQ(layer->trend().at(1, 0), 0.0f);  // scores {0, 0}
   EXPECT_NEAR(layer->dyn().at(1, 0), 100.0, kFloatCostTol);
   EXPECT_FLOAT_EQ(layer->dyn().at(0, 0), 254.0f);
+}
+
+// The time step against a per-cell model written from the equations (METHOD.md sec. 2): a queue
+// of the last W scores with validity, S summed oldest first. Random windows and C_base sequences
+// that mostly stay put, so cells come to rest (all scores valid and zero) and are skipped, then
+// change again: trend, dyn, S and the valid count equal the model's bit for bit.
+TEST(DynamicLayerTest, StepsMatchPerCellModelOnRandomSequences) {
+  struct Model {
+    bool observed = false;
+    float base = 0.0f;
+    std::vector<std::pair<bool, float>> ring;  // oldest first, at most W
+    float trend = 0.0f;
+    float dyn = 0.0f;
+    double s = 0.0;
+    int valid = 0;
+  };
+  const float kValues[] = {0.0f, 10.0f, 37.5f, 100.0f, 254.0f};
+  int stepped_with_scores = 0;
+  for (int seed = 0; seed < 8; ++seed) {
+    core::Rng rng(31, static_cast<std::uint64_t>(seed));
+    DynamicLayerOptions o = HandOptions();
+    o.window = 1 + seed % 6;
+    o.k_d = seed % 3 == 0 ? 1.0 : (seed % 3 == 1 ? -0.5 : 0.3);
+    o.k_t = seed % 2 == 0 ? 1.0 : 0.5;
+    const GridGeometry g = Geometry(7, 5, 0.1);
+    auto layer = DynamicLayer::Create(g, o);
+    ASSERT_TRUE(layer.ok());
+    CostGrid base(g, 0.0f);
+    std::vector<Model> model(g.Size());
+    for (int t = 0; t < 80; ++t) {
+      for (std::size_t i = 0; i < base.size(); ++i) {
+        if (rng.Bernoulli(0.15)) base[i] = kValues[rng.UniformInt(0, 4)];
+      }
+      const int x0 = static_cast<int>(rng.UniformInt(0, 6));
+      const int y0 = static_cast<int>(rng.UniformInt(0, 4));
+      const CellWindow w{x0, y0, static_cast<int>(rng.UniformInt(x0 + 1, 7)),
+                         static_cast<int>(rng.UniformInt(y0 + 1, 5))};
+      ASSERT_TRUE(layer->UpdateFromBase(base, w).ok());
+      for (int y = w.y_min; y < w.y_max; ++y) {
+        for (int x = w.x_min; x < w.x_max; ++x) {
+          Model& m = model[g.Index({x, y})];
+          const float c = base.at(x, y);
+          m.ring.emplace_back(m.observed,
+                              m.observed ? static_cast<float>(o.k_d * (static_cast<double>(c) -
+                                                                       m.base))
+                                         : 0.0f);
+          if (static_cast<int>(m.ring.size()) > o.window) m.ring.erase(m.ring.begin());
+          m.observed = true;
+          m.base = c;
+          m.s = 0.0;
+          m.valid = 0;
+          for (const auto& [valid, score] : m.ring) {
+            if (!valid) continue;
+            m.s += score;
+            ++m.valid;
+            if (score != 0.0f) ++stepped_with_scores;
+          }
+          const double trend = m.valid == 0 ? 0.0 : std::max(0.0, o.k_t * (m.s / m.valid));
+          m.trend = static_cast<float>(trend);
+          m.dyn = static_cast<float>(std::min(o.c_lethal, static_cast<double>(c) + trend));
+        }
+      }
+      for (int y = 0; y < g.height; ++y) {
+        for (int x = 0; x < g.width; ++x) {
+          const Model& m = model[g.Index({x, y})];
+          ASSERT_EQ(layer->trend().at(x, y), m.trend) << seed << " " << t << " " << x << " " << y;
+          ASSERT_EQ(layer->dyn().at(x, y), m.dyn) << seed << " " << t << " " << x << " " << y;
+          ASSERT_EQ(layer->Score({x, y}), m.s) << seed << " " << t << " " << x << " " << y;
+          ASSERT_EQ(layer->ValidScores({x, y}), m.valid) << seed << " " << t;
+        }
+      }
+    }
+  }
+  EXPECT_GT(stepped_with_scores, 1000);
 }
 
 }  // namespace

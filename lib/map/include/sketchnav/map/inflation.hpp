@@ -102,6 +102,7 @@ class DynamicLayer {
   ///   dC = C_base(t) - C_base(t-1);  score = k_d * dC;  S = sum of the valid scores of the last W;
   ///   Sbar = S / (number of valid scores);  C_trend = max(0, k_t * Sbar);
   ///   C_dyn = min(C_lethal, C_base + C_trend).
+  /// S is summed in chronological order, oldest score first (in double precision).
   core::Status UpdateFromBase(const CostGrid& base, const CellWindow& window);
 
   const GridGeometry& geometry() const { return base_.geometry(); }
@@ -135,6 +136,7 @@ class DynamicLayer {
   std::vector<std::uint32_t> valid_;    // bit k: ring slot k holds a valid score
   std::vector<std::uint8_t> head_;      // next ring slot per cell
   std::vector<std::uint32_t> nonzero_;  // bit k: ring slot k holds a valid non-zero score
+  std::vector<std::uint8_t> rest_;      // 1: observed, all W scores valid and zero (see Step)
   int margin_ = 0;                      // InflationMarginCells
   std::vector<float> base_table_;       // C_base by squared distance in cells, 0..margin^2
   std::vector<float> region_base_;      // scratch, reused across updates
