@@ -11,9 +11,13 @@
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
+#include <limits>
+#include <memory>
+#include <utility>
 #include <vector>
 
 #include "sketchnav/align/stages.hpp"
+#include "sketchnav/core/check.hpp"
 #include "stages_internal.hpp"
 
 namespace sketchnav::align {
@@ -30,8 +34,9 @@ using PointCloud = pcl::PointCloud<pcl::PointXYZ>;
 // max_distance_m - resolution_m from every model point: it is answered with model point 0 at its
 // true distance, which is no nearer than the nearest, so ICP rejects the pair exactly as it would
 // with the true nearest point as long as its correspondence distance stays below that bound
-// (RunIcp checks; an outlier otherwise costs a FLANN query, most of ICP's time). k > 1 goes to
-// the FLANN tree.
+// (RunIcp checks; an outlier otherwise costs a FLANN query, most of ICP's time). The field is the
+// model's own array, shared, not copied; no FLANN index is built (ICP asks for one neighbour
+// only): k > 1 and radius queries are answered by an exact linear scan (ties by index).
 class FieldSearch : public pcl::search::KdTree<pcl::PointXYZ> {
  public:
   explicit FieldSearch(const WallModel& m)
@@ -39,16 +44,25 @@ class FieldSearch : public pcl::search::KdTree<pcl::PointXYZ> {
         resolution_(m.resolution_m),
         width_(m.width),
         height_(m.height),
-        nearest_(m.nearest),
+        field_(m.nearest),
         segments_(m.segments),
         points_(m.points),
         first_(m.segments.size(), 0),
         count_(m.segments.size(), 0) {
+    SKETCHNAV_CHECK(field_ != nullptr &&
+                    field_->size() == static_cast<std::size_t>(width_) * height_);
     for (std::size_t i = m.segment_of.size(); i-- > 0;) {
       const auto k = static_cast<std::size_t>(m.segment_of[i]);
       first_[k] = static_cast<int>(i);
       ++count_[k];
     }
+  }
+
+  // The cloud is kept for the interface; the field answers the queries.
+  void setInputCloud(const PointCloudConstPtr& cloud,
+                     const IndicesConstPtr& indices = IndicesConstPtr()) override {
+    input_ = cloud;
+    indices_ = indices;
   }
 
   int nearestKSearch(const pcl::PointXYZ& point, int k, pcl::Indices& k_indices,
@@ -57,8 +71,8 @@ class FieldSearch : public pcl::search::KdTree<pcl::PointXYZ> {
       const double fx = (point.x - origin_.x()) / resolution_;
       const double fy = (point.y - origin_.y()) / resolution_;
       if (fx >= 0.0 && fy >= 0.0 && fx < width_ && fy < height_) {
-        const int seg = nearest_[static_cast<std::size_t>(static_cast<int>(fy)) * width_ +
-                                 static_cast<int>(fx)];
+        const int seg = (*field_)[static_cast<std::size_t>(static_cast<int>(fy)) * width_ +
+                                  static_cast<int>(fx)];
         if (seg >= 0) {
           const auto s = static_cast<std::size_t>(seg);
           const graph::WallSegment& w = segments_[s];
@@ -71,8 +85,13 @@ class FieldSearch : public pcl::search::KdTree<pcl::PointXYZ> {
       }
       return Answer(0, Vec2(point.x, point.y), k_indices, k_sqr_distances);  // far: see above
     }
-    return pcl::search::KdTree<pcl::PointXYZ>::nearestKSearch(point, k, k_indices,
-                                                             k_sqr_distances);
+    return Scan(point, std::numeric_limits<double>::infinity(), k < 0 ? 0 : k, k_indices,
+                k_sqr_distances);
+  }
+
+  int radiusSearch(const pcl::PointXYZ& point, double radius, pcl::Indices& k_indices,
+                   std::vector<float>& k_sqr_distances, unsigned int max_nn) const override {
+    return Scan(point, radius * radius, static_cast<int>(max_nn), k_indices, k_sqr_distances);
   }
 
  private:
@@ -85,10 +104,33 @@ class FieldSearch : public pcl::search::KdTree<pcl::PointXYZ> {
     return 1;
   }
 
+  // The model points within squared distance `max_d2` of `point` (x, y), nearest first (ties by
+  // index), at most `max_n` of them (0: all).
+  int Scan(const pcl::PointXYZ& point, double max_d2, int max_n, pcl::Indices& k_indices,
+           std::vector<float>& k_sqr_distances) const {
+    const Vec2 q(point.x, point.y);
+    std::vector<std::pair<double, int>> found;
+    for (std::size_t i = 0; i < points_.size(); ++i) {
+      const double d2 = (q - points_[i]).squaredNorm();
+      if (d2 <= max_d2) found.emplace_back(d2, static_cast<int>(i));
+    }
+    std::sort(found.begin(), found.end());
+    if (max_n > 0 && found.size() > static_cast<std::size_t>(max_n)) {
+      found.resize(static_cast<std::size_t>(max_n));
+    }
+    k_indices.clear();
+    k_sqr_distances.clear();
+    for (const auto& [d2, i] : found) {
+      k_indices.push_back(i);
+      k_sqr_distances.push_back(static_cast<float>(d2));
+    }
+    return static_cast<int>(found.size());
+  }
+
   Vec2 origin_;
   double resolution_;
   int width_, height_;
-  std::vector<int> nearest_;
+  std::shared_ptr<const std::vector<int>> field_;  // the model's WallModel::nearest
   std::vector<graph::WallSegment> segments_;
   std::vector<Vec2> points_;
   std::vector<int> first_, count_;

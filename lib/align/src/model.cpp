@@ -2,7 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
-#include <limits>
+#include <cstddef>
+#include <memory>
+#include <vector>
 
 #include "sketchnav/align/stages.hpp"
 #include "sketchnav/core/format.hpp"
@@ -13,20 +15,127 @@ namespace {
 
 constexpr double kMaxFieldCells = 16e6;
 
+// The centre of field cell (i, j): the one expression used to build and to read the field.
+Vec2 CellCentre(const Vec2& origin, double resolution_m, int i, int j) {
+  return origin + Vec2(i + 0.5, j + 0.5) * resolution_m;
+}
+
+// Cell index of `p`, or -1 outside the field.
+std::ptrdiff_t CellOf(const WallModel& m, const Vec2& p, int* i, int* j) {
+  const double fx = (p.x() - m.origin.x()) / m.resolution_m;
+  const double fy = (p.y() - m.origin.y()) / m.resolution_m;
+  if (!(fx >= 0.0 && fy >= 0.0 && fx < m.width && fy < m.height)) return -1;
+  *i = static_cast<int>(fx);
+  *j = static_cast<int>(fy);
+  return static_cast<std::ptrdiff_t>(*j) * m.width + *i;
+}
+
+// Field tiles of kTile x kTile cells are filled one at a time: the running minimum per cell
+// lives in a tile-sized buffer (in cache) instead of a field-sized one.
+constexpr int kTile = 64;
+
+// core::PointSegmentDistance(c, a, b) with the same operations in the same order (bit for bit
+// the same value), inlined into the field's inner loop.
+inline double SegmentDistance(const Vec2& c, const Vec2& a, const Vec2& ab, double len2) {
+  if (len2 <= 0.0) return (c - a).norm();
+  const double t = std::clamp((c - a).dot(ab) / len2, 0.0, 1.0);
+  return (c - (a + t * ab)).norm();
+}
+
+// The nearest-segment field (see WallModel::nearest): per cell the exact minimum over the
+// segments of core::PointSegmentDistance to the cell's centre, in double, strictly below
+// max_distance_m, ties to the lowest segment index. Each segment visits only the cells of its
+// bounding box inflated by max_distance_m (no cell outside it is that near), tile by tile in
+// increasing segment order, so the result is that of one pass over all segments per cell.
+std::vector<int> NearestField(const WallModel& m) {
+  const std::size_t cells = static_cast<std::size_t>(m.width) * m.height;
+  std::vector<int> nearest(cells, -1);
+  const int tiles_x = (m.width + kTile - 1) / kTile;
+  const int tiles_y = (m.height + kTile - 1) / kTile;
+  struct Range {
+    int i0, i1, j0, j1;  // inclusive cell range
+  };
+  std::vector<Range> ranges(m.segments.size());
+  std::vector<std::vector<int>> tile_segments(static_cast<std::size_t>(tiles_x) * tiles_y);
+  for (std::size_t k = 0; k < m.segments.size(); ++k) {
+    const graph::WallSegment& s = m.segments[k];
+    core::Box2 sb;
+    sb.Extend(s.a);
+    sb.Extend(s.b);
+    sb = sb.Inflated(m.max_distance_m);
+    Range& r = ranges[k];
+    r.i0 = std::max(0, static_cast<int>((sb.min.x() - m.origin.x()) / m.resolution_m));
+    r.j0 = std::max(0, static_cast<int>((sb.min.y() - m.origin.y()) / m.resolution_m));
+    r.i1 = std::min(m.width - 1, static_cast<int>((sb.max.x() - m.origin.x()) / m.resolution_m));
+    r.j1 = std::min(m.height - 1, static_cast<int>((sb.max.y() - m.origin.y()) / m.resolution_m));
+    for (int ty = r.j0 / kTile; ty <= r.j1 / kTile && r.i0 <= r.i1; ++ty) {
+      for (int tx = r.i0 / kTile; tx <= r.i1 / kTile; ++tx) {
+        tile_segments[static_cast<std::size_t>(ty) * tiles_x + tx].push_back(static_cast<int>(k));
+      }
+    }
+  }
+  std::vector<double> best(static_cast<std::size_t>(kTile) * kTile);
+  std::vector<int> best_k(best.size());
+  for (int ty = 0; ty < tiles_y; ++ty) {
+    for (int tx = 0; tx < tiles_x; ++tx) {
+      const std::vector<int>& list = tile_segments[static_cast<std::size_t>(ty) * tiles_x + tx];
+      if (list.empty()) continue;
+      const int ti0 = tx * kTile;
+      const int tj0 = ty * kTile;
+      const int ti1 = std::min(m.width, ti0 + kTile) - 1;
+      const int tj1 = std::min(m.height, tj0 + kTile) - 1;
+      std::fill(best.begin(), best.end(), m.max_distance_m);
+      std::fill(best_k.begin(), best_k.end(), -1);
+      for (int k : list) {
+        const Range& r = ranges[static_cast<std::size_t>(k)];
+        const graph::WallSegment& s = m.segments[static_cast<std::size_t>(k)];
+        const Vec2 ab = s.b - s.a;
+        const double len2 = ab.squaredNorm();
+        const int i0 = std::max(r.i0, ti0);
+        const int i1 = std::min(r.i1, ti1);
+        const int j0 = std::max(r.j0, tj0);
+        const int j1 = std::min(r.j1, tj1);
+        for (int j = j0; j <= j1; ++j) {
+          double* row_best = best.data() + static_cast<std::size_t>(j - tj0) * kTile - ti0;
+          int* row_k = best_k.data() + static_cast<std::size_t>(j - tj0) * kTile - ti0;
+          for (int i = i0; i <= i1; ++i) {
+            const double d = SegmentDistance(CellCentre(m.origin, m.resolution_m, i, j), s.a, ab,
+                                             len2);
+            if (d < row_best[i]) {  // strict: ties keep the lower segment index
+              row_best[i] = d;
+              row_k[i] = k;
+            }
+          }
+        }
+      }
+      for (int j = tj0; j <= tj1; ++j) {
+        std::copy_n(best_k.data() + static_cast<std::size_t>(j - tj0) * kTile, ti1 - ti0 + 1,
+                    nearest.data() + static_cast<std::size_t>(j) * m.width + ti0);
+      }
+    }
+  }
+  return nearest;
+}
+
 }  // namespace
 
 double WallModel::Distance(const Vec2& p) const {
-  const double fx = (p.x() - origin.x()) / resolution_m;
-  const double fy = (p.y() - origin.y()) / resolution_m;
-  if (!(fx >= 0.0 && fy >= 0.0 && fx < width && fy < height)) return max_distance_m;
-  return distance_m[static_cast<std::size_t>(static_cast<int>(fy)) * width + static_cast<int>(fx)];
+  int i = 0;
+  int j = 0;
+  const std::ptrdiff_t idx = CellOf(*this, p, &i, &j);
+  if (idx < 0) return max_distance_m;
+  const int k = (*nearest)[static_cast<std::size_t>(idx)];
+  if (k < 0) return static_cast<float>(max_distance_m);
+  const graph::WallSegment& s = segments[static_cast<std::size_t>(k)];
+  return static_cast<float>(
+      core::PointSegmentDistance(CellCentre(origin, resolution_m, i, j), s.a, s.b));
 }
 
 int WallModel::Nearest(const Vec2& p) const {
-  const double fx = (p.x() - origin.x()) / resolution_m;
-  const double fy = (p.y() - origin.y()) / resolution_m;
-  if (!(fx >= 0.0 && fy >= 0.0 && fx < width && fy < height)) return -1;
-  return nearest[static_cast<std::size_t>(static_cast<int>(fy)) * width + static_cast<int>(fx)];
+  int i = 0;
+  int j = 0;
+  const std::ptrdiff_t idx = CellOf(*this, p, &i, &j);
+  return idx < 0 ? -1 : (*nearest)[static_cast<std::size_t>(idx)];
 }
 
 core::Result<WallModel> BuildWallModel(const graph::RegionGraph& graph, const std::string& floor_id,
@@ -75,36 +184,7 @@ core::Result<WallModel> BuildWallModel(const graph::RegionGraph& graph, const st
   m.origin = box.min;
   m.width = static_cast<int>(wx);
   m.height = static_cast<int>(wy);
-  const std::size_t cells = static_cast<std::size_t>(m.width) * m.height;
-  m.distance_m.assign(cells, static_cast<float>(m.max_distance_m));
-  m.nearest.assign(cells, -1);
-  std::vector<double> best(cells, m.max_distance_m);
-  // Each segment updates only the cells within max_distance_m of it: O(wall length x range).
-  for (std::size_t k = 0; k < m.segments.size(); ++k) {
-    const graph::WallSegment& s = m.segments[k];
-    core::Box2 sb;
-    sb.Extend(s.a);
-    sb.Extend(s.b);
-    sb = sb.Inflated(m.max_distance_m);
-    const int i0 = std::max(0, static_cast<int>((sb.min.x() - m.origin.x()) / m.resolution_m));
-    const int j0 = std::max(0, static_cast<int>((sb.min.y() - m.origin.y()) / m.resolution_m));
-    const int i1 =
-        std::min(m.width - 1, static_cast<int>((sb.max.x() - m.origin.x()) / m.resolution_m));
-    const int j1 =
-        std::min(m.height - 1, static_cast<int>((sb.max.y() - m.origin.y()) / m.resolution_m));
-    for (int j = j0; j <= j1; ++j) {
-      for (int i = i0; i <= i1; ++i) {
-        const Vec2 c = m.origin + Vec2(i + 0.5, j + 0.5) * m.resolution_m;
-        const double d = core::PointSegmentDistance(c, s.a, s.b);
-        const std::size_t idx = static_cast<std::size_t>(j) * m.width + i;
-        if (d < best[idx]) {  // strict: ties keep the lower segment index
-          best[idx] = d;
-          m.nearest[idx] = static_cast<int>(k);
-        }
-      }
-    }
-  }
-  for (std::size_t i = 0; i < cells; ++i) m.distance_m[i] = static_cast<float>(best[i]);
+  m.nearest = std::make_shared<const std::vector<int>>(NearestField(m));
   m.icp_target = internal::BuildIcpTarget(m);
   return m;
 }

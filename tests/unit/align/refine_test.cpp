@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -227,17 +228,13 @@ TEST(RefineTest, SameInputSameOutput) {
   EXPECT_EQ(a.iterations, b.iterations);
 }
 
-// The distance / nearest-wall field against a brute-force minimum over all segments per cell
+// Mismatches of the nearest-wall field against a brute-force minimum over all segments per cell
 // centre (double comparisons, ties to the lower index; the nearest index where the minimum is
-// below the cap, else -1; the distance stored as float).
-TEST(WallModelTest, FieldMatchesBruteForce) {
-  const graph::RegionGraph g = TwoRooms();
-  const AlignOptions o;
-  const WallModel m = BuildWallModel(g, "f0", o).value();
-  ASSERT_GT(m.width, 150);
-  ASSERT_GT(m.height, 120);
-  int near_cells = 0;
+// below the cap, else -1; Distance = that minimum as float); counts the cells with a wall in
+// `near_cells`.
+int FieldMismatches(const WallModel& m, int* near_cells) {
   int mismatched = 0;
+  *near_cells = 0;
   for (int j = 0; j < m.height; ++j) {
     for (int i = 0; i < m.width; ++i) {
       const Vec2 c = m.origin + Vec2(i + 0.5, j + 0.5) * m.resolution_m;
@@ -251,15 +248,70 @@ TEST(WallModelTest, FieldMatchesBruteForce) {
         }
       }
       const std::size_t idx = static_cast<std::size_t>(j) * m.width + i;
-      mismatched += m.distance_m[idx] != static_cast<float>(best) || m.nearest[idx] != best_k;
-      near_cells += best_k >= 0;
+      mismatched += m.Distance(c) != static_cast<double>(static_cast<float>(best)) ||
+                    (*m.nearest)[idx] != best_k || m.Nearest(c) != best_k;
+      *near_cells += best_k >= 0;
     }
   }
-  EXPECT_EQ(mismatched, 0);
+  return mismatched;
+}
+
+TEST(WallModelTest, FieldMatchesBruteForce) {
+  const graph::RegionGraph g = TwoRooms();
+  const AlignOptions o;
+  const WallModel m = BuildWallModel(g, "f0", o).value();
+  ASSERT_GT(m.width, 150);  // several of the builder's 64-cell tiles, the last ones partial
+  ASSERT_GT(m.height, 120);
+  ASSERT_NE(m.nearest, nullptr);
+  ASSERT_EQ(m.nearest->size(), static_cast<std::size_t>(m.width) * m.height);
+  int near_cells = 0;
+  EXPECT_EQ(FieldMismatches(m, &near_cells), 0);
   EXPECT_GT(near_cells, 10000);  // the walls' 1 m bands: most of the field
   EXPECT_EQ(m.Nearest({-5.0, -5.0}), -1);
   EXPECT_EQ(m.Distance({-5.0, -5.0}), m.max_distance_m);
   EXPECT_NEAR(m.Distance({2.5, 0.3}), 0.3, 0.036);  // r1's south wall; cell half-diagonal 3.5 cm
+}
+
+// Oblique walls (segment boxes much larger than their 1 m bands, overlapping over many tiles), a
+// resolution and range that put tile and box edges elsewhere.
+TEST(WallModelTest, FieldMatchesBruteForceObliqueWalls) {
+  graph::RegionGraph g;
+  g.floors.push_back(graph::testing::MakeFloor("f0"));
+  g.regions.push_back(graph::testing::MakeRegion(
+      "r1", "f0", {core::Ring{{0, 0}, {6, 1.5}, {4.5, 7}, {-1.3, 4.1}}, {}}));
+  g.regions.push_back(graph::testing::MakeRegion(
+      "r2", "f0", {core::Ring{{6, 1.5}, {11, 0.2}, {9.7, 6.1}, {4.5, 7}}, {}}));
+  AlignOptions o;
+  o.field_resolution_m = 0.037;
+  o.field_max_distance_m = 0.83;
+  const WallModel m = BuildWallModel(g, "f0", o).value();
+  ASSERT_GT(m.width, 3 * 64);
+  int near_cells = 0;
+  EXPECT_EQ(FieldMismatches(m, &near_cells), 0);
+  EXPECT_GT(near_cells, 20000);
+}
+
+// A copy of the model shares the field with the original and its ICP search; the copy stays
+// valid (and RunIcp answers the same) after the original is gone.
+TEST(WallModelTest, CopySharesTheFieldAndOutlivesTheOriginal) {
+  const graph::RegionGraph g = TwoRooms();
+  const AlignOptions o;
+  const Pose2 truth{0.4, 0.3, 0.2};
+  const PreprocessedCloud cloud = WallPoints(g, truth, 1.0, 0.01, 20);
+  const Pose2 start{truth.x_m + 0.1, truth.y_m - 0.05, truth.yaw_rad + kDeg};
+  auto original = std::make_unique<WallModel>(BuildWallModel(g, "f0", o).value());
+  const IcpResult before = RunIcp(*original, cloud.points, start, o);
+  const WallModel copy = *original;
+  EXPECT_EQ(copy.nearest.get(), original->nearest.get());
+  original.reset();
+  const IcpResult after = RunIcp(copy, cloud.points, start, o);
+  ASSERT_TRUE(before.converged);
+  EXPECT_EQ(after.T_sketch_cloud.x_m, before.T_sketch_cloud.x_m);
+  EXPECT_EQ(after.T_sketch_cloud.y_m, before.T_sketch_cloud.y_m);
+  EXPECT_EQ(after.T_sketch_cloud.yaw_rad, before.T_sketch_cloud.yaw_rad);
+  EXPECT_EQ(after.iterations, before.iterations);
+  EXPECT_LT((after.T_sketch_cloud.Translation() - truth.Translation()).norm(),
+            (start.Translation() - truth.Translation()).norm());
 }
 
 // Far queries (outliers a metre or more from every wall) get model point 0 at its true distance

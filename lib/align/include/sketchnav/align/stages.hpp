@@ -79,24 +79,27 @@ struct WallModel {
   std::vector<Vec2> normals;
   std::vector<int> segment_of;
   core::Box2 bounds;  ///< Of the segments.
-  /// Distance field over bounds inflated by field_max_distance_m: cell (i, j) has centre
-  /// origin + (i + 0.5, j + 0.5) * resolution; distance to the nearest segment (capped at
-  /// max_distance_m) and that segment's index (-1 beyond the cap; ties -> lowest index).
+  /// Nearest-wall field over bounds inflated by field_max_distance_m + field_resolution_m: cell
+  /// (i, j) has centre origin + (i + 0.5, j + 0.5) * resolution_m (sketch frame, metres).
   Vec2 origin = Vec2::Zero();
   double resolution_m = 0.05;
   double max_distance_m = 1.0;
-  int width = 0;
-  int height = 0;
-  std::vector<float> distance_m;
-  std::vector<int> nearest;
+  int width = 0;   ///< Cells along x.
+  int height = 0;  ///< Cells along y.
+  /// Per cell (row-major, index j * width + i) the index into `segments` of the segment nearest
+  /// to the cell's centre, or -1 when none is nearer than max_distance_m; ties -> lowest index.
+  /// Built once and never changed: copies of the model and RunIcp's correspondence search share
+  /// the one array (4 bytes per cell). Null only in a default-constructed model.
+  std::shared_ptr<const std::vector<int>> nearest;
   /// Floor elevation and ceiling height of the sketch's floor (for xyz-yaw), metres.
   double elevation_m = 0.0;
   double ceiling_m = 3.0;
   /// PCL k-d tree over `points` for RunIcp, built once.
   std::shared_ptr<const IcpTarget> icp_target;
 
-  /// Distance (metres) from `p` (sketch frame) to the nearest wall, from the field's cell;
-  /// max_distance_m outside the field.
+  /// Distance (metres) from the centre of `p`'s cell (sketch frame) to the cell's nearest wall,
+  /// rounded to float; float(max_distance_m) in cells without one, max_distance_m outside the
+  /// field.
   double Distance(const Vec2& p) const;
   /// Index into `segments` of the nearest wall of `p`'s cell, or -1 (beyond max_distance_m).
   int Nearest(const Vec2& p) const;
