@@ -127,6 +127,56 @@ void WalkRay(const GridGeometry& g, const core::Vec2& a, const core::Vec2& b, Fn
   }
 }
 
+// One ray of WalkRay's both-ends-in-grid loop as a flat index (step_y = +-width): the same start
+// values, the same steps. `left` counts the steps still to take before the end cell (which is not
+// cleared).
+using internal::RayLane;
+
+// WalkRay's set-up for a ray from the cell-unit point s (in cell c of the grid) to the cell-unit
+// point e (in cell end of the grid), the same expressions in the same order.
+inline RayLane MakeLane(const core::Vec2& s, const Cell& c, const core::Vec2& e, const Cell& end,
+                        std::int64_t width) {
+  const core::Vec2 d = e - s;
+  const int step_x = d.x() > 0 ? 1 : (d.x() < 0 ? -1 : 0);
+  const int step_y = d.y() > 0 ? 1 : (d.y() < 0 ? -1 : 0);
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  RayLane l;
+  l.dt_x = step_x != 0 ? 1.0 / std::abs(d.x()) : kInf;
+  l.dt_y = step_y != 0 ? 1.0 / std::abs(d.y()) : kInf;
+  l.t_x = step_x > 0 ? (c.x + 1 - s.x()) * l.dt_x : step_x < 0 ? (s.x() - c.x) * l.dt_x : kInf;
+  l.t_y = step_y > 0 ? (c.y + 1 - s.y()) * l.dt_y : step_y < 0 ? (s.y() - c.y) * l.dt_y : kInf;
+  l.idx = static_cast<std::int64_t>(c.y) * width + c.x;
+  l.step_x = step_x;
+  l.step_y = step_y * width;
+  l.rem_x = std::abs(end.x - c.x);
+  l.rem_y = std::abs(end.y - c.y);
+  l.left = l.rem_x + l.rem_y - 1;
+  return l;
+}
+
+// One step of WalkRay's in-grid loop (t + 0 is t: the conditional add is a select of the sum).
+inline void Advance(RayLane& l) {
+  const bool go_x = (l.t_x <= l.t_y && l.rem_x != 0) || l.rem_y == 0;
+  l.idx += go_x ? l.step_x : l.step_y;
+  l.rem_x -= go_x ? 1 : 0;
+  l.rem_y -= go_x ? 0 : 1;
+  l.t_x = go_x ? l.t_x + l.dt_x : l.t_x;
+  l.t_y = go_x ? l.t_y : l.t_y + l.dt_y;
+}
+
+// Walks every ray of `lanes` (all from one cell, every cell in the grid) and calls visit(index)
+// on each cell after the start cell and before the end cell: WalkRay's in-grid loop without its
+// per-cell callback arguments and last-cell test (the step count is known).
+template <typename Visit>
+void WalkLanes(const std::vector<RayLane>& lanes, Visit&& visit) {
+  for (RayLane l : lanes) {
+    for (int k = 0; k < l.left; ++k) {
+      Advance(l);
+      visit(l.idx);
+    }
+  }
+}
+
 }  // namespace
 
 void TraverseCells(const GridGeometry& g, const core::Vec2& a, const core::Vec2& b,
@@ -303,7 +353,25 @@ core::Result<DynamicUpdateStats> DynamicMapUpdater::Update(const DynamicObservat
         if (!last) clear_cell(static_cast<std::int64_t>(c.y) * width + c.x);
       });
     };
-    for (std::size_t k : rays) cast(used[k]);
+    const core::Vec2 s0 = (origin - g.origin_m) / g.resolution_m;
+    const Cell c0 = ScaledCell(s0);
+    if (g.InBounds(c0)) {
+      // Every in-grid ray (both ends in the grid) as a lane of WalkLanes: the cells WalkRay
+      // visits, each but the first and last cleared; the first (the sensor's cell) is cleared
+      // once if any ray leaves it.
+      std::vector<RayLane>& lanes = lanes_;
+      lanes.resize(rays.size());
+      bool any_step = false;
+      for (std::size_t j = 0; j < rays.size(); ++j) {
+        const core::Vec2 e = (used[rays[j]] - g.origin_m) / g.resolution_m;
+        lanes[j] = MakeLane(s0, c0, e, ScaledCell(e), width);
+        any_step = any_step || lanes[j].left >= 0;
+      }
+      if (any_step) clear_cell(static_cast<std::int64_t>(c0.y) * width + c0.x);
+      WalkLanes(lanes, clear_cell);
+    } else {
+      for (std::size_t k : rays) cast(used[k]);
+    }
     std::stable_sort(outside.begin(), outside.end(), [&](std::size_t a, std::size_t b) {
       const Cell ca = used_cells[a];
       const Cell cb = used_cells[b];

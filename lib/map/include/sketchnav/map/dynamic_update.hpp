@@ -86,6 +86,15 @@ struct DynamicUpdateStats {
 void TraverseCells(const GridGeometry& geometry, const core::Vec2& a, const core::Vec2& b,
                    std::vector<Cell>* cells);
 
+namespace internal {
+/// Implementation detail of DynamicMapUpdater: the walk state of one ray in grid cells.
+struct RayLane {
+  double t_x, t_y, dt_x, dt_y;
+  std::int64_t idx, step_x, step_y;
+  int rem_x, rem_y, left;
+};
+}  // namespace internal
+
 /// Sensed occupancy + neighbour discs + the DynamicLayer over one grid.
 class DynamicMapUpdater {
  public:
@@ -134,6 +143,7 @@ class DynamicMapUpdater {
   std::vector<std::size_t> decayed_;
   std::vector<std::size_t> ray_ends_;
   std::vector<std::size_t> rays_;  // first point of each in-grid hit cell, input order
+  std::vector<internal::RayLane> lanes_;      // the in-grid rays' walk states
   std::vector<std::size_t> touched_;          // cells whose occupancy may change in an update
   std::vector<std::uint8_t> touched_before_;  // their occupancy before it
   DynamicLayer layer_;
