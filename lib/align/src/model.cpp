@@ -6,6 +6,10 @@
 #include <memory>
 #include <vector>
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 #include "sketchnav/align/stages.hpp"
 #include "sketchnav/core/format.hpp"
 #include "stages_internal.hpp"
@@ -42,6 +46,57 @@ inline double SegmentDistance(const Vec2& c, const Vec2& a, const Vec2& ab, doub
   return (c - (a + t * ab)).norm();
 }
 
+// One segment (a, ab = b - a, len2 = |ab|^2, index k) against the cells first..last (tile
+// columns) of row j: the running minimum `best` and its index `best_k` (tile row, by column),
+// updated where the segment is strictly nearer (ties keep the lower index). centre_x[c] is the
+// x of column c's centres (the tile starts at field column ti0). The distance is
+// SegmentDistance's, operation for operation, two cells at a time with SSE2 (IEEE division and
+// square root are correctly rounded in both forms, so the values are the same bits; the clamp
+// by min / max differs from std::clamp only in the sign of a zero t, which cannot change the
+// distance); the branch-free update keeps the square roots of successive cells independent.
+void UpdateRow(const WallModel& m, const Vec2& a, const Vec2& ab, double len2, int k, int j,
+               int first, int last, const double* centre_x, int ti0, double* best, int* best_k) {
+  const double cy = CellCentre(m.origin, m.resolution_m, ti0, j).y();
+  int c = first;
+  if (len2 > 0.0) {
+#if defined(__SSE2__)
+    const __m128d ax = _mm_set1_pd(a.x());
+    const __m128d ay = _mm_set1_pd(a.y());
+    const __m128d abx = _mm_set1_pd(ab.x());
+    const __m128d aby = _mm_set1_pd(ab.y());
+    const __m128d uy_aby = _mm_set1_pd((cy - a.y()) * ab.y());
+    const __m128d vcy = _mm_set1_pd(cy);
+    const __m128d vlen2 = _mm_set1_pd(len2);
+    const __m128d zero = _mm_setzero_pd();
+    const __m128d one = _mm_set1_pd(1.0);
+    const __m128i vk = _mm_set1_epi32(k);
+    for (; c + 1 <= last; c += 2) {
+      const __m128d cx = _mm_loadu_pd(centre_x + c);
+      const __m128d dot = _mm_add_pd(_mm_mul_pd(_mm_sub_pd(cx, ax), abx), uy_aby);
+      const __m128d t = _mm_min_pd(_mm_max_pd(_mm_div_pd(dot, vlen2), zero), one);
+      const __m128d dx = _mm_sub_pd(cx, _mm_add_pd(ax, _mm_mul_pd(t, abx)));
+      const __m128d dy = _mm_sub_pd(vcy, _mm_add_pd(ay, _mm_mul_pd(t, aby)));
+      const __m128d d = _mm_sqrt_pd(_mm_add_pd(_mm_mul_pd(dx, dx), _mm_mul_pd(dy, dy)));
+      const __m128d old = _mm_loadu_pd(best + c);
+      const __m128d nearer = _mm_cmplt_pd(d, old);
+      _mm_storeu_pd(best + c, _mm_or_pd(_mm_and_pd(nearer, d), _mm_andnot_pd(nearer, old)));
+      // The two 64-bit lane masks as two 32-bit ones.
+      const __m128i mask = _mm_shuffle_epi32(_mm_castpd_si128(nearer), _MM_SHUFFLE(2, 0, 2, 0));
+      const __m128i old_k = _mm_loadl_epi64(reinterpret_cast<const __m128i*>(best_k + c));
+      _mm_storel_epi64(reinterpret_cast<__m128i*>(best_k + c),
+                       _mm_or_si128(_mm_and_si128(mask, vk), _mm_andnot_si128(mask, old_k)));
+    }
+#endif
+  }
+  for (; c <= last; ++c) {
+    const double d = SegmentDistance(Vec2(centre_x[c], cy), a, ab, len2);
+    if (d < best[c]) {  // strict: ties keep the lower segment index
+      best[c] = d;
+      best_k[c] = k;
+    }
+  }
+}
+
 // The nearest-segment field (see WallModel::nearest): per cell the exact minimum over the
 // segments of core::PointSegmentDistance to the cell's centre, in double, strictly below
 // max_distance_m, ties to the lowest segment index. Each segment visits only the cells of its
@@ -76,6 +131,7 @@ std::vector<int> NearestField(const WallModel& m) {
   }
   std::vector<double> best(static_cast<std::size_t>(kTile) * kTile);
   std::vector<int> best_k(best.size());
+  std::vector<double> centre_x(kTile);  // of the tile's columns
   for (int ty = 0; ty < tiles_y; ++ty) {
     for (int tx = 0; tx < tiles_x; ++tx) {
       const std::vector<int>& list = tile_segments[static_cast<std::size_t>(ty) * tiles_x + tx];
@@ -86,6 +142,9 @@ std::vector<int> NearestField(const WallModel& m) {
       const int tj1 = std::min(m.height, tj0 + kTile) - 1;
       std::fill(best.begin(), best.end(), m.max_distance_m);
       std::fill(best_k.begin(), best_k.end(), -1);
+      for (int i = ti0; i <= ti1; ++i) {
+        centre_x[static_cast<std::size_t>(i - ti0)] = CellCentre(m.origin, m.resolution_m, i, 0).x();
+      }
       for (int k : list) {
         const Range& r = ranges[static_cast<std::size_t>(k)];
         const graph::WallSegment& s = m.segments[static_cast<std::size_t>(k)];
@@ -96,16 +155,9 @@ std::vector<int> NearestField(const WallModel& m) {
         const int j0 = std::max(r.j0, tj0);
         const int j1 = std::min(r.j1, tj1);
         for (int j = j0; j <= j1; ++j) {
-          double* row_best = best.data() + static_cast<std::size_t>(j - tj0) * kTile - ti0;
-          int* row_k = best_k.data() + static_cast<std::size_t>(j - tj0) * kTile - ti0;
-          for (int i = i0; i <= i1; ++i) {
-            const double d = SegmentDistance(CellCentre(m.origin, m.resolution_m, i, j), s.a, ab,
-                                             len2);
-            if (d < row_best[i]) {  // strict: ties keep the lower segment index
-              row_best[i] = d;
-              row_k[i] = k;
-            }
-          }
+          const std::size_t row = static_cast<std::size_t>(j - tj0) * kTile;
+          UpdateRow(m, s.a, ab, len2, k, j, i0 - ti0, i1 - ti0, centre_x.data(), ti0,
+                    best.data() + row, best_k.data() + row);
         }
       }
       for (int j = tj0; j <= tj1; ++j) {
