@@ -183,13 +183,6 @@ double WallModel::Distance(const Vec2& p) const {
       core::PointSegmentDistance(CellCentre(origin, resolution_m, i, j), s.a, s.b));
 }
 
-int WallModel::Nearest(const Vec2& p) const {
-  int i = 0;
-  int j = 0;
-  const std::ptrdiff_t idx = CellOf(*this, p, &i, &j);
-  return idx < 0 ? -1 : (*nearest)[static_cast<std::size_t>(idx)];
-}
-
 core::Result<WallModel> BuildWallModel(const graph::RegionGraph& graph, const std::string& floor_id,
                                        const AlignOptions& options) {
   SKETCHNAV_RETURN_IF_ERROR(options.Validate());

@@ -27,7 +27,7 @@ struct Robust {
   double slope;  // dv / dr
 };
 
-Robust Robustify(double r, RobustLoss loss, double a) {
+inline Robust Robustify(double r, RobustLoss loss, double a) {
   const double s = r * r;
   const double b = a * a;
   double rho = s;
@@ -54,7 +54,7 @@ struct Association {
 };
 
 // Residual i and its derivatives by (x, y, yaw, s) given R p_i (rp) and the scale.
-Robust LineResidual(const Association& as, const Vec2& rp, double x, double y, double scale,
+inline Robust LineResidual(const Association& as, const Vec2& rp, double x, double y, double scale,
                     const AlignOptions& options, double* jacobian4) {
   const double r = as.n.x() * (scale * rp.x() + x) + as.n.y() * (scale * rp.y() + y) - as.offset;
   const Robust v = Robustify(r, options.refine_loss, options.refine_loss_scale_m);

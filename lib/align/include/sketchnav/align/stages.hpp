@@ -101,8 +101,15 @@ struct WallModel {
   /// rounded to float; float(max_distance_m) in cells without one, max_distance_m outside the
   /// field.
   double Distance(const Vec2& p) const;
-  /// Index into `segments` of the nearest wall of `p`'s cell, or -1 (beyond max_distance_m).
-  int Nearest(const Vec2& p) const;
+  /// Index into `segments` of the nearest wall of `p`'s cell, or -1 (beyond max_distance_m or
+  /// outside the field). Inline: the refinement and the scoring ask once per point.
+  int Nearest(const Vec2& p) const {
+    const double fx = (p.x() - origin.x()) / resolution_m;
+    const double fy = (p.y() - origin.y()) / resolution_m;
+    if (!(fx >= 0.0 && fy >= 0.0 && fx < width && fy < height)) return -1;
+    return (*nearest)[static_cast<std::size_t>(static_cast<int>(fy)) * width +
+                      static_cast<int>(fx)];
+  }
 };
 
 /// Builds the model of floor `floor_id`. Errors (BadInput): unknown floor, a floor without walls,
