@@ -117,6 +117,80 @@ double SightViolations(const WallModel& model, const std::vector<Vec2>& points_c
   return static_cast<double>(violations) / static_cast<double>(pts.size());
 }
 
+// Occlusion: a return lies on the first surface its ray meets. A scan point that lies behind a
+// sketch wall its line of sight crosses, within kSightMarginM of the point (deeper ones are
+// seen through the wall: SeenThroughWall), is no return of any wall line behind that face (the
+// far face of a wall drawn with both faces, a window's glazing in the wall's depth, the next
+// room's wall): it is at least its depth behind the crossed face from anything that could
+// have returned it, and is scored at that distance (WallCrossings::Depth). A point in front of
+// a face, clutter, keeps the distance to its nearest wall; a point behind a doorway line
+// crosses no wall (the opening is cut out of the model), so a door recessed in its frame keeps
+// its score. Noise behind the face a point belongs to costs nothing: that face is also the
+// point's nearest wall. Only for a single scan from the cloud's origin (as the sight test).
+class WallCrossings {
+ public:
+  explicit WallCrossings(const WallModel& model) : model_(model) {
+    if (model.segments.empty()) return;
+    for (const graph::WallSegment& w : model.segments) {
+      box_.Extend(w.a);
+      box_.Extend(w.b);
+    }
+    box_ = box_.Inflated(kSightMarginM);
+    width_ = static_cast<int>(std::ceil((box_.max.x() - box_.min.x()) / kCellM)) + 1;
+    height_ = static_cast<int>(std::ceil((box_.max.y() - box_.min.y()) / kCellM)) + 1;
+    cells_.assign(static_cast<std::size_t>(width_) * height_, {});
+    for (std::size_t k = 0; k < model.segments.size(); ++k) {
+      core::Box2 b;
+      b.Extend(model.segments[k].a);
+      b.Extend(model.segments[k].b);
+      b = b.Inflated(kSightMarginM);
+      const int i0 = CellX(b.min.x()), i1 = CellX(b.max.x());
+      const int j0 = CellY(b.min.y()), j1 = CellY(b.max.y());
+      for (int j = j0; j <= j1; ++j) {
+        for (int i = i0; i <= i1; ++i) {
+          cells_[static_cast<std::size_t>(j) * width_ + i].push_back(static_cast<int>(k));
+        }
+      }
+    }
+  }
+
+  /// How far (metres, perpendicular) `q` lies behind the deepest sketch wall that the line of
+  /// sight from `origin` crosses within kSightMarginM of q (sketch frame); 0 when none.
+  double Depth(const Vec2& origin, const Vec2& q) const {
+    if (cells_.empty() || !box_.Contains(q)) return 0.0;
+    const Vec2 d = q - origin;
+    const double len = d.norm();
+    if (!(len > 0.0)) return 0.0;
+    const Vec2 start = q - d * (std::min(len, kSightMarginM) / len);
+    double depth = 0.0;
+    for (int k : cells_[static_cast<std::size_t>(CellY(q.y())) * width_ + CellX(q.x())]) {
+      const graph::WallSegment& w = model_.segments[static_cast<std::size_t>(k)];
+      if (!SegmentsCross(start, q, w.a, w.b)) continue;
+      const Vec2 t = w.b - w.a;
+      const double n = t.norm();
+      if (!(n > 0.0)) continue;
+      const Vec2 r = q - w.a;
+      depth = std::max(depth, std::abs(t.x() * r.y() - t.y() * r.x()) / n);
+    }
+    return depth;
+  }
+
+ private:
+  static constexpr double kCellM = 1.0;
+  int CellX(double x) const {
+    return std::clamp(static_cast<int>(std::floor((x - box_.min.x()) / kCellM)), 0, width_ - 1);
+  }
+  int CellY(double y) const {
+    return std::clamp(static_cast<int>(std::floor((y - box_.min.y()) / kCellM)), 0, height_ - 1);
+  }
+
+  const WallModel& model_;
+  core::Box2 box_;
+  int width_ = 0;
+  int height_ = 0;
+  std::vector<std::vector<int>> cells_;
+};
+
 // The sketch's doorways as places that a scan point may lie in. A portal of the sketch is an
 // opening in the wall model, but in the building its door may be shut (or the opening blocked
 // by a partition, a curtain, a cabinet): a scan point in the doorway is explained by the sketch
@@ -229,24 +303,35 @@ constexpr double kShutDoorWeight = 0.5;
 // How well the sketch explains one point q (sketch frame), in [0, 1]: u(d) = max(0, 1 -
 // (d / inlier_dist_m)^2) of the distance d to the nearest wall, or kShutDoorWeight x u of the
 // distance to the nearest doorway (see PortalLines) when that is more.
-double Explained(const WallModel& model, const PortalLines& portals, const Vec2& q,
+// With `occlusion` (a single scan from `origin`, the sensor), both distances are at least q's
+// depth behind a crossed wall face (see WallCrossings).
+double Explained(const WallModel& model, const PortalLines& portals,
+                 const WallCrossings* occlusion, const Vec2& origin, const Vec2& q,
                  double inlier_dist_m) {
   auto u = [&](double d) {
     return d <= inlier_dist_m ? 1.0 - (d * d) / (inlier_dist_m * inlier_dist_m) : 0.0;
   };
-  return std::max(u(WallDistance(model, q)), kShutDoorWeight * u(portals.Distance(q)));
+  const double wall = WallDistance(model, q);
+  const double door = portals.Distance(q);
+  if (occlusion == nullptr || std::min(wall, door) >= inlier_dist_m) {
+    return std::max(u(wall), kShutDoorWeight * u(door));
+  }
+  const double depth = occlusion->Depth(origin, q);
+  return std::max(u(std::max(wall, depth)), kShutDoorWeight * u(std::max(door, depth)));
 }
 
 // Mean of Explained over `points_cloud` mapped by `e`: the ranking's inlier term (like
 // FitScore::score, with portals counted as walls).
 double RankingScore(const WallModel& model, const PortalLines& portals,
-                    const std::vector<Vec2>& points_cloud, const AlignmentEstimate& e,
-                    double inlier_dist_m) {
+                    const WallCrossings* occlusion, const std::vector<Vec2>& points_cloud,
+                    const AlignmentEstimate& e, double inlier_dist_m) {
   if (points_cloud.empty()) return 0.0;
   const Eigen::Matrix2d sr = e.scale * Eigen::Rotation2Dd(e.yaw_rad).matrix();
   const Vec2 t(e.x_m, e.y_m);
   double sum = 0.0;
-  for (const Vec2& p : points_cloud) sum += Explained(model, portals, sr * p + t, inlier_dist_m);
+  for (const Vec2& p : points_cloud) {
+    sum += Explained(model, portals, occlusion, t, sr * p + t, inlier_dist_m);
+  }
   return sum / static_cast<double>(points_cloud.size());
 }
 
@@ -260,15 +345,15 @@ constexpr int kEvidencePoints = 1000;
 constexpr double kMinEvidenceZ = 4.0;
 
 std::vector<double> PointScores(const WallModel& model, const PortalLines& portals,
-                                const std::vector<Vec2>& pts, const AlignmentEstimate& e,
-                                bool use_sight, double inlier_dist_m) {
+                                const WallCrossings* occlusion, const std::vector<Vec2>& pts,
+                                const AlignmentEstimate& e, double inlier_dist_m) {
   const Eigen::Matrix2d sr = e.scale * Eigen::Rotation2Dd(e.yaw_rad).matrix();
   const Vec2 t(e.x_m, e.y_m);
   std::vector<double> out(pts.size(), 0.0);
   for (std::size_t i = 0; i < pts.size(); ++i) {
     const Vec2 q = sr * pts[i] + t;
-    out[i] = Explained(model, portals, q, inlier_dist_m);
-    if (use_sight && SeenThroughWall(model, t, q)) out[i] -= 1.0;
+    out[i] = Explained(model, portals, occlusion, t, q, inlier_dist_m);
+    if (occlusion != nullptr && SeenThroughWall(model, t, q)) out[i] -= 1.0;
   }
   return out;
 }
@@ -380,6 +465,7 @@ core::Result<AlignmentResult> Align(const graph::RegionGraph& graph, const std::
   SKETCHNAV_CHECK(floor != nullptr);
   SKETCHNAV_ASSIGN_OR_RETURN(const PreprocessedCloud pre, PreprocessCloud(cloud, *floor, options));
   const PortalLines portals(graph, floor_id, model, options.inlier_dist_m);
+  const WallCrossings crossings(model);
 
   AlignmentResult result;
   result.mode = options.mode;
@@ -417,7 +503,9 @@ core::Result<AlignmentResult> Align(const graph::RegionGraph& graph, const std::
   // ICP from every hypothesis; Ceres only from those whose ICP pose can still win: a ranking
   // score (smooth score less the line-of-sight share, same rule as below) within kRefineShare
   // of the best ICP pose's (Ceres moves a converged ICP pose by centimetres; sim2's search and
-  // ICP ran at scale 1, hence the wider share there).
+  // ICP ran at scale 1, hence the wider share there). This gate leaves the occlusion test out
+  // (WallCrossings): it judges exact poses, and an ICP pose a degree off (pulled by a wall the
+  // sketch misplaces) puts points just behind faces that Ceres would have brought back.
   std::vector<IcpResult> icps;
   std::vector<double> icp_scores;
   std::vector<double> icp_sights;
@@ -429,7 +517,8 @@ core::Result<AlignmentResult> Align(const graph::RegionGraph& graph, const std::
     e.x_m = T.x_m;
     e.y_m = T.y_m;
     e.yaw_rad = T.yaw_rad;
-    icp_scores.push_back(RankingScore(model, portals, rank_pts, e, options.inlier_dist_m));
+    icp_scores.push_back(
+        RankingScore(model, portals, nullptr, rank_pts, e, options.inlier_dist_m));
     icp_sights.push_back(result.global_search ? SightViolations(model, pre.points, e) : 0.0);
   }
   std::vector<char> refine(hypotheses.size(), 1);
@@ -464,7 +553,6 @@ core::Result<AlignmentResult> Align(const graph::RegionGraph& graph, const std::
       const FitScore fit = ScoreEstimate(model, pre.points, c.estimate, options);
       c.estimate.fitness = fit.fitness;
       c.estimate.inlier_rmse_m = fit.inlier_rmse_m;
-      c.score = RankingScore(model, portals, pre.points, c.estimate, options.inlier_dist_m);
       c.sight = result.global_search ? SightViolations(model, pre.points, c.estimate) : 0.0;
       c.index = static_cast<int>(i);
       c.icp_iterations = icp.iterations;
@@ -488,8 +576,11 @@ core::Result<AlignmentResult> Align(const graph::RegionGraph& graph, const std::
   double min_sight = 1.0;
   for (const Candidate& c : candidates) min_sight = std::min(min_sight, c.sight);
   const bool use_sight = result.global_search && min_sight <= kSightSingleScanMax;
-  if (use_sight) {
-    for (Candidate& c : candidates) c.score -= c.sight;
+  const WallCrossings* occlusion = use_sight ? &crossings : nullptr;
+  for (Candidate& c : candidates) {
+    c.score = RankingScore(model, portals, occlusion, pre.points, c.estimate,
+                           options.inlier_dist_m);
+    if (use_sight) c.score -= c.sight;
   }
   std::sort(candidates.begin(), candidates.end(), [](const Candidate& a, const Candidate& b) {
     return std::make_tuple(-a.score, a.index) < std::make_tuple(-b.score, b.index);
@@ -514,13 +605,11 @@ core::Result<AlignmentResult> Align(const graph::RegionGraph& graph, const std::
   for (std::size_t i = 1; i < distinct.size() && !result.ambiguous; ++i) {
     if (distinct[i].score < (1.0 - options.ambiguity_score_margin) * best.score) continue;
     if (best_explained.empty()) {
-      best_explained =
-          PointScores(model, portals, evidence_pts, best.estimate, use_sight,
-                      options.inlier_dist_m);
+      best_explained = PointScores(model, portals, occlusion, evidence_pts, best.estimate,
+                                   options.inlier_dist_m);
     }
-    const std::vector<double> other =
-        PointScores(model, portals, evidence_pts, distinct[i].estimate, use_sight,
-                    options.inlier_dist_m);
+    const std::vector<double> other = PointScores(model, portals, occlusion, evidence_pts,
+                                                  distinct[i].estimate, options.inlier_dist_m);
     const double z = EvidenceZ(best_explained, other);
     if (!result.evidence_z.has_value() || z < *result.evidence_z) result.evidence_z = z;
     result.ambiguous = z < kMinEvidenceZ;

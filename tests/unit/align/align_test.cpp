@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <string>
+#include <vector>
 
 #include "sketchnav/align/stages.hpp"
 #include "sketchnav/core/rng.hpp"
@@ -284,6 +285,67 @@ TEST(AlignTest, ShutDoorsDoNotHandTheScanToATwinWithFewerDoorways) {
            TranslationError(e, spec.T_sketch_cloud) < 0.02;
   }
   EXPECT_TRUE(twin);
+}
+
+// Two equal rooms drawn by their faces, 0.2 m walls: A [0.1,3.9]x[3.1,5.9] above
+// B [0.1,3.9]x[0.1,2.9], one door between them (on the wall's centre line y = 3, x 1..2), and a
+// window in B's outer wall drawn with its glazing line in the wall's depth (y = 0, x 1..2).
+RegionGraph ThickWallTwins() {
+  RegionGraph g = WithFloor();
+  g.regions.push_back(Room("r1", Rect(0.1, 3.1, 3.9, 5.9)));
+  g.regions.push_back(Room("r2", Rect(0.1, 0.1, 3.9, 2.9)));
+  g.portals.push_back(Door("d1", "r1", "r2", {1.0, 3.0}, {2.0, 3.0}));
+  graph::Wall glazing;
+  glazing.floor = "f0";
+  glazing.points = {{1.0, 0.0}, {2.0, 0.0}};
+  g.walls.push_back(glazing);
+  return g;
+}
+
+// A scan from inside A (the cloud's origin is the sensor) with the door shut in its frame, 0.1 m
+// behind A's face. One room down, B lays A's flush top wall into its doorway and the shut door
+// onto its window's glazing line: on distances to the nearest line alone, B explains the scan
+// as well as A. But B's reading has the sensor see the door points through B's solid wall face
+// (0.1 m behind it): they are no return of the glazing line behind that face, while A's door
+// points lie behind a doorway, which is open in the sketch. So A wins, and clearly.
+TEST(AlignTest, ReturnsBehindASolidFaceAreNotExplainedByLinesBehindIt) {
+  const RegionGraph g = ThickWallTwins();
+  const Pose2 truth{1.3, 4.2, 0.4};  // the sensor stands in A
+  core::Rng rng(5);
+  std::vector<Vec2> sketch_pts;
+  auto add_line = [&](Vec2 a, Vec2 b) {
+    const int n = static_cast<int>((b - a).norm() / 0.02);
+    const Vec2 normal = Vec2(-(b - a).y(), (b - a).x()).normalized();
+    for (int i = 0; i < n; ++i) {
+      sketch_pts.push_back(a + (b - a) * ((i + 0.5) / n) + normal * rng.Normal(0.0, 0.01));
+    }
+  };
+  add_line({0.1, 5.9}, {3.9, 5.9});  // top face
+  add_line({0.1, 3.1}, {0.1, 5.9});  // left face
+  add_line({3.9, 3.1}, {3.9, 5.9});  // right face
+  add_line({0.1, 3.1}, {1.0, 3.1});  // bottom face left of the door
+  add_line({2.0, 3.1}, {3.9, 3.1});  // bottom face right of the door
+  add_line({1.0, 3.0}, {2.0, 3.0});  // the shut door in its frame
+  Cloud cloud;
+  const Pose2 inv = truth.Inverse();
+  for (const Vec2& q : sketch_pts) {
+    const Vec2 p = inv * q;
+    cloud.points.emplace_back(p.x(), p.y(), 0.0);
+  }
+  const auto r = Align(g, "f0", cloud, AlignOptions{});
+  ASSERT_TRUE(r.ok()) << r.status().ToString();
+  EXPECT_LT(TranslationError(r->best, truth), 0.02)
+      << r->best.x_m << " " << r->best.y_m << " " << r->best.yaw_rad;
+  EXPECT_LT(YawError(r->best, truth), 0.2 * kDeg);
+  EXPECT_FALSE(r->ambiguous) << "z " << r->evidence_z.value_or(-1);
+  // B's reading was refined and weighed: it is among the alternatives.
+  bool twin = false;
+  for (const AlignmentEstimate& e : r->alternatives) {
+    twin = twin || TranslationError(e, Pose2{1.3, 1.2, 0.4}) < 0.05;
+  }
+  EXPECT_TRUE(twin);
+  ASSERT_TRUE(r->evidence_z.has_value());
+  EXPECT_GT(*r->evidence_z, 4.0);
 }
 
 TEST(AlignTest, CorridorIsDegenerateAlongItsAxis) {

@@ -73,8 +73,12 @@ struct AlignOptions {
   /// mean over the points of u = max(0, 1 - (d / inlier_dist_m)^2), d the distance to the
   /// nearest wall (a point in a doorway counts half: its door may be shut), less, after
   /// a global search, the share of points whose line of sight from the cloud's origin (the
-  /// sensor) crosses a sketch wall. A global search keeps up to 4 x max_hypotheses when the
-  /// scan's bounding box is small against the building's.
+  /// sensor) crosses a sketch wall. With that line-of-sight evidence, a point up to 0.2 m behind
+  /// a sketch wall its line of sight crosses takes d at least its depth behind that face (a
+  /// return lies on the first surface its ray meets: a wall line behind the face, such as the
+  /// far face of a thick wall or a window's glazing, does not explain it; a doorway is open, so
+  /// a door recessed in its frame does not count as behind a face). A global search keeps up
+  /// to 4 x max_hypotheses when the scan's bounding box is small against the building's.
   double ambiguity_score_margin = 0.5;
   double ambiguity_min_distance_m = 0.5;
   double ambiguity_min_angle_rad = 0.1745;  // 10 degrees
@@ -166,8 +170,9 @@ struct AlignmentResult {
   bool ambiguous = false;
   /// Evidence for `best` over the closest rival (a distinct pose whose score is within
   /// ambiguity_score_margin): on up to 1000 scan points, D = the point's ranking score under
-  /// best minus under the rival (u = max(0, 1 - (d / inlier_dist_m)^2), d to the nearest wall;
-  /// a point in a doorway counts half; less 1 when seen through a wall), z = sum D /
+  /// best minus under the rival (u = max(0, 1 - (d / inlier_dist_m)^2), d to the nearest wall,
+  /// or at least the point's depth behind a wall face its line of sight crosses; a point in a
+  /// doorway counts half; less 1 when seen through a wall), z = sum D /
   /// sqrt(sum D^2). The result is ambiguous when z < 4 (under a symmetry of the building the D
   /// split evenly about 0). Unset when no rival came within the margin.
   std::optional<double> evidence_z;
