@@ -481,7 +481,8 @@ core::Result<AgentOutputs> Agent::Step(const AgentInputs& in) {
     }
   }
   SKETCHNAV_ASSIGN_OR_RETURN(tr.map_update, s.updater->Update(obs));
-  s.UpdatePlanCost(tr.map_update.cost_window);
+  // C_plan changes only where C_dyn may have changed: the rows the layer wrote.
+  for (const map::CellWindow& row : s.updater->layer().written_rows()) s.UpdatePlanCost(row);
   if (in.cloud) {
     s.local->Clear();  // before Recenter, which then has nothing to carry over
     s.local->Recenter(p3);

@@ -292,6 +292,7 @@ core::Status DynamicLayer::Update(const OccupancyGrid& occupancy, const CellWind
   if (a != b) {
     return core::BadInput("occupancy grid: geometry differs from the dynamic layer's");
   }
+  written_rows_.clear();
   const CellWindow w = b.Clip(window);
   if (w.Empty()) return core::Status::Ok();
   const CellWindow region =
@@ -325,6 +326,7 @@ core::Status DynamicLayer::UpdateFromBase(const CostGrid& base, const CellWindow
   if (a != b) {
     return core::BadInput("base cost grid: geometry differs from the dynamic layer's");
   }
+  written_rows_.clear();
   const CellWindow w = b.Clip(window);
   if (w.Empty()) return core::Status::Ok();
   // The whole window is the recomputed region, its C_base read straight from `base`.
@@ -417,11 +419,17 @@ void DynamicLayer::Step(const CellWindow& window, const CellWindow& region,
                                     static_cast<std::size_t>(rnx)
                 : nullptr;
     int x = window.x_min;
+    int first = window.x_max;  // the row's first and last stepped cell (written_rows_)
+    int last = window.x_max;
     while (x < window.x_max) {
       const std::size_t i = row + static_cast<std::size_t>(x);
       if (x >= rx0 && x < rx1) {
         const float c = rb[x - rx0];
-        if (rest[i] == 0 || c != base_[i]) step_cell(i, c);
+        if (rest[i] == 0 || c != base_[i]) {
+          step_cell(i, c);
+          first = std::min(first, x);
+          last = x;
+        }
         ++x;
         continue;
       }
@@ -433,9 +441,14 @@ void DynamicLayer::Step(const CellWindow& window, const CellWindow& region,
           continue;
         }
       }
-      if (rest[i] == 0) step_cell(i, base_[i]);
+      if (rest[i] == 0) {
+        step_cell(i, base_[i]);
+        first = std::min(first, x);
+        last = x;
+      }
       ++x;
     }
+    if (first < window.x_max) written_rows_.push_back({first, y, last + 1, y + 1});
   }
 }
 

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <utility>
 #include <vector>
@@ -344,7 +345,27 @@ TEST(DynamicLayerTest, StepsMatchPerCellModelOnRandomSequences) {
       const int y0 = static_cast<int>(rng.UniformInt(0, 4));
       const CellWindow w{x0, y0, static_cast<int>(rng.UniformInt(x0 + 1, 7)),
                          static_cast<int>(rng.UniformInt(y0 + 1, 5))};
+      const CostGrid base_before = layer->base();
+      const CostGrid trend_before = layer->trend();
+      const CostGrid dyn_before = layer->dyn();
       ASSERT_TRUE(layer->UpdateFromBase(base, w).ok());
+      // Outside written_rows() (one-row windows inside w, increasing y) nothing changed.
+      std::vector<std::uint8_t> written(g.Size(), 0);
+      int prev_y = -1;
+      for (const CellWindow& r : layer->written_rows()) {
+        ASSERT_EQ(r.y_max, r.y_min + 1);
+        ASSERT_GT(r.y_min, prev_y);
+        ASSERT_TRUE(r.x_min >= w.x_min && r.x_max <= w.x_max && r.y_min >= w.y_min &&
+                    r.y_max <= w.y_max && r.x_min < r.x_max);
+        prev_y = r.y_min;
+        for (int x = r.x_min; x < r.x_max; ++x) written[g.Index({x, r.y_min})] = 1;
+      }
+      for (std::size_t i = 0; i < g.Size(); ++i) {
+        if (written[i] != 0) continue;
+        ASSERT_EQ(layer->base()[i], base_before[i]) << seed << " " << t << " " << i;
+        ASSERT_EQ(layer->trend()[i], trend_before[i]) << seed << " " << t << " " << i;
+        ASSERT_EQ(layer->dyn()[i], dyn_before[i]) << seed << " " << t << " " << i;
+      }
       for (int y = w.y_min; y < w.y_max; ++y) {
         for (int x = w.x_min; x < w.x_max; ++x) {
           Model& m = model[g.Index({x, y})];

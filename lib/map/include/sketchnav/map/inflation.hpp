@@ -117,6 +117,11 @@ class DynamicLayer {
   double Score(const Cell& c) const;
   /// Number of valid scores in `c`'s window (0..W).
   int ValidScores(const Cell& c) const;
+  /// The cells whose outputs (C_base, C_trend, C_dyn) the last Update / UpdateFromBase may have
+  /// written, as one-row windows in increasing y, each from the first to the last such cell of
+  /// its row (rows with none are left out). Every other cell kept its outputs: cells outside the
+  /// window, and cells at rest (observed, all W scores valid and zero) whose C_base did not change.
+  const std::vector<CellWindow>& written_rows() const { return written_rows_; }
 
  private:
   DynamicLayer(const GridGeometry& geometry, const DynamicLayerOptions& options);
@@ -137,6 +142,7 @@ class DynamicLayer {
   std::vector<std::uint8_t> head_;      // next ring slot per cell
   std::vector<std::uint32_t> nonzero_;  // bit k: ring slot k holds a valid non-zero score
   std::vector<std::uint8_t> rest_;      // 1: observed, all W scores valid and zero (see Step)
+  std::vector<CellWindow> written_rows_;  // see written_rows()
   int margin_ = 0;                      // InflationMarginCells
   std::vector<float> base_table_;       // C_base by squared distance in cells, 0..margin^2
   std::vector<float> region_base_;      // scratch, reused across updates
