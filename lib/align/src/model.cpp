@@ -143,7 +143,8 @@ std::vector<int> NearestField(const WallModel& m) {
       std::fill(best.begin(), best.end(), m.max_distance_m);
       std::fill(best_k.begin(), best_k.end(), -1);
       for (int i = ti0; i <= ti1; ++i) {
-        centre_x[static_cast<std::size_t>(i - ti0)] = CellCentre(m.origin, m.resolution_m, i, 0).x();
+        centre_x[static_cast<std::size_t>(i - ti0)] =
+            CellCentre(m.origin, m.resolution_m, i, 0).x();
       }
       for (int k : list) {
         const Range& r = ranges[static_cast<std::size_t>(k)];

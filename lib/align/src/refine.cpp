@@ -55,7 +55,7 @@ struct Association {
 
 // Residual i and its derivatives by (x, y, yaw, s) given R p_i (rp) and the scale.
 inline Robust LineResidual(const Association& as, const Vec2& rp, double x, double y, double scale,
-                    const AlignOptions& options, double* jacobian4) {
+                           const AlignOptions& options, double* jacobian4) {
   const double r = as.n.x() * (scale * rp.x() + x) + as.n.y() * (scale * rp.y() + y) - as.offset;
   const Robust v = Robustify(r, options.refine_loss, options.refine_loss_scale_m);
   if (jacobian4 != nullptr) {

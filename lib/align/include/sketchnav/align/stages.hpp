@@ -107,8 +107,8 @@ struct WallModel {
     const double fx = (p.x() - origin.x()) / resolution_m;
     const double fy = (p.y() - origin.y()) / resolution_m;
     if (!(fx >= 0.0 && fy >= 0.0 && fx < width && fy < height)) return -1;
-    return (*nearest)[static_cast<std::size_t>(static_cast<int>(fy)) * width +
-                      static_cast<int>(fx)];
+    const std::size_t cell = static_cast<std::size_t>(static_cast<int>(fy)) * width;
+    return (*nearest)[cell + static_cast<std::size_t>(static_cast<int>(fx))];
   }
 };
 
