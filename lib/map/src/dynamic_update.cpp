@@ -154,25 +154,41 @@ inline RayLane MakeLane(const core::Vec2& s, const Cell& c, const core::Vec2& e,
   return l;
 }
 
-// One step of WalkRay's in-grid loop (t + 0 is t: the conditional add is a select of the sum).
-inline void Advance(RayLane& l) {
-  const bool go_x = (l.t_x <= l.t_y && l.rem_x != 0) || l.rem_y == 0;
-  l.idx += go_x ? l.step_x : l.step_y;
-  l.rem_x -= go_x ? 1 : 0;
-  l.rem_y -= go_x ? 0 : 1;
-  l.t_x = go_x ? l.t_x + l.dt_x : l.t_x;
-  l.t_y = go_x ? l.t_y : l.t_y + l.dt_y;
-}
-
 // Walks every ray of `lanes` (all from one cell, every cell in the grid) and calls visit(index)
-// on each cell after the start cell and before the end cell: WalkRay's in-grid loop without its
-// per-cell callback arguments and last-cell test (the step count is known).
+// on each cell after the start cell and before the end cell: the cells of WalkRay's in-grid loop,
+// with the step counts tested only on the axis that stepped.
 template <typename Visit>
 void WalkLanes(const std::vector<RayLane>& lanes, Visit&& visit) {
-  for (RayLane l : lanes) {
-    for (int k = 0; k < l.left; ++k) {
-      Advance(l);
-      visit(l.idx);
+  for (const RayLane& l : lanes) {
+    if (l.left <= 0) continue;
+    // While both axes have steps left, WalkRay's choice (x when t_x <= t_y and x has steps left,
+    // or y has none) is t_x <= t_y, and no step of this loop is the last (the other axis still
+    // has one): each entered cell is visited. Once an axis has none left, the rest are straight
+    // steps along the other; the last of them (the end cell) is not visited.
+    double t_x = l.t_x;
+    double t_y = l.t_y;
+    std::int64_t idx = l.idx;
+    int rem_x = l.rem_x;
+    int rem_y = l.rem_y;
+    if (rem_x > 0 && rem_y > 0) {
+      while (true) {
+        if (t_x <= t_y) {
+          idx += l.step_x;
+          t_x += l.dt_x;
+          visit(idx);
+          if (--rem_x == 0) break;
+        } else {
+          idx += l.step_y;
+          t_y += l.dt_y;
+          visit(idx);
+          if (--rem_y == 0) break;
+        }
+      }
+    }
+    const std::int64_t step = rem_x > 0 ? l.step_x : l.step_y;
+    for (int k = (rem_x > 0 ? rem_x : rem_y) - 1; k > 0; --k) {
+      idx += step;
+      visit(idx);
     }
   }
 }
