@@ -286,7 +286,17 @@ core::Result<DynamicUpdateStats> DynamicMapUpdater::Update(const DynamicObservat
   if (!used.empty()) {
     const Cell oc = RawCell(g, inv_res, origin);
     Extend(&bounds, oc);
-    for (const Cell& c : used_cells) Extend(&bounds, c);
+    // The used cells' bounding box as four plain reductions (Extend's empty test per cell keeps
+    // the compiler from vectorising them).
+    int x_lo = oc.x, y_lo = oc.y, x_hi = oc.x, y_hi = oc.y;
+    for (const Cell& c : used_cells) {
+      x_lo = std::min(x_lo, c.x);
+      y_lo = std::min(y_lo, c.y);
+      x_hi = std::max(x_hi, c.x);
+      y_hi = std::max(y_hi, c.y);
+    }
+    Extend(&bounds, {x_lo, y_lo});
+    Extend(&bounds, {x_hi, y_hi});
   }
   for (std::size_t i : neighbour_cells_) Extend(&bounds, g.CellOf(i));
   std::vector<std::size_t>& discs = discs_;
