@@ -89,6 +89,10 @@ inline bool Before(const OpenEntry& a, const OpenEntry& b) { return Key(a) < Key
 //   c_acc may dent it even for eps = 1): cur_ moves down to the entry's bucket, which is empty
 //   (no entry is below cur_), so it is a heap (I3); the buckets that leave the top of the window
 //   move to the overflow (I2). The order stays exact for any eps and any costs.
+// - front_: a push into bucket cur_ below every entry of that bucket (its heap top, or the bucket
+//   is empty) is held in front_ instead of the heap; it is then the smallest entry of all, and
+//   the next pop returns it. A smaller push into bucket cur_ takes its place (the old one goes
+//   into the heap), and a push below cur_ first puts it back into its bucket.
 // - Lazy deletion gives the expansions of a decrease-key queue: the new entry of a cell has the
 //   same h and index and an f no larger than its older entries (the rounding of gv + eps h is
 //   monotone in gv), so it pops first (or its twin does); a closed cell is never reopened.
@@ -137,7 +141,22 @@ class OpenList {
       Bucket& bucket = BucketAt(b);
       if (bucket.size == bucket.capacity) Grow(bucket);
       if (d == 0) {
-        HeapPush(bucket, OpenEntry{f_bits, tie});
+        // Bucket cur_: an entry below all others (most often the successor of the cell just
+        // expanded, on an informative heuristic) waits in front_ and is popped next.
+        const OpenEntry e{f_bits, tie};
+        if (has_front_) {
+          if (Before(e, front_)) {
+            HeapPush(bucket, front_);
+            front_ = e;
+          } else {
+            HeapPush(bucket, e);
+          }
+        } else if (bucket.size == 0 || Before(e, bucket.data[0])) {
+          front_ = e;
+          has_front_ = true;
+        } else {
+          HeapPush(bucket, e);
+        }
       } else {
         OpenEntry* slot = bucket.data.get() + bucket.size++;
         slot->f_bits = f_bits;
@@ -155,6 +174,13 @@ class OpenList {
   // closed cells may be dropped unseen, so the caller still skips those it gets).
   SKETCHNAV_ASTAR_INLINE bool Pop(OpenEntry* top) {
     Bucket* bucket = &BucketAt(cur_);
+    if (has_front_) {
+      has_front_ = false;
+      *top = front_;
+      --ring_count_;
+      if (bucket->size == 0) ClearBit(cur_);
+      return true;
+    }
     if (bucket->size == 0) {
       bucket = Advance();
       if (bucket == nullptr) return false;
@@ -258,6 +284,12 @@ class OpenList {
   }
   // An entry below cur_ (b < cur_).
   [[gnu::noinline]] void PushBelow(const OpenEntry& e, std::int64_t b) {
+    if (has_front_) {  // back into bucket cur_, which stops being the current one
+      Bucket& current = BucketAt(cur_);
+      if (current.size == current.capacity) Grow(current);
+      current.data[current.size++] = front_;
+      has_front_ = false;
+    }
     // Buckets [max(b + kRingBuckets, cur_), cur_ + kRingBuckets) leave the window.
     const std::int64_t n = static_cast<std::int64_t>(kRingBuckets);
     for (std::int64_t a = std::max(b + n, cur_); a < cur_ + n && ring_count_ > 0; ++a) {
@@ -345,7 +377,10 @@ class OpenList {
   const double inv_delta_;
   const std::uint32_t* key_;
   std::int64_t cur_ = 0;        // the lowest bucket that may be non-empty (I1-I3)
-  std::size_t ring_count_ = 0;  // entries in the ring
+  std::size_t ring_count_ = 0;  // entries in the ring (front_ included)
+  // With has_front_: an entry of bucket cur_ below all others, kept out of its heap.
+  OpenEntry front_{0, 0};
+  bool has_front_ = false;
 };
 
 std::string CellText(const map::Cell& c) {
