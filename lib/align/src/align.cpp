@@ -117,6 +117,62 @@ double SightViolations(const WallModel& model, const std::vector<Vec2>& points_c
   return static_cast<double>(violations) / static_cast<double>(pts.size());
 }
 
+// Segments bucketed in a uniform grid of 1 m cells: each cell lists the segments whose
+// bounding box, inflated by the segment's own `inflation` (metres), overlaps it, so a query
+// near q tests a few segments instead of all. The grid spans the segments' bounding box
+// inflated by `box_inflation` (>= every inflation); Near(q) is null outside it or when there
+// are no segments.
+class SegmentCells {
+ public:
+  SegmentCells() = default;
+  SegmentCells(const std::vector<graph::WallSegment>& segments,
+               const std::vector<double>& inflation, double box_inflation) {
+    SKETCHNAV_CHECK(inflation.size() == segments.size());
+    if (segments.empty()) return;
+    for (const graph::WallSegment& s : segments) {
+      box_.Extend(s.a);
+      box_.Extend(s.b);
+    }
+    box_ = box_.Inflated(box_inflation);
+    width_ = static_cast<int>(std::ceil((box_.max.x() - box_.min.x()) / kCellM)) + 1;
+    height_ = static_cast<int>(std::ceil((box_.max.y() - box_.min.y()) / kCellM)) + 1;
+    cells_.assign(static_cast<std::size_t>(width_) * height_, {});
+    for (std::size_t k = 0; k < segments.size(); ++k) {
+      core::Box2 b;
+      b.Extend(segments[k].a);
+      b.Extend(segments[k].b);
+      b = b.Inflated(inflation[k]);
+      const int i0 = CellX(b.min.x()), i1 = CellX(b.max.x());
+      const int j0 = CellY(b.min.y()), j1 = CellY(b.max.y());
+      for (int j = j0; j <= j1; ++j) {
+        for (int i = i0; i <= i1; ++i) {
+          cells_[static_cast<std::size_t>(j) * width_ + i].push_back(static_cast<int>(k));
+        }
+      }
+    }
+  }
+
+  /// The indices of the segments listed in q's cell, or null (q outside the grid, or none).
+  const std::vector<int>* Near(const Vec2& q) const {
+    if (cells_.empty() || !box_.Contains(q)) return nullptr;
+    return &cells_[static_cast<std::size_t>(CellY(q.y())) * width_ + CellX(q.x())];
+  }
+
+ private:
+  static constexpr double kCellM = 1.0;
+  int CellX(double x) const {
+    return std::clamp(static_cast<int>(std::floor((x - box_.min.x()) / kCellM)), 0, width_ - 1);
+  }
+  int CellY(double y) const {
+    return std::clamp(static_cast<int>(std::floor((y - box_.min.y()) / kCellM)), 0, height_ - 1);
+  }
+
+  core::Box2 box_;
+  int width_ = 0;
+  int height_ = 0;
+  std::vector<std::vector<int>> cells_;
+};
+
 // Occlusion: a return lies on the first surface its ray meets. A scan point that lies behind a
 // sketch wall its line of sight crosses, within kSightMarginM of the point (deeper ones are
 // seen through the wall: SeenThroughWall), is no return of any wall line behind that face (the
@@ -129,41 +185,22 @@ double SightViolations(const WallModel& model, const std::vector<Vec2>& points_c
 // point's nearest wall. Only for a single scan from the cloud's origin (as the sight test).
 class WallCrossings {
  public:
-  explicit WallCrossings(const WallModel& model) : model_(model) {
-    if (model.segments.empty()) return;
-    for (const graph::WallSegment& w : model.segments) {
-      box_.Extend(w.a);
-      box_.Extend(w.b);
-    }
-    box_ = box_.Inflated(kSightMarginM);
-    width_ = static_cast<int>(std::ceil((box_.max.x() - box_.min.x()) / kCellM)) + 1;
-    height_ = static_cast<int>(std::ceil((box_.max.y() - box_.min.y()) / kCellM)) + 1;
-    cells_.assign(static_cast<std::size_t>(width_) * height_, {});
-    for (std::size_t k = 0; k < model.segments.size(); ++k) {
-      core::Box2 b;
-      b.Extend(model.segments[k].a);
-      b.Extend(model.segments[k].b);
-      b = b.Inflated(kSightMarginM);
-      const int i0 = CellX(b.min.x()), i1 = CellX(b.max.x());
-      const int j0 = CellY(b.min.y()), j1 = CellY(b.max.y());
-      for (int j = j0; j <= j1; ++j) {
-        for (int i = i0; i <= i1; ++i) {
-          cells_[static_cast<std::size_t>(j) * width_ + i].push_back(static_cast<int>(k));
-        }
-      }
-    }
-  }
+  explicit WallCrossings(const WallModel& model)
+      : model_(model),
+        cells_(model.segments, std::vector<double>(model.segments.size(), kSightMarginM),
+               kSightMarginM) {}
 
   /// How far (metres, perpendicular) `q` lies behind the deepest sketch wall that the line of
   /// sight from `origin` crosses within kSightMarginM of q (sketch frame); 0 when none.
   double Depth(const Vec2& origin, const Vec2& q) const {
-    if (cells_.empty() || !box_.Contains(q)) return 0.0;
+    const std::vector<int>* near = cells_.Near(q);
+    if (near == nullptr) return 0.0;
     const Vec2 d = q - origin;
     const double len = d.norm();
     if (!(len > 0.0)) return 0.0;
     const Vec2 start = q - d * (std::min(len, kSightMarginM) / len);
     double depth = 0.0;
-    for (int k : cells_[static_cast<std::size_t>(CellY(q.y())) * width_ + CellX(q.x())]) {
+    for (int k : *near) {
       const graph::WallSegment& w = model_.segments[static_cast<std::size_t>(k)];
       if (!SegmentsCross(start, q, w.a, w.b)) continue;
       const Vec2 t = w.b - w.a;
@@ -176,19 +213,8 @@ class WallCrossings {
   }
 
  private:
-  static constexpr double kCellM = 1.0;
-  int CellX(double x) const {
-    return std::clamp(static_cast<int>(std::floor((x - box_.min.x()) / kCellM)), 0, width_ - 1);
-  }
-  int CellY(double y) const {
-    return std::clamp(static_cast<int>(std::floor((y - box_.min.y()) / kCellM)), 0, height_ - 1);
-  }
-
   const WallModel& model_;
-  core::Box2 box_;
-  int width_ = 0;
-  int height_ = 0;
-  std::vector<std::vector<int>> cells_;
+  SegmentCells cells_;
 };
 
 // The sketch's doorways as places that a scan point may lie in. A portal of the sketch is an
@@ -235,37 +261,21 @@ class PortalLines {
                     WallDistance(model, p.p1 + kJambProbeM * t)});
       segments_.push_back({p.p0, p.p1});
       half_depths_.push_back(half_depth);
-      box_.Extend(p.p0);
-      box_.Extend(p.p1);
     }
-    if (segments_.empty()) return;
-    // A uniform grid of kCellM cells, each listing the portals within reach of it (a floor
-    // holds tens to hundreds of portals; a lookup then tests a few).
-    box_ = box_.Inflated(reach_m_ + kMaxDoorwayHalfDepthM);
-    width_ = static_cast<int>(std::ceil((box_.max.x() - box_.min.x()) / kCellM)) + 1;
-    height_ = static_cast<int>(std::ceil((box_.max.y() - box_.min.y()) / kCellM)) + 1;
-    cells_.assign(static_cast<std::size_t>(width_) * height_, {});
-    for (std::size_t k = 0; k < segments_.size(); ++k) {
-      core::Box2 b;
-      b.Extend(segments_[k].a);
-      b.Extend(segments_[k].b);
-      b = b.Inflated(reach_m_ + half_depths_[k]);
-      const int i0 = CellX(b.min.x()), i1 = CellX(b.max.x());
-      const int j0 = CellY(b.min.y()), j1 = CellY(b.max.y());
-      for (int j = j0; j <= j1; ++j) {
-        for (int i = i0; i <= i1; ++i) {
-          cells_[static_cast<std::size_t>(j) * width_ + i].push_back(static_cast<int>(k));
-        }
-      }
-    }
+    // Each portal listed in the cells within reach of it (a floor holds tens to hundreds of
+    // portals; a lookup then tests a few).
+    std::vector<double> inflation(half_depths_.size());
+    for (std::size_t k = 0; k < inflation.size(); ++k) inflation[k] = reach_m_ + half_depths_[k];
+    cells_ = SegmentCells(segments_, inflation, reach_m_ + kMaxDoorwayHalfDepthM);
   }
 
   /// Distance (metres) from `q` (sketch frame) to the nearest doorway (0 inside one), or
   /// reach_m when none is nearer.
   double Distance(const Vec2& q) const {
-    if (segments_.empty() || !box_.Contains(q)) return reach_m_;
+    const std::vector<int>* near = cells_.Near(q);
+    if (near == nullptr) return reach_m_;
     double best = reach_m_;
-    for (int k : cells_[static_cast<std::size_t>(CellY(q.y())) * width_ + CellX(q.x())]) {
+    for (int k : *near) {
       const auto i = static_cast<std::size_t>(k);
       const graph::WallSegment& s = segments_[i];
       best = std::min(best,
@@ -275,21 +285,10 @@ class PortalLines {
   }
 
  private:
-  static constexpr double kCellM = 1.0;
-  int CellX(double x) const {
-    return std::clamp(static_cast<int>(std::floor((x - box_.min.x()) / kCellM)), 0, width_ - 1);
-  }
-  int CellY(double y) const {
-    return std::clamp(static_cast<int>(std::floor((y - box_.min.y()) / kCellM)), 0, height_ - 1);
-  }
-
   double reach_m_ = 0.1;
   std::vector<graph::WallSegment> segments_;
   std::vector<double> half_depths_;  // metres, per segment
-  core::Box2 box_;
-  int width_ = 0;
-  int height_ = 0;
-  std::vector<std::vector<int>> cells_;
+  SegmentCells cells_;
 };
 
 // A point in a doorway counts this much of a point on a wall: the sketch does not say whether
