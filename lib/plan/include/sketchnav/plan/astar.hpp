@@ -20,7 +20,6 @@
 
 #include <cstddef>
 #include <cstdint>
-#include <cstdlib>
 #include <memory>
 #include <string>
 #include <vector>
@@ -89,25 +88,11 @@ struct OpenEntry {
   std::uint64_t f_bits;
   std::uint64_t tie;
 };
-/// A step direction of AStarPlanner (0-7; see astar.cpp). Not a character type, so its stores do
-/// not alias the search's other data.
-enum class StepDir : std::uint8_t {};
-/// Frees memory from std::calloc.
-struct FreeDeleter {
-  void operator()(void* p) const { std::free(p); }
-};
-/// The open list's buffers (a ring of f buckets and an overflow heap; see astar.cpp), kept by
-/// AStarPlanner between searches so a replanning loop does not reallocate them.
-struct OpenListBuffers {
-  /// One bucket of the ring: entries [0, size) of data, room for capacity.
-  struct Bucket {
-    std::unique_ptr<OpenEntry[]> data;
-    std::uint32_t size = 0;
-    std::uint32_t capacity = 0;
-  };
-  std::vector<Bucket> buckets;          // the ring; each bucket keeps its capacity
-  std::vector<std::uint64_t> nonempty;  // one bit per bucket of the ring
-  std::vector<OpenEntry> overflow;      // entries beyond the ring (a binary heap)
+/// Per-cell search data of AStarPlanner: c_acc (float: half the memory traffic of double) and the
+/// cell's heap slot, side by side so one cache line serves both.
+struct SearchNode {
+  float g;
+  std::int32_t heap_slot;
 };
 }  // namespace internal
 
@@ -123,17 +108,16 @@ class AStarPlanner {
                                  const map::Cell& goal, const AStarOptions& options = {});
 
  private:
-  int grid_width_ = 0;          // the grid the buffers are laid out for (0: none yet)
-  std::size_t grid_cells_ = 0;  // its cell count
-  // Per cell: 0 (not reached by this search), or the cell's state and c_acc packed in one word
-  // (see astar.cpp). Zeroed memory (calloc); cells not in touched_ are 0.
-  std::unique_ptr<std::uint32_t[], internal::FreeDeleter> key_;
-  // Per cell: the direction of the step that reached it (valid for reached cells).
-  std::unique_ptr<internal::StepDir[]> parent_dir_;
-  // [0, touched_count_): the cells whose key_ is not 0 (room for every cell, and one more).
+  std::int32_t padded_width_ = 0;  // the padded grid state_ is laid out for (0: none yet)
+  // Per padded cell: state and the direction to the parent. The one-cell border is blocked;
+  // inside, cells not in touched_ are 0 (not looked at by this search).
+  std::vector<std::uint8_t> state_;
+  // [0, touched_count_): the padded cells whose state_ is not 0 (room for every cell).
   std::unique_ptr<std::int32_t[]> touched_;
   std::size_t touched_count_ = 0;
-  internal::OpenListBuffers open_;
+  // Per padded cell; valid for open / closed cells only.
+  std::unique_ptr<internal::SearchNode[]> nodes_;
+  std::vector<internal::OpenEntry> open_;
 };
 
 /// Searches from `start` to `goal` on `costs`. Returns BadInput for invalid options, a negative
