@@ -4,6 +4,8 @@
 //   given, so each search first scans the grid for its smallest cost (O(cells)).
 //   BM_AStar1000Bound/<kind>: the same with AStarOptions::cost_lower_bound = 1 (the grids'
 //   smallest cost, as the agent passes the neutral cost c_n): same searches, no O(cells) set-up.
+//   BM_AStar1000Eps15/<kind>: the same with eps = 1.5 and the bound, as the agent searches (f is
+//   not monotone along a weighted search: an open list tuned for eps = 1 alone can lose here).
 //   BM_MincoCostGradient: MINCO solve + jerk energy + gradient propagation for 10 pieces.
 //   BM_OptimizeTrajectory: one full guide-driven optimisation (4 pieces, a pillar beside the
 //   guide).
@@ -75,6 +77,14 @@ void BM_AStar1000Bound(benchmark::State& state) {
   AStar1000(state, options);
 }
 BENCHMARK(BM_AStar1000Bound)->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
+
+void BM_AStar1000Eps15(benchmark::State& state) {
+  sketchnav::plan::AStarOptions options;
+  options.eps = 1.5;             // the agent's default (AgentOptions::astar)
+  options.cost_lower_bound = 1.0;  // as the agent passes c_n
+  AStar1000(state, options);
+}
+BENCHMARK(BM_AStar1000Eps15)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 
 void BM_MincoCostGradient(benchmark::State& state) {
   using sketchnav::core::Vec3;
