@@ -194,6 +194,17 @@ std::vector<float> BaseCostTable(double resolution_m, int margin, const DynamicL
   return table;
 }
 
+// S of METHOD.md sec. 2 for one cell: the sum of the valid non-zero scores of its ring of W
+// slots (bit k of `nonzero`: slot k holds one; zero scores are not stored), in chronological
+// order from `oldest`, the slot the next score will overwrite, in double precision.
+double ChronologicalScoreSum(const float* ring, std::uint32_t nonzero, int oldest, int W) {
+  double s = 0.0;
+  for (int j = 0, k = oldest; j < W; ++j, k = k + 1 == W ? 0 : k + 1) {
+    if ((nonzero >> k) & 1u) s += ring[k];
+  }
+  return s;
+}
+
 }  // namespace
 
 int InflationMarginCells(const GridGeometry& geometry, const DynamicLayerOptions& options) {
@@ -389,10 +400,7 @@ void DynamicLayer::Step(const CellWindow& window, const CellWindow& region,
     double c_trend = 0.0;
     const std::uint32_t nz = nonzero_[i];
     if (nz != 0) {
-      double s = 0.0;
-      for (int j = 0, k = next; j < W; ++j, k = k + 1 == W ? 0 : k + 1) {
-        if ((nz >> k) & 1u) s += ring[k];
-      }
+      const double s = ChronologicalScoreSum(ring, nz, next, W);
       int n_valid = 0;
       for (std::uint32_t v = valid_[i]; v != 0; v &= v - 1) ++n_valid;
       c_trend = std::max(0.0, k_t * (s / n_valid));
@@ -455,13 +463,7 @@ void DynamicLayer::Step(const CellWindow& window, const CellWindow& region,
 double DynamicLayer::Score(const Cell& c) const {
   const std::size_t i = geometry().Index(c);
   const float* ring = &scores_[i * static_cast<std::size_t>(options_.window)];
-  // Zero scores are not stored; chronological order from the head, as Step sums them.
-  const int W = options_.window;
-  double s = 0.0;
-  for (int j = 0, k = head_[i]; j < W; ++j, k = k + 1 == W ? 0 : k + 1) {
-    if ((nonzero_[i] >> k) & 1u) s += ring[k];
-  }
-  return s;
+  return ChronologicalScoreSum(ring, nonzero_[i], head_[i], options_.window);  // as Step sums
 }
 
 int DynamicLayer::ValidScores(const Cell& c) const {
