@@ -6,12 +6,12 @@
 #include <limits>
 
 #include "floor_div.hpp"
-#include "format.hpp"
+#include "sketchnav/core/internal/option_format.hpp"
 
 namespace sketchnav::map {
 namespace {
 
-using internal::FieldMessage;
+using core::internal::FieldMessage;
 
 // Grows the (possibly empty) window `w` to contain cell `c`.
 void Extend(CellWindow* w, const Cell& c) {
@@ -221,9 +221,9 @@ core::Result<DynamicMapUpdater> DynamicMapUpdater::Create(const GridGeometry& ge
 
 core::Result<DynamicUpdateStats> DynamicMapUpdater::Update(const DynamicObservation& obs) {
   if (!std::isfinite(obs.t_s) || obs.t_s < last_t_s_) {
-    return core::BadInput(FieldMessage(
-        "t_s", obs.t_s,
-        "must be finite and >= the previous update's t_s (" + internal::Num(last_t_s_) + ")"));
+    return core::BadInput(FieldMessage("t_s", obs.t_s,
+                                       "must be finite and >= the previous update's t_s (" +
+                                           core::internal::Num(last_t_s_) + ")"));
   }
   if (!obs.sensor_origin_m.allFinite()) {
     return core::BadInput("sensor_origin_m: must be finite");

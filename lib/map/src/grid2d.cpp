@@ -4,11 +4,11 @@
 #include <cmath>
 #include <limits>
 
-#include "format.hpp"
+#include "sketchnav/core/internal/option_format.hpp"
 
 namespace sketchnav::map {
 
-using internal::FieldMessage;
+using core::internal::FieldMessage;
 
 core::Status GridGeometry::Validate() const {
   if (!(resolution_m > 0.0) || !std::isfinite(resolution_m)) {
@@ -22,8 +22,8 @@ core::Status GridGeometry::Validate() const {
         ": must be < 2^31");
   }
   if (!std::isfinite(origin_m.x()) || !std::isfinite(origin_m.y())) {
-    return core::BadInput("origin_m = (" + internal::Num(origin_m.x()) + ", " +
-                          internal::Num(origin_m.y()) + "): must be finite");
+    return core::BadInput("origin_m = (" + core::internal::Num(origin_m.x()) + ", " +
+                          core::internal::Num(origin_m.y()) + "): must be finite");
   }
   return core::Status::Ok();
 }

@@ -8,12 +8,12 @@
 #include <vector>
 
 #include "edt1d.hpp"
-#include "format.hpp"
+#include "sketchnav/core/internal/option_format.hpp"
 
 namespace sketchnav::map {
 namespace {
 
-using internal::FieldMessage;
+using core::internal::FieldMessage;
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
@@ -77,8 +77,8 @@ core::Status DynamicLayerOptions::Validate() const {
     return core::BadInput(FieldMessage("r_ins_m", r_ins_m, "must be >= 0 and finite"));
   }
   if (!(r_inf_m >= r_ins_m) || !std::isfinite(r_inf_m)) {
-    return core::BadInput(
-        FieldMessage("r_inf_m", r_inf_m, "must be >= r_ins_m (" + internal::Num(r_ins_m) + ")"));
+    return core::BadInput(FieldMessage(
+        "r_inf_m", r_inf_m, "must be >= r_ins_m (" + core::internal::Num(r_ins_m) + ")"));
   }
   if (!(c_lethal > 0.0) || !std::isfinite(c_lethal)) {
     return core::BadInput(FieldMessage("c_lethal", c_lethal, "must be > 0 and finite"));
@@ -316,8 +316,8 @@ core::Status DynamicLayer::Update(const OccupancyGrid& occupancy, const CellWind
 void DynamicLayer::ComputeRegionBase(const OccupancyGrid& occupancy, const CellWindow& region) {
   const GridGeometry& g = geometry();
   const int nx = region.x_max - region.x_min;
-  const std::size_t n = static_cast<std::size_t>(nx) * static_cast<std::size_t>(region.y_max -
-                                                                               region.y_min);
+  const std::size_t n =
+      static_cast<std::size_t>(nx) * static_cast<std::size_t>(region.y_max - region.y_min);
   if (region_base_.size() < n) region_base_.resize(n);
   float* out = region_base_.data();
   const float* table = base_table_.data();
@@ -422,10 +422,9 @@ void DynamicLayer::Step(const CellWindow& window, const CellWindow& region,
     const bool in_rows = y >= region.y_min && y < region.y_max && rnx > 0;
     const int rx0 = in_rows ? region.x_min : window.x_max;
     const int rx1 = in_rows ? region.x_max : window.x_max;
-    const float* rb =
-        in_rows ? region_base + static_cast<std::size_t>(y - region.y_min) *
-                                    static_cast<std::size_t>(rnx)
-                : nullptr;
+    const float* rb = in_rows ? region_base + static_cast<std::size_t>(y - region.y_min) *
+                                                  static_cast<std::size_t>(rnx)
+                              : nullptr;
     int x = window.x_min;
     int first = window.x_max;  // the row's first and last stepped cell (written_rows_)
     int last = window.x_max;

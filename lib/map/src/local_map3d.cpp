@@ -7,13 +7,13 @@
 
 #include "edt1d.hpp"
 #include "floor_div.hpp"
-#include "format.hpp"
 #include "sketchnav/core/check.hpp"
+#include "sketchnav/core/internal/option_format.hpp"
 
 namespace sketchnav::map {
 namespace {
 
-using internal::FieldMessage;
+using core::internal::FieldMessage;
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 

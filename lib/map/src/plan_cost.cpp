@@ -3,11 +3,11 @@
 #include <algorithm>
 #include <cmath>
 
-#include "format.hpp"
+#include "sketchnav/core/internal/option_format.hpp"
 
 namespace sketchnav::map {
 
-using internal::FieldMessage;
+using core::internal::FieldMessage;
 
 core::Status PlanCostOptions::Validate() const {
   if (!(w_s >= 0.0) || !std::isfinite(w_s)) {
@@ -21,7 +21,7 @@ core::Status PlanCostOptions::Validate() const {
   }
   if (!(c_n >= 0.0) || !(c_n < c_lethal)) {
     return core::BadInput(FieldMessage(
-        "c_n", c_n, "must be in [0, c_lethal) = [0, " + internal::Num(c_lethal) + ")"));
+        "c_n", c_n, "must be in [0, c_lethal) = [0, " + core::internal::Num(c_lethal) + ")"));
   }
   return core::Status::Ok();
 }

@@ -3,11 +3,11 @@
 #include <algorithm>
 #include <cmath>
 
-#include "format.hpp"
+#include "sketchnav/core/internal/option_format.hpp"
 
 namespace sketchnav::map {
 
-using internal::FieldMessage;
+using core::internal::FieldMessage;
 
 const char* ToString(RegionStatus s) {
   switch (s) {

@@ -3,12 +3,12 @@
 #include <algorithm>
 #include <cmath>
 
-#include "format.hpp"
+#include "sketchnav/core/internal/option_format.hpp"
 
 namespace sketchnav::map {
 namespace {
 
-using internal::FieldMessage;
+using core::internal::FieldMessage;
 
 // Tolerance for snapping the grid's extent to whole cells: 1e-9 cells absorbs the rounding of
 // (extent / resolution) so that a 5 m extent at 0.05 m gives 100 cells, not 101.
@@ -107,7 +107,7 @@ core::Status StructuralLayerOptions::Validate() const {
   if (!(c_lethal > 0.0) || !std::isfinite(c_lethal)) {
     return core::BadInput(FieldMessage("c_lethal", c_lethal, "must be > 0 and finite"));
   }
-  const std::string range = "must be in [0, c_lethal) = [0, " + internal::Num(c_lethal) + ")";
+  const std::string range = "must be in [0, c_lethal) = [0, " + core::internal::Num(c_lethal) + ")";
   for (int k = 0; k < kNumRegionKinds; ++k) {
     const double c = region_kind_cost[static_cast<std::size_t>(k)];
     if (!(c >= 0.0) || !(c < c_lethal)) {
@@ -181,9 +181,9 @@ core::Result<StructuralLayer> BuildStructuralLayer(const graph::RegionGraph& gra
   const double wx = std::ceil((hi.x() - g.origin_m.x()) / res - kSnapEps);
   const double wy = std::ceil((hi.y() - g.origin_m.y()) / res - kSnapEps);
   if (!(wx * wy < 2147483647.0)) {
-    return core::BadInput("floor '" + floor + "': grid of " + internal::Num(wx) + " x " +
-                          internal::Num(wy) + " cells at resolution_m = " + internal::Num(res) +
-                          ": must have < 2^31 cells");
+    return core::BadInput("floor '" + floor + "': grid of " + core::internal::Num(wx) + " x " +
+                          core::internal::Num(wy) + " cells at resolution_m = " +
+                          core::internal::Num(res) + ": must have < 2^31 cells");
   }
   g.width = std::max(1, static_cast<int>(wx));
   g.height = std::max(1, static_cast<int>(wy));

@@ -7,12 +7,12 @@
 #include <limits>
 #include <type_traits>
 
-#include "format.hpp"
+#include "sketchnav/core/internal/option_format.hpp"
 
 namespace sketchnav::plan {
 namespace {
 
-using internal::FieldMessage;
+using core::internal::FieldMessage;
 
 constexpr double kSqrt2 = 1.4142135623730951;
 
@@ -226,12 +226,12 @@ core::Status BelowFloor(const map::CostGrid& costs, std::int32_t index, double b
   const map::Cell b = costs.geometry().CellOf(static_cast<std::size_t>(index));
   const float cb = costs[static_cast<std::size_t>(index)];
   if (cb < 0.0f) {
-    return core::BadInput("cell " + CellText(b) + " has negative cost " + internal::Num(cb) +
+    return core::BadInput("cell " + CellText(b) + " has negative cost " + core::internal::Num(cb) +
                           ": costs must be >= 0");
   }
   return core::BadInput(FieldMessage("cost_lower_bound", bound,
                                      "must not exceed any non-lethal cell cost (cell " +
-                                         CellText(b) + " costs " + internal::Num(cb) + ")"));
+                                         CellText(b) + " costs " + core::internal::Num(cb) + ")"));
 }
 
 }  // namespace
@@ -244,8 +244,9 @@ core::Status AStarOptions::Validate() const {
     return core::BadInput(FieldMessage("c_lethal", c_lethal, "must be > 0 and finite"));
   }
   if (!(cost_lower_bound < c_lethal)) {
-    return core::BadInput(FieldMessage("cost_lower_bound", cost_lower_bound,
-                                       "must be < c_lethal (" + internal::Num(c_lethal) + ")"));
+    return core::BadInput(
+        FieldMessage("cost_lower_bound", cost_lower_bound,
+                     "must be < c_lethal (" + core::internal::Num(c_lethal) + ")"));
   }
   if (max_expansions < 0) {
     return core::BadInput(
@@ -291,7 +292,7 @@ core::Result<AStarResult> AStarPlanner::Plan(const map::CostGrid& costs, const m
   if (!(costs.at(start) < lethal)) {  // lethal or NaN
     result.termination = AStarTermination::kStartBlocked;
     result.message = "start cell " + CellText(start) + " is lethal (cost " +
-                     internal::Num(costs.at(start)) + ")";
+                     core::internal::Num(costs.at(start)) + ")";
     return result;
   }
   if (!geo.InBounds(goal)) {
@@ -302,8 +303,8 @@ core::Result<AStarResult> AStarPlanner::Plan(const map::CostGrid& costs, const m
   }
   if (!(costs.at(goal) < lethal)) {  // lethal or NaN
     result.termination = AStarTermination::kGoalBlocked;
-    result.message =
-        "goal cell " + CellText(goal) + " is lethal (cost " + internal::Num(costs.at(goal)) + ")";
+    result.message = "goal cell " + CellText(goal) + " is lethal (cost " +
+                     core::internal::Num(costs.at(goal)) + ")";
     return result;
   }
 
@@ -496,7 +497,7 @@ core::Result<AStarResult> AStarPlanner::Plan(const map::CostGrid& costs, const m
   result.cost = CellPathCost(costs, result.path_cells);
   result.termination = AStarTermination::kFound;
   result.message = "path of " + std::to_string(result.path_cells.size()) + " cells, cost " +
-                   internal::Num(result.cost);
+                   core::internal::Num(result.cost);
   return result;
 }
 

@@ -7,14 +7,14 @@
 #include <string>
 #include <vector>
 
-#include "format.hpp"
+#include "sketchnav/core/internal/option_format.hpp"
 
 namespace sketchnav::plan {
 namespace {
 
 using core::Vec2;
-using internal::FieldMessage;
-using internal::Num;
+using core::internal::FieldMessage;
+using core::internal::Num;
 
 // Distances closer than this are ties (then the smaller cell index wins): exact comparisons of
 // distances that are equal on paper would depend on rounding.

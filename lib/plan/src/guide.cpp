@@ -7,13 +7,13 @@
 #include <limits>
 #include <utility>
 
-#include "format.hpp"
+#include "sketchnav/core/internal/option_format.hpp"
 
 namespace sketchnav::plan {
 namespace {
 
-using internal::FieldMessage;
-using internal::Num;
+using core::internal::FieldMessage;
+using core::internal::Num;
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 

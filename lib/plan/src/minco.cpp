@@ -4,7 +4,7 @@
 #include <cmath>
 #include <string>
 
-#include "format.hpp"
+#include "sketchnav/core/internal/option_format.hpp"
 
 namespace sketchnav::plan {
 namespace {
@@ -76,8 +76,8 @@ core::Result<MincoS3> MincoS3::Create(const BoundaryState& head, const BoundaryS
   }
   for (int i = 0; i < m; ++i) {
     if (!(durations[i] > 0.0) || !std::isfinite(durations[i])) {
-      return core::BadInput("durations[" + std::to_string(i) +
-                            "] = " + internal::Num(durations[i]) + ": must be > 0 and finite");
+      return core::BadInput("durations[" + std::to_string(i) + "] = " +
+                            core::internal::Num(durations[i]) + ": must be > 0 and finite");
     }
   }
   if (!points.allFinite()) return core::BadInput("points: must be finite");

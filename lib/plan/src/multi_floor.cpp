@@ -6,15 +6,15 @@
 #include <optional>
 #include <utility>
 
-#include "format.hpp"
 #include "sketchnav/core/check.hpp"
+#include "sketchnav/core/internal/option_format.hpp"
 #include "sketchnav/graph/query.hpp"
 
 namespace sketchnav::plan {
 namespace {
 
-using internal::FieldMessage;
-using internal::Num;
+using core::internal::FieldMessage;
+using core::internal::Num;
 
 std::string PointText(const core::Vec2& p) { return "(" + Num(p.x()) + ", " + Num(p.y()) + ")"; }
 
@@ -150,7 +150,8 @@ core::Result<RoutePlan> PlanRoute(const graph::RegionGraph& graph_in,
       maps.empty() ? core::Pose3::Identity() : maps.front().T_world_sketch;
   for (const FloorMap& m : maps) {
     if (m.T_world_sketch.Matrix() != T_world_sketch.Matrix()) {
-      return core::BadInput("maps: floor " + m.floor + " is placed by another T_world_sketch than floor " +
+      return core::BadInput("maps: floor " + m.floor +
+                            " is placed by another T_world_sketch than floor " +
                             maps.front().floor);
     }
   }
@@ -233,9 +234,8 @@ core::Result<RoutePlan> PlanRoute(const graph::RegionGraph& graph_in,
       }
       costs = &masked;
     }
-    SKETCHNAV_ASSIGN_OR_RETURN(GuideResult g, PlanGuide(*costs, cur, to,
-                                                        FloorCrossings(graph, m.floor),
-                                                        options.guide));
+    SKETCHNAV_ASSIGN_OR_RETURN(
+        GuideResult g, PlanGuide(*costs, cur, to, FloorCrossings(graph, m.floor), options.guide));
     if (!g.found() && costs != &m.c_plan) {
       // The route's regions are blocked (an obstacle in a door): any way on the floor will do.
       SKETCHNAV_ASSIGN_OR_RETURN(
@@ -265,8 +265,8 @@ core::Result<RoutePlan> PlanRoute(const graph::RegionGraph& graph_in,
     if (next->floor == floor) continue;  // a vertical portal within one floor: nothing to join
     SKETCHNAV_ASSIGN_OR_RETURN(const FloorMap* a, map_of(floor));
     SKETCHNAV_ASSIGN_OR_RETURN(const FloorMap* b, map_of(next->floor));
-    const std::optional<core::Vec2> tp = NearestFree(
-        {a, b}, p->Midpoint(), options.transition_search_radius_m, lethal, nullptr);
+    const std::optional<core::Vec2> tp =
+        NearestFree({a, b}, p->Midpoint(), options.transition_search_radius_m, lethal, nullptr);
     if (!tp) {
       return Fail(plan, RouteTermination::kNoTransition,
                   "portal " + p->id + ": no point within " +
@@ -306,8 +306,9 @@ core::Result<RoutePlan> PlanRoute(const graph::RegionGraph& graph_in,
     const graph::Portal* p = graph.FindPortal(id);
     if (p != nullptr && !graph::IsVertical(p->kind)) gr.entrances.push_back({p->id, p->p0, p->p1});
   }
-  SKETCHNAV_ASSIGN_OR_RETURN(plan.goal, SelectGoal(last->c_plan, last->c_plan.geometry().WorldToCell(cur),
-                                                   gr, /*task_done=*/false, options.goal));
+  SKETCHNAV_ASSIGN_OR_RETURN(plan.goal,
+                             SelectGoal(last->c_plan, last->c_plan.geometry().WorldToCell(cur), gr,
+                                        /*task_done=*/false, options.goal));
   if (!plan.goal.found) {
     return Fail(plan, RouteTermination::kNoGoal, plan.goal.reason);
   }
@@ -364,8 +365,8 @@ core::Result<RoutePlan> PlanRoute(const graph::RegionGraph& graph_in,
   int guides = 0;
   for (const RouteLeg& leg : plan.legs) guides += leg.kind == RouteLeg::Kind::kGuide ? 1 : 0;
   plan.message = "route " + IdList(plan.regions) + ": " + std::to_string(plan.legs.size()) +
-                 " legs (" + std::to_string(guides) + " guides), " + Num(std::round(plan.length_m * 100) / 100) +
-                 " m";
+                 " legs (" + std::to_string(guides) + " guides), " +
+                 Num(std::round(plan.length_m * 100) / 100) + " m";
   return plan;
 }
 
@@ -374,8 +375,8 @@ MincoS3 RestToRestTrajectory(const core::Vec3& from_m, const core::Vec3& to_m, d
   SKETCHNAV_CHECK(v_max_mps > 0.0 && a_max_mps2 > 0.0);
   const double length = (to_m - from_m).norm();
   // Minimum-jerk rest to rest: peak speed 1.875 L / T, peak acceleration 10 / sqrt(3) L / T^2.
-  const double t = std::max({0.1, 1.875 * length / v_max_mps,
-                             std::sqrt(10.0 / std::sqrt(3.0) * length / a_max_mps2)});
+  const double t = std::max(
+      {0.1, 1.875 * length / v_max_mps, std::sqrt(10.0 / std::sqrt(3.0) * length / a_max_mps2)});
   BoundaryState head, tail;
   head.p_m = from_m;
   tail.p_m = to_m;

@@ -9,13 +9,13 @@
 #include <utility>
 #include <vector>
 
-#include "format.hpp"
+#include "sketchnav/core/internal/option_format.hpp"
 
 namespace sketchnav::plan {
 namespace {
 
 using core::Vec3;
-using internal::FieldMessage;
+using core::internal::FieldMessage;
 
 // phi(x) = x^3 for x > 0 (C^2 penalty) and its derivative.
 inline double Phi(double x) { return x > 0.0 ? x * x * x : 0.0; }
@@ -37,7 +37,8 @@ class CeresCost final : public ceres::FirstOrderFunction {
     if (!std::isfinite(e.cost) || !e.gradient.allFinite()) return false;
     *cost = e.cost;
     if (gradient != nullptr) {
-      Eigen::Map<Eigen::VectorXd>(gradient, cost_.NumParameters()) = e.gradient.cwiseProduct(scale_);
+      Eigen::Map<Eigen::VectorXd>(gradient, cost_.NumParameters()) =
+          e.gradient.cwiseProduct(scale_);
     }
     return true;
   }
@@ -92,8 +93,9 @@ core::Status OptimizerOptions::Validate() const {
     return core::BadInput(FieldMessage("lambda_var", lambda_var, "must be >= 0 and finite"));
   }
   if (!(d_soft_m >= d_safe_m) || !std::isfinite(d_soft_m)) {
-    return core::BadInput(FieldMessage(
-        "d_soft_m", d_soft_m, "must be >= d_safe_m (" + internal::Num(d_safe_m) + ") and finite"));
+    return core::BadInput(
+        FieldMessage("d_soft_m", d_soft_m,
+                     "must be >= d_safe_m (" + core::internal::Num(d_safe_m) + ") and finite"));
   }
   if (!PositiveFinite(v_max_mps)) {
     return core::BadInput(FieldMessage("v_max_mps", v_max_mps, "must be > 0 and finite"));
@@ -117,8 +119,8 @@ core::Status OptimizerOptions::Validate() const {
     return core::BadInput(FieldMessage("tau_scale", tau_scale, "must be > 0 and finite"));
   }
   if (limit_samples_per_piece < 2 || limit_samples_per_piece > 10000) {
-    return core::BadInput(FieldMessage("limit_samples_per_piece", limit_samples_per_piece,
-                                       "must be in [2, 10000]"));
+    return core::BadInput(
+        FieldMessage("limit_samples_per_piece", limit_samples_per_piece, "must be in [2, 10000]"));
   }
   if (max_iterations < 1) {
     return core::BadInput(FieldMessage("max_iterations", max_iterations, "must be >= 1"));
@@ -180,8 +182,8 @@ Eigen::VectorXd TrapezoidalDurations(const std::vector<Vec3>& polyline_m, double
   Eigen::VectorXd t(m);
   for (int i = 0; i < m; ++i) {
     const auto u = static_cast<std::size_t>(i);
-    t[i] = std::max(0.1, SegmentTime((at(i + 1) - at(i)).norm(), speed[u], speed[u + 1],
-                                     v_max_mps, a_max_mps2));
+    t[i] = std::max(0.1, SegmentTime((at(i + 1) - at(i)).norm(), speed[u], speed[u + 1], v_max_mps,
+                                     a_max_mps2));
   }
   return t;
 }
@@ -245,8 +247,7 @@ LimitPeaks SampleLimitPeaks(const MincoS3& trajectory, int samples_per_piece) {
     const auto lo = [&](int j) { return std::max(0.0, h * (j - 1)); };
     const auto hi = [&](int j) { return std::min(T, h * (j + 1)); };
     p.speed_mps = std::max(p.speed_mps, RefinePeak(trajectory, i, 1, lo(v_at), hi(v_at), v_best));
-    p.accel_mps2 =
-        std::max(p.accel_mps2, RefinePeak(trajectory, i, 2, lo(a_at), hi(a_at), a_best));
+    p.accel_mps2 = std::max(p.accel_mps2, RefinePeak(trajectory, i, 2, lo(a_at), hi(a_at), a_best));
   }
   return p;
 }
@@ -455,8 +456,7 @@ core::Result<OptimizerResult> OptimizeTrajectory(const BoundaryState& head,
   result.trajectory = cost.Trajectory(x);
   // The limits: J_feas is a penalty, so stretch time where the solution overshoots. A given head
   // or tail faster than the limits cannot be slowed: the check allows those speeds.
-  result.checked_v_max_mps =
-      std::max({options.v_max_mps, head.v_mps.norm(), tail.v_mps.norm()});
+  result.checked_v_max_mps = std::max({options.v_max_mps, head.v_mps.norm(), tail.v_mps.norm()});
   result.checked_a_max_mps2 =
       std::max({options.a_max_mps2, head.a_mps2.norm(), tail.a_mps2.norm()});
   result.peaks_before = SampleLimitPeaks(result.trajectory, options.limit_samples_per_piece);

@@ -5,16 +5,16 @@
 #include <limits>
 #include <utility>
 
-#include "format.hpp"
 #include "sketchnav/core/check.hpp"
 #include "sketchnav/core/format.hpp"
+#include "sketchnav/core/internal/option_format.hpp"
 #include "sketchnav/map/inflation.hpp"
 
 namespace sketchnav::plan {
 namespace {
 
-using internal::FieldMessage;
-using internal::Num;
+using core::internal::FieldMessage;
+using core::internal::Num;
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
@@ -24,9 +24,9 @@ std::string CellText(const map::Cell& c) {
 }
 
 std::string ExtentText(const map::GridGeometry& geo) {
-  return "(x " + Num(geo.origin_m.x()) + " .. " + Num(geo.origin_m.x() + geo.width * geo.resolution_m) +
-         " m, y " + Num(geo.origin_m.y()) + " .. " +
-         Num(geo.origin_m.y() + geo.height * geo.resolution_m) + " m)";
+  return "(x " + Num(geo.origin_m.x()) + " .. " +
+         Num(geo.origin_m.x() + geo.width * geo.resolution_m) + " m, y " + Num(geo.origin_m.y()) +
+         " .. " + Num(geo.origin_m.y() + geo.height * geo.resolution_m) + " m)";
 }
 
 GuideResult Outcome(GuideTermination termination, std::string message) {
@@ -38,8 +38,9 @@ GuideResult Outcome(GuideTermination termination, std::string message) {
 
 // The polyline A* stands for: the exact start, the cell centres, the exact goal, without
 // repeated points.
-std::vector<core::Vec2> CellPolyline(const map::CostGrid& c_plan, const std::vector<map::Cell>& cells,
-                                     const core::Vec2& start_m, const core::Vec2& goal_m) {
+std::vector<core::Vec2> CellPolyline(const map::CostGrid& c_plan,
+                                     const std::vector<map::Cell>& cells, const core::Vec2& start_m,
+                                     const core::Vec2& goal_m) {
   std::vector<core::Vec2> poly;
   poly.reserve(cells.size() + 2);
   auto push = [&poly](const core::Vec2& p) {
@@ -143,16 +144,14 @@ core::Result<GuideResult> PlanGuide(const map::CostGrid& c_plan, const core::Vec
                              planner != nullptr ? planner->Plan(c_plan, start, goal, options.astar)
                                                 : PlanAStar(c_plan, start, goal, options.astar));
   if (!astar.found()) {
-    GuideResult r = Outcome(astar.termination == AStarTermination::kExpansionLimit
-                                ? GuideTermination::kExpansionLimit
-                                : GuideTermination::kUnreachable,
-                            astar.termination == AStarTermination::kExpansionLimit
-                                ? "A* stopped after " + std::to_string(astar.expansions) +
-                                      " expansions (astar.max_expansions) before reaching goal " +
-                                      PointText(goal_m)
-                                : "goal " + PointText(goal_m) + " is not reachable from start " +
-                                      PointText(start_m) + " (" +
-                                      std::to_string(astar.expansions) + " cells searched)");
+    GuideResult r = Outcome(
+        astar.termination == AStarTermination::kExpansionLimit ? GuideTermination::kExpansionLimit
+                                                               : GuideTermination::kUnreachable,
+        astar.termination == AStarTermination::kExpansionLimit
+            ? "A* stopped after " + std::to_string(astar.expansions) +
+                  " expansions (astar.max_expansions) before reaching goal " + PointText(goal_m)
+            : "goal " + PointText(goal_m) + " is not reachable from start " + PointText(start_m) +
+                  " (" + std::to_string(astar.expansions) + " cells searched)");
     r.expansions = astar.expansions;
     return r;
   }
@@ -237,8 +236,8 @@ DistanceSample SampleExtrudedDistance(const map::Grid2D<float>& distance_m, doub
   const double d11 = distance_m.at(x1, y1);
   DistanceSample s;
   if (std::isfinite(d00) && std::isfinite(d10) && std::isfinite(d01) && std::isfinite(d11)) {
-    s.distance_m = (1 - tx) * (1 - ty) * d00 + tx * (1 - ty) * d10 + (1 - tx) * ty * d01 +
-                   tx * ty * d11;
+    s.distance_m =
+        (1 - tx) * (1 - ty) * d00 + tx * (1 - ty) * d10 + (1 - tx) * ty * d01 + tx * ty * d11;
     const double gx = ((1 - ty) * (d10 - d00) + ty * (d11 - d01)) / res;
     const double gy = ((1 - tx) * (d01 - d00) + tx * (d11 - d10)) / res;
     s.gradient = core::Vec3(inside_x ? gx : 0.0, inside_y ? gy : 0.0, 0.0);
@@ -299,8 +298,7 @@ Eigen::Matrix3Xd ResampleGuide(const std::vector<core::Vec2>& guide_m, double z_
   double seg_start = 0.0;  // arc length at guide_m[seg]
   for (int k = 1; k < pieces; ++k) {
     const double s = length * k / pieces;
-    while (seg + 2 < guide_m.size() &&
-           seg_start + (guide_m[seg + 1] - guide_m[seg]).norm() < s) {
+    while (seg + 2 < guide_m.size() && seg_start + (guide_m[seg + 1] - guide_m[seg]).norm() < s) {
       seg_start += (guide_m[seg + 1] - guide_m[seg]).norm();
       ++seg;
     }
@@ -313,8 +311,7 @@ Eigen::Matrix3Xd ResampleGuide(const std::vector<core::Vec2>& guide_m, double z_
 }
 
 core::Result<TrajectoryResult> PlanTrajectory(const std::vector<core::Vec2>& guide_m, double z_m,
-                                              const BoundaryState& head,
-                                              const BoundaryState& tail,
+                                              const BoundaryState& head, const BoundaryState& tail,
                                               const DistanceField& field,
                                               const VelocityLimits& limits, double c_front,
                                               const TrajectoryOptions& options) {
@@ -331,8 +328,9 @@ core::Result<TrajectoryResult> PlanTrajectory(const std::vector<core::Vec2>& gui
   }
   if (!std::isfinite(z_m)) return core::BadInput(FieldMessage("z_m", z_m, "must be finite"));
   if (!(limits.v_max_mps > 0.0) || !std::isfinite(limits.v_max_mps)) {
-    return core::BadInput(FieldMessage("limits.v_max_mps", limits.v_max_mps,
-                                       "must be > 0 and finite (a hovering UAV has no trajectory)"));
+    return core::BadInput(
+        FieldMessage("limits.v_max_mps", limits.v_max_mps,
+                     "must be > 0 and finite (a hovering UAV has no trajectory)"));
   }
   if (!(limits.a_max_mps2 > 0.0) || !std::isfinite(limits.a_max_mps2)) {
     return core::BadInput(

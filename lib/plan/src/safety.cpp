@@ -6,14 +6,14 @@
 #include <string>
 #include <vector>
 
-#include "format.hpp"
+#include "sketchnav/core/internal/option_format.hpp"
 
 namespace sketchnav::plan {
 namespace {
 
 using core::Vec3;
-using internal::FieldMessage;
-using internal::Num;
+using core::internal::FieldMessage;
+using core::internal::Num;
 
 bool PositiveFinite(double v) { return v > 0.0 && std::isfinite(v); }
 

@@ -4,15 +4,15 @@
 #include <cmath>
 #include <utility>
 
-#include "format.hpp"
 #include "sketchnav/core/format.hpp"
+#include "sketchnav/core/internal/option_format.hpp"
 #include "sketchnav/core/json_util.hpp"
 #include "sketchnav/plan/pipeline.hpp"
 
 namespace sketchnav::plan {
 namespace {
 
-using internal::Num;
+using core::internal::Num;
 
 std::string Idx(const std::string& key, std::size_t i) {
   return key + "[" + std::to_string(i) + "]";
@@ -48,9 +48,9 @@ core::Result<StaticObstacle> ObstacleIn(const YAML::Node& n, const std::string& 
     SKETCHNAV_ASSIGN_OR_RETURN(o.max_m, YamlPoint(hi, bm.PathOf("max")));
     SKETCHNAV_RETURN_IF_ERROR(bm.Finish());
     if (!(o.min_m.x() < o.max_m.x() && o.min_m.y() < o.max_m.y())) {
-      return core::BadInput(bm.PathOf("max") + ": [" + Num(o.max_m.x()) + ", " +
-                            Num(o.max_m.y()) + "] must exceed min [" + Num(o.min_m.x()) + ", " +
-                            Num(o.min_m.y()) + "] on both axes");
+      return core::BadInput(bm.PathOf("max") + ": [" + Num(o.max_m.x()) + ", " + Num(o.max_m.y()) +
+                            "] must exceed min [" + Num(o.min_m.x()) + ", " + Num(o.min_m.y()) +
+                            "] on both axes");
     }
   } else {
     o.shape = StaticObstacle::Shape::kCircle;
@@ -67,8 +67,8 @@ core::Result<StaticObstacle> ObstacleIn(const YAML::Node& n, const std::string& 
   if (m.Has("floor")) {
     SKETCHNAV_ASSIGN_OR_RETURN(o.floor, m.String("floor"));
     if (graph.FindFloor(o.floor) == nullptr) {
-      return core::BadInput(m.PathOf("floor") + ": \"" + o.floor + "\" is not a floor of the graph (" +
-                            FloorList(graph) + ")");
+      return core::BadInput(m.PathOf("floor") + ": \"" + o.floor +
+                            "\" is not a floor of the graph (" + FloorList(graph) + ")");
     }
   } else if (graph.floors.size() == 1) {
     o.floor = graph.floors.front().id;
@@ -82,7 +82,7 @@ core::Result<StaticObstacle> ObstacleIn(const YAML::Node& n, const std::string& 
 }  // namespace
 
 core::Result<std::vector<StaticObstacle>> ReadObstaclesFile(const std::string& path,
-                                                           const graph::RegionGraph& graph) {
+                                                            const graph::RegionGraph& graph) {
   auto parse = [&graph](const YAML::Node& root) -> core::Result<std::vector<StaticObstacle>> {
     SKETCHNAV_ASSIGN_OR_RETURN(core::YamlMap m, core::YamlMap::Make(root, ""));
     SKETCHNAV_ASSIGN_OR_RETURN(YAML::Node list, m.Get("obstacles"));
@@ -171,7 +171,8 @@ core::Result<FloorMap> BuildFloorMap(const graph::RegionGraph& graph, const std:
       core::Polygon box;
       box.outer = {o.min_m, core::Vec2(o.max_m.x(), o.min_m.y()), o.max_m,
                    core::Vec2(o.min_m.x(), o.max_m.y())};
-      map::FillPolygon(box, lethal, [](float) { return true; }, &m.occupied);
+      map::FillPolygon(
+          box, lethal, [](float) { return true; }, &m.occupied);
     } else {
       const core::Vec2 r(o.radius_m, o.radius_m);
       const map::CellWindow w = geo.WindowOf(o.center_m - r, o.center_m + r);

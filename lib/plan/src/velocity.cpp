@@ -4,13 +4,13 @@
 #include <cmath>
 #include <limits>
 
-#include "format.hpp"
+#include "sketchnav/core/internal/option_format.hpp"
 
 namespace sketchnav::plan {
 namespace {
 
-using internal::FieldMessage;
-using internal::Num;
+using core::internal::FieldMessage;
+using core::internal::Num;
 
 bool NonNegativeFinite(double v) { return v >= 0.0 && std::isfinite(v); }
 
