@@ -6,6 +6,12 @@
 //   smallest cost, as the agent passes the neutral cost c_n): same searches, no O(cells) set-up.
 //   BM_AStar1000Eps15/<kind>: the same with eps = 1.5 and the bound, as the agent searches (f is
 //   not monotone along a weighted search: an open list tuned for eps = 1 alone can lose here).
+//   BM_AStar1000Building/<eps x 10>: the same 1000 x 1000 size on a floor plan: 10 x 10 rooms of
+//   5 m with 15 cm walls, a 1 m door in every wall between neighbouring rooms, furniture blocks,
+//   and the planning cost the agent searches (inflation of METHOD.md sec. 2 with the default
+//   options, plus c_n = 1, passed as the bound); corner room to corner room. Obstacles here are
+//   walls, not the i.i.d. cells of the grids above, whose random layout defeats branch
+//   prediction on every neighbour test.
 //   BM_MincoCostGradient: MINCO solve + jerk energy + gradient propagation for 10 pieces.
 //   BM_OptimizeTrajectory: one full guide-driven optimisation (4 pieces, a pillar beside the
 //   guide).
@@ -14,10 +20,13 @@
 
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <cstdint>
 
 #include "sketchnav/core/rng.hpp"
 #include "sketchnav/map/grid2d.hpp"
+#include "sketchnav/map/inflation.hpp"
+#include "sketchnav/map/plan_cost.hpp"
 #include "sketchnav/plan/astar.hpp"
 #include "sketchnav/plan/goal.hpp"
 #include "sketchnav/plan/minco.hpp"
@@ -80,11 +89,87 @@ BENCHMARK(BM_AStar1000Bound)->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMilliseco
 
 void BM_AStar1000Eps15(benchmark::State& state) {
   sketchnav::plan::AStarOptions options;
-  options.eps = 1.5;             // the agent's default (AgentOptions::astar)
+  options.eps = 1.5;               // the agent's default (AgentOptions::astar)
   options.cost_lower_bound = 1.0;  // as the agent passes c_n
   AStar1000(state, options);
 }
 BENCHMARK(BM_AStar1000Eps15)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+
+// The floor plan of BM_AStar1000Building (see the top of the file).
+CostGrid MakeBuildingGrid() {
+  sketchnav::map::GridGeometry g;
+  g.resolution_m = 0.05;
+  g.width = 1000;
+  g.height = 1000;
+  sketchnav::map::OccupancyGrid occ(g, 0);
+  auto block = [&](int x0, int y0, int x1, int y1) {  // [x0, x1) x [y0, y1), clipped
+    for (int y = std::max(0, y0); y < std::min(g.height, y1); ++y) {
+      for (int x = std::max(0, x0); x < std::min(g.width, x1); ++x) occ.at(x, y) = 1;
+    }
+  };
+  constexpr int kRoom = 100;  // 5 m
+  constexpr int kWall = 3;    // 15 cm
+  constexpr int kDoor = 20;   // 1 m
+  sketchnav::core::Rng rng(1000, 7);
+  for (int k = 0; k <= 10; ++k) {  // wall lines x = k * kRoom and y = k * kRoom
+    block(k * kRoom - 1, 0, k * kRoom - 1 + kWall, g.height);
+    block(0, k * kRoom - 1, g.width, k * kRoom - 1 + kWall);
+  }
+  for (int i = 0; i < 10; ++i) {
+    for (int j = 0; j < 10; ++j) {
+      const int x0 = i * kRoom;
+      const int y0 = j * kRoom;
+      // Doors into the room to the right and the room above, at a random place along the wall.
+      auto door_at = [&]() { return static_cast<int>(rng.UniformInt(15, kRoom - 15 - kDoor)); };
+      if (i < 9) {
+        const int d = door_at();
+        for (int y = y0 + d; y < y0 + d + kDoor; ++y) {
+          for (int x = x0 + kRoom - 1; x < x0 + kRoom - 1 + kWall; ++x) occ.at(x, y) = 0;
+        }
+      }
+      if (j < 9) {
+        const int d = door_at();
+        for (int x = x0 + d; x < x0 + d + kDoor; ++x) {
+          for (int y = y0 + kRoom - 1; y < y0 + kRoom - 1 + kWall; ++y) occ.at(x, y) = 0;
+        }
+      }
+      // Two pieces of furniture (0.5-1.5 m) away from the doors' 1 m approach.
+      for (int f = 0; f < 2; ++f) {
+        const int w = static_cast<int>(rng.UniformInt(10, 30));
+        const int h = static_cast<int>(rng.UniformInt(10, 30));
+        const int fx = x0 + static_cast<int>(rng.UniformInt(25, kRoom - 25 - w));
+        const int fy = y0 + static_cast<int>(rng.UniformInt(25, kRoom - 25 - h));
+        block(fx, fy, fx + w, fy + h);
+      }
+    }
+  }
+  const sketchnav::map::CellWindow all{0, 0, g.width, g.height};
+  const CostGrid base = sketchnav::map::ComputeBaseCost(occ, all, {});
+  return *sketchnav::map::ComputePlanCost(base, CostGrid(g, 0.0f), {});
+}
+
+void BM_AStar1000Building(benchmark::State& state) {
+  const CostGrid grid = MakeBuildingGrid();
+  sketchnav::plan::AStarOptions options;
+  options.eps = static_cast<double>(state.range(0)) / 10.0;
+  options.cost_lower_bound = 1.0;  // c_n, as the agent passes it
+  std::int64_t expansions = 0;
+  sketchnav::plan::AStarPlanner planner;
+  for (auto _ : state) {
+    auto r = planner.Plan(grid, {12, 12}, {987, 987}, options);
+    if (!r.ok() || !r->found()) {
+      state.SkipWithError("no path");
+      return;
+    }
+    expansions += r->expansions;
+    benchmark::DoNotOptimize(r->cost);
+  }
+  state.counters["expansions"] =
+      benchmark::Counter(static_cast<double>(expansions), benchmark::Counter::kAvgIterations);
+  state.counters["expansions_per_s"] =
+      benchmark::Counter(static_cast<double>(expansions), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_AStar1000Building)->Arg(10)->Arg(15)->Unit(benchmark::kMillisecond);
 
 void BM_MincoCostGradient(benchmark::State& state) {
   using sketchnav::core::Vec3;
