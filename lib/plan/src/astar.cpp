@@ -371,8 +371,12 @@ core::Result<AStarResult> AStarPlanner::Plan(const map::CostGrid& costs, const m
   auto heuristic = [h_scale, gx, gy](int x, int y) SKETCHNAV_ASTAR_LAMBDA_INLINE {
     const int dx = std::abs(x - gx);
     const int dy = std::abs(y - gy);
-    const int lo = std::min(dx, dy);
-    const int hi = std::max(dx, dy);
+    // lo = min(dx, dy), hi = max(dx, dy) without a branch (std::min / max compiled to one,
+    // mispredicted on ~0.6 of the expansions on a floor plan).
+    const int d = dx - dy;
+    const int neg = d & (d >> 31);  // d if dx < dy, else 0
+    const int lo = dy + neg;
+    const int hi = dx - neg;
     return h_scale * ((hi - lo) + kSqrt2 * lo);
   };
   internal::SearchNode* node = nodes_.get();
@@ -445,6 +449,16 @@ core::Result<AStarResult> AStarPlanner::Plan(const map::CostGrid& costs, const m
         return;
       }
       const float cv = cost[u_orig + cost_offset[k]];
+      // METHOD.md sec. 4, c_acc: summed Cbar
+      const float gv = static_cast<float>(gu + step_m[kDiagonal] * cv);
+      // The entry of v with c_acc gv (METHOD.md sec. 4, f = c_acc + eps h).
+      auto entry = [&]() SKETCHNAV_ASTAR_LAMBDA_INLINE {
+        node[v].g = gv;
+        state[v] = static_cast<std::uint8_t>((k << 2) | kOpen);
+        const double hv = heuristic(ux + kDx[k], uy + kDy[k]);
+        return OpenEntry{DoubleBits(gv + eps * hv), TieKey(hv, v)};
+      };
+      // One branch on whether v is new (the outcome follows no pattern across expansions).
       if (sv == kUnknown) {
         touch(v);
         if (!(cv < lethal)) {  // lethal (or NaN)
@@ -452,20 +466,9 @@ core::Result<AStarResult> AStarPlanner::Plan(const map::CostGrid& costs, const m
           return;
         }
         if (cv < floor_cost) below_floor = u_orig + cost_offset[k];
-      }
-      // METHOD.md sec. 4, c_acc: summed Cbar
-      const float gv = static_cast<float>(gu + step_m[kDiagonal] * cv);
-      if (sv == kUnknown || gv < node[v].g) {
-        node[v].g = gv;
-        state[v] = static_cast<std::uint8_t>((k << 2) | kOpen);
-        const double hv = heuristic(ux + kDx[k], uy + kDy[k]);
-        // METHOD.md sec. 4, f = c_acc + eps h
-        const OpenEntry e{DoubleBits(gv + eps * hv), TieKey(hv, v)};
-        if (sv == kUnknown) {
-          open.Push(e);
-        } else {
-          open.Decrease(v, e);
-        }
+        open.Push(entry());
+      } else if (gv < node[v].g) {
+        open.Decrease(v, entry());
       }
     };
     relax(std::integral_constant<int, 0>{});
