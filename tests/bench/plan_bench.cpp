@@ -59,12 +59,13 @@ CostGrid MakeGrid(int kind) {
   return c;
 }
 
-void AStar1000(benchmark::State& state, const sketchnav::plan::AStarOptions& options) {
-  const CostGrid grid = MakeGrid(static_cast<int>(state.range(0)));
+// Repeated searches from `start` to `goal`, with the counters expansions and expansions_per_s.
+void RunAStar(benchmark::State& state, const CostGrid& grid, const sketchnav::map::Cell& start,
+              const sketchnav::map::Cell& goal, const sketchnav::plan::AStarOptions& options) {
   std::int64_t expansions = 0;
   sketchnav::plan::AStarPlanner planner;  // buffers reused, as in a replanning loop
   for (auto _ : state) {
-    auto r = planner.Plan(grid, {0, 0}, {999, 999}, options);
+    auto r = planner.Plan(grid, start, goal, options);
     if (!r.ok() || !r->found()) {
       state.SkipWithError("no path");
       return;
@@ -76,6 +77,10 @@ void AStar1000(benchmark::State& state, const sketchnav::plan::AStarOptions& opt
       benchmark::Counter(static_cast<double>(expansions), benchmark::Counter::kAvgIterations);
   state.counters["expansions_per_s"] =
       benchmark::Counter(static_cast<double>(expansions), benchmark::Counter::kIsRate);
+}
+
+void AStar1000(benchmark::State& state, const sketchnav::plan::AStarOptions& options) {
+  RunAStar(state, MakeGrid(static_cast<int>(state.range(0))), {0, 0}, {999, 999}, options);
 }
 void BM_AStar1000(benchmark::State& state) { AStar1000(state, {}); }
 BENCHMARK(BM_AStar1000)->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
@@ -149,25 +154,10 @@ CostGrid MakeBuildingGrid() {
 }
 
 void BM_AStar1000Building(benchmark::State& state) {
-  const CostGrid grid = MakeBuildingGrid();
   sketchnav::plan::AStarOptions options;
   options.eps = static_cast<double>(state.range(0)) / 10.0;
   options.cost_lower_bound = 1.0;  // c_n, as the agent passes it
-  std::int64_t expansions = 0;
-  sketchnav::plan::AStarPlanner planner;
-  for (auto _ : state) {
-    auto r = planner.Plan(grid, {12, 12}, {987, 987}, options);
-    if (!r.ok() || !r->found()) {
-      state.SkipWithError("no path");
-      return;
-    }
-    expansions += r->expansions;
-    benchmark::DoNotOptimize(r->cost);
-  }
-  state.counters["expansions"] =
-      benchmark::Counter(static_cast<double>(expansions), benchmark::Counter::kAvgIterations);
-  state.counters["expansions_per_s"] =
-      benchmark::Counter(static_cast<double>(expansions), benchmark::Counter::kIsRate);
+  RunAStar(state, MakeBuildingGrid(), {12, 12}, {987, 987}, options);
 }
 BENCHMARK(BM_AStar1000Building)->Arg(10)->Arg(15)->Unit(benchmark::kMillisecond);
 
