@@ -180,12 +180,15 @@ for path in others:
     w("")
     w(f"## {name}")
     w("")
-    rows = [b for b in data["benchmarks"] if b.get("run_type") != "aggregate"]
+    # Repeated benchmarks report aggregates only: their median rows are kept.
+    rows = [b for b in data["benchmarks"]
+            if b.get("run_type") != "aggregate" or b.get("aggregate_name") == "median"]
     keys = []
     for b in rows:
         for k in b:
             if k not in keys and k not in ("name", "family_index", "per_family_instance_index", "run_name",
                                            "run_type", "repetitions", "repetition_index", "threads",
+                                           "aggregate_name", "aggregate_unit",
                                            "iterations", "real_time", "cpu_time", "time_unit"):
                 keys.append(k)
     w("CPU time per iteration (one thread); wall time is larger when other jobs share the machine.")

@@ -9,9 +9,9 @@
 //   BM_AStar1000Building/<eps x 10>: the same 1000 x 1000 size on a floor plan: 10 x 10 rooms of
 //   5 m with 15 cm walls, a 1 m door in every wall between neighbouring rooms, furniture blocks,
 //   and the planning cost the agent searches (inflation of METHOD.md sec. 2 with the default
-//   options, plus c_n = 1, passed as the bound); corner room to corner room. Obstacles here are
-//   walls, not the i.i.d. cells of the grids above, whose random layout defeats branch
-//   prediction on every neighbour test.
+//   options, plus c_n = 1, passed as the bound); corner room to corner room: a search of the
+//   agent's kind over a whole floor (walls, not the i.i.d. lethal cells of the grids above).
+//   The A* rows are the median of 5 repetitions.
 //   BM_MincoCostGradient: MINCO solve + jerk energy + gradient propagation for 10 pieces.
 //   BM_OptimizeTrajectory: one full guide-driven optimisation (4 pieces, a pillar beside the
 //   guide).
@@ -83,14 +83,19 @@ void AStar1000(benchmark::State& state, const sketchnav::plan::AStarOptions& opt
   RunAStar(state, MakeGrid(static_cast<int>(state.range(0))), {0, 0}, {999, 999}, options);
 }
 void BM_AStar1000(benchmark::State& state) { AStar1000(state, {}); }
-BENCHMARK(BM_AStar1000)->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
+// The A* figures are the median of 5 repetitions (make bench keeps the median rows): the VM this
+// is developed on switches between two speeds ~35 % apart, and a single run may catch either.
+void Repeated(benchmark::internal::Benchmark* b) {
+  b->Unit(benchmark::kMillisecond)->Repetitions(5)->ReportAggregatesOnly(true);
+}
+BENCHMARK(BM_AStar1000)->Arg(0)->Arg(1)->Arg(2)->Apply(Repeated);
 
 void BM_AStar1000Bound(benchmark::State& state) {
   sketchnav::plan::AStarOptions options;
   options.cost_lower_bound = 1.0;  // MakeGrid's smallest cost
   AStar1000(state, options);
 }
-BENCHMARK(BM_AStar1000Bound)->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_AStar1000Bound)->Arg(0)->Arg(1)->Arg(2)->Apply(Repeated);
 
 void BM_AStar1000Eps15(benchmark::State& state) {
   sketchnav::plan::AStarOptions options;
@@ -98,7 +103,7 @@ void BM_AStar1000Eps15(benchmark::State& state) {
   options.cost_lower_bound = 1.0;  // as the agent passes c_n
   AStar1000(state, options);
 }
-BENCHMARK(BM_AStar1000Eps15)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_AStar1000Eps15)->Arg(0)->Arg(1)->Apply(Repeated);
 
 // The floor plan of BM_AStar1000Building (see the top of the file).
 CostGrid MakeBuildingGrid() {
@@ -159,7 +164,7 @@ void BM_AStar1000Building(benchmark::State& state) {
   options.cost_lower_bound = 1.0;  // c_n, as the agent passes it
   RunAStar(state, MakeBuildingGrid(), {12, 12}, {987, 987}, options);
 }
-BENCHMARK(BM_AStar1000Building)->Arg(10)->Arg(15)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_AStar1000Building)->Arg(10)->Arg(15)->Apply(Repeated);
 
 void BM_MincoCostGradient(benchmark::State& state) {
   using sketchnav::core::Vec3;
