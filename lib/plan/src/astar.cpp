@@ -330,8 +330,8 @@ core::Result<AStarResult> AStarPlanner::Plan(const map::CostGrid& costs, const m
     // Not initialised: a fresh planner touches only the pages of the cells it reaches. Each cell
     // is added to touched_ at most once per search, and node data is read only for open or
     // closed cells.
-    touched_.reset(new std::int32_t[np]);
-    nodes_.reset(new internal::SearchNode[np]);
+    touched_ = core::MakeLargeArray<std::int32_t>(np);
+    nodes_ = core::MakeLargeArray<internal::SearchNode>(np);
     state_.assign(np, kUnknown);
     std::fill(state_.begin(), state_.begin() + pw, kBlocked);
     std::fill(state_.end() - pw, state_.end(), kBlocked);

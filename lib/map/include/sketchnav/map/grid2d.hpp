@@ -18,6 +18,7 @@
 
 #include "sketchnav/core/check.hpp"
 #include "sketchnav/core/geometry.hpp"
+#include "sketchnav/core/large_alloc.hpp"
 #include "sketchnav/core/status.hpp"
 
 namespace sketchnav::map {
@@ -102,10 +103,12 @@ struct GridGeometry {
   CellWindow WindowOf(const core::Vec2& min_m, const core::Vec2& max_m) const;
 };
 
-/// A grid of values of type T over a GridGeometry, row-major (see GridGeometry::Index).
+/// A grid of values of type T over a GridGeometry, row-major (see GridGeometry::Index). Grids of
+/// 2 MB and more live on transparent huge pages (core/large_alloc.hpp).
 template <typename T>
 class Grid2D {
  public:
+  using Storage = std::vector<T, core::LargeAllocator<T>>;
   /// An empty 0 x 0 grid.
   Grid2D() = default;
   /// A grid over `geometry`, every cell `fill`. Precondition: geometry.Validate() ok (checked);
@@ -136,8 +139,8 @@ class Grid2D {
   const T& operator[](std::size_t i) const { return data_[i]; }
   T& operator[](std::size_t i) { return data_[i]; }
 
-  const std::vector<T>& data() const { return data_; }
-  std::vector<T>& data() { return data_; }
+  const Storage& data() const { return data_; }
+  Storage& data() { return data_; }
   void Fill(T value) { data_.assign(data_.size(), value); }
 
  private:
@@ -147,7 +150,7 @@ class Grid2D {
   }
 
   GridGeometry geometry_;
-  std::vector<T> data_;
+  Storage data_;
 };
 
 /// Costs in [0, c_lethal] (see the file comment); >= c_lethal is lethal.

@@ -25,6 +25,7 @@
 #include <vector>
 
 #include "sketchnav/core/geometry.hpp"
+#include "sketchnav/core/large_alloc.hpp"
 #include "sketchnav/core/status.hpp"
 #include "sketchnav/map/grid2d.hpp"
 
@@ -111,12 +112,12 @@ class AStarPlanner {
   std::int32_t padded_width_ = 0;  // the padded grid state_ is laid out for (0: none yet)
   // Per padded cell: state and the direction to the parent. The one-cell border is blocked;
   // inside, cells not in touched_ are 0 (not looked at by this search).
-  std::vector<std::uint8_t> state_;
+  std::vector<std::uint8_t, core::LargeAllocator<std::uint8_t>> state_;
   // [0, touched_count_): the padded cells whose state_ is not 0 (room for every cell).
-  std::unique_ptr<std::int32_t[]> touched_;
+  core::LargeArray<std::int32_t> touched_;
   std::size_t touched_count_ = 0;
   // Per padded cell; valid for open / closed cells only.
-  std::unique_ptr<internal::SearchNode[]> nodes_;
+  core::LargeArray<internal::SearchNode> nodes_;
   std::vector<internal::OpenEntry> open_;
 };
 
