@@ -46,6 +46,12 @@ std::uint64_t TieKey(double h, std::int32_t index) {
 __extension__ using Key128 = unsigned __int128;  // GCC / Clang: one cmp + sbb per comparison
 inline Key128 Key(const OpenEntry& e) { return (static_cast<Key128>(e.f_bits) << 64) | e.tie; }
 inline bool Before(const OpenEntry& a, const OpenEntry& b) { return Key(a) < Key(b); }
+// v, hidden from the optimiser (an empty asm that may have changed it): arithmetic on the result
+// cannot be turned back into a branch on how v was computed.
+[[gnu::always_inline]] inline std::size_t Opaque(std::size_t v) {
+  asm("" : "+r"(v));
+  return v;
+}
 
 // An indexed 4-ary min-heap on Before with decrease-key, behind a one-entry front slot: each
 // open cell has exactly one entry (no stale duplicates to pop and skip), and nodes[cell].heap_slot
@@ -147,8 +153,10 @@ class OpenList {
       // The smallest of the 4 children without a branch. This loop's chain of dependent loads
       // (one level's result is the next level's address) bounds the search, so the keys are
       // loaded once and kept in registers (the pair minima are conditional moves), and the index
-      // is picked with a mask rather than a multiply. Paired runs against reloading heap[a] and
-      // heap[b] and a multiply: 0.87-0.91 of the time of the 1000 x 1000 searches.
+      // is picked with a mask rather than a multiply. GCC turns a select on the last comparison
+      // back into a branch (mispredicted on half the levels) unless the mask is Opaque. Paired
+      // runs, 1000 x 1000 searches: 0.87-0.91 of the time of reloading heap[a] and heap[b] and
+      // a multiply, then 0.81-0.89 for the Opaque mask.
       const Key128 k0 = Key(heap[c]);
       const Key128 k1 = Key(heap[c + 1]);
       const Key128 k2 = Key(heap[c + 2]);
@@ -159,7 +167,7 @@ class OpenList {
       const Key128 kb = f23 ? k3 : k2;
       const std::size_t a = c + f01;
       const std::size_t b = c + 2 + f23;
-      const std::size_t m = a ^ ((a ^ b) & (0 - static_cast<std::size_t>(kb < ka)));
+      const std::size_t m = a ^ ((a ^ b) & Opaque(0 - static_cast<std::size_t>(kb < ka)));
       Place(i, heap[m]);
       i = m;
       c = 4 * i + 1;
