@@ -320,6 +320,24 @@ TEST_F(PlanRun, BadAlignmentFileFailsWithOneLineAndNoOutput) {
                 in);
 }
 
+TEST_F(PlanRun, ObstacleOutsideTheMapIsAWarning) {
+  SixRooms();
+  // In the graph frame the first box is inside the map and the second 100 m away (as when an
+  // obstacles file meant for another frame is given).
+  Write("o.yaml",
+        "obstacles:\n  - box: {min: [9.0, 6.8], max: [10.0, 8.2]}\n"
+        "  - box: {min: [109.0, 106.8], max: [110.0, 108.2]}\n");
+  const RunResult r = Run({"plan", "--graph", "six.graph.json", "--from", "16.4,7.4", "--to", "r4",
+                           "--obstacles", "o.yaml", "-o", "plan.json"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_THAT(r.err, ::testing::StartsWith(
+                         "sketchnav: warning: o.yaml: obstacles[1] covers no cell of floor f0's "
+                         "map (x "));
+  EXPECT_THAT(r.err, ::testing::EndsWith(" m) and has no effect\n"));
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1);
+  EXPECT_THAT(r.out, HasSubstr("wrote plan.json\n"));
+}
+
 TEST_F(PlanRun, BadInputsFailWithOneLineAndNoOutput) {
   SixRooms();
   const std::vector<std::string> in = {"six.graph.json"};

@@ -165,14 +165,21 @@ core::Result<FloorMap> BuildFloorMap(const graph::RegionGraph& graph, const std:
   const float lethal = static_cast<float>(options.structural.c_lethal);
   m.occupied = m.structural.cost;
   const map::GridGeometry& geo = m.occupied.geometry();
-  for (const StaticObstacle& o : obstacles) {
+  for (std::size_t i = 0; i < obstacles.size(); ++i) {
+    const StaticObstacle& o = obstacles[i];
     if (o.floor != floor) continue;
+    std::size_t cells = 0;  // cell centres the obstacle covers
     if (o.shape == StaticObstacle::Shape::kBox) {
       core::Polygon box;
       box.outer = {o.min_m, core::Vec2(o.max_m.x(), o.min_m.y()), o.max_m,
                    core::Vec2(o.min_m.x(), o.max_m.y())};
       map::FillPolygon(
-          box, lethal, [](float) { return true; }, &m.occupied);
+          box, lethal,
+          [&cells](float) {
+            ++cells;
+            return true;
+          },
+          &m.occupied);
     } else {
       const core::Vec2 r(o.radius_m, o.radius_m);
       const map::CellWindow w = geo.WindowOf(o.center_m - r, o.center_m + r);
@@ -180,10 +187,12 @@ core::Result<FloorMap> BuildFloorMap(const graph::RegionGraph& graph, const std:
         for (int x = w.x_min; x < w.x_max; ++x) {
           if ((geo.CellCenter({x, y}) - o.center_m).norm() <= o.radius_m) {
             m.occupied.at(x, y) = lethal;
+            ++cells;
           }
         }
       }
     }
+    if (cells == 0) m.obstacles_without_cells.push_back(i);
   }
   map::OccupancyGrid occupancy(geo, 0);
   for (std::size_t i = 0; i < occupancy.size(); ++i) {

@@ -183,6 +183,33 @@ TEST(StaticMapTest, ObstaclesAreLethalAndInflated) {
   EXPECT_NEAR(m->field(Vec3(6.9, 2.0, 1.5)).distance_m, 0.6, 0.06);
 }
 
+TEST(StaticMapTest, ObstaclesThatCoverNoCellAreReported) {
+  const graph::RegionGraph g = TwoFloors();
+  auto disc = [](const std::string& floor, Vec2 c, double r) {
+    StaticObstacle o;
+    o.shape = StaticObstacle::Shape::kCircle;
+    o.floor = floor;
+    o.center_m = c;
+    o.radius_m = r;
+    return o;
+  };
+  StaticObstacle sliver;  // 1 cm x 1 cm, between the centres of 5 cm cells
+  sliver.floor = "a";
+  sliver.min_m = Vec2(6.001, 2.001);
+  sliver.max_m = Vec2(6.011, 2.011);
+  const std::vector<StaticObstacle> obstacles = {
+      disc("a", Vec2(6, 2), 0.3),       // inside: covers cells
+      disc("a", Vec2(500, 500), 1.0),   // far outside the map
+      sliver,                           // inside, but covers no cell centre
+      disc("b", Vec2(500, 500), 1.0)};  // another floor: not this map's business
+  auto m = BuildFloorMap(g, "a", obstacles);
+  ASSERT_TRUE(m.ok()) << m.status().ToString();
+  EXPECT_EQ(m->obstacles_without_cells, (std::vector<std::size_t>{1, 2}));
+  auto b = BuildFloorMap(g, "b", obstacles);
+  ASSERT_TRUE(b.ok()) << b.status().ToString();
+  EXPECT_EQ(b->obstacles_without_cells, (std::vector<std::size_t>{3}));
+}
+
 TEST(StaticMapTest, ObstaclesFileIsReadStrictly) {
   const graph::RegionGraph g = TwoFloors();
   testing::TempDir dir;

@@ -83,6 +83,10 @@ struct FloorMap {
   std::shared_ptr<const map::Grid2D<float>> distance_m;
   /// MakeExtrudedDistanceField(distance_m, floor_z_m, ceiling_z_m).
   DistanceField field;
+  /// Indices into BuildFloorMap's `obstacles` of those on this floor that cover no cell centre of
+  /// the map (they lie outside it, or between cell centres): they change nothing, which is most
+  /// often a mistake in the obstacles file (a wrong frame or floor), so callers report them.
+  std::vector<std::size_t> obstacles_without_cells;
 };
 
 /// Builds the map of `floor` in the graph frame (T_world_sketch = identity). Obstacles of other
