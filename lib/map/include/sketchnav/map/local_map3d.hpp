@@ -58,7 +58,10 @@ struct ClearanceResult {
   int samples = 0;
 };
 
-/// A rolling voxel window with an Euclidean distance field.
+/// A rolling voxel window with an Euclidean distance field. Not thread-safe, not even for const
+/// calls: the distance queries (Distance, VoxelDistance, IsInflatedOccupied, CheckClearance) fill
+/// z-slices of the field on first use, in mutable members. Use one map per thread, or call the
+/// queries from one thread at a time.
 class LocalMap3D {
  public:
   /// Validates the options; the window starts with its origin voxel at world index (0, 0, 0),
