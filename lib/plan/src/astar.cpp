@@ -86,18 +86,14 @@ class OpenList {
     }
   }
   // The entry of `cell` (open) gets the smaller priority `e`.
-  void Decrease(std::int32_t cell, const OpenEntry& e) {
+  SKETCHNAV_ASTAR_INLINE void Decrease(std::int32_t cell, const OpenEntry& e) {
     const std::int32_t slot = nodes_[cell].heap_slot;
     if (slot == kInFront) {
       front_ = e;
       return;
     }
     SiftUp(static_cast<std::size_t>(slot), e);
-    if (has_front_ && Before(heap_[0], front_)) {  // e is now the smallest of all
-      const OpenEntry old_front = front_;
-      SetFront(HeapPop());
-      HeapPush(old_front);
-    }
+    if (has_front_ && Before(heap_[0], front_)) SwapFrontAndTop();  // e is now the smallest
   }
   SKETCHNAV_ASTAR_INLINE OpenEntry Pop() {
     if (has_front_) {
@@ -109,6 +105,14 @@ class OpenList {
 
  private:
   static constexpr std::int32_t kInFront = -1;
+
+  // The heap's top becomes the front entry and the old front joins the heap (rare: out of line,
+  // so that the inlined Decrease stays small).
+  [[gnu::noinline]] void SwapFrontAndTop() {
+    const OpenEntry old_front = front_;
+    SetFront(HeapPop());
+    HeapPush(old_front);
+  }
 
   // Room for `capacity` entries; keeps the entries (their slots are logical indices).
   void Reserve(std::size_t capacity) {
