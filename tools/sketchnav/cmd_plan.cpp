@@ -232,16 +232,12 @@ core::Status Run(const PlanArgs& args) {
         plan::BuildFloorMap(g, f.id, obstacles, placement.T_world_sketch, plan::StaticMapOptions{}));
     // An obstacle that covers no cell does nothing: say so (most often the file is in another
     // frame than the map, e.g. the graph frame while --align places the map in the world).
-    const map::GridGeometry& geo = m.occupied.geometry();
     for (const std::size_t i : m.obstacles_without_cells) {
       std::fprintf(stderr,
-                   "sketchnav: warning: %s: obstacles[%zu] covers no cell of floor %s's map "
-                   "(x %s .. %s, y %s .. %s m) and has no effect\n",
+                   "sketchnav: warning: %s: obstacles[%zu] covers no cell of floor %s's map %s "
+                   "and has no effect\n",
                    args.obstacles.c_str(), i, f.id.c_str(),
-                   core::FormatFixed(geo.origin_m.x(), 2).c_str(),
-                   core::FormatFixed(geo.origin_m.x() + geo.width * geo.resolution_m, 2).c_str(),
-                   core::FormatFixed(geo.origin_m.y(), 2).c_str(),
-                   core::FormatFixed(geo.origin_m.y() + geo.height * geo.resolution_m, 2).c_str());
+                   m.occupied.geometry().ExtentText().c_str());
     }
     maps.push_back(std::move(m));
   }

@@ -9,6 +9,12 @@
 namespace sketchnav::map {
 
 using core::internal::FieldMessage;
+using core::internal::Num;
+
+std::string GridGeometry::ExtentText() const {
+  return "(x " + Num(origin_m.x()) + " .. " + Num(origin_m.x() + width * resolution_m) + " m, y " +
+         Num(origin_m.y()) + " .. " + Num(origin_m.y() + height * resolution_m) + " m)";
+}
 
 core::Status GridGeometry::Validate() const {
   if (!(resolution_m > 0.0) || !std::isfinite(resolution_m)) {

@@ -23,12 +23,6 @@ std::string CellText(const map::Cell& c) {
   return "(" + std::to_string(c.x) + ", " + std::to_string(c.y) + ")";
 }
 
-std::string ExtentText(const map::GridGeometry& geo) {
-  return "(x " + Num(geo.origin_m.x()) + " .. " +
-         Num(geo.origin_m.x() + geo.width * geo.resolution_m) + " m, y " + Num(geo.origin_m.y()) +
-         " .. " + Num(geo.origin_m.y() + geo.height * geo.resolution_m) + " m)";
-}
-
 GuideResult Outcome(GuideTermination termination, std::string message) {
   GuideResult r;
   r.termination = termination;
@@ -122,7 +116,7 @@ core::Result<GuideResult> PlanGuide(const map::CostGrid& c_plan, const core::Vec
   const map::Cell goal = geo.WorldToCell(goal_m);
   if (!geo.InBounds(start)) {
     return Outcome(GuideTermination::kStartOutside,
-                   "start " + PointText(start_m) + " is outside the map " + ExtentText(geo));
+                   "start " + PointText(start_m) + " is outside the map " + geo.ExtentText());
   }
   if (c_plan.at(start) >= lethal) {
     return Outcome(GuideTermination::kStartBlocked,
@@ -132,7 +126,7 @@ core::Result<GuideResult> PlanGuide(const map::CostGrid& c_plan, const core::Vec
   }
   if (!geo.InBounds(goal)) {
     return Outcome(GuideTermination::kGoalOutside,
-                   "goal " + PointText(goal_m) + " is outside the map " + ExtentText(geo));
+                   "goal " + PointText(goal_m) + " is outside the map " + geo.ExtentText());
   }
   if (c_plan.at(goal) >= lethal) {
     return Outcome(GuideTermination::kGoalBlocked,

@@ -101,6 +101,8 @@ struct GridGeometry {
   CellWindow Clip(const CellWindow& w) const;
   /// The smallest window containing every cell that the world box [min_m, max_m] touches, clipped.
   CellWindow WindowOf(const core::Vec2& min_m, const core::Vec2& max_m) const;
+  /// The grid's world extent for messages: "(x <min> .. <max> m, y <min> .. <max> m)".
+  std::string ExtentText() const;
 };
 
 /// A grid of values of type T over a GridGeometry, row-major (see GridGeometry::Index). Grids of
