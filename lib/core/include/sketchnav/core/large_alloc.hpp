@@ -46,8 +46,7 @@ struct LargeAllocator {
   }
 };
 
-/// An uninitialised array of n trivial T from AllocateLarge (for buffers that are written before
-/// they are read, so a fresh one costs no pass over its pages).
+/// Frees a LargeArray's block (FreeLarge needs the size it was allocated with).
 template <typename T>
 struct LargeDeleter {
   std::size_t bytes = 0;
@@ -55,6 +54,8 @@ struct LargeDeleter {
 };
 template <typename T>
 using LargeArray = std::unique_ptr<T[], LargeDeleter<T>>;
+/// An uninitialised array of n trivial T from AllocateLarge (for buffers that are written before
+/// they are read, so a fresh one costs no pass over its pages).
 template <typename T>
 LargeArray<T> MakeLargeArray(std::size_t n) {
   static_assert(std::is_trivially_default_constructible_v<T> &&
