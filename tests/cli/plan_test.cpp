@@ -338,6 +338,26 @@ TEST_F(PlanRun, ObstacleOutsideTheMapIsAWarning) {
   EXPECT_THAT(r.out, HasSubstr("wrote plan.json\n"));
 }
 
+TEST_F(PlanRun, InvalidGraphIsRefusedAsAlignRefusesIt) {
+  SixRooms();
+  // The first door's width made negative: reading checks types only, so the file reads, but it
+  // breaks a rule of formats/region_graph.md, which `plan` checks as `align` does.
+  std::string text = Slurp(Path("six.graph.json"));
+  const std::size_t at = text.find("\"width_m\": ");
+  ASSERT_NE(at, std::string::npos);
+  const std::size_t end = text.find_first_of(",\n}", at);
+  text.replace(at, end - at, "\"width_m\": -1.0");
+  Write("bad.graph.json", text);
+  const RunResult r = Run({"plan", "--graph", "bad.graph.json", "--from", "16.4,7.4", "--to",
+                           "r4", "-o", "p.json", "--png", "p.png"});
+  EXPECT_EQ(r.exit_code, 3);
+  EXPECT_THAT(r.err, ::testing::StartsWith(
+                         "sketchnav: error: bad.graph.json: invalid region graph (1 error; first: "
+                         "portals[0] "));
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1);
+  EXPECT_THAT(NewFiles({"six.graph.json", "bad.graph.json"}), ::testing::IsEmpty());
+}
+
 TEST_F(PlanRun, BadInputsFailWithOneLineAndNoOutput) {
   SixRooms();
   const std::vector<std::string> in = {"six.graph.json"};

@@ -18,7 +18,6 @@
 #include "sketchnav/align/locate.hpp"
 #include "sketchnav/core/file_io.hpp"
 #include "sketchnav/core/format.hpp"
-#include "sketchnav/graph/io.hpp"
 #include "sketchnav/graph/validate.hpp"
 #include "sketchnav/graph/walls.hpp"
 #include "sketchnav/sketch/overlay.hpp"
@@ -90,18 +89,6 @@ core::Status FlagError(const core::Status& st) {
   return core::UsageError("options: " + st.message());
 }
 
-core::Result<graph::RegionGraph> ReadValidGraph(const std::string& path) {
-  SKETCHNAV_ASSIGN_OR_RETURN(graph::RegionGraph g, graph::ReadGraphFile(path));
-  const graph::ValidationReport report = graph::ValidateGraph(g);
-  if (!report.ok()) {
-    return core::BadInput("invalid region graph (" + std::to_string(report.errors.size()) +
-                          (report.errors.size() == 1 ? " error" : " errors") +
-                          "; first: " + report.errors.front() + ")")
-        .WithFile(path);
-  }
-  return g;
-}
-
 core::Result<align::SourceFile> Source(const std::string& path) {
   SKETCHNAV_ASSIGN_OR_RETURN(const std::string bytes, core::ReadFile(path));
   return align::SourceFile{path, core::Sha256Hex(bytes)};
@@ -141,7 +128,8 @@ core::Status RunAlign(const AlignArgs& args) {
   const core::Status valid = options.Validate();
   if (!valid.ok()) return FlagError(valid);
 
-  SKETCHNAV_ASSIGN_OR_RETURN(const graph::RegionGraph g, ReadValidGraph(args.graph));
+  SKETCHNAV_ASSIGN_OR_RETURN(const graph::RegionGraph g,
+                             graph::ReadValidGraphFile(args.graph));
   const std::string floor_id = args.floor.empty() ? g.floors.front().id : args.floor;
   const graph::Floor* floor = g.FindFloor(floor_id);
   if (floor == nullptr) {
@@ -246,7 +234,8 @@ core::Status RunLocate(const LocateArgs& args) {
   if (args.output.empty()) return core::UsageError("-o is required (the timeline file to write)");
   const core::Status valid = args.options.Validate();
   if (!valid.ok()) return FlagError(valid);
-  SKETCHNAV_ASSIGN_OR_RETURN(const graph::RegionGraph g, ReadValidGraph(args.graph));
+  SKETCHNAV_ASSIGN_OR_RETURN(const graph::RegionGraph g,
+                             graph::ReadValidGraphFile(args.graph));
   SKETCHNAV_ASSIGN_OR_RETURN(const align::AlignmentRecord rec,
                              align::ReadAlignmentFile(args.alignment));
   SKETCHNAV_ASSIGN_OR_RETURN(const align::SourceFile graph_file, Source(args.graph));

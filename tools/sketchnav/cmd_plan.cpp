@@ -16,7 +16,7 @@
 #include "sketchnav/core/file_io.hpp"
 #include "sketchnav/core/format.hpp"
 #include "sketchnav/core/json_util.hpp"
-#include "sketchnav/graph/io.hpp"
+#include "sketchnav/graph/validate.hpp"
 #include "sketchnav/plan/multi_floor.hpp"
 #include "sketchnav/plan/pipeline.hpp"
 #include "sketchnav/plan/static_map.hpp"
@@ -203,7 +203,8 @@ core::Status Run(const PlanArgs& args) {
   if (core::Status s = render.Validate(); !s.ok()) return core::UsageError("--scale: " + s.message());
 
   SKETCHNAV_ASSIGN_OR_RETURN(const std::string graph_bytes, core::ReadFile(args.graph));
-  SKETCHNAV_ASSIGN_OR_RETURN(const graph::RegionGraph g_file, graph::ReadGraphFile(args.graph));
+  SKETCHNAV_ASSIGN_OR_RETURN(const graph::RegionGraph g_file,
+                             graph::ReadValidGraphFile(args.graph));
   if (g_file.floors.empty()) return core::BadInput(args.graph + ": the graph has no floors");
   const std::string start_floor = from.floor.empty() ? g_file.floors.front().id : from.floor;
   if (g_file.FindFloor(start_floor) == nullptr) {

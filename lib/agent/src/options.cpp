@@ -104,6 +104,7 @@ void ReadStructural(Reader& r, map::StructuralLayerOptions* o) {
   r.Num("portal_cost", &o->portal_cost);
   r.Num("c_lethal", &o->c_lethal);
   r.Num("max_wall_thickness_m", &o->max_wall_thickness_m);
+  r.Integer("max_cells", &o->max_cells);
   r.Section("region_kind_cost", [&](Reader& k) {
     for (int i = 0; i < map::kNumRegionKinds; ++i) {
       k.Num(graph::ToString(static_cast<graph::RegionKind>(i)),

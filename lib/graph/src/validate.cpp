@@ -6,6 +6,7 @@
 #include <numeric>
 
 #include "graph_util.hpp"
+#include "sketchnav/graph/io.hpp"
 
 namespace sketchnav::graph {
 
@@ -388,6 +389,20 @@ ValidationReport ValidateGraph(const RegionGraph& g, const ValidationOptions& op
                            g.regions[static_cast<size_t>(best)].id + ")");
   }
   return rep;
+}
+
+core::Result<RegionGraph> ReadValidGraphFile(const std::string& path,
+                                             const ValidationOptions& options) {
+  SKETCHNAV_ASSIGN_OR_RETURN(RegionGraph g, ReadGraphFile(path));
+  const ValidationReport report = ValidateGraph(g, options);
+  if (!report.ok()) {
+    const std::size_t n = report.errors.size();
+    return core::BadInput("invalid region graph (" + std::to_string(n) +
+                          (n == 1 ? " error" : " errors") + "; first: " + report.errors.front() +
+                          ")")
+        .WithFile(path);
+  }
+  return g;
 }
 
 }  // namespace sketchnav::graph

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "sketchnav/core/internal/option_format.hpp"
 
@@ -124,6 +125,10 @@ core::Status StructuralLayerOptions::Validate() const {
     return core::BadInput(
         FieldMessage("max_wall_thickness_m", max_wall_thickness_m, "must be > 0 and finite"));
   }
+  if (max_cells < 1 || max_cells > std::numeric_limits<std::int32_t>::max()) {
+    return core::BadInput(FieldMessage("max_cells", static_cast<double>(max_cells),
+                                       "must be in [1, 2^31 - 1]"));
+  }
   return core::Status::Ok();
 }
 
@@ -180,10 +185,12 @@ core::Result<StructuralLayer> BuildStructuralLayer(const graph::RegionGraph& gra
                           std::floor(lo.y() / res + kSnapEps) * res);
   const double wx = std::ceil((hi.x() - g.origin_m.x()) / res - kSnapEps);
   const double wy = std::ceil((hi.y() - g.origin_m.y()) / res - kSnapEps);
-  if (!(wx * wy < 2147483647.0)) {
+  if (!(wx * wy <= static_cast<double>(options.max_cells))) {
     return core::BadInput("floor '" + floor + "': grid of " + core::internal::Num(wx) + " x " +
                           core::internal::Num(wy) + " cells at resolution_m = " +
-                          core::internal::Num(res) + ": must have < 2^31 cells");
+                          core::internal::Num(res) + " exceeds max_cells = " +
+                          std::to_string(options.max_cells) +
+                          " (is the graph in metres? else coarsen the resolution)");
   }
   g.width = std::max(1, static_cast<int>(wx));
   g.height = std::max(1, static_cast<int>(wy));

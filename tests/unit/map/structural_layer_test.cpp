@@ -77,6 +77,30 @@ TEST(StructuralLayerTest, BadOptionsNameFieldValueAndRule) {
   o = {};
   o.max_wall_thickness_m = -1.0;
   EXPECT_EQ(o.Validate().message(), "max_wall_thickness_m = -1: must be > 0 and finite");
+  o = {};
+  o.max_cells = 0;
+  EXPECT_EQ(o.Validate().message(), "max_cells = 0: must be in [1, 2^31 - 1]");
+  o.max_cells = std::int64_t{1} << 31;
+  EXPECT_FALSE(o.Validate().ok());
+}
+
+TEST(StructuralLayerTest, GridAboveMaxCellsIsRefusedBeforeAllocating) {
+  const graph::RegionGraph g = TwoRooms();
+  StructuralLayerOptions o;
+  auto fits = BuildStructuralLayer(g, "f0", core::Pose2::Identity(), o);
+  ASSERT_TRUE(fits.ok()) << fits.status().message();
+  const std::int64_t cells = static_cast<std::int64_t>(fits->cost.size());
+  o.max_cells = cells;  // the bound is inclusive
+  EXPECT_TRUE(BuildStructuralLayer(g, "f0", core::Pose2::Identity(), o).ok());
+  o.max_cells = cells - 1;
+  auto r = BuildStructuralLayer(g, "f0", core::Pose2::Identity(), o);
+  ASSERT_FALSE(r.ok());
+  EXPECT_EQ(r.status().code(), core::ErrorCode::kBadInput);
+  EXPECT_EQ(r.status().message(),
+            "floor 'f0': grid of " + std::to_string(fits->cost.width()) + " x " +
+                std::to_string(fits->cost.height()) + " cells at resolution_m = 0.05 exceeds " +
+                "max_cells = " + std::to_string(cells - 1) +
+                " (is the graph in metres? else coarsen the resolution)");
 }
 
 TEST(StructuralLayerTest, UnknownOrEmptyFloorIsBadInput) {

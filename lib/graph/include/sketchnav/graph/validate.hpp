@@ -57,4 +57,10 @@ struct ValidationReport {
 /// Precondition: `options.Validate()` is ok (checked). Deterministic.
 ValidationReport ValidateGraph(const RegionGraph& graph, const ValidationOptions& options = {});
 
+/// ReadGraphFile (io.hpp), then ValidateGraph: what every command that uses a graph reads it
+/// with. BadInput naming the file when it cannot be read or parsed, or when a rule is violated
+/// ("g.json: invalid region graph (2 errors; first: regions[1] (r2): ...)"); warnings pass.
+core::Result<RegionGraph> ReadValidGraphFile(const std::string& path,
+                                             const ValidationOptions& options = {});
+
 }  // namespace sketchnav::graph
