@@ -153,7 +153,10 @@ std::vector<WallPiece> CentreLineWalls(const SynthBuilding& building) {
     }
   }
   std::vector<WallPiece> merged;
-  for (auto& [line, spans] : lines) {
+  for (auto& entry : lines) {
+    // Not a structured binding: C++17 lambdas cannot capture one (Clang refuses it).
+    const std::pair<int, double>& line = entry.first;
+    std::vector<std::pair<double, double>>& spans = entry.second;
     std::sort(spans.begin(), spans.end());
     double a = spans[0].first, b = spans[0].second;
     auto emit = [&](double lo, double hi) {
