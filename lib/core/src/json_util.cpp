@@ -16,7 +16,9 @@ constexpr uint64_t kMaxYamlBytes = 16ull << 20;
 Result<Json> ParseJson(const std::string& text, const std::string& source) {
   try {
     return Json::parse(text);
-  } catch (const nlohmann::json::parse_error& e) {
+  } catch (const nlohmann::json::exception& e) {
+    // parse_error for malformed text, out_of_range for a number beyond double ("1e999"): both
+    // are the file's fault.
     return BadInput(std::string("not valid JSON: ") + e.what()).WithFile(source);
   }
 }

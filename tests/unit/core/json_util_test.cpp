@@ -1,5 +1,6 @@
 #include "sketchnav/core/json_util.hpp"
 
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 namespace sketchnav::core {
@@ -29,6 +30,15 @@ TEST(JsonTest, ParseErrorNamesSource) {
   const Result<Json> r = ParseJson("{not json", "g.json");
   ASSERT_FALSE(r.ok());
   EXPECT_EQ(r.status().file(), "g.json");
+}
+
+TEST(JsonTest, NumberBeyondDoubleIsBadInputNotAnException) {
+  // nlohmann throws out_of_range, not parse_error, for this (found by tests/fuzz/graph_fuzz).
+  const Result<Json> r = ParseJson(R"({"width_m": 1e999})", "g.json");
+  ASSERT_FALSE(r.ok());
+  EXPECT_EQ(r.status().code(), ErrorCode::kBadInput);
+  EXPECT_EQ(r.status().file(), "g.json");
+  EXPECT_THAT(r.status().message(), ::testing::HasSubstr("number overflow parsing '1e999'"));
 }
 
 TEST(YamlMapTest, ReadsAndRejectsUnknownKeys) {
