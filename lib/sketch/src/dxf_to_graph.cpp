@@ -115,6 +115,18 @@ struct Seg {
 
 double Cross(const Vec2& u, const Vec2& v) { return u.x() * v.y() - u.y() * v.x(); }
 
+// Coordinates in metres (after the unit scale and block expansion) beyond this are refused: past
+// any georeferenced drawing (UTM northings stay below 1e7 m), and where a double keeps about
+// 1e-8 m of precision at most.
+constexpr double kMaxAbsMetres = 1e8;
+
+// floor(q) as the integer index of a hash-grid cell, clamped so that the cast is defined for
+// any quotient (cells beyond the clamp share a bucket; lookups check real distances anyway).
+int64_t GridCell(double q) {
+  constexpr double kLimit = 4.0e18;  // < 2^63
+  return static_cast<int64_t>(std::clamp(std::floor(q), -kLimit, kLimit));
+}
+
 Vec2 ClosestOnSegment(const Vec2& p, const Vec2& a, const Vec2& b) {
   const Vec2 d = b - a;
   const double len2 = d.squaredNorm();
@@ -166,7 +178,7 @@ class SegmentIndex {
   std::vector<int> Near(const Vec2& p, double r) const { return Query(p, p, r); }
 
  private:
-  int64_t Cell(double v) const { return static_cast<int64_t>(std::floor(v / cell_)); }
+  int64_t Cell(double v) const { return GridCell(v / cell_); }
   static int64_t Pack(int64_t x, int64_t y) {
     return static_cast<int64_t>((static_cast<uint64_t>(x) << 32) ^
                                 (static_cast<uint64_t>(y) & 0xffffffffULL));
@@ -228,7 +240,7 @@ class Builder {
     // representative lies within the snap tolerance.
     const double tol = options_.snap_tolerance_m;
     std::unordered_map<int64_t, std::vector<int>> grid;  // lookups only
-    auto cell = [&](double v) { return static_cast<int64_t>(std::floor(v / tol)); };
+    auto cell = [&](double v) { return GridCell(v / tol); };
     auto pack = [](int64_t x, int64_t y) {
       return static_cast<int64_t>((static_cast<uint64_t>(x) << 32) ^
                                   (static_cast<uint64_t>(y) & 0xffffffffULL));
@@ -906,6 +918,30 @@ std::string PatternList(const std::vector<std::string>& patterns) {
   return out;
 }
 
+// BadInput when a point of the expanded drawing lies beyond kMaxAbsMetres: a wrong unit or a
+// block scaled out of all proportion, not a building.
+core::Status CheckExtentInMetres(const dxf::Drawing& drawing) {
+  auto beyond = [](const Vec2& p) {
+    return !(std::fabs(p.x()) <= kMaxAbsMetres && std::fabs(p.y()) <= kMaxAbsMetres);
+  };
+  auto refuse = [&](const Vec2& p, const std::string& what, const std::string& layer) {
+    return core::BadInput(what + " on layer " + layer + " at (" + core::FormatNumber(p.x()) +
+                          ", " + core::FormatNumber(p.y()) + ") m, beyond " +
+                          core::FormatNumber(kMaxAbsMetres) + " m at " +
+                          core::FormatNumber(drawing.unit_scale_m) +
+                          " m per drawing unit: is the unit right (--units)?");
+  };
+  for (const dxf::Shape& shape : drawing.shapes) {
+    for (const Vec2& p : shape.points) {
+      if (beyond(p)) return refuse(p, "a point of a " + shape.entity, shape.layer);
+    }
+  }
+  for (const dxf::Text& text : drawing.texts) {
+    if (beyond(text.position)) return refuse(text.position, "a text", text.layer);
+  }
+  return core::Status::Ok();
+}
+
 }  // namespace
 
 core::Result<SketchResult> DxfToGraph(const std::string& path, const DxfOptions& options) {
@@ -930,6 +966,7 @@ core::Result<SketchResult> DxfToGraph(const std::string& path, const DxfOptions&
            LayerMatchesAny(options.elevator_layers, layer);
   };
   SKETCHNAV_ASSIGN_OR_RETURN(dxf::Drawing drawing, dxf::ReadDxf(path, bytes, read));
+  SKETCHNAV_RETURN_IF_ERROR(CheckExtentInMetres(drawing).WithFile(path));
 
   SketchResult result;
   result.warnings = drawing.warnings;

@@ -568,6 +568,19 @@ TEST(DxfBadInputTest, InfiniteAndHugeCoordinates) {
                                         "\"1.5x\" is not a number");
 }
 
+TEST(DxfBadInputTest, CoordinatesBeyondReachInMetresAfterTheUnit) {
+  TempDir tmp;
+  // Within max_abs_coordinate in drawing units, but $INSUNITS = 17 (gigametres) puts the room at
+  // 8e9 m, where a double has no sub-metre precision left; the snap grid's cell index overflowed
+  // there (found by tests/fuzz/sketch_fuzz).
+  const std::string path = tmp.Write(
+      "plan.dxf", "0\nSECTION\n2\nHEADER\n9\n$INSUNITS\n70\n17\n0\nENDSEC\n" +
+                      Entities(Square("A-WALL", 8, 0, 3)));
+  EXPECT_EQ(ErrorOf(path), path + ": a point of a LINE on layer A-WALL at (8e+09, 0) m, beyond "
+                                  "1e+08 m at 1e+09 m per drawing unit: is the unit right "
+                                  "(--units)?");
+}
+
 TEST(DxfBadInputTest, NoEnclosedRegion) {
   TempDir tmp;
   const std::string path = tmp.Write(
