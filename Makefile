@@ -3,6 +3,7 @@
 #   make test       build and run every test with ctest
 #   make test-asan  the tests under AddressSanitizer + UndefinedBehaviorSanitizer (build/asan)
 #   make bench      build and run the benchmarks, writing docs/benchmarks.md
+#   make fuzz       build the libFuzzer targets (Clang) and run each FUZZ_SECONDS (default 60)
 # PRESET=ci turns warnings into errors (what .ci/run uses).
 
 PRESET ?= release
@@ -11,7 +12,7 @@ BUILD_DIR_release := build/release
 BUILD_DIR_ci      := build/release
 BIN := $(BUILD_DIR_$(PRESET))/tools/sketchnav/sketchnav
 
-.PHONY: deps configure build demo test test-asan bench clean
+.PHONY: deps configure build demo test test-asan bench fuzz clean
 
 deps:
 	@scripts/install-deps.sh
@@ -37,6 +38,10 @@ bench: deps
 	@cmake --preset bench >/dev/null
 	@cmake --build --preset bench -j $(JOBS)
 	@scripts/bench.sh build/bench
+
+FUZZ_SECONDS ?= 60
+fuzz: deps
+	@scripts/fuzz.sh $(FUZZ_SECONDS)
 
 clean:
 	rm -rf build

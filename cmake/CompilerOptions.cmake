@@ -1,13 +1,26 @@
 # Warnings and sanitizers, set per target in one place.
 function(sketchnav_set_warnings target)
-  target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic -Wshadow=local
-                                           -Wnon-virtual-dtor -Wcast-align -Woverloaded-virtual)
+  target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic -Wnon-virtual-dtor
+                                           -Wcast-align -Woverloaded-virtual)
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    target_compile_options(${target} PRIVATE -Wshadow=local)
+  endif()
   if(SKETCHNAV_WERROR)
     target_compile_options(${target} PRIVATE -Werror)
   endif()
   if(SKETCHNAV_SANITIZE)
     target_compile_options(${target} PRIVATE -fsanitize=address,undefined -fno-omit-frame-pointer
                                              -fno-sanitize-recover=undefined)
+    target_link_options(${target} PRIVATE -fsanitize=address,undefined)
+  endif()
+  if(SKETCHNAV_BUILD_FUZZERS)
+    # Coverage for libFuzzer in every target (the fuzz executables add -fsanitize=fuzzer when
+    # linking), with the sanitizers that turn silent memory errors and UB into findings.
+    # -fno-sanitize=vptr: CGAL's arrangement iterators downcast list nodes to the face type by
+    # design, which Clang's vptr check reports on every DXF.
+    target_compile_options(${target} PRIVATE -fsanitize=fuzzer-no-link,address,undefined
+                                             -fno-sanitize=vptr -fno-sanitize-recover=undefined
+                                             -fno-omit-frame-pointer)
     target_link_options(${target} PRIVATE -fsanitize=address,undefined)
   endif()
 endfunction()

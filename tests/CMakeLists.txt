@@ -18,3 +18,7 @@ endfunction()
 
 add_subdirectory(unit)
 add_subdirectory(cli)
+# The fuzz targets, as replay tests over their corpora (tests/fuzz/README.md).
+if(NOT SKETCHNAV_BUILD_FUZZERS)
+  add_subdirectory(fuzz)
+endif()

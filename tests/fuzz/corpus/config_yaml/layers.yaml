@@ -1,0 +1,4 @@
+walls: [A-WALL*]
+doors: [A-DOOR]
+stairs: []
+door_blocks: ["*DOOR*"]

@@ -1,0 +1,54 @@
+#pragma once
+// Helpers of the fuzz targets (tests/fuzz/README.md). Each target is one LLVMFuzzerTestOneInput:
+// built with -DSKETCHNAV_BUILD_FUZZERS=ON (Clang) it links libFuzzer; in the test build it links
+// replay_main.cpp and runs over its corpus folder as a ctest test, so every input that once
+// crashed stays a regression test under GCC and the sanitizers.
+
+#include <unistd.h>
+
+#include <cstddef>
+#include <cstdint>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+namespace sketchnav::fuzz {
+
+/// The fuzz input as a string.
+inline std::string Bytes(const std::uint8_t* data, std::size_t size) {
+  return std::string(reinterpret_cast<const char*>(data), size);
+}
+
+/// Writes `bytes` to this process's input file named `name` (in a folder of its own under the
+/// temporary directory, reused between inputs) and returns its path: for readers that take a
+/// path. Aborts if the file cannot be written (a broken harness, not a finding).
+inline std::string WriteInput(const std::string& bytes, const std::string& name) {
+  static const std::filesystem::path dir = [] {
+    std::filesystem::path d = std::filesystem::temp_directory_path() /
+                              ("sketchnav-fuzz-" + std::to_string(static_cast<long>(getpid())));
+    std::filesystem::create_directories(d);
+    return d;
+  }();
+  const std::filesystem::path path = dir / name;
+  std::ofstream out(path, std::ios::binary | std::ios::trunc);
+  out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+  out.close();
+  if (!out) {
+    std::fprintf(stderr, "fuzz harness: cannot write %s\n", path.c_str());
+    std::abort();
+  }
+  return path.string();
+}
+
+/// A property the code under test promises: when it fails the input is a finding, reported as a
+/// crash (libFuzzer saves the input).
+inline void Expect(bool ok, const char* what) {
+  if (!ok) {
+    std::fprintf(stderr, "fuzz: property violated: %s\n", what);
+    std::abort();
+  }
+}
+
+}  // namespace sketchnav::fuzz
