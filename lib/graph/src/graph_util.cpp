@@ -2,6 +2,7 @@
 
 #include "sketchnav/core/format.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 
@@ -22,7 +23,12 @@ std::string ItemLabel(const char* array, size_t i, const std::string& id) {
 std::vector<Vec2> SampleSegment(const Vec2& a, const Vec2& b, double step_m) {
   std::vector<Vec2> out;
   const double len = (b - a).norm();
-  const int n = std::isfinite(len) ? std::max(1, static_cast<int>(std::ceil(len / step_m))) : 1;
+  // In double first: the interval count of a long segment does not fit an int (a 5e7 m edge at
+  // 5 cm asked for 1e9 samples; beyond 2^31 the cast was undefined).
+  const double steps = std::ceil(len / step_m);
+  const int n = std::isfinite(len) && steps > 1.0
+                    ? static_cast<int>(std::min(steps, double{kMaxSegmentIntervals}))
+                    : 1;
   out.reserve(static_cast<size_t>(n) + 1);
   for (int k = 0; k <= n; ++k) out.push_back(a + (b - a) * (static_cast<double>(k) / n));
   return out;

@@ -18,9 +18,15 @@ std::string Fixed(double v, int decimals);
 /// `regions[i] (id)`-style label of array item `i`.
 std::string ItemLabel(const char* array, size_t i, const std::string& id);
 
-/// Points along the closed ring every at most `step_m` (all vertices included).
+/// At most this many intervals per segment in SampleSegment (3.3 km at validation's default
+/// 5 cm spacing): longer segments are sampled more coarsely rather than asking for memory in
+/// proportion to their length.
+inline constexpr int kMaxSegmentIntervals = 1 << 16;
+/// Points along the closed ring every at most `step_m` (all vertices included; see
+/// SampleSegment for long edges).
 std::vector<Vec2> SampleRing(const core::Ring& ring, double step_m);
-/// Points along segment [a, b] every at most `step_m` (both ends included).
+/// Points along segment [a, b] every at most `step_m`, in at most kMaxSegmentIntervals equal
+/// intervals (both ends included; a non-finite segment gives its two ends).
 std::vector<Vec2> SampleSegment(const Vec2& a, const Vec2& b, double step_m);
 
 /// Inside the polygon (holes excluded) or within `eps_m` of its boundary.

@@ -168,6 +168,22 @@ TEST(ValidateGraphTest, OverlapBeyondTolerance) {
   EXPECT_THAT(ValidateGraph(g, loose).errors, IsEmpty());
 }
 
+TEST(ValidateGraphTest, HugeRegionIsCheckedWithinBoundedMemory) {
+  // Edges of 5e7 m sampled every 5 cm asked for 1e9 points each (bad_alloc); beyond 2^31 the
+  // interval count overflowed an int (found by tests/fuzz/graph_fuzz). Edges are now sampled in
+  // at most 65536 intervals, so the overlap with r1 (a 4 m room inside the huge region) is still
+  // found through r1's own samples.
+  RegionGraph g = TwoByTwo();
+  g.regions.push_back(MakeRegion("r5", "f0", {Rect(100, 100, 5e7, 5e7), {}}));
+  ValidationReport report = ValidateGraph(g);
+  EXPECT_THAT(report.errors, IsEmpty());
+  EXPECT_THAT(report.isolated_regions, ElementsAre("r5"));
+  g.regions.back() = MakeRegion("r5", "f0", {Rect(-1e7, -1e7, 5e7, 5e7), {}});
+  report = ValidateGraph(g);
+  ASSERT_FALSE(report.errors.empty());
+  EXPECT_THAT(report.errors.front(), ::testing::StartsWith("regions r1 and r5 overlap on floor f0"));
+}
+
 TEST(ValidateGraphTest, IdenticalRegionsOverlap) {
   RegionGraph g = TwoByTwo();
   g.regions.push_back(MakeRegion("r5", "f0", {Rect(0, 0, 4, 4), {}}));

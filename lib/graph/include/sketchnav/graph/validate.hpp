@@ -46,7 +46,8 @@ struct ValidationReport {
 ///   simple; outer ring counter-clockwise, holes clockwise and inside the outer ring; area_m2
 ///   within 1 % (and 1e-4 m^2) of the polygon's area; task_point inside the polygon;
 /// - overlaps: regions of one floor do not overlap by more than overlap_tolerance_m (boundary
-///   samples every tolerance / 2, and each task point, tested against the other region);
+///   samples every tolerance / 2, at most 65536 per edge, and each task point, tested against
+///   the other region);
 /// - portals: ids non-empty and unique; a and b exist and differ; width_m finite and > 0;
 ///   horizontal portals (door, opening) join two regions of one floor, list exactly that floor,
 ///   and lie on the boundaries of both regions (samples of the segment every tolerance / 2 within
