@@ -34,7 +34,7 @@ GraphIndex::GraphIndex(const RegionGraph& graph) : graph_(graph) {
     grid.cell_w = std::max((grid.box.max.x() - grid.box.min.x()) / side, 1e-9);
     grid.cell_h = std::max((grid.box.max.y() - grid.box.min.y()) / side, 1e-9);
     grid.cells.resize(static_cast<size_t>(side) * side);
-    auto cell_of = [&grid](double v, double lo, double w, int count) {
+    auto cell_of = [](double v, double lo, double w, int count) {
       return std::clamp(static_cast<int>(std::floor((v - lo) / w)), 0, count - 1);
     };
     for (int i : members) {
