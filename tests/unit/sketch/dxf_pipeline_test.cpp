@@ -38,6 +38,11 @@ using sketchnav::testing::TempDir;
 std::string Entities(const std::string& body) {
   return "0\nSECTION\n2\nENTITIES\n" + body + "0\nENDSEC\n0\nEOF\n";
 }
+// A HEADER section setting $INSUNITS to `code`, then Entities(body).
+std::string WithInsunits(int code, const std::string& body) {
+  return "0\nSECTION\n2\nHEADER\n9\n$INSUNITS\n70\n" + std::to_string(code) +
+         "\n0\nENDSEC\n" + Entities(body);
+}
 std::string Line(const std::string& layer, double x0, double y0, double x1, double y1) {
   auto n = [](double v) { return std::to_string(v); };
   return "0\nLINE\n8\n" + layer + "\n10\n" + n(x0) + "\n20\n" + n(y0) + "\n11\n" + n(x1) +
@@ -573,9 +578,7 @@ TEST(DxfBadInputTest, CoordinatesBeyondReachInMetresAfterTheUnit) {
   // Within max_abs_coordinate in drawing units, but $INSUNITS = 17 (gigametres) puts the room at
   // 8e9 m, where a double has no sub-metre precision left; the snap grid's cell index overflowed
   // there (found by tests/fuzz/sketch_fuzz).
-  const std::string path = tmp.Write(
-      "plan.dxf", "0\nSECTION\n2\nHEADER\n9\n$INSUNITS\n70\n17\n0\nENDSEC\n" +
-                      Entities(Square("A-WALL", 8, 0, 3)));
+  const std::string path = tmp.Write("plan.dxf", WithInsunits(17, Square("A-WALL", 8, 0, 3)));
   EXPECT_EQ(ErrorOf(path), path + ": a point of a LINE on layer A-WALL at (8e+09, 0) m, beyond "
                                   "1e+08 m at 1e+09 m per drawing unit: is the unit right "
                                   "(--units)?");
@@ -592,9 +595,7 @@ TEST(DxfBadInputTest, NoEnclosedRegion) {
 TEST(DxfBadInputTest, NoEnclosedRegionHintsAtUnits) {
   TempDir tmp;
   // A 5 x 5 room drawn in metres but labelled millimetres: 2.5e-5 m^2; metres make it 25 m^2.
-  const std::string path = tmp.Write(
-      "plan.dxf", "0\nSECTION\n2\nHEADER\n9\n$INSUNITS\n70\n4\n0\nENDSEC\n" +
-                      Entities(Square("A-WALL", 0, 0, 5)));
+  const std::string path = tmp.Write("plan.dxf", WithInsunits(4, Square("A-WALL", 0, 0, 5)));
   EXPECT_EQ(ErrorOf(path), path + ": no enclosed region: the walls form no closed room; are door "
                                   "gaps wider than 4 m (max_opening_width_m)? (the walls span "
                                   "0.005 x 0.005 m at 0.001 m per drawing unit ($INSUNITS = 4); "
@@ -602,9 +603,8 @@ TEST(DxfBadInputTest, NoEnclosedRegionHintsAtUnits) {
   // Faces that survive but are tiny: 500 x 500 rooms in centimetres labelled millimetres are
   // 0.25 m^2.
   const std::string big = tmp.Write(
-      "big.dxf", "0\nSECTION\n2\nHEADER\n9\n$INSUNITS\n70\n4\n0\nENDSEC\n" +
-                     Entities(Square("A-WALL", 0, 0, 500) + Square("A-WALL", 1000, 0, 500) +
-                              Square("A-WALL", 2000, 0, 500)));
+      "big.dxf", WithInsunits(4, Square("A-WALL", 0, 0, 500) + Square("A-WALL", 1000, 0, 500) +
+                                     Square("A-WALL", 2000, 0, 500)));
   EXPECT_EQ(ErrorOf(big), big + ": no enclosed region: the walls form no closed room; are door "
                                 "gaps wider than 4 m (max_opening_width_m)? (enclosed faces "
                                 "look implausible: median 0.25 m^2 at 0.001 m per drawing unit "
