@@ -132,10 +132,11 @@ Result<ImageHeader> BmpHeader(const std::string& b) {
   }
   if (h.width < 0) return BadInput("corrupt BMP: negative width");
   if (compression == 0 || compression == 3) {  // uncompressed rows
+    // width < 2^31 and bpp < 2^16 keep row_bytes below 2^46; row_bytes * height may not fit
+    // in 64 bits (a forged header), so it is compared by division.
     const int64_t row_bytes = ((h.width * bpp + 31) / 32) * 4;
-    if (static_cast<int64_t>(data_offset) + row_bytes * h.height > static_cast<int64_t>(b.size())) {
-      return truncated;
-    }
+    const int64_t available = static_cast<int64_t>(b.size()) - static_cast<int64_t>(data_offset);
+    if (available < 0 || (h.height > 0 && row_bytes > available / h.height)) return truncated;
   } else if (data_offset >= b.size()) {
     return truncated;
   }

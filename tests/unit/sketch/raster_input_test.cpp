@@ -3,6 +3,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include <cstdint>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -95,6 +96,19 @@ TEST(ReadImageHeader, TruncatedFilesAreRefused) {
             "truncated JPEG: the file ends before its end-of-image marker");
   const std::string bmp = Encode(RoomPlan(), ".bmp");
   EXPECT_EQ(raster::ReadImageHeader(bmp.substr(0, bmp.size() - 100)).status().message(),
+            "truncated BMP: the file ends before its last pixel row");
+  // A forged BMP header whose pixel data would need ~4e19 bytes: the size check compared
+  // row_bytes * height, which overflowed int64 (found by tests/fuzz/sketch_fuzz).
+  std::string forged = bmp.substr(0, 54);
+  auto put32 = [&](std::size_t at, std::uint32_t v) {
+    for (int k = 0; k < 4; ++k) forged[at + k] = static_cast<char>((v >> (8 * k)) & 0xffu);
+  };
+  put32(18, 0x7fffffffu);  // width
+  put32(22, 200000000u);   // height
+  forged[28] = static_cast<char>(0xff);  // 65535 bits per pixel
+  forged[29] = static_cast<char>(0xff);
+  put32(30, 0);  // uncompressed
+  EXPECT_EQ(raster::ReadImageHeader(forged).status().message(),
             "truncated BMP: the file ends before its last pixel row");
   const std::string pgm = Encode(RoomPlan(), ".pgm");
   EXPECT_EQ(raster::ReadImageHeader(pgm.substr(0, pgm.size() - 1)).status().message(),
