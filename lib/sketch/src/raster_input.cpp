@@ -108,6 +108,14 @@ Result<ImageHeader> JpegHeader(const std::string& b) {
   }
 }
 
+// True when a * b * c > limit (a, b, c >= 0), decided without a product that could overflow:
+// the sizes in a forged header multiply past 2^63.
+bool ProductExceeds(int64_t a, int64_t b, int64_t c, int64_t limit) {
+  if (a == 0 || b == 0 || c == 0) return limit < 0;
+  if (a > limit / b) return true;  // a * b > limit
+  return a * b > limit / c;        // a * b <= limit here
+}
+
 Result<ImageHeader> BmpHeader(const std::string& b) {
   const Status truncated = BadInput("truncated BMP: the file ends before its last pixel row");
   if (b.size() < 26) return truncated;
@@ -132,11 +140,10 @@ Result<ImageHeader> BmpHeader(const std::string& b) {
   }
   if (h.width < 0) return BadInput("corrupt BMP: negative width");
   if (compression == 0 || compression == 3) {  // uncompressed rows
-    // width < 2^31 and bpp < 2^16 keep row_bytes below 2^46; row_bytes * height may not fit
-    // in 64 bits (a forged header), so it is compared by division.
+    // width < 2^31 and bpp < 2^16 keep row_bytes below 2^46.
     const int64_t row_bytes = ((h.width * bpp + 31) / 32) * 4;
     const int64_t available = static_cast<int64_t>(b.size()) - static_cast<int64_t>(data_offset);
-    if (available < 0 || (h.height > 0 && row_bytes > available / h.height)) return truncated;
+    if (ProductExceeds(row_bytes, h.height, 1, available)) return truncated;
   } else if (data_offset >= b.size()) {
     return truncated;
   }
@@ -232,11 +239,13 @@ Result<ImageHeader> PnmHeader(const std::string& b) {
   if (maxval < 1 || maxval > 65535) return BadInput("corrupt PGM/PPM: maxval " + std::to_string(maxval));
   if (kind == '4' || kind == '5' || kind == '6') {
     const int64_t bytes_per_sample = maxval > 255 ? 2 : 1;
-    const int64_t need = kind == '4'   ? (h.width + 7) / 8 * h.height
-                         : kind == '5' ? h.width * h.height * bytes_per_sample
-                                       : h.width * h.height * 3 * bytes_per_sample;
-    // One whitespace byte ends the header.
-    if (static_cast<int64_t>(pos) + 1 + need > static_cast<int64_t>(b.size())) {
+    // One whitespace byte ends the header. Width and height are each below 2^40.
+    const int64_t available = static_cast<int64_t>(b.size()) - static_cast<int64_t>(pos) - 1;
+    const bool short_file =
+        kind == '4'   ? ProductExceeds((h.width + 7) / 8, h.height, 1, available)
+        : kind == '5' ? ProductExceeds(h.width, h.height, bytes_per_sample, available)
+                      : ProductExceeds(h.width, h.height, 3 * bytes_per_sample, available);
+    if (short_file) {
       return BadInput("truncated PGM/PPM: the file ends before its last pixel");
     }
   }

@@ -113,6 +113,9 @@ TEST(ReadImageHeader, TruncatedFilesAreRefused) {
   const std::string pgm = Encode(RoomPlan(), ".pgm");
   EXPECT_EQ(raster::ReadImageHeader(pgm.substr(0, pgm.size() - 1)).status().message(),
             "truncated PGM/PPM: the file ends before its last pixel");
+  // 2^40 x 2^40 x 6 bytes overflowed int64 the same way.
+  EXPECT_EQ(raster::ReadImageHeader("P6\n1099511627776 1099511627776\n65535\n").status().message(),
+            "truncated PGM/PPM: the file ends before its last pixel");
   EXPECT_EQ(raster::ReadImageHeader("hello world").status().message(),
             "not an image (PNG, JPEG, BMP, TIFF, PGM/PPM or a map_server YAML expected)");
 }
