@@ -11,8 +11,6 @@ set -euo pipefail
 ROOT=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 SECONDS_PER_TARGET=${1:-60}
 shift || true
-ALL=(graph obstacles mission config_yaml alignment cloud sketch)
-if [[ $# -gt 0 ]]; then TARGETS=("$@"); else TARGETS=("${ALL[@]}"); fi
 if ! [[ "$SECONDS_PER_TARGET" =~ ^[0-9]+$ ]] || [[ "$SECONDS_PER_TARGET" -eq 0 ]]; then
   echo "fuzz.sh: SECONDS_PER_TARGET must be a positive integer, got '$SECONDS_PER_TARGET'" >&2
   exit 2
@@ -21,6 +19,13 @@ fi
 cd "$ROOT"
 cmake --preset fuzz >/dev/null
 cmake --build --preset fuzz -j "$(nproc)"
+
+# The targets are what tests/fuzz/CMakeLists.txt declares: every <name>_fuzz it built.
+ALL=()
+for exe in build/fuzz/tests/fuzz/*_fuzz; do
+  [[ -x "$exe" ]] && ALL+=("$(basename "$exe" _fuzz)")
+done
+if [[ $# -gt 0 ]]; then TARGETS=("$@"); else TARGETS=("${ALL[@]}"); fi
 
 status=0
 for name in "${TARGETS[@]}"; do
