@@ -590,6 +590,35 @@ TEST(AStarTest, SameSearchAsAPlainReferenceOnLargerGrids) {
   }
 }
 
+// Costs over six orders of magnitude (log-uniform in [1e-3, 200]), so the heuristic's cost floor
+// is near zero and f spreads over many octaves: c_acc in float loses the small steps' costs to
+// rounding on long paths, and with eps up to 4 f falls along a search. The planner must still
+// take the reference's steps exactly.
+TEST(AStarTest, SameSearchAsAPlainReferenceWithCostsOverManyOctaves) {
+  AStarPlanner planner;
+  core::Rng rng(77, 3);
+  for (int trial = 0; trial < 6; ++trial) {
+    CostGrid c = Uniform(160, 120, 1.0f, trial % 2 == 0 ? 0.05 : 1.0);
+    for (std::size_t i = 0; i < c.size(); ++i) {
+      c[i] =
+          rng.Bernoulli(0.1) ? 254.0f : static_cast<float>(std::pow(10.0, rng.Uniform(-3.0, 2.3)));
+    }
+    const Cell s{static_cast<int>(rng.UniformInt(0, 159)),
+                 static_cast<int>(rng.UniformInt(0, 119))};
+    const Cell t{static_cast<int>(rng.UniformInt(0, 159)),
+                 static_cast<int>(rng.UniformInt(0, 119))};
+    c.at(s) = 1.0f;
+    c.at(t) = 1.0f;
+    for (const double eps : {1.0, 1.5, 4.0}) {
+      AStarOptions o;
+      o.eps = eps;
+      const ReferenceOutcome ref = ReferenceAStar(c, s, t, o);
+      ExpectSameAsReference(planner.Plan(c, s, t, o), ref,
+                            "trial " + std::to_string(trial) + " eps " + std::to_string(eps));
+    }
+  }
+}
+
 TEST(AStarTest, HeuristicReducesExpansionsOnOpenGrid) {
   CostGrid c = Uniform(50, 50, 1.0f);
   auto r = PlanAStar(c, {0, 25}, {49, 25});
