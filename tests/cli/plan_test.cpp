@@ -6,6 +6,7 @@
 #include <Eigen/Core>
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -358,6 +359,33 @@ TEST_F(PlanRun, InvalidGraphIsRefusedAsAlignRefusesIt) {
   EXPECT_THAT(NewFiles({"six.graph.json", "bad.graph.json"}), ::testing::IsEmpty());
 }
 
+// --resolution sets the planning grid's cell size: a coarser grid plans the same route with fewer
+// A* expansions, and plan.json records the size.
+TEST_F(PlanRun, ResolutionSetsThePlanningGrid) {
+  SixRooms();
+  auto plan = [&](const std::string& out, const std::vector<std::string>& extra) {
+    std::vector<std::string> a = {
+        "plan", "--graph", "six.graph.json", "--from", "16.4,7.4", "--to", "r4", "-o", out};
+    a.insert(a.end(), extra.begin(), extra.end());
+    const RunResult r = Run(a);
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_THAT(r.out, HasSubstr("route: r3 -> r2 -> r1 -> r4 (1 legs)\n"));
+    EXPECT_EQ(ValidateAgainstSchema("plan.schema.json", {Path(out)}), 0);
+    return nlohmann::json::parse(Slurp(Path(out)));
+  };
+  const nlohmann::json fine = plan("fine.json", {});
+  const nlohmann::json coarse = plan("coarse.json", {"--resolution", "0.1"});
+  EXPECT_EQ(fine["request"]["resolution_m"], 0.05);
+  EXPECT_EQ(coarse["request"]["resolution_m"], 0.1);
+  const std::int64_t fine_expansions = fine["legs"][0]["astar"]["expansions"];
+  const std::int64_t coarse_expansions = coarse["legs"][0]["astar"]["expansions"];
+  EXPECT_LT(coarse_expansions, fine_expansions / 2);
+  EXPECT_NEAR(coarse["summary"]["length_m"].get<double>(),
+              fine["summary"]["length_m"].get<double>(), 0.5);
+  // The grid cap is a flag too; the default grid of this floor (396 x 216 cells) fits.
+  plan("capped.json", {"--max-cells", "85536"});
+}
+
 TEST_F(PlanRun, BadInputsFailWithOneLineAndNoOutput) {
   SixRooms();
   const std::vector<std::string> in = {"six.graph.json"};
@@ -396,6 +424,17 @@ TEST_F(PlanRun, BadInputsFailWithOneLineAndNoOutput) {
                 {"six.graph.json", "bad.yaml", "typo.yaml", "wall.yaml"});
   ExpectFailure(plan("16.4,7.4", "r4", {"--dt", "0"}), 2, "--dt: dt_s = 0: must be > 0 and finite",
                 {"six.graph.json", "bad.yaml", "typo.yaml", "wall.yaml"});
+  const std::vector<std::string> all_in = {"six.graph.json", "bad.yaml", "typo.yaml", "wall.yaml"};
+  ExpectFailure(plan("16.4,7.4", "r4", {"--resolution", "0"}), 2,
+                "--resolution: resolution_m = 0: must be > 0 and finite", all_in);
+  ExpectFailure(plan("16.4,7.4", "r4", {"--resolution", "-0.05"}), 2,
+                "--resolution: resolution_m = -0.05: must be > 0 and finite", all_in);
+  ExpectFailure(plan("16.4,7.4", "r4", {"--max-cells", "0"}), 2,
+                "--max-cells: max_cells = 0: must be in [1, 2^31 - 1]", all_in);
+  ExpectFailure(plan("16.4,7.4", "r4", {"--max-cells", "85535"}), 3,
+                "floor 'f0': grid of 396 x 216 cells at resolution_m = 0.05 exceeds max_cells = "
+                "85535 (is the graph in metres? else coarsen the resolution)",
+                all_in);
   EXPECT_THAT(NewFiles({"six.graph.json", "bad.yaml", "typo.yaml", "wall.yaml"}),
               ::testing::IsEmpty());
 }

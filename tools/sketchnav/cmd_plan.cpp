@@ -3,6 +3,7 @@
 // sampled velocity profile; plan.json (formats/plan.md) and a PNG.
 // Flags -> options -> validate -> library calls -> outputs (atomic, all or none) -> summary.
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <limits>
 #include <memory>
@@ -44,6 +45,8 @@ struct PlanArgs {
   double a_max_mps2 = 2.0;
   double scale = 40.0;
   int max_iterations = 1000;
+  double resolution_m = map::StructuralLayerOptions{}.resolution_m;
+  std::int64_t max_cells = map::StructuralLayerOptions{}.max_cells;
 };
 
 struct FromPoint {
@@ -201,6 +204,14 @@ core::Status Run(const PlanArgs& args) {
   sketch::RenderOptions render;
   render.pixels_per_metre = args.scale;
   if (core::Status s = render.Validate(); !s.ok()) return core::UsageError("--scale: " + s.message());
+  plan::StaticMapOptions map_options;
+  map_options.structural.resolution_m = args.resolution_m;
+  map_options.structural.max_cells = args.max_cells;
+  if (core::Status s = map_options.structural.Validate(); !s.ok()) {
+    return core::UsageError(
+        (s.message().rfind("resolution_m", 0) == 0 ? "--resolution: " : "--max-cells: ") +
+        s.message());
+  }
 
   SKETCHNAV_ASSIGN_OR_RETURN(const std::string graph_bytes, core::ReadFile(args.graph));
   SKETCHNAV_ASSIGN_OR_RETURN(const graph::RegionGraph g_file,
@@ -230,7 +241,7 @@ core::Status Run(const PlanArgs& args) {
   for (const graph::Floor& f : g.floors) {
     SKETCHNAV_ASSIGN_OR_RETURN(
         plan::FloorMap m,
-        plan::BuildFloorMap(g, f.id, obstacles, placement.T_world_sketch, plan::StaticMapOptions{}));
+        plan::BuildFloorMap(g, f.id, obstacles, placement.T_world_sketch, map_options));
     // An obstacle that covers no cell does nothing: say so (most often the file is in another
     // frame than the map, e.g. the graph frame while --align places the map in the world).
     for (const std::size_t i : m.obstacles_without_cells) {
@@ -377,7 +388,8 @@ core::Status Run(const PlanArgs& args) {
                   {"goal", args.goal},
                   {"obstacles", obstacles.size()},
                   {"v_max_mps", R6(args.v_max_mps)},
-                  {"a_max_mps2", R6(args.a_max_mps2)}};
+                  {"a_max_mps2", R6(args.a_max_mps2)},
+                  {"resolution_m", args.resolution_m}};
   // The route aims at the task point unless --goal entrance; SelectGoal's entrance (when the start
   // is outside the region) is then the door the guide enters by.
   const Vec2 goal_point = route.legs.back().guide.guide_m.back();
@@ -501,6 +513,12 @@ void RegisterPlan(CLI::App& app, Outcome& outcome) {
   cmd->add_option("--scale", args->scale, "PNG pixels per metre (default 40)");
   cmd->add_option("--max-iterations", args->max_iterations,
                   "L-BFGS iteration limit per floor (default 1000)");
+  cmd->add_option("--resolution", args->resolution_m,
+                  "Cell size of the planning grid, m (default 0.05); coarser plans large floors "
+                  "faster and in less memory");
+  cmd->add_option("--max-cells", args->max_cells,
+                  "Largest planning grid per floor, cells (default 134217728 = 2^27, about 6.5 "
+                  "GB); a floor needing more is refused");
   cmd->callback([args, &outcome]() { outcome.status = Run(*args); });
 }
 
