@@ -274,6 +274,14 @@ TEST_F(AlignCliTest, NoPointsInTheHeightBand) {
                 {"floor.xyz"});
 }
 
+TEST_F(AlignCliTest, TooFewPointsToFixAPose) {
+  Write("few.xyz", "1 1 1.5\n2 1 1.5\n3 1 1.5\n");
+  ExpectFailure({"align", "--graph", "b.graph.json", "--cloud", "few.xyz", "-o", "a.json"}, 3,
+                "few.xyz: only 3 of the 3 cloud points remain after the height band and the 0.05 m "
+                "voxel grid; aligning needs at least 10 (a smaller voxel_m keeps more)",
+                {"few.xyz"});
+}
+
 TEST_F(AlignCliTest, GraphThatFailsValidation) {
   graph::RegionGraph g = Building();
   g.portals[0].b = "r9";

@@ -463,6 +463,13 @@ core::Result<AlignmentResult> Align(const graph::RegionGraph& graph, const std::
   const graph::Floor* floor = graph.FindFloor(floor_id);
   SKETCHNAV_CHECK(floor != nullptr);
   SKETCHNAV_ASSIGN_OR_RETURN(const PreprocessedCloud pre, PreprocessCloud(cloud, *floor, options));
+  if (pre.points.size() < kMinAlignPoints) {
+    return core::BadInput(
+        "only " + std::to_string(pre.points.size()) + " of the " +
+        std::to_string(pre.points_input) + " cloud points remain after the height band and the " +
+        core::FormatNumber(options.voxel_m) + " m voxel grid; aligning needs at least " +
+        std::to_string(kMinAlignPoints) + " (a smaller voxel_m keeps more)");
+  }
   const PortalLines portals(graph, floor_id, model, options.inlier_dist_m);
   const WallCrossings crossings(model);
 

@@ -652,6 +652,30 @@ TEST(AlignTest, BadInputNamesTheProblem) {
   ASSERT_FALSE(r.ok());
   EXPECT_EQ(r.status().message(), "floor 'f0': the sketch has no walls to align to");
 
+  // Two points pass the band but are too few to fix a pose; a voxel grid larger than the floor
+  // leaves a few of many.
+  r = Align(g, "f0", low, AlignOptions{});
+  ASSERT_FALSE(r.ok());
+  EXPECT_EQ(r.status().code(), core::ErrorCode::kBadInput);
+  EXPECT_EQ(r.status().message(),
+            "only 2 of the 2 cloud points remain after the height band and the 0.05 m voxel grid; "
+            "aligning needs at least 10 (a smaller voxel_m keeps more)");
+  Cloud many;
+  for (int i = 0; i < 200; ++i) many.points.emplace_back(0.1 * i, 0.05 * (i % 7), 0.0);
+  AlignOptions huge_voxel;
+  huge_voxel.voxel_m = 1e300;
+  r = Align(g, "f0", many, huge_voxel);
+  ASSERT_FALSE(r.ok());
+  EXPECT_EQ(r.status().code(), core::ErrorCode::kBadInput);
+  EXPECT_EQ(r.status().message().rfind(
+                "only 1 of the 200 cloud points remain after the height band and the 1e+300 m "
+                "voxel grid",
+                0),
+            0u)
+      << r.status().message();
+  many.points.resize(10);
+  EXPECT_TRUE(Align(g, "f0", many, AlignOptions{}).status().code() != core::ErrorCode::kBadInput);
+
   AlignOptions bad;
   bad.refine_rounds = 0;
   r = Align(g, "f0", low, bad);

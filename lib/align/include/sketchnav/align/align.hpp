@@ -189,9 +189,15 @@ struct AlignmentResult {
   std::size_t points_used = 0;     ///< After the voxel grid.
 };
 
+/// Fewest cloud points Align works with, after the height band and the voxel grid: a pose fitted
+/// to fewer is not determined by the cloud (4 points, all on one wall, "fit" a dozen poses
+/// perfectly).
+inline constexpr std::size_t kMinAlignPoints = 10;
+
 /// Aligns `cloud` to floor `floor_id` of `graph` (which must be valid).
-/// Errors: BadInput for an unknown floor, no points in the band, or a sketch without walls;
-/// Infeasible when sim2's scale leaves [min_scale, max_scale] or no hypothesis converges.
+/// Errors: BadInput for an unknown floor, no points in the band, fewer than kMinAlignPoints after
+/// the band and the voxel grid, or a sketch without walls; Infeasible when sim2's scale leaves
+/// [min_scale, max_scale] or no hypothesis converges.
 core::Result<AlignmentResult> Align(const graph::RegionGraph& graph, const std::string& floor_id,
                                     const Cloud& cloud, const AlignOptions& options);
 
