@@ -171,10 +171,15 @@ Pyramid BuildPyramid(const WallModel& model, const AlignOptions& options, int ma
   return p;
 }
 
+// One rotation of the scan. A point's pyramid cell at translation (a, b) is its cell + (a, b),
+// both counted from the pyramid cell of the rotated centroid at zero translation (k0): the
+// translation is (a, b) - k0 cells. So cells and (a, b) stay far below int's range however far
+// the cloud's frame is from the sketch's (a graph 1e12 m from its origin overflowed them).
 struct RotatedScan {
   double yaw = 0.0;
-  std::vector<Eigen::Vector2i> cells;  // base cell of each rotated point at zero translation
+  std::vector<Eigen::Vector2i> cells;  // each rotated point's cell, less k0
   int a_min = 0, a_max = -1, b_min = 0, b_max = -1;  // translation range, cells
+  Vec2 k0 = Vec2::Zero();                             // integers, in cells
 };
 
 struct Node {
@@ -234,7 +239,7 @@ class Search {
     if (n.bound <= Threshold()) return;
     const RotatedScan& s = scans_[static_cast<std::size_t>(n.rotation)];
     if (n.level == 0) {
-      Offer(n.bound, s.yaw, n.a, n.b);
+      Offer(n.bound, s, n.a, n.b);
       return;
     }
     const int half = 1 << (n.level - 1);
@@ -251,9 +256,10 @@ class Search {
     for (const Node& c : children) Visit(c);
   }
 
-  void Offer(double score, double yaw, int a, int b) {
+  void Offer(double score, const RotatedScan& s, int a, int b) {
     PoseHypothesis h;
-    h.T_sketch_cloud = {a * p_.resolution, b * p_.resolution, core::WrapAngle(yaw)};
+    h.T_sketch_cloud = {(a - s.k0.x()) * p_.resolution, (b - s.k0.y()) * p_.resolution,
+                        core::WrapAngle(s.yaw)};
     h.score = score;
     // Non-maximum suppression: one hypothesis per neighbourhood, the better one.
     for (const PoseHypothesis& f : found_) {
@@ -296,17 +302,25 @@ std::vector<PoseHypothesis> GlobalSearch(const WallModel& model, const Preproces
       RotatedScan s;
       s.yaw = core::WrapAngle(yaw);
       const Eigen::Matrix2d R = Eigen::Rotation2Dd(s.yaw).matrix();
+      const Vec2 rc = R * centroid;
+      const Vec2 rc_cell = (rc - pyramid.origin) / pyramid.resolution;
+      s.k0 = Vec2(std::floor(rc_cell.x()), std::floor(rc_cell.y()));
+      // Points are within 2e6 m of each other (ReadCloud bounds coordinates by 1e6 m) and the
+      // search resolution is >= 1 cm: relative cells fit an int (exact: integers in doubles).
       for (const Vec2& q : pts) {
         const Vec2 c = (R * q - pyramid.origin) / pyramid.resolution;
-        s.cells.emplace_back(static_cast<int>(std::floor(c.x())),
-                             static_cast<int>(std::floor(c.y())));
+        s.cells.emplace_back(static_cast<int>(std::floor(c.x()) - s.k0.x()),
+                             static_cast<int>(std::floor(c.y()) - s.k0.y()));
       }
-      // The scan's centroid anywhere inside the model's bounds.
-      const Vec2 rc = R * centroid;
-      s.a_min = static_cast<int>(std::ceil((model.bounds.min.x() - rc.x()) / pyramid.resolution));
-      s.a_max = static_cast<int>(std::floor((model.bounds.max.x() - rc.x()) / pyramid.resolution));
-      s.b_min = static_cast<int>(std::ceil((model.bounds.min.y() - rc.y()) / pyramid.resolution));
-      s.b_max = static_cast<int>(std::floor((model.bounds.max.y() - rc.y()) / pyramid.resolution));
+      // The scan's centroid anywhere inside the model's bounds (within the pyramid's cells).
+      s.a_min = static_cast<int>(
+          std::ceil((model.bounds.min.x() - rc.x()) / pyramid.resolution) + s.k0.x());
+      s.a_max = static_cast<int>(
+          std::floor((model.bounds.max.x() - rc.x()) / pyramid.resolution) + s.k0.x());
+      s.b_min = static_cast<int>(
+          std::ceil((model.bounds.min.y() - rc.y()) / pyramid.resolution) + s.k0.y());
+      s.b_max = static_cast<int>(
+          std::floor((model.bounds.max.y() - rc.y()) / pyramid.resolution) + s.k0.y());
       scans.push_back(std::move(s));
     }
   }

@@ -204,6 +204,40 @@ TEST(AlignTest, RecoversPoseWithoutInitialGuess) {
   }
 }
 
+// The sketch's frame 1e9 m (and, in x, 3e12 m) from the cloud's: the global search counts cells
+// from the scan's centroid, so no cell or translation index overflows (a graph 1e12 m from its
+// origin overflowed int in the search, undefined behaviour, and the alignment failed).
+TEST(AlignTest, SketchFarFromTheCloudFrame) {
+  auto shifted = [](RegionGraph g, const Vec2& d) {
+    for (graph::Region& r : g.regions) {
+      for (Vec2& p : r.polygon.outer) p += d;
+      for (core::Ring& hole : r.polygon.holes) {
+        for (Vec2& p : hole) p += d;
+      }
+      r.task_point += d;
+    }
+    for (graph::Portal& p : g.portals) {
+      p.p0 += d;
+      p.p1 += d;
+    }
+    for (graph::Wall& w : g.walls) {
+      for (Vec2& p : w.points) p += d;
+    }
+    return g;
+  };
+  const Pose2 truth{3.1, -2.4, 0.6};
+  ScanSpec spec;
+  spec.T_sketch_cloud = truth;
+  const Cloud cloud = MakeScan(Office(), spec);
+  for (const Vec2& d : {Vec2(1e9, -1e9), Vec2(3e12, 5.0)}) {
+    const auto r = Align(shifted(Office(), d), "f0", cloud, AlignOptions{});
+    ASSERT_TRUE(r.ok()) << r.status().ToString();
+    const Pose2 moved{truth.x_m + d.x(), truth.y_m + d.y(), truth.yaw_rad};
+    EXPECT_LT(TranslationError(r->best, moved), 0.02) << d.transpose();
+    EXPECT_LT(YawError(r->best, moved), 0.1 * kDeg) << d.transpose();
+  }
+}
+
 TEST(AlignTest, TwoRoomPartialScanWithoutInitialGuess) {
   ScanSpec spec;
   spec.T_sketch_cloud = {1.5, 4.0, -1.1};
