@@ -110,6 +110,27 @@ TEST_F(Sketch2GraphBadInput, AllWhitePlan) {
   EXPECT_EQ(r.err, "sketchnav: error: plan.pgm: no walls: no pixel is occupied (an all-white or blank plan?)\n");
 }
 
+// Option lengths and areas are turned into pixels saturated just past the image: a minimum
+// region area larger than any plan leaves no region (the cast of 1e300 / pixel area to an
+// integer was undefined, and the plan came out as if there were no minimum), and a widest door
+// larger than the plan works as the whole plan.
+TEST_F(Sketch2GraphBadInput, HugeOptionValuesActLikeThePlanSize) {
+  Write("plan.pgm", TwoRoomPgm());
+  const RunResult r =
+      ExpectFailure({"plan.pgm"}, {"--resolution", "0.05", "--min-region-area", "1e300"}, 3);
+  EXPECT_EQ(r.err,
+            "sketchnav: error: plan.pgm: no enclosed region: all free space touches the image "
+            "border or is smaller than min_region_area_m2 (1e+300 m^2)\n");
+  const RunResult wide = Run({"sketch2graph", "plan.pgm", "--resolution", "0.05", "--max-door",
+                              "1e300", "-o", "wide.graph.json"});
+  EXPECT_EQ(wide.exit_code, 0) << wide.err;
+  const RunResult usual =
+      Run({"sketch2graph", "plan.pgm", "--resolution", "0.05", "-o", "usual.graph.json"});
+  EXPECT_EQ(usual.exit_code, 0) << usual.err;
+  EXPECT_THAT(wide.out, ::testing::HasSubstr("2 regions"));
+  EXPECT_THAT(usual.out, ::testing::HasSubstr("2 regions"));
+}
+
 TEST_F(Sketch2GraphBadInput, ResolutionAbsent) {
   Write("plan.pgm", TwoRoomPgm());
   const RunResult r = ExpectFailure({"plan.pgm"}, {}, 3);

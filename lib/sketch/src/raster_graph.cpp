@@ -492,8 +492,9 @@ Result<SketchResult> RasterToGraph(const std::string& path, const RasterOptions&
   // (walls, pillars, unknown, outside, other regions), on the segmentation grid; ties go to the
   // first cell in row-major order. Regions without a whole cell fall back to the polygon's pole
   // of inaccessibility.
-  const int tf =
-      std::max(1, static_cast<int>(std::floor(options.segmentation_resolution_m / res + 1e-9)));
+  const int tf = std::max(1, raster::PixelCount(std::floor(options.segmentation_resolution_m / res +
+                                                          1e-9),
+                                               std::max(rows, cols) + 1));
   const int trows = rows / tf;
   const int tcols = cols / tf;
   cv::Mat cell_label(std::max(trows, 1), std::max(tcols, 1), CV_32S, cv::Scalar(0));
@@ -646,7 +647,8 @@ Result<SketchResult> RasterToGraph(const std::string& path, const RasterOptions&
   cv::Mat ink;  // the occupied pixels as drawn, made when the first drawn portal needs them
   // Portals move at most this far (pixels) to the narrowest cross-section of their opening,
   // staying well within a wall's half thickness of the region boundaries.
-  const int max_snap_px = std::max(1, static_cast<int>(std::floor(0.1 / res + 1e-9)));
+  const int max_snap_px =
+      std::max(1, raster::PixelCount(std::floor(0.1 / res + 1e-9), std::max(rows, cols) + 1));
   for (size_t i = 0; i < edges.size();) {
     size_t j = i;
     while (j < edges.size() && edges[j].a == edges[i].a && edges[j].b == edges[i].b) ++j;

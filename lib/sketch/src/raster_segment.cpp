@@ -601,6 +601,11 @@ Segmentation SegmentPlan(const cv::Mat& classes, const cv::Mat& lean_free, doubl
   const int rows = classes.rows;
   const int cols = classes.cols;
   const double px_area = res * res;
+  // Option lengths and areas in pixels, saturated just past the image.
+  const int side_px = std::max(rows, cols) + 1;
+  const std::int64_t area_px = static_cast<std::int64_t>(rows) * cols + 1;
+  auto ceil_px = [&](double metres) { return PixelCount(std::ceil(metres / res), side_px); };
+  auto ceil_area_px = [&](double m2) { return PixelCount(std::ceil(m2 / px_area), area_px); };
   Segmentation seg;
 
   cv::Mat ink = classes == kOccupied;
@@ -611,20 +616,20 @@ Segmentation SegmentPlan(const cv::Mat& classes, const cv::Mat& lean_free, doubl
   if (cv::countNonZero(unknown) > 0) {
     cv::Mat small = unknown.clone();
     cv::Mat cleared(rows, cols, CV_8U, cv::Scalar(0));
-    RemoveSmallComponents(small, static_cast<int64_t>(std::ceil(o.min_region_area_m2 / px_area)),
-                          std::max(rows, cols) + 1, &cleared);
+    RemoveSmallComponents(small, ceil_area_px(o.min_region_area_m2), std::max(rows, cols) + 1,
+                          &cleared);
     unknown = small;
     cleared.setTo(0, lean_free);
     ink |= cleared;
   }
   // 2. Specks and text: small ink components (small area and small extent) are dropped.
-  SetSmallComponents(ink, static_cast<int>(std::ceil(o.min_door_width_m / res)), 8, false,
-                     static_cast<int64_t>(std::ceil(o.max_speck_area_m2 / px_area)), ink, 0);
+  SetSmallComponents(ink, ceil_px(o.min_door_width_m), 8, false, ceil_area_px(o.max_speck_area_m2),
+                     ink, 0);
 
   // 2b. Enclosed pockets of non-ink narrower than the narrowest door both ways (4-connected: the
   //     cells between hatch lines inside a wall's outline, counters of letters) are not space:
   //     they are filled, so hatched walls count as solid walls of their real thickness.
-  const int door_px = static_cast<int>(std::ceil(o.min_door_width_m / res));
+  const int door_px = ceil_px(o.min_door_width_m);
   // Solid as drawn, before the fill (pillars must be; a letter whose counter is filled is not).
   const cv::Mat unfilled = ink.clone();
   SetSmallComponents(~ink, door_px, 4, true, static_cast<int64_t>(door_px) * door_px, ink, 255);
@@ -634,7 +639,7 @@ Segmentation SegmentPlan(const cv::Mat& classes, const cv::Mat& lean_free, doubl
   // In a drawing a line is at least one pixel wide however coarse the plan (door swings and
   // furniture outlines are drawn one pixel thin at any scale); in an occupancy grid a pixel is a
   // measured cell, and a one-cell line coarser than max_line_width_m is a real thing.
-  const int fine_px = static_cast<int>(std::floor(o.max_line_width_m / res + 1e-9));
+  const int fine_px = PixelCount(std::floor(o.max_line_width_m / res + 1e-9), side_px);
   const int line_px = drawing && o.max_line_width_m > 0.0 ? std::max(1, fine_px) : fine_px;
   // The ink as drawn (before gaps are closed): measures how much of a closed shape is real ink.
   const cv::Mat drawn = ink.clone();
@@ -648,8 +653,7 @@ Segmentation SegmentPlan(const cv::Mat& classes, const cv::Mat& lean_free, doubl
     const int t = seg.wall_thickness_px;
     // Free-standing drawings made of thin lines only (words, furniture outlines, symbols) go
     // first: closing would join a word that nearly spans its room to the walls on both sides.
-    RemoveThinDrawings(static_cast<int>(std::ceil(o.max_clutter_size_m / res)), line_px + 1,
-                       unfilled, ink);
+    RemoveThinDrawings(ceil_px(o.max_clutter_size_m), line_px + 1, unfilled, ink);
     Close(ink, t);
     if (t >= line_px + 2) {
       Open(ink, line_px + 1);
@@ -660,8 +664,7 @@ Segmentation SegmentPlan(const cv::Mat& classes, const cv::Mat& lean_free, doubl
       // vertical runs) comes back; swings are curved.
       const cv::Mat before = ink.clone();
       Open(ink, line_px + 1);
-      RestoreWallStrokes(before, static_cast<int>(std::ceil(o.max_door_width_m / res)),
-                         std::max(3, static_cast<int>(std::ceil(0.25 / res))), ink);
+      RestoreWallStrokes(before, ceil_px(o.max_door_width_m), std::max(3, ceil_px(0.25)), ink);
     }
     // Closing fills the gaps of a wall; a solid it makes that is more than twice as thick as a
     // wall is a field of parallel thin lines (stair treads, hatched floor areas), i.e. a fill,
@@ -799,7 +802,7 @@ Segmentation SegmentPlan(const cv::Mat& classes, const cv::Mat& lean_free, doubl
   cv::Mat domain = ~(ink | unknown);
   domain.setTo(255, clutter);
   const int factor =
-      std::max(1, static_cast<int>(std::floor(o.segmentation_resolution_m / res + 1e-9)));
+      std::max(1, PixelCount(std::floor(o.segmentation_resolution_m / res + 1e-9), side_px));
   if (factor >= 2) {
     // Segment on a grid `factor` times coarser (a cell is free when all its pixels are), then
     // give each pixel its cell's label and grow the labels over the remaining free pixels.
@@ -898,7 +901,7 @@ Segmentation SegmentPlan(const cv::Mat& classes, const cv::Mat& lean_free, doubl
   std::vector<int> target(static_cast<size_t>(n) + 1);
   std::iota(target.begin(), target.end(), 0);
   std::vector<uint8_t> dropped(static_cast<size_t>(n) + 1, 0);
-  const int64_t min_area_px = static_cast<int64_t>(std::ceil(o.min_region_area_m2 / px_area));
+  const int64_t min_area_px = ceil_area_px(o.min_region_area_m2);
   // Min-heap of (area, id): areas only grow, so an entry whose area is stale is pushed again.
   std::priority_queue<std::pair<int64_t, int>, std::vector<std::pair<int64_t, int>>, std::greater<>>
       small;
