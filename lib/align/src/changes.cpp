@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <map>
 #include <utility>
@@ -421,8 +422,12 @@ Result<ChangeReport> DetectChanges(const graph::RegionGraph& graph, const std::s
   const double support = options.wall_support_m;
   const WallBuckets owners(walls, support);
   std::vector<int> owner(pts.size());
-  std::map<std::pair<int, int>, std::vector<int>> point_cells;
-  auto cell_of = [&](double v) { return static_cast<int>(std::floor(v / support)); };
+  std::map<std::pair<std::int64_t, std::int64_t>, std::vector<int>> point_cells;
+  // Cells of the sketch frame, whose coordinates have no bound (a valid graph may lie 1e12 m
+  // from its origin): 64-bit, the quotient clamped before the cast.
+  auto cell_of = [&](double v) {
+    return static_cast<std::int64_t>(std::clamp(std::floor(v / support), -1e18, 1e18));
+  };
   for (size_t i = 0; i < pts.size(); ++i) {
     owner[i] = owners.UniqueNearest(pts[i].head<2>());
     if (owner[i] < 0) continue;
@@ -431,8 +436,8 @@ Result<ChangeReport> DetectChanges(const graph::RegionGraph& graph, const std::s
   auto supported_piece = [&](const Vec2& pa, const Vec2& pb, size_t wall) {
     const Vec2 lo = pa.cwiseMin(pb);
     const Vec2 hi = pa.cwiseMax(pb);
-    for (int cy = cell_of(lo.y() - support); cy <= cell_of(hi.y() + support); ++cy) {
-      for (int cx = cell_of(lo.x() - support); cx <= cell_of(hi.x() + support); ++cx) {
+    for (std::int64_t cy = cell_of(lo.y() - support); cy <= cell_of(hi.y() + support); ++cy) {
+      for (std::int64_t cx = cell_of(lo.x() - support); cx <= cell_of(hi.x() + support); ++cx) {
         const auto it = point_cells.find({cx, cy});
         if (it == point_cells.end()) continue;
         for (int k : it->second) {

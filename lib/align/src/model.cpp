@@ -202,7 +202,30 @@ core::Result<WallModel> BuildWallModel(const graph::RegionGraph& graph, const st
     m.bounds.Extend(s.a);
     m.bounds.Extend(s.b);
   }
-  // Sample points along every segment, both end points included.
+  // The field's size first: a floor too large is refused before any sampling.
+  m.resolution_m = options.field_resolution_m;
+  m.max_distance_m = options.field_max_distance_m;
+  const core::Box2 box = m.bounds.Inflated(m.max_distance_m + m.resolution_m);
+  const double wx = std::ceil((box.max.x() - box.min.x()) / m.resolution_m);
+  const double wy = std::ceil((box.max.y() - box.min.y()) / m.resolution_m);
+  if (wx * wy > kMaxFieldCells) {
+    return core::BadInput("floor '" + floor_id + "': distance field of " + core::FormatNumber(wx) +
+                          " x " + core::FormatNumber(wy) +
+                          " cells exceeds 16 million; raise field_resolution_m (now " +
+                          core::FormatNumber(m.resolution_m) + ")");
+  }
+  // Sample points along every segment, both end points included: at most 16 million (many long
+  // walls at a fine spacing are refused, not allocated; the count is summed in double, so no
+  // integer overflows first).
+  double samples = 0.0;
+  for (const graph::WallSegment& s : m.segments) {
+    samples += std::ceil((s.b - s.a).norm() / options.model_spacing_m) + 1.0;
+  }
+  if (samples > kMaxFieldCells) {
+    return core::BadInput("floor '" + floor_id + "': " + core::FormatNumber(samples) +
+                          " wall samples exceed 16 million; raise model_spacing_m (now " +
+                          core::FormatNumber(options.model_spacing_m) + ")");
+  }
   for (std::size_t k = 0; k < m.segments.size(); ++k) {
     const graph::WallSegment& s = m.segments[k];
     const Vec2 d = s.b - s.a;
@@ -214,18 +237,6 @@ core::Result<WallModel> BuildWallModel(const graph::RegionGraph& graph, const st
       m.normals.push_back(normal);
       m.segment_of.push_back(static_cast<int>(k));
     }
-  }
-  // The field.
-  m.resolution_m = options.field_resolution_m;
-  m.max_distance_m = options.field_max_distance_m;
-  const core::Box2 box = m.bounds.Inflated(m.max_distance_m + m.resolution_m);
-  const double wx = std::ceil((box.max.x() - box.min.x()) / m.resolution_m);
-  const double wy = std::ceil((box.max.y() - box.min.y()) / m.resolution_m);
-  if (wx * wy > kMaxFieldCells) {
-    return core::BadInput("floor '" + floor_id + "': distance field of " + core::FormatNumber(wx) +
-                          " x " + core::FormatNumber(wy) +
-                          " cells exceeds 16 million; raise field_resolution_m (now " +
-                          core::FormatNumber(m.resolution_m) + ")");
   }
   m.origin = box.min;
   m.width = static_cast<int>(wx);

@@ -238,6 +238,29 @@ TEST(AlignTest, SketchFarFromTheCloudFrame) {
   }
 }
 
+// A floor too large for the distance field, or walls too long for the sample budget, is refused
+// before anything is sampled or allocated (a 1e9 m wall overflowed the sample count's int, and a
+// 1e6 m one took 2 GB and 14 s under ASan before the field check refused it).
+TEST(AlignTest, FloorsTooLargeAreRefusedBeforeSampling) {
+  ScanSpec spec;
+  spec.T_sketch_cloud = Pose2{3.1, -2.4, 0.6};
+  const Cloud cloud = MakeScan(Office(), spec);
+  auto r = Align(graph::ScaledGraph(Office(), 1e8), "f0", cloud, AlignOptions{});
+  ASSERT_FALSE(r.ok());
+  EXPECT_EQ(r.status().code(), core::ErrorCode::kBadInput);
+  EXPECT_NE(r.status().message().find("distance field of"), std::string::npos)
+      << r.status().message();
+  AlignOptions coarse_field;
+  coarse_field.field_resolution_m = 100.0;
+  coarse_field.model_spacing_m = 1e-3;
+  r = Align(graph::ScaledGraph(Office(), 300.0), "f0", cloud, coarse_field);
+  ASSERT_FALSE(r.ok());
+  EXPECT_EQ(r.status().code(), core::ErrorCode::kBadInput);
+  EXPECT_NE(r.status().message().find("wall samples exceed 16 million; raise model_spacing_m"),
+            std::string::npos)
+      << r.status().message();
+}
+
 TEST(AlignTest, TwoRoomPartialScanWithoutInitialGuess) {
   ScanSpec spec;
   spec.T_sketch_cloud = {1.5, 4.0, -1.1};
