@@ -177,9 +177,9 @@ Pyramid BuildPyramid(const WallModel& model, const AlignOptions& options, int ma
 // the cloud's frame is from the sketch's (a graph 1e12 m from its origin overflowed them).
 struct RotatedScan {
   double yaw = 0.0;
-  std::vector<Eigen::Vector2i> cells;  // each rotated point's cell, less k0
+  std::vector<Eigen::Vector2i> cells;                // each rotated point's cell, less k0
   int a_min = 0, a_max = -1, b_min = 0, b_max = -1;  // translation range, cells
-  Vec2 k0 = Vec2::Zero();                             // integers, in cells
+  Vec2 k0 = Vec2::Zero();                            // integers, in cells
 };
 
 struct Node {
@@ -313,14 +313,14 @@ std::vector<PoseHypothesis> GlobalSearch(const WallModel& model, const Preproces
                              static_cast<int>(std::floor(c.y()) - s.k0.y()));
       }
       // The scan's centroid anywhere inside the model's bounds (within the pyramid's cells).
-      s.a_min = static_cast<int>(
-          std::ceil((model.bounds.min.x() - rc.x()) / pyramid.resolution) + s.k0.x());
-      s.a_max = static_cast<int>(
-          std::floor((model.bounds.max.x() - rc.x()) / pyramid.resolution) + s.k0.x());
-      s.b_min = static_cast<int>(
-          std::ceil((model.bounds.min.y() - rc.y()) / pyramid.resolution) + s.k0.y());
-      s.b_max = static_cast<int>(
-          std::floor((model.bounds.max.y() - rc.y()) / pyramid.resolution) + s.k0.y());
+      s.a_min = static_cast<int>(std::ceil((model.bounds.min.x() - rc.x()) / pyramid.resolution) +
+                                 s.k0.x());
+      s.a_max = static_cast<int>(std::floor((model.bounds.max.x() - rc.x()) / pyramid.resolution) +
+                                 s.k0.x());
+      s.b_min = static_cast<int>(std::ceil((model.bounds.min.y() - rc.y()) / pyramid.resolution) +
+                                 s.k0.y());
+      s.b_max = static_cast<int>(std::floor((model.bounds.max.y() - rc.y()) / pyramid.resolution) +
+                                 s.k0.y());
       scans.push_back(std::move(s));
     }
   }

@@ -492,9 +492,9 @@ Result<SketchResult> RasterToGraph(const std::string& path, const RasterOptions&
   // (walls, pillars, unknown, outside, other regions), on the segmentation grid; ties go to the
   // first cell in row-major order. Regions without a whole cell fall back to the polygon's pole
   // of inaccessibility.
-  const int tf = std::max(1, raster::PixelCount(std::floor(options.segmentation_resolution_m / res +
-                                                          1e-9),
-                                               std::max(rows, cols) + 1));
+  const int tf =
+      std::max(1, raster::PixelCount(std::floor(options.segmentation_resolution_m / res + 1e-9),
+                                     std::max(rows, cols) + 1));
   const int trows = rows / tf;
   const int tcols = cols / tf;
   cv::Mat cell_label(std::max(trows, 1), std::max(tcols, 1), CV_32S, cv::Scalar(0));

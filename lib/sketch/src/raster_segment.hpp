@@ -2,11 +2,10 @@
 /// @file
 /// Room segmentation of a classified raster plan (private to lib/sketch).
 
-#include <opencv2/core.hpp>
-
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <opencv2/core.hpp>
 
 #include "sketchnav/sketch/sketch.hpp"
 
