@@ -9,9 +9,12 @@ function(sketchnav_set_warnings target)
     target_compile_options(${target} PRIVATE -Werror)
   endif()
   if(SKETCHNAV_SANITIZE)
-    target_compile_options(${target} PRIVATE -fsanitize=address,undefined -fno-omit-frame-pointer
-                                             -fno-sanitize-recover=undefined)
-    target_link_options(${target} PRIVATE -fsanitize=address,undefined)
+    # float-cast-overflow is not part of GCC's `undefined` group (it is of Clang's): a double
+    # beyond an integer's range cast to it, which hostile coordinates and options produce.
+    target_compile_options(${target} PRIVATE -fsanitize=address,undefined,float-cast-overflow
+                                             -fno-omit-frame-pointer
+                                             -fno-sanitize-recover=undefined,float-cast-overflow)
+    target_link_options(${target} PRIVATE -fsanitize=address,undefined,float-cast-overflow)
   endif()
   if(SKETCHNAV_BUILD_FUZZERS)
     # Coverage for libFuzzer in every target (the fuzz executables add -fsanitize=fuzzer when
