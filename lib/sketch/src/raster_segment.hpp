@@ -2,8 +2,6 @@
 /// @file
 /// Room segmentation of a classified raster plan (private to lib/sketch).
 
-#include <algorithm>
-#include <cmath>
 #include <cstdint>
 #include <opencv2/core.hpp>
 
