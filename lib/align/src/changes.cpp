@@ -14,6 +14,7 @@
 #include <utility>
 
 #include "sketchnav/core/format.hpp"
+#include "sketchnav/core/numeric.hpp"
 #include "sketchnav/graph/io.hpp"
 #include "sketchnav/graph/query.hpp"
 
@@ -424,10 +425,8 @@ Result<ChangeReport> DetectChanges(const graph::RegionGraph& graph, const std::s
   std::vector<int> owner(pts.size());
   std::map<std::pair<std::int64_t, std::int64_t>, std::vector<int>> point_cells;
   // Cells of the sketch frame, whose coordinates have no bound (a valid graph may lie 1e12 m
-  // from its origin): 64-bit, the quotient clamped before the cast.
-  auto cell_of = [&](double v) {
-    return static_cast<std::int64_t>(std::clamp(std::floor(v / support), -1e18, 1e18));
-  };
+  // from its origin): 64-bit and saturated.
+  auto cell_of = [&](double v) { return core::SaturatingFloor(v / support); };
   for (size_t i = 0; i < pts.size(); ++i) {
     owner[i] = owners.UniqueNearest(pts[i].head<2>());
     if (owner[i] < 0) continue;

@@ -4,8 +4,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <limits>
 #include <functional>
+#include <limits>
 #include <map>
 #include <memory>
 #include <set>
@@ -15,8 +15,9 @@
 
 #include "dxf_arrangement.hpp"
 #include "dxf_read.hpp"
-#include "sketchnav/core/format.hpp"
 #include "sketchnav/core/file_io.hpp"
+#include "sketchnav/core/format.hpp"
+#include "sketchnav/core/numeric.hpp"
 #include "sketchnav/graph/naming.hpp"
 #include "sketchnav/sketch/classify.hpp"
 #include "sketchnav/sketch/dxf_layers.hpp"
@@ -120,13 +121,6 @@ double Cross(const Vec2& u, const Vec2& v) { return u.x() * v.y() - u.y() * v.x(
 // 1e-8 m of precision at most.
 constexpr double kMaxAbsMetres = 1e8;
 
-// floor(q) as the integer index of a hash-grid cell, clamped so that the cast is defined for
-// any quotient (cells beyond the clamp share a bucket; lookups check real distances anyway).
-int64_t GridCell(double q) {
-  constexpr double kLimit = 4.0e18;  // < 2^63
-  return static_cast<int64_t>(std::clamp(std::floor(q), -kLimit, kLimit));
-}
-
 Vec2 ClosestOnSegment(const Vec2& p, const Vec2& a, const Vec2& b) {
   const Vec2 d = b - a;
   const double len2 = d.squaredNorm();
@@ -178,7 +172,7 @@ class SegmentIndex {
   std::vector<int> Near(const Vec2& p, double r) const { return Query(p, p, r); }
 
  private:
-  int64_t Cell(double v) const { return GridCell(v / cell_); }
+  int64_t Cell(double v) const { return core::SaturatingFloor(v / cell_); }
   static int64_t Pack(int64_t x, int64_t y) {
     return static_cast<int64_t>((static_cast<uint64_t>(x) << 32) ^
                                 (static_cast<uint64_t>(y) & 0xffffffffULL));
@@ -240,7 +234,7 @@ class Builder {
     // representative lies within the snap tolerance.
     const double tol = options_.snap_tolerance_m;
     std::unordered_map<int64_t, std::vector<int>> grid;  // lookups only
-    auto cell = [&](double v) { return GridCell(v / tol); };
+    auto cell = [&](double v) { return core::SaturatingFloor(v / tol); };
     auto pack = [](int64_t x, int64_t y) {
       return static_cast<int64_t>((static_cast<uint64_t>(x) << 32) ^
                                   (static_cast<uint64_t>(y) & 0xffffffffULL));

@@ -5,18 +5,18 @@
 #include <cstdint>
 #include <opencv2/core.hpp>
 
+#include "sketchnav/core/numeric.hpp"
 #include "sketchnav/sketch/sketch.hpp"
 
 namespace sketchnav::sketch::raster {
 
 /// v (a pixel count made from an option in metres or square metres, whole already: a ceil or
-/// floor) clamped to [0, limit]; NaN gives 0. Options may be any finite value, and casting a
-/// double beyond the integer's range is undefined; callers pass a limit just past the image
-/// (its longer side or its area, plus one), where a larger count changes nothing.
+/// floor) clamped to [0, limit]; NaN gives 0. Options may be any finite value; callers pass a
+/// limit just past the image (its longer side or its area, plus one), where a larger count
+/// changes nothing.
 template <typename Int>
 Int PixelCount(double v, Int limit) {
-  if (!(v > 0.0)) return 0;
-  return v >= static_cast<double>(limit) ? limit : static_cast<Int>(v);
+  return core::SaturatingCast<Int>(v, 0, limit);
 }
 
 /// The segmentation of one plan.
