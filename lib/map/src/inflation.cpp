@@ -9,6 +9,7 @@
 
 #include "edt1d.hpp"
 #include "sketchnav/core/internal/option_format.hpp"
+#include "sketchnav/core/numeric.hpp"
 
 namespace sketchnav::map {
 namespace {
@@ -183,15 +184,39 @@ void SquaredDistances(const OccupancyGrid& occupancy, const CellWindow& edt, con
 
 // C_base by squared distance in cells k = 0..margin^2: k = 0 is an occupied cell; the distance is
 // rounded to float first, exactly as the whole-grid transform stores it.
+// C_base of a cell at squared distance d2 (cells^2; 0: occupied) from the nearest occupied cell,
+// rounded to float as the layer stores it (the distance too, as the table always did).
+float BaseCostAtSquaredDistance(double d2, double resolution_m, const DynamicLayerOptions& o) {
+  if (d2 == 0.0) return static_cast<float>(BaseCost(true, 0.0, o));
+  const float d_m = static_cast<float>(std::sqrt(d2) * resolution_m);
+  return static_cast<float>(BaseCost(false, d_m, o));
+}
+
+// The squared distances a BaseCostTable holds at most (4 MB): every one within 1024 cells (51 m
+// at 5 cm). A wider margin (a large r_inf) computes the rest by formula rather than a table of
+// margin^2 entries, which for r_inf = 1 km at 5 cm would take 1.6 GB.
+constexpr std::size_t kMaxBaseTableEntries = std::size_t{1} << 20;
+
+// C_base by squared distance in cells: entry k for d2 = k, for k in 0..min(margin^2,
+// kMaxBaseTableEntries - 1).
 std::vector<float> BaseCostTable(double resolution_m, int margin, const DynamicLayerOptions& o) {
-  const std::size_t n = static_cast<std::size_t>(margin) * static_cast<std::size_t>(margin) + 1;
+  const std::size_t n =
+      std::min(static_cast<std::size_t>(margin) * static_cast<std::size_t>(margin) + 1,
+               kMaxBaseTableEntries);
   std::vector<float> table(n);
-  table[0] = static_cast<float>(BaseCost(true, 0.0, o));
-  for (std::size_t k = 1; k < n; ++k) {
-    const float d_m = static_cast<float>(std::sqrt(static_cast<double>(k)) * resolution_m);
-    table[k] = static_cast<float>(BaseCost(false, d_m, o));
+  for (std::size_t k = 0; k < n; ++k) {
+    table[k] = BaseCostAtSquaredDistance(static_cast<double>(k), resolution_m, o);
   }
   return table;
+}
+
+// C_base at squared distance d2 (a whole number, from the distance transform) within `margin`
+// cells: from `table` (BaseCostTable), by formula past its end, 0 beyond the margin.
+float BaseCostOf(const std::vector<float>& table, double d2, int margin, double resolution_m,
+                 const DynamicLayerOptions& o) {
+  if (d2 < static_cast<double>(table.size())) return table[static_cast<std::size_t>(d2)];
+  const double m = static_cast<double>(margin);
+  return d2 <= m * m ? BaseCostAtSquaredDistance(d2, resolution_m, o) : 0.0f;
 }
 
 // S of METHOD.md sec. 2 for one cell: the sum of the valid non-zero scores of its ring of W
@@ -208,7 +233,10 @@ double ChronologicalScoreSum(const float* ring, std::uint32_t nonzero, int oldes
 }  // namespace
 
 int InflationMarginCells(const GridGeometry& geometry, const DynamicLayerOptions& options) {
-  return static_cast<int>(std::ceil(options.r_inf_m / geometry.resolution_m)) + 1;
+  const double diagonal = std::ceil(
+      std::hypot(static_cast<double>(geometry.width), static_cast<double>(geometry.height)));
+  return core::SaturatingCast<int>(std::ceil(options.r_inf_m / geometry.resolution_m) + 1.0, 1,
+                                   static_cast<int>(diagonal) + 1);
 }
 
 Grid2D<float> DistanceTransform(const OccupancyGrid& occupancy) {
@@ -256,7 +284,6 @@ CostGrid ComputeBaseCost(const OccupancyGrid& occupancy, const CellWindow& windo
   if (w.Empty()) return base;
   const int margin = InflationMarginCells(g, options);
   const std::vector<float> table = BaseCostTable(g.resolution_m, margin, options);
-  const double max_d2 = static_cast<double>(table.size() - 1);
   std::vector<std::int32_t> column;
   std::vector<double> f, d, z;
   std::vector<int> v;
@@ -266,7 +293,7 @@ CostGrid ComputeBaseCost(const OccupancyGrid& occupancy, const CellWindow& windo
   SquaredDistances(occupancy, g.Clip(w.Inflated(margin)), w, margin, scratch,
                    [&](int x, int y, double d2) {
                      b[static_cast<std::size_t>(y) * width + static_cast<std::size_t>(x)] =
-                         d2 <= max_d2 ? table[static_cast<std::size_t>(d2)] : 0.0f;
+                         BaseCostOf(table, d2, margin, g.resolution_m, options);
                    });
   return base;
 }
@@ -320,14 +347,13 @@ void DynamicLayer::ComputeRegionBase(const OccupancyGrid& occupancy, const CellW
       static_cast<std::size_t>(nx) * static_cast<std::size_t>(region.y_max - region.y_min);
   if (region_base_.size() < n) region_base_.resize(n);
   float* out = region_base_.data();
-  const float* table = base_table_.data();
-  const double max_d2 = static_cast<double>(base_table_.size() - 1);
+  const double res = g.resolution_m;
   EdtScratch scratch{column_, f_, d_, z_, v_};
   SquaredDistances(occupancy, g.Clip(region.Inflated(margin_)), region, margin_, scratch,
                    [&](int x, int y, double d2) {
                      out[static_cast<std::size_t>(y - region.y_min) * static_cast<std::size_t>(nx) +
                          static_cast<std::size_t>(x - region.x_min)] =
-                         d2 <= max_d2 ? table[static_cast<std::size_t>(d2)] : 0.0f;
+                         BaseCostOf(base_table_, d2, margin_, res, options_);
                    });
 }
 

@@ -5,6 +5,7 @@
 #include <limits>
 
 #include "sketchnav/core/internal/option_format.hpp"
+#include "sketchnav/core/numeric.hpp"
 
 namespace sketchnav::map {
 namespace {
@@ -60,11 +61,32 @@ void OpenPortal(const core::Vec2& w0, const core::Vec2& w1, double width_m, int 
   // Sample spacing res/4: every cell whose centre lies in the band keeps an in-band part that
   // holds a disc of radius >= res/4, larger than the lattice's covering radius res/(4 sqrt 2).
   const double step = 0.25 * g.resolution_m;
-  const int n_along = std::max(1, static_cast<int>(std::ceil(2.0 * half_w / step)));
-  const int n_across = static_cast<int>(std::ceil(o.max_wall_thickness_m / step));
+  // The band along the portal is sampled where it can meet the grid: [-half_w, half_w] clipped
+  // to the projections of the grid's corners (a valid graph's portal may be wider than the
+  // floor, and its width any finite value). A walk across leaves the grid, and stops, within
+  // the grid's diagonal.
+  const double gw = g.width * g.resolution_m;
+  const double gh = g.height * g.resolution_m;
+  double u_lo = std::numeric_limits<double>::infinity();
+  double u_hi = -u_lo;
+  for (const core::Vec2& corner :
+       {core::Vec2(0.0, 0.0), core::Vec2(gw, 0.0), core::Vec2(0.0, gh), core::Vec2(gw, gh)}) {
+    const double u = (g.origin_m + corner - mid).dot(dir);
+    u_lo = std::min(u_lo, u);
+    u_hi = std::max(u_hi, u);
+  }
+  const double ua = std::max(-half_w, u_lo);
+  const double ub = std::min(half_w, u_hi);
+  if (!(ua <= ub)) return;
+  const int max_steps = core::SaturatingCast<int>(std::ceil(std::hypot(gw, gh) / step) + 2.0, 1,
+                                                  std::numeric_limits<int>::max() - 1);
+  const int n_along =
+      std::max(1, core::SaturatingCast<int>(std::ceil((ub - ua) / step), 0, max_steps));
+  const int n_across =
+      core::SaturatingCast<int>(std::ceil(o.max_wall_thickness_m / step), 0, max_steps);
   std::vector<Cell> pending;
   for (int i = 0; i <= n_along; ++i) {
-    const double u = -half_w + 2.0 * half_w * i / n_along;
+    const double u = ua + (ub - ua) * i / n_along;
     for (int side = -1; side <= 1; side += 2) {
       pending.clear();
       int start_region = -2;  // not yet sampled

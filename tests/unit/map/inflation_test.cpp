@@ -282,9 +282,44 @@ TEST(InflationTest, ComputeBaseCostWindowMatchesBruteForceBitForBit) {
 TEST(InflationTest, InflationMarginCells) {
   DynamicLayerOptions o;
   o.r_inf_m = 1.0;
-  EXPECT_EQ(InflationMarginCells(Geometry(2, 2, 0.05), o), 21);
+  EXPECT_EQ(InflationMarginCells(Geometry(40, 40, 0.05), o), 21);
   o.r_inf_m = 0.45;
-  EXPECT_EQ(InflationMarginCells(Geometry(2, 2, 0.1), o), 6);
+  EXPECT_EQ(InflationMarginCells(Geometry(40, 40, 0.1), o), 6);
+  // No wider than the grid's diagonal (ceil(hypot(30, 40)) = 50) + 1, for any finite r_inf.
+  EXPECT_EQ(InflationMarginCells(Geometry(30, 40, 0.1), o), 6);
+  o.r_inf_m = 1e3;
+  EXPECT_EQ(InflationMarginCells(Geometry(30, 40, 0.1), o), 51);
+  o.r_inf_m = 1e300;
+  EXPECT_EQ(InflationMarginCells(Geometry(30, 40, 0.1), o), 51);
+}
+
+// An inflation radius past the grid (any finite r_inf_m is valid) gives the costs of the formula
+// at every distance, also beyond the squared distances the cost table holds (2^20: 1024 cells).
+TEST(InflationTest, RadiusWiderThanTheGridMatchesTheFormulaBitForBit) {
+  DynamicLayerOptions o;
+  o.beta = 100.0;
+  o.alpha = 0.002;  // 1/m: still 13.6 cost units 999 m away
+  o.r_ins_m = 0.0;
+  for (double r_inf : {1e3, 1e9, 1e300}) {
+    o.r_inf_m = r_inf;
+    ASSERT_TRUE(o.Validate().ok());
+    OccupancyGrid occ(Geometry(1100, 3, 1.0), 0);
+    occ.at(0, 1) = 1;
+    const CostGrid base = ComputeBaseCost(occ, occ.geometry().Full(), o);
+    auto layer = DynamicLayer::Create(occ.geometry(), o);
+    ASSERT_TRUE(layer.ok());
+    ASSERT_TRUE(layer->Update(occ, occ.geometry().Full()).ok());
+    for (int y = 0; y < 3; ++y) {
+      for (int x = 0; x < 1100; ++x) {
+        const double d2 = static_cast<double>(x * x + (y - 1) * (y - 1));
+        const float expected =
+            static_cast<float>(BaseCost(d2 == 0.0, static_cast<float>(std::sqrt(d2)), o));
+        ASSERT_EQ(base.at(x, y), expected) << "r_inf " << r_inf << " cell " << x << ", " << y;
+        ASSERT_EQ(layer->base().at(x, y), expected) << "r_inf " << r_inf << " cell " << x;
+      }
+    }
+    EXPECT_GT(base.at(999, 1), 10.0f);  // 999 m away, past the table
+  }
 }
 
 // An empty change window recomputes no C_base: the cells step with dC = 0, so a rise in C_base

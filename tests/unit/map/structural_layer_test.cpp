@@ -157,6 +157,34 @@ TEST(StructuralLayerTest, TwoRoomsJoinedOnlyThroughTheDoor) {
   EXPECT_EQ(Flood(closed, in_a, 254.0f).at(in_b), 0);
 }
 
+// Any finite wall thickness and portal width is valid: beyond the grid they change nothing, and
+// the portal sampling stays within the grid (before, 1e9 overflowed the sample counts).
+TEST(StructuralLayerTest, HugeWallThicknessAndPortalWidthActLikeTheGridSize) {
+  auto reference = BuildStructuralLayer(TwoRooms(), "f0", core::Pose2::Identity(), {});
+  ASSERT_TRUE(reference.ok());
+  StructuralLayerOptions thick;
+  for (double t : {20.0, 1e9, 1e300}) {
+    thick.max_wall_thickness_m = t;
+    auto r = BuildStructuralLayer(TwoRooms(), "f0", core::Pose2::Identity(), thick);
+    ASSERT_TRUE(r.ok()) << r.status().message();
+    EXPECT_EQ(r->cost.data(), reference->cost.data()) << "thickness " << t;
+  }
+  // A door as wide as the wall (and wider): the whole wall between the rooms opens, once.
+  graph::RegionGraph wide = TwoRooms();
+  wide.portals[0].width_m = 20.0;
+  auto as_wide = BuildStructuralLayer(wide, "f0", core::Pose2::Identity(), {});
+  ASSERT_TRUE(as_wide.ok());
+  EXPECT_EQ(as_wide->cost.at(92, 10), 0.0f);    // the wall column, far below the door
+  EXPECT_EQ(as_wide->cost.at(92, 75), 0.0f);    // and far above it
+  EXPECT_EQ(as_wide->cost.at(92, 95), 254.0f);  // beyond the rooms (y > 4 m) the wall stays
+  for (double w : {1e9, 1e300}) {
+    wide.portals[0].width_m = w;
+    auto r = BuildStructuralLayer(wide, "f0", core::Pose2::Identity(), {});
+    ASSERT_TRUE(r.ok()) << r.status().message();
+    EXPECT_EQ(r->cost.data(), as_wide->cost.data()) << "width " << w;
+  }
+}
+
 TEST(StructuralLayerTest, HolesAreLethal) {
   graph::RegionGraph g = TwoRooms();
   g.regions[0].polygon.holes.push_back({{1, 1}, {1, 2}, {2, 2}, {2, 1}});  // CW pillar

@@ -50,9 +50,11 @@ Grid2D<float> DistanceTransform(const OccupancyGrid& occupancy);
 /// window are exact up to r_inf.
 Grid2D<float> DistanceTransform(const OccupancyGrid& occupancy, const CellWindow& window);
 
-/// The inflation margin of `options` on `geometry`, in cells: ceil(r_inf / resolution) + 1. Every
-/// cell farther than this from an occupied cell has C_inf = 0, so an occupancy change moves C_base
-/// only within this many cells of it. Precondition: both valid (not re-checked).
+/// The inflation margin of `options` on `geometry`, in cells: ceil(r_inf / resolution) + 1, but
+/// at most the grid's diagonal + 1 (no two cells of the grid are farther apart, so a larger
+/// margin changes no cost, and r_inf may be any finite value). Every cell farther than this from
+/// an occupied cell has C_inf = 0, so an occupancy change moves C_base only within this many
+/// cells of it. Precondition: both valid (not re-checked).
 int InflationMarginCells(const GridGeometry& geometry, const DynamicLayerOptions& options);
 
 /// METHOD.md sec. 2, C_inf(d) = beta * exp(-alpha * (d - r_ins)) for d <= r_inf, else 0.
@@ -144,7 +146,7 @@ class DynamicLayer {
   std::vector<std::uint8_t> rest_;      // 1: observed, all W scores valid and zero (see Step)
   std::vector<CellWindow> written_rows_;  // see written_rows()
   int margin_ = 0;                      // InflationMarginCells
-  std::vector<float> base_table_;       // C_base by squared distance in cells, 0..margin^2
+  std::vector<float> base_table_;       // BaseCostTable: C_base by squared distance in cells
   std::vector<float> region_base_;      // scratch, reused across updates
   std::vector<std::int32_t> column_;    // scratch: capped vertical distances
   std::vector<double> f_, d_, z_;       // scratch of the 1D transform
