@@ -314,6 +314,31 @@ core::Status AgentOptions::Validate() const {
   if (!NonNegativeFinite(yaw_min_speed_mps)) {
     return core::BadInput(Field("yaw_min_speed_mps", yaw_min_speed_mps, "must be >= 0 and finite"));
   }
+  // The work of one replan, which no option bounds alone: the local trajectory's pieces, and the
+  // samples of its safety check (a trajectory the check cannot sample is never published, so
+  // options under which no trajectory over the horizon could be are refused here).
+  if (!(horizon_m / waypoint_spacing_m <= kMaxLocalPieces)) {
+    return core::BadInput(Field("waypoint_spacing_m", waypoint_spacing_m,
+                                "must be >= horizon_m / " + core::FormatNumber(kMaxLocalPieces) +
+                                    " (" + core::FormatNumber(horizon_m / kMaxLocalPieces) +
+                                    "): at most " + core::FormatNumber(kMaxLocalPieces) +
+                                    " trajectory pieces per replan"));
+  }
+  const double max_samples = static_cast<double>(safety.max_samples);
+  if (!(horizon_m / safety.max_space_step_m + 1.0 <= max_samples)) {
+    return core::BadInput(Field("safety.max_space_step_m", safety.max_space_step_m,
+                                "must be >= horizon_m / (safety.max_samples - 1) (" +
+                                    core::FormatNumber(horizon_m / (max_samples - 1.0)) +
+                                    "): a trajectory over the horizon could not be checked"));
+  }
+  const double min_duration_s = horizon_m / velocity.v_max_mps;
+  if (!(min_duration_s / safety.max_time_step_s + 1.0 <= max_samples)) {
+    return core::BadInput(
+        Field("safety.max_time_step_s", safety.max_time_step_s,
+              "must be >= horizon_m / velocity.v_max_mps / (safety.max_samples - 1) (" +
+                  core::FormatNumber(min_duration_s / (max_samples - 1.0)) +
+                  "): a trajectory over the horizon could not be checked"));
+  }
   return core::Status::Ok();
 }
 

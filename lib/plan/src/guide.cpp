@@ -8,6 +8,7 @@
 #include <utility>
 
 #include "sketchnav/core/internal/option_format.hpp"
+#include "sketchnav/core/numeric.hpp"
 
 namespace sketchnav::plan {
 namespace {
@@ -177,8 +178,9 @@ core::Result<std::vector<core::Vec2>> PruneByLineOfSight(const map::CostGrid& co
 }
 
 core::Status SmoothOptions::Validate() const {
-  if (!(spacing_m > 0.0) || !std::isfinite(spacing_m)) {
-    return core::BadInput(FieldMessage("spacing_m", spacing_m, "must be > 0 and finite"));
+  if (!(spacing_m >= kMinSmoothSpacingM) || !std::isfinite(spacing_m)) {
+    return core::BadInput(
+        FieldMessage("spacing_m", spacing_m, "must be >= 0.001 (1 mm) and finite"));
   }
   if (iterations < 0) return core::BadInput(FieldMessage("iterations", iterations, "must be >= 0"));
   if (!(w_data >= 0.0 && w_data <= 1.0)) {
@@ -254,7 +256,8 @@ core::Result<std::vector<core::Vec2>> SmoothPath(const map::CostGrid& costs,
   for (std::size_t i = 0; i + 1 < vertices.size(); ++i) {
     const core::Vec2 a = vertices[i];
     const core::Vec2 b = vertices[i + 1];
-    const int pieces = std::max(1, static_cast<int>(std::ceil((b - a).norm() / options.spacing_m)));
+    const int pieces = core::SaturatingCast<int>(std::ceil((b - a).norm() / options.spacing_m), 1,
+                                                 std::numeric_limits<int>::max());
     x.push_back(a);
     fixed.push_back(vertex_fixed[i]);
     for (int k = 1; k < pieces; ++k) {

@@ -8,6 +8,7 @@
 #include "sketchnav/core/check.hpp"
 #include "sketchnav/core/format.hpp"
 #include "sketchnav/core/internal/option_format.hpp"
+#include "sketchnav/core/numeric.hpp"
 #include "sketchnav/map/inflation.hpp"
 
 namespace sketchnav::plan {
@@ -286,7 +287,8 @@ Eigen::Matrix3Xd ResampleGuide(const std::vector<core::Vec2>& guide_m, double z_
   SKETCHNAV_CHECK(guide_m.size() >= 2);
   SKETCHNAV_CHECK(waypoint_spacing_m > 0.0);
   const double length = PolylineLength(guide_m);
-  const int pieces = std::max(1, static_cast<int>(std::lround(length / waypoint_spacing_m)));
+  const int pieces =
+      core::SaturatingCast<int>(std::round(length / waypoint_spacing_m), 1, kMaxTrajectoryPieces);
   Eigen::Matrix3Xd ref(3, pieces - 1);
   std::size_t seg = 0;
   double seg_start = 0.0;  // arc length at guide_m[seg]
@@ -336,6 +338,13 @@ core::Result<TrajectoryResult> PlanTrajectory(const std::vector<core::Vec2>& gui
   opt.a_max_mps2 = limits.a_max_mps2;
   opt.initial_speed_mps = options.initial_speed_ratio * limits.v_max_mps;
   opt.initial_accel_mps2 = options.initial_accel_ratio * limits.a_max_mps2;
+  const double length = PolylineLength(guide_m);
+  if (!(std::round(length / options.waypoint_spacing_m) <= kMaxTrajectoryPieces)) {
+    return core::BadInput(FieldMessage("waypoint_spacing_m", options.waypoint_spacing_m,
+                                       "gives the " + Num(length) + " m guide more than " +
+                                           std::to_string(kMaxTrajectoryPieces) +
+                                           " trajectory pieces"));
+  }
   TrajectoryResult r;
   r.reference = ResampleGuide(guide_m, z_m, options.waypoint_spacing_m);
   SKETCHNAV_ASSIGN_OR_RETURN(r.optimizer, OptimizeTrajectory(head, tail, r.reference, field, opt));

@@ -95,8 +95,18 @@ core::Result<SafetyCheckResult> CheckTrajectoryClearance(const MincoS3& trajecto
     const bool too_many = !(n <= static_cast<double>(options.max_samples)) ||
                           total + static_cast<std::int64_t>(n) > options.max_samples;
     if (too_many) {
-      return core::BadInput("trajectory: needs more than max_samples = " +
-                            std::to_string(options.max_samples) + " samples");
+      // Not checked, so not safe: rejected, and hover (replanning with the same sampling would
+      // give a trajectory just as long to check).
+      SafetyCheckResult unchecked;
+      unchecked.verdict = SafetyVerdict::kReject;
+      unchecked.action = SafetyAction::kHover;
+      unchecked.min_clearance_m = -std::numeric_limits<double>::infinity();
+      unchecked.message =
+          "not checked: the trajectory (" + Num(trajectory.total_duration()) +
+          " s) needs more than max_samples = " + std::to_string(options.max_samples) +
+          " samples at max_time_step_s = " + Num(options.max_time_step_s) +
+          " s and max_space_step_m = " + Num(options.max_space_step_m) + " m: hover";
+      return unchecked;
     }
     steps[static_cast<std::size_t>(i)] = static_cast<std::int64_t>(n);
     total += static_cast<std::int64_t>(n);

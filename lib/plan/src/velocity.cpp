@@ -47,6 +47,12 @@ core::Status VelocityOptions::Validate() const {
   if (!NonNegativeFinite(lookahead_m)) {
     return core::BadInput(FieldMessage("lookahead_m", lookahead_m, "must be >= 0 and finite"));
   }
+  if (!(lookahead_m / sample_spacing_m <= kMaxForwardSamples)) {
+    return core::BadInput(FieldMessage("sample_spacing_m", sample_spacing_m,
+                                       "must be >= lookahead_m / 1e6 (" +
+                                           Num(lookahead_m / kMaxForwardSamples) +
+                                           "): at most 1e6 forward samples"));
+  }
   return core::Status::Ok();
 }
 

@@ -155,6 +155,27 @@ TEST(AgentOptionsTest, OutOfRangeOptionsNameFieldValueAndRule) {
     EXPECT_EQ(o.Validate().message(), "horizon_m = 0: must be > 0 and finite");
   }
   {
+    // Budgets of one replan: trajectory pieces and safety-check samples over the horizon.
+    AgentOptions o;
+    o.waypoint_spacing_m = 1e-3;
+    EXPECT_EQ(o.Validate().message(),
+              "waypoint_spacing_m = 0.001: must be >= horizon_m / 1000 (0.003): at most 1000 "
+              "trajectory pieces per replan");
+    o.waypoint_spacing_m = 0.003;
+    EXPECT_TRUE(o.Validate().ok());
+    o = AgentOptions{};
+    o.safety.max_space_step_m = 1e-9;
+    EXPECT_EQ(o.Validate().message(),
+              "safety.max_space_step_m = 1e-09: must be >= horizon_m / (safety.max_samples - 1) "
+              "(3e-06): a trajectory over the horizon could not be checked");
+    o = AgentOptions{};
+    o.safety.max_time_step_s = 1e-300;
+    EXPECT_EQ(o.Validate().message(),
+              "safety.max_time_step_s = 1e-300: must be >= horizon_m / velocity.v_max_mps / "
+              "(safety.max_samples - 1) (2e-06): a trajectory over the horizon could not "
+              "be checked");
+  }
+  {
     AgentOptions o;
     o.astar.c_lethal = 100.0;
     EXPECT_EQ(o.Validate().message(), "astar.c_lethal = 100: must equal plan_cost.c_lethal (254)");
@@ -464,6 +485,28 @@ TEST(AgentTest, StartInAWallIsAnOutcomeWithAReason) {
                 std::to_string(agent.plan_cost().geometry().WorldToCell(Vec2(5.0, 4.9)).y) +
                 "))");
   EXPECT_TRUE(out->guide_m.empty());
+  EXPECT_EQ(out->trajectory.num_pieces(), 0);
+}
+
+// A trajectory the safety check cannot sample within safety.max_samples is never published:
+// the agent hovers and says why (before, the check's error failed the step).
+TEST(AgentTest, TrajectoryTooLongToCheckIsAHoverWithAReason) {
+  AgentOptions o;
+  o.safety.max_samples = 150;  // a 3 m horizon at 2.5 cm needs 121: valid, but tight
+  ASSERT_TRUE(o.Validate().ok());
+  Agent agent = MakeAgent({"r1"}, o);
+  AgentInputs in;
+  in.odometry.p_m = TaskPoint3("r3");
+  auto out = agent.Step(in);
+  ASSERT_TRUE(out.ok()) << out.status().ToString();
+  EXPECT_TRUE(out->hover);
+  EXPECT_EQ(out->trace.safety_verdict, plan::SafetyVerdict::kReject);
+  EXPECT_EQ(out->trace.safety_action, plan::SafetyAction::kHover);
+  EXPECT_EQ(out->trace.safety_samples, 0);
+  EXPECT_NE(out->trace.reason.find("not checked: the trajectory ("), std::string::npos)
+      << out->trace.reason;
+  EXPECT_NE(out->trace.reason.find("needs more than max_samples = 150 samples"), std::string::npos)
+      << out->trace.reason;
   EXPECT_EQ(out->trajectory.num_pieces(), 0);
 }
 

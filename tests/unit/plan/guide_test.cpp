@@ -44,7 +44,11 @@ TEST(GuideTest, ValidateNamesFieldValueAndRule) {
   EXPECT_EQ(s.Validate().message(), "w_smooth = 0.7: must be in (0, 0.5]");
   s = SmoothOptions{};
   s.spacing_m = 0.0;
-  EXPECT_EQ(s.Validate().message(), "spacing_m = 0: must be > 0 and finite");
+  EXPECT_EQ(s.Validate().message(), "spacing_m = 0: must be >= 0.001 (1 mm) and finite");
+  s.spacing_m = 1e-9;  // 1e10 points on a 10 m guide
+  EXPECT_EQ(s.Validate().message(), "spacing_m = 1e-09: must be >= 0.001 (1 mm) and finite");
+  s.spacing_m = 0.001;
+  EXPECT_TRUE(s.Validate().ok());
 }
 
 TEST(SegmentCostTest, ExactIntegralOverCells) {

@@ -199,6 +199,8 @@ TEST(ResampleGuideTest, EqualArcLengthsOnAnLShape) {
   EXPECT_TRUE(ref.col(1).isApprox(Vec3(1, 0, 1.5)));
   EXPECT_TRUE(ref.col(2).isApprox(Vec3(1, 0.5, 1.5)));
   EXPECT_EQ(ResampleGuide({Vec2(0, 0), Vec2(0.2, 0)}, 1.0, 0.5).cols(), 0);
+  // The piece count saturates (the cast of 1e300 pieces is defined).
+  EXPECT_EQ(ResampleGuide({Vec2(0, 0), Vec2(1, 0)}, 1.0, 1e-300).cols(), kMaxTrajectoryPieces - 1);
 }
 
 TEST(SampleTrajectoryTest, FixedStepAndTheEnd) {
@@ -279,6 +281,16 @@ TEST(PlanTrajectoryTest, BadInputs) {
   auto nofield = PlanTrajectory({Vec2(0, 0), Vec2(1, 0)}, 1.0, {}, {}, {}, limits, 0.0);
   ASSERT_FALSE(nofield.ok());
   EXPECT_EQ(nofield.status().message(), "field: not set");
+  // More than kMaxTrajectoryPieces pieces (1 m at 1e-6 m is 1e6): refused before allocating.
+  TrajectoryOptions fine;
+  fine.waypoint_spacing_m = 1e-6;
+  auto many = PlanTrajectory({Vec2(0, 0), Vec2(1, 0)}, 1.0, {}, {}, field, limits, 0.0, fine);
+  ASSERT_FALSE(many.ok());
+  EXPECT_EQ(many.status().message(),
+            "waypoint_spacing_m = 1e-06: gives the 1 m guide more than 100000 trajectory pieces");
+  fine.waypoint_spacing_m = 1e-300;
+  EXPECT_FALSE(
+      PlanTrajectory({Vec2(0, 0), Vec2(1, 0)}, 1.0, {}, {}, field, limits, 0.0, fine).ok());
 }
 
 // The static map in a world frame: T_world_sketch = yaw 90 deg, (10, -2, 0.5). A sketch point

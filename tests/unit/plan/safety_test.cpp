@@ -59,12 +59,28 @@ TEST(SafetyTest, BadInputs) {
             "trajectory: must have pieces");
   EXPECT_EQ(CheckTrajectoryClearance(StraightLine(), DistanceField{}, o, 0.0).status().message(),
             "distance field: must be set");
+}
+
+// A trajectory the sampling bound cannot cover is not safe: rejected unchecked, hover (also for a
+// free path and a low forward risk, where a checked rejection would replan).
+TEST(SafetyTest, TooManySamplesRejectsUnchecked) {
   SafetyOptions few;
   few.max_samples = 10;  // the line needs 2 x 40 steps at 2.5 cm
-  EXPECT_EQ(CheckTrajectoryClearance(StraightLine(), Ball(Vec3::Zero(), 0.1), few, 0.0)
-                .status()
-                .message(),
-            "trajectory: needs more than max_samples = 10 samples");
+  auto r = CheckTrajectoryClearance(StraightLine(), Ball(Vec3(50.0, 50.0, 50.0), 0.1), few, 0.0);
+  ASSERT_TRUE(r.ok());
+  EXPECT_FALSE(r->accepted());
+  EXPECT_EQ(r->action, SafetyAction::kHover);
+  EXPECT_EQ(r->samples, 0);
+  EXPECT_EQ(r->min_clearance_m, -std::numeric_limits<double>::infinity());
+  EXPECT_EQ(r->message,
+            "not checked: the trajectory (2 s) needs more than max_samples = 10 samples at "
+            "max_time_step_s = 0.05 s and max_space_step_m = 0.025 m: hover");
+  // Enough samples: checked and accepted.
+  few.max_samples = 81;
+  r = CheckTrajectoryClearance(StraightLine(), Ball(Vec3(50.0, 50.0, 50.0), 0.1), few, 0.0);
+  ASSERT_TRUE(r.ok());
+  EXPECT_TRUE(r->accepted());
+  EXPECT_EQ(r->samples, 81);
 }
 
 // A ball of radius 0.1 at (1, 0.3, 1): the line passes 0.2 m from its surface at t = 1 s.

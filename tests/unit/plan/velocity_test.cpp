@@ -52,6 +52,16 @@ TEST(VelocityTest, ValidateNamesFieldValueAndRule) {
   o = VelocityOptions{};
   o.lookahead_m = -1.0;
   EXPECT_EQ(o.Validate().message(), "lookahead_m = -1: must be >= 0 and finite");
+  // At most 1e6 forward samples: the spacing and the look-ahead together.
+  o = VelocityOptions{};
+  o.sample_spacing_m = 1e-9;
+  EXPECT_EQ(o.Validate().message(),
+            "sample_spacing_m = 1e-09: must be >= lookahead_m / 1e6 (2e-06): at most 1e6 forward "
+            "samples");
+  o.sample_spacing_m = 2e-6;
+  EXPECT_TRUE(o.Validate().ok());
+  o.lookahead_m = 1e300;
+  EXPECT_FALSE(o.Validate().ok());
 }
 
 TEST(VelocityTest, RegimeBoundariesHandComputed) {

@@ -45,6 +45,11 @@
 
 namespace sketchnav::agent {
 
+/// The most pieces a local trajectory may have (AgentOptions::Validate checks horizon_m /
+/// waypoint_spacing_m against it): 1000, a 500 m horizon at the default 0.5 m spacing. One
+/// optimisation costs O(pieces) per iteration.
+inline constexpr double kMaxLocalPieces = 1000;
+
 /// Every parameter of one UAV's stack: the components' option structs (their defaults and ranges
 /// are documented with each struct) and the agent's own. Defaults that differ from a component's
 /// own default are set here and say why. Loaded from the `agent:` section of a mission YAML by
@@ -132,9 +137,13 @@ struct AgentOptions {
   double guide_period_s = 1.0;
   /// Length of the local guide segment optimised per replan, from the guide point nearest the
   /// planning start, metres; > 0. Default 3 m (about two seconds at the nominal 1.5 m/s).
+  /// A trajectory over it must be one the safety check can sample: horizon_m /
+  /// safety.max_space_step_m and horizon_m / velocity.v_max_mps / safety.max_time_step_s below
+  /// safety.max_samples.
   double horizon_m = 3.0;
   /// Spacing of the reference points q_ref_k on the local segment (one MINCO joint each; see
-  /// plan::TrajectoryOptions), metres; > 0. Default 0.5 m.
+  /// plan::TrajectoryOptions), metres; > 0 and at least horizon_m / kMaxLocalPieces. Default
+  /// 0.5 m.
   double waypoint_spacing_m = 0.5;
   /// The planning start comes from the active trajectory while the measured position is within
   /// this distance of it, else from the measured state (METHOD.md sec. 6), metres; >= 0.

@@ -55,9 +55,13 @@ core::Result<std::vector<core::Vec2>> PruneByLineOfSight(const map::CostGrid& co
                                                          const std::vector<std::size_t>& keep,
                                                          const PruneOptions& options = {});
 
+/// The finest SmoothOptions::spacing_m, metres: 1 mm, a fiftieth of the default 5 cm cell (a
+/// finer resampling changes nothing the grid can show, and a 1 km guide stays at 1e6 points).
+inline constexpr double kMinSmoothSpacingM = 1e-3;
+
 /// Options of SmoothPath.
 struct SmoothOptions {
-  /// Resampling step before smoothing, metres; > 0. Default 0.1 m.
+  /// Resampling step before smoothing, metres; >= kMinSmoothSpacingM. Default 0.1 m.
   double spacing_m = 0.1;
   /// Gauss-Seidel sweeps; >= 0. Default 100.
   int iterations = 100;

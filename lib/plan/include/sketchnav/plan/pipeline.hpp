@@ -194,8 +194,13 @@ core::Result<TrajectoryResult> PlanTrajectory(const std::vector<core::Vec2>& gui
                                               const VelocityLimits& limits, double c_front,
                                               const TrajectoryOptions& options = {});
 
+/// The most pieces PlanTrajectory gives a trajectory: 1e5, a 50 km guide at the default 0.5 m
+/// waypoint spacing (a guide that would need more is BadInput).
+inline constexpr int kMaxTrajectoryPieces = 100000;
+
 /// The reference points of PlanTrajectory: M - 1 points of `guide_m` at arc lengths k L / M,
-/// k = 1..M-1, lifted to z_m. Precondition: guide_m has >= 2 points, spacing > 0 (checked).
+/// k = 1..M-1, lifted to z_m, with M = round(L / waypoint_spacing_m) clamped to
+/// [1, kMaxTrajectoryPieces]. Precondition: guide_m has >= 2 points, spacing > 0 (checked).
 Eigen::Matrix3Xd ResampleGuide(const std::vector<core::Vec2>& guide_m, double z_m,
                                double waypoint_spacing_m);
 

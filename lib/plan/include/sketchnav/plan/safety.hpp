@@ -10,7 +10,8 @@
 /// where V_i = sum_{k=1..5} k |c_{i,k}| T_i^(k-1) bounds the speed on the piece from above (the
 /// triangle inequality on p_i'(t) = sum_k k c_{i,k} t^(k-1), 0 <= t <= T_i). So consecutive
 /// samples are at most max_time_step_s apart in time and at most max_space_step_m apart along the
-/// trajectory; the samples include both ends of every piece.
+/// trajectory; the samples include both ends of every piece. A trajectory that needs more than
+/// max_samples samples is not checked, and is rejected (action kHover).
 
 #include <cstdint>
 #include <string>
@@ -69,7 +70,7 @@ struct SafetyCheckResult {
   SafetyVerdict verdict = SafetyVerdict::kReject;
   SafetyAction action = SafetyAction::kHover;
   /// Minimum distance-field value over the samples, metres (-infinity if a sample was not
-  /// finite).
+  /// finite, or if the trajectory needed more than max_samples samples and none was taken).
   double min_clearance_m = 0.0;
   /// Global time of the first sample with the minimum, seconds.
   double t_min_s = 0.0;
@@ -87,8 +88,9 @@ struct SafetyCheckResult {
 /// with options.emergency_clearance_m. A rejection's action is kHover when AdaptLimits(c_front,
 /// options.velocity).hover (C_front >= C_stop, or C_front NaN) and kReplan otherwise. `c_front`
 /// is the forward risk of ForwardCost on the current guide (cost units of the C_dyn grid).
-/// BadInput for invalid options, an empty trajectory, an unset field, or more samples than
-/// options.max_samples.
+/// A trajectory that needs more than options.max_samples samples is rejected unchecked (action
+/// kHover, no samples, min_clearance_m -infinity; the message says so). BadInput for invalid
+/// options, an empty trajectory or an unset field.
 core::Result<SafetyCheckResult> CheckTrajectoryClearance(const MincoS3& trajectory,
                                                          const DistanceField& field,
                                                          const SafetyOptions& options,

@@ -12,6 +12,10 @@
 
 namespace sketchnav::plan {
 
+/// The most forward samples ForwardCost takes per call (VelocityOptions::Validate checks
+/// lookahead_m / sample_spacing_m against it).
+inline constexpr double kMaxForwardSamples = 1e6;
+
 /// Parameters of the adaptive limits (METHOD.md sec. 5). Costs in the C_dyn grid's units.
 struct VelocityOptions {
   /// Slow-down threshold C_s: below it the nominal limits hold; >= 0 and < c_stop. Default 50.
@@ -29,8 +33,9 @@ struct VelocityOptions {
   double v_min_mps = 0.3;
   /// Floor of the adapted acceleration limit a_min, m/s^2; in [0, a_max_mps2]. Default 0.5.
   double a_min_mps2 = 0.5;
-  /// Spacing of the forward samples S_p along the guide, metres; > 0. Default 0.1 m (two cells
-  /// at the default 5 cm resolution; smaller than an obstacle worth seeing).
+  /// Spacing of the forward samples S_p along the guide, metres; > 0 and at least
+  /// lookahead_m / kMaxForwardSamples. Default 0.1 m (two cells at the default 5 cm resolution;
+  /// smaller than an obstacle worth seeing).
   double sample_spacing_m = 0.1;
   /// How far ahead along the guide to sample, metres; >= 0. Default 2.0 m (about the braking
   /// distance at v_max plus a margin).
