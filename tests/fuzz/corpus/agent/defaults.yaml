@@ -1,0 +1,1 @@
+sequence: [r1, r4]
