@@ -13,6 +13,7 @@
 
 #include "cli_util.hpp"
 #include "sketchnav/core/file_io.hpp"
+#include "sketchnav/core/format.hpp"
 
 namespace sketchnav::testing {
 namespace {
@@ -384,6 +385,37 @@ TEST_F(PlanRun, ResolutionSetsThePlanningGrid) {
               fine["summary"]["length_m"].get<double>(), 0.5);
   // The grid cap is a flag too; the default grid of this floor (396 x 216 cells) fits.
   plan("capped.json", {"--max-cells", "85536"});
+}
+
+// Cells wider than half the narrowest door: the plan is made, with a warning naming the door.
+TEST_F(PlanRun, CellsWiderThanHalfTheNarrowestDoorAreWarnedAbout) {
+  SixRooms();
+  const nlohmann::json graph = nlohmann::json::parse(Slurp(Path("six.graph.json")));
+  double narrowest = 1e9;
+  std::string id;
+  for (const auto& p : graph["portals"]) {
+    if (p["kind"] == "door" || p["kind"] == "opening") {
+      if (p["width_m"].get<double>() < narrowest) {
+        narrowest = p["width_m"].get<double>();
+        id = p["id"].get<std::string>();
+      }
+    }
+  }
+  ASSERT_FALSE(id.empty());
+  auto run = [&](const std::string& resolution) {
+    return Run({"plan", "--graph", "six.graph.json", "--from", "16.4,7.4", "--to", "r4",
+                "--resolution", resolution, "-o", "p.json"});
+  };
+  const RunResult fine = run("0.1");
+  ASSERT_EQ(fine.exit_code, 0) << fine.err;
+  EXPECT_EQ(fine.err, "");
+  const RunResult coarse = run("0.5");
+  ASSERT_EQ(coarse.exit_code, 0) << coarse.err;
+  EXPECT_EQ(coarse.err, "sketchnav: warning: --resolution 0.5 m leaves portal " + id + " (" +
+                            sketchnav::core::FormatNumber(narrowest) +
+                            " m wide, the narrowest) fewer than 2 cells across: the grid may close "
+                            "or open it by rasterisation alone (--resolution " +
+                            sketchnav::core::FormatNumber(narrowest / 2) + " or finer keeps it)\n");
 }
 
 TEST_F(PlanRun, BadInputsFailWithOneLineAndNoOutput) {

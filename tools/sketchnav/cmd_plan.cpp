@@ -177,6 +177,29 @@ core::Ring ObstacleRing(const plan::StaticObstacle& o) {
   return ring;
 }
 
+// A door or opening fewer than two cells wide may be closed, or open, by rasterisation alone:
+// say so for the narrowest horizontal portal of `g` (world metres) when the grid is that coarse.
+void WarnIfCellsAreTooCoarse(const graph::RegionGraph& g, double resolution_m) {
+  const graph::Portal* narrowest = nullptr;
+  double narrowest_m = 0.0;
+  for (const graph::Portal& p : g.portals) {
+    if (graph::IsVertical(p.kind)) continue;
+    const double w = p.width_m > 0.0 ? p.width_m : (p.p1 - p.p0).norm();
+    if (narrowest == nullptr || w < narrowest_m) {
+      narrowest = &p;
+      narrowest_m = w;
+    }
+  }
+  if (narrowest == nullptr || !(resolution_m > 0.5 * narrowest_m)) return;
+  std::fprintf(stderr,
+               "sketchnav: warning: --resolution %s m leaves portal %s (%s m wide, the narrowest) "
+               "fewer than 2 cells across: the grid may close or open it by rasterisation alone "
+               "(--resolution %s or finer keeps it)\n",
+               core::FormatNumber(resolution_m).c_str(), narrowest->id.c_str(),
+               core::FormatNumber(narrowest_m).c_str(),
+               core::FormatNumber(0.5 * narrowest_m).c_str());
+}
+
 core::Status Run(const PlanArgs& args) {
   SKETCHNAV_ASSIGN_OR_RETURN(const FromPoint from, ParseFrom(args.from));
   if (!args.png.empty() && core::LowerExtension(args.png) != "png") {
@@ -237,6 +260,7 @@ core::Status Run(const PlanArgs& args) {
   if (!args.obstacles.empty()) {
     SKETCHNAV_ASSIGN_OR_RETURN(obstacles, plan::ReadObstaclesFile(args.obstacles, g));
   }
+  WarnIfCellsAreTooCoarse(g, args.resolution_m);
   std::vector<plan::FloorMap> maps;
   for (const graph::Floor& f : g.floors) {
     SKETCHNAV_ASSIGN_OR_RETURN(
