@@ -104,6 +104,44 @@ TEST_F(Sketch2GraphRun, SameInputSameBytes) {
   EXPECT_EQ(Slurp(Path("g1.geojson")), Slurp(Path("g2.geojson")));
 }
 
+// --min-door, --max-door and --min-region-area hold for DXF plans as for raster ones (they were
+// ignored for DXF).
+TEST_F(Sketch2GraphRun, DoorAndAreaFlagsApplyToDxfPlans) {
+  const std::string dxf = std::string(SKETCHNAV_SOURCE_DIR) + "/samples/six-rooms/six-rooms.dxf";
+  const RunResult base = Run({"sketch2graph", dxf, "-o", "base.json"});
+  ASSERT_EQ(base.exit_code, 0) << base.err;
+  EXPECT_THAT(base.out, HasSubstr("floor f0: 6 regions (6 room)\nportals: 6 (4 door, 2 opening)"));
+  // The two 0.9 m doors are narrower than --min-door: closed, and r6 (behind one) is cut off.
+  const RunResult narrow = Run({"sketch2graph", dxf, "-o", "narrow.json", "--min-door", "0.95"});
+  ASSERT_EQ(narrow.exit_code, 0) << narrow.err;
+  EXPECT_THAT(narrow.out, HasSubstr("portals: 4 (2 door, 2 opening)"));
+  EXPECT_THAT(narrow.err, HasSubstr("(r6): not reachable"));
+  // Doors up to 0.95 m only: the 1 m doors become openings.
+  const RunResult max = Run({"sketch2graph", dxf, "-o", "max.json", "--max-door", "0.95"});
+  ASSERT_EQ(max.exit_code, 0) << max.err;
+  EXPECT_THAT(max.out, HasSubstr("portals: 6 (2 door, 4 opening)"));
+  // Rooms of 28 m^2 are below 30 m^2: only the two 33 m^2 rooms are regions.
+  const RunResult area = Run({"sketch2graph", dxf, "-o", "area.json", "--min-region-area", "30"});
+  ASSERT_EQ(area.exit_code, 0) << area.err;
+  EXPECT_THAT(area.out, HasSubstr("floor f0: 2 regions"));
+  const RunResult none =
+      Run({"sketch2graph", dxf, "-o", "none.json", "--min-region-area", "1e300"});
+  EXPECT_EQ(none.exit_code, 3);
+  EXPECT_EQ(none.err, "sketchnav: error: " + dxf +
+                          ": no enclosed region: the largest enclosed face has 33 m^2, less than "
+                          "min_region_area_m2 = 1e+300 m^2\n");
+  // A door narrower than the DXF reader's wall-gap tolerance is a bad flag for a DXF only.
+  const RunResult tiny = Run({"sketch2graph", dxf, "-o", "tiny.json", "--min-door", "0.01"});
+  EXPECT_EQ(tiny.exit_code, 2);
+  EXPECT_EQ(tiny.err,
+            "sketchnav: error: --min-door 0.01: too narrow for a DXF plan (max_wall_gap_m = 0.05: "
+            "must be < min_door_width_m)\n");
+  Write("plan.pgm", TwoRoomPgm());
+  const RunResult raster = Run(
+      {"sketch2graph", "plan.pgm", "--resolution", "0.05", "-o", "r.json", "--min-door", "0.01"});
+  EXPECT_EQ(raster.exit_code, 0) << raster.err;
+}
+
 TEST_F(Sketch2GraphRun, HelpExplainsEveryFlagWithDefaults) {
   const RunResult r = Run({"sketch2graph", "--help"});
   EXPECT_EQ(r.exit_code, 0);

@@ -1,5 +1,6 @@
 // sketchnav sketch2graph: floor plans (raster or DXF) -> region graph, plus optional label image,
 // preview, GeoJSON and DOT. Flags -> options -> validate -> library -> summary -> exit code.
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -11,6 +12,7 @@
 
 #include "commands.hpp"
 #include "sketchnav/core/file_io.hpp"
+#include "sketchnav/core/format.hpp"
 #include "sketchnav/graph/export.hpp"
 #include "sketchnav/graph/floors.hpp"
 #include "sketchnav/graph/io.hpp"
@@ -39,6 +41,11 @@ struct Sketch2GraphArgs {
   bool allow_invalid = false;
   sketch::RasterOptions raster;
   sketch::DxfOptions dxf;
+  // Whether --min-door, --max-door, --min-region-area were given: they set the DXF options too
+  // (whose defaults differ from the raster ones).
+  bool min_door_given = false;
+  bool max_door_given = false;
+  bool min_region_area_given = false;
 };
 
 // --units: a number (metres per drawing unit) or a unit name.
@@ -138,8 +145,30 @@ core::Status Run(Sketch2GraphArgs args) {
   if (!args.wall_layers.empty()) args.dxf.wall_layers = args.wall_layers;
   if (!args.door_layers.empty()) args.dxf.door_layers = args.door_layers;
   // An out-of-range option is a bad flag value: a usage error (exit 2).
-  for (const core::Status& st : {args.raster.Validate(), args.dxf.Validate()}) {
-    if (!st.ok()) return core::UsageError("options: " + st.message());
+  if (core::Status st = args.raster.Validate(); !st.ok()) {
+    return core::UsageError("options: " + st.message());
+  }
+  // The door and area flags hold for DXF plans too; DXF's own rules on them (e.g. a door wider
+  // than the wall-gap tolerance) are checked only when a DXF is read.
+  const bool any_dxf = std::any_of(args.inputs.begin(), args.inputs.end(),
+                                   [](const std::string& in) { return sketch::IsDxfPath(in); });
+  if (any_dxf) {
+    if (args.min_door_given) args.dxf.min_door_width_m = args.raster.min_door_width_m;
+    if (args.max_door_given) {
+      args.dxf.max_door_width_m = args.raster.max_door_width_m;
+      // The widest opening is at least the widest door.
+      args.dxf.max_opening_width_m =
+          std::max(args.dxf.max_opening_width_m, args.dxf.max_door_width_m);
+    }
+    if (args.min_region_area_given) args.dxf.min_region_area_m2 = args.raster.min_region_area_m2;
+  }
+  if (core::Status st = args.dxf.Validate(); !st.ok()) {
+    const std::string m = st.message();
+    if (args.min_door_given && m.find("min_door_width_m") != std::string::npos) {
+      return core::UsageError("--min-door " + core::FormatNumber(args.raster.min_door_width_m) +
+                              ": too narrow for a DXF plan (" + m + ")");
+    }
+    return core::UsageError("options: " + m);
   }
   std::optional<graph::FloorsConfig> floors;
   if (!args.floors_yaml.empty()) {
@@ -269,14 +298,20 @@ void RegisterSketch2Graph(CLI::App& app, Outcome& outcome) {
       ->group(raster);
   cmd->add_option("--occupied-max", r.occupied_max, "Grey level below which a pixel is a wall")
       ->group(raster);
-  cmd->add_option("--min-door", r.min_door_width_m,
-                  "Narrower wall gaps are closed, not doors (m)")
-      ->group(raster);
-  cmd->add_option("--max-door", r.max_door_width_m,
-                  "Widest opening that separates two regions as a door (m)")
-      ->group(raster);
-  cmd->add_option("--min-region-area", r.min_region_area_m2, "Smaller free areas are no region (m^2)")
-      ->group(raster);
+  const std::string both = "Raster and DXF plans";
+  CLI::Option* min_door =
+      cmd->add_option("--min-door", r.min_door_width_m,
+                      "Narrower wall gaps are closed, not doors (m; default 0.5)")
+          ->group(both);
+  CLI::Option* max_door =
+      cmd->add_option("--max-door", r.max_door_width_m,
+                      "Widest opening that separates two regions as a door (m; default 2 for "
+                      "raster plans, 2.5 for DXF)")
+          ->group(both);
+  CLI::Option* min_region_area =
+      cmd->add_option("--min-region-area", r.min_region_area_m2,
+                      "Smaller free areas are no region (m^2; default 1)")
+          ->group(both);
 
   const std::string cad = "DXF plans";
   cmd->add_option("--units", args->units,
@@ -295,7 +330,12 @@ void RegisterSketch2Graph(CLI::App& app, Outcome& outcome) {
       ->delimiter(',')
       ->group(cad);
 
-  cmd->callback([args, &outcome]() { outcome.status = Run(*args); });
+  cmd->callback([args, &outcome, min_door, max_door, min_region_area]() {
+    args->min_door_given = min_door->count() > 0;
+    args->max_door_given = max_door->count() > 0;
+    args->min_region_area_given = min_region_area->count() > 0;
+    outcome.status = Run(*args);
+  });
 }
 
 }  // namespace sketchnav::tools

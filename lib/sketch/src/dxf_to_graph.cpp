@@ -1036,6 +1036,14 @@ core::Result<SketchResult> DxfToGraph(const std::string& path, const DxfOptions&
       hint = " (enclosed faces look implausible: " + UnitsAdvice(median_area, options, drawing) +
              ")";
     }
+    const double largest =
+        face_areas.empty() ? 0.0 : *std::max_element(face_areas.begin(), face_areas.end());
+    if (hint.empty() && !face_areas.empty() && largest < options.min_region_area_m2) {
+      return core::BadInput("no enclosed region: the largest enclosed face has " +
+                            core::FormatNumber(largest) + " m^2, less than min_region_area_m2 = " +
+                            core::FormatNumber(options.min_region_area_m2) + " m^2")
+          .WithFile(path);
+    }
     return core::BadInput("no enclosed region: the walls form no closed room; are door gaps " +
                           std::string("wider than ") + core::FormatNumber(options.max_opening_width_m) +
                           " m (max_opening_width_m)?" + hint)
