@@ -426,6 +426,13 @@ core::Status AlignOptions::Validate() const {
   if (!(search_resolution_m >= 1e-2) || !std::isfinite(search_resolution_m)) {
     return Bad("search_resolution_m", search_resolution_m, "must be >= 0.01 and finite");
   }
+  // The search scores the field's cells, so a finer step sees nothing more; and its grid is
+  // then no larger than the field's, which the model's size check bounds (a coarse field with
+  // a fine search would allocate a search grid of any size).
+  if (!(search_resolution_m >= field_resolution_m)) {
+    return Bad("search_resolution_m", search_resolution_m,
+               "must be >= field_resolution_m (" + core::FormatNumber(field_resolution_m) + ")");
+  }
   if (!Positive(search_sigma_m))
     return Bad("search_sigma_m", search_sigma_m, "must be > 0 and finite");
   if (search_max_points < 10) return Bad("search_max_points", search_max_points, "must be >= 10");

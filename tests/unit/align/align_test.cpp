@@ -156,6 +156,10 @@ TEST(AlignTest, ValidateNamesFieldValueAndRule) {
   o.init = Pose2{NAN, 0.0, 0.0};
   EXPECT_EQ(o.Validate().message(), "init = (nan, 0, 0): must be finite");
   o = AlignOptions{};
+  o.field_resolution_m = 0.5;  // a search grid finer than the field would be unbounded
+  EXPECT_EQ(o.Validate().message(),
+            "search_resolution_m = 0.1: must be >= field_resolution_m (0.5)");
+  o = AlignOptions{};
   o.search_angle_bin_rad = 0.5;
   EXPECT_EQ(o.Validate().message(), "search_angle_bin_rad = 0.5: must be in (0, 0.1]");
 }
@@ -252,6 +256,7 @@ TEST(AlignTest, FloorsTooLargeAreRefusedBeforeSampling) {
       << r.status().message();
   AlignOptions coarse_field;
   coarse_field.field_resolution_m = 100.0;
+  coarse_field.search_resolution_m = 100.0;
   coarse_field.model_spacing_m = 1e-3;
   r = Align(graph::ScaledGraph(Office(), 300.0), "f0", cloud, coarse_field);
   ASSERT_FALSE(r.ok());

@@ -97,7 +97,8 @@ struct AlignOptions {
   double field_max_distance_m = 1.0;
 
   // --- Global search (used when init is absent). ---
-  /// Translation step of the correlative search (finest level), metres; > 0. Default 0.1 m.
+  /// Translation step of the correlative search (finest level), metres; >= 0.01 and >=
+  /// field_resolution_m (the search scores field cells). Default 0.1 m.
   double search_resolution_m = 0.10;
   /// Width of the Gaussian likelihood exp(-d^2 / 2 sigma^2) of a point at distance d from a wall,
   /// metres; > 0. Default 0.15 m (tolerates the search's translation and rotation steps).
