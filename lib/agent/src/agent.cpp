@@ -22,6 +22,10 @@ std::string Pt(const Vec2& p) {
 }
 
 bool Finite(const Vec3& v) { return v.allFinite(); }
+// Every component finite and within [-bound, bound].
+bool Within(const Vec3& v, double bound) {
+  return v.allFinite() && v.cwiseAbs().maxCoeff() <= bound;
+}
 
 // The point on `guide` nearest to `q` among segments from index `from` on: segment index and
 // parameter. First of equally near ones. Searching forward only keeps the UAV from skipping to
@@ -422,7 +426,10 @@ core::Result<AgentOutputs> Agent::Step(const AgentInputs& in) {
   State& s = *s_;
   const AgentOptions& o = s.options;
   // ---- Inputs.
-  if (!std::isfinite(in.t_s)) return core::BadInput("inputs.t_s: must be finite");
+  if (!(std::abs(in.t_s) <= kMaxInputTimeS)) {
+    return core::BadInput("inputs.t_s = " + core::FormatNumber(in.t_s) +
+                          ": must be finite, at most 1e9 s in magnitude");
+  }
   if (in.t_s < s.last_t) {
     return core::BadInput("inputs.t_s = " + core::FormatNumber(in.t_s) +
                           ": goes back in time (last step at " + core::FormatNumber(s.last_t) +
@@ -432,8 +439,17 @@ core::Result<AgentOutputs> Agent::Step(const AgentInputs& in) {
       !std::isfinite(in.odometry.yaw_rad)) {
     return core::BadInput("inputs.odometry: must be finite");
   }
-  if (in.cloud && !Finite(in.cloud->origin_m)) {
-    return core::BadInput("inputs.cloud.origin_m: must be finite");
+  // Finite but beyond any UAV: such values would overflow the trajectory arithmetic.
+  if (!Within(in.odometry.p_m, kMaxInputPositionM) ||
+      !Within(in.odometry.v_mps, kMaxInputSpeedMps) ||
+      !Within(in.odometry.a_mps2, kMaxInputAccelerationMps2) ||
+      !(std::abs(in.odometry.yaw_rad) <= kMaxInputPositionM)) {
+    return core::BadInput(
+        "inputs.odometry: beyond the bounds of a UAV's state (|x|, |y|, |z| and |yaw| <= 1e6, "
+        "speeds <= 1e3 m/s, accelerations <= 1e4 m/s^2 per axis)");
+  }
+  if (in.cloud && !Within(in.cloud->origin_m, kMaxInputPositionM)) {
+    return core::BadInput("inputs.cloud.origin_m: must be finite, within 1e6 m per axis");
   }
   for (std::size_t i = 0; i < in.messages.size(); ++i) {
     const NeighbourMessage& m = in.messages[i];
@@ -442,9 +458,10 @@ core::Result<AgentOutputs> Agent::Step(const AgentInputs& in) {
                             std::to_string(m.uav) + ": must be another UAV of the team [0, " +
                             std::to_string(s.mission.num_uavs) + ")");
     }
-    if (m.position_m && !m.position_m->allFinite()) {
+    if (m.position_m &&
+        !(m.position_m->allFinite() && m.position_m->cwiseAbs().maxCoeff() <= kMaxInputPositionM)) {
       return core::BadInput("inputs.messages[" + std::to_string(i) +
-                            "].position_m: must be finite");
+                            "].position_m: must be finite, within 1e6 m per axis");
     }
   }
   const double t = in.t_s;

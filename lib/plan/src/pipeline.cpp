@@ -212,6 +212,12 @@ map::Grid2D<float> LethalDistance(const map::CostGrid& costs, double c_lethal) {
 
 DistanceSample SampleExtrudedDistance(const map::Grid2D<float>& distance_m, double floor_z_m,
                                       double ceiling_z_m, const core::Vec3& p) {
+  if (!p.allFinite()) {
+    DistanceSample unknown;
+    unknown.distance_m = std::numeric_limits<double>::quiet_NaN();
+    unknown.gradient = core::Vec3::Zero();
+    return unknown;
+  }
   const map::GridGeometry& geo = distance_m.geometry();
   const double res = geo.resolution_m;
   // Bilinear between cell centres; coordinates clamped to the centres of the border cells.

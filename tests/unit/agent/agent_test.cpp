@@ -537,6 +537,40 @@ TEST(AgentTest, BadInputsAreRefused) {
   in.t_s = 2.0;
   in.odometry.v_mps.x() = std::nan("");
   EXPECT_EQ(agent.Step(in).status().message(), "inputs.odometry: must be finite");
+  // Finite but past any UAV (a corrupted log): refused, and the agent stays usable. Before,
+  // a position of 1e300 reached the distance field as NaN and failed an internal check.
+  const std::string beyond =
+      "inputs.odometry: beyond the bounds of a UAV's state (|x|, |y|, |z| and |yaw| <= 1e6, "
+      "speeds <= 1e3 m/s, accelerations <= 1e4 m/s^2 per axis)";
+  in.odometry.v_mps = Vec3::Zero();
+  in.odometry.p_m.x() = 1e300;
+  EXPECT_EQ(agent.Step(in).status().message(), beyond);
+  in.odometry.p_m = TaskPoint3("r3");
+  in.odometry.v_mps.y() = 2e3;
+  EXPECT_EQ(agent.Step(in).status().message(), beyond);
+  in.odometry.v_mps = Vec3::Zero();
+  in.odometry.a_mps2.z() = -1e5;
+  EXPECT_EQ(agent.Step(in).status().message(), beyond);
+  in.odometry.a_mps2 = Vec3::Zero();
+  in.t_s = 1e300;
+  EXPECT_EQ(agent.Step(in).status().message(),
+            "inputs.t_s = 1e+300: must be finite, at most 1e9 s in magnitude");
+  in.t_s = 2.0;
+  in.cloud = CloudInput{Vec3(0.0, 0.0, 1e7), {}};
+  EXPECT_EQ(agent.Step(in).status().message(),
+            "inputs.cloud.origin_m: must be finite, within 1e6 m per axis");
+  in.cloud.reset();
+  NeighbourMessage far;
+  far.uav = 1;
+  far.position_m = Vec2(1e300, 0.0);
+  AgentInputs with_far = in;
+  with_far.messages = {far};
+  Agent team = MakeAgent({"r1"}, {}, 0, 2);
+  EXPECT_EQ(team.Step(with_far).status().message(),
+            "inputs.messages[0].position_m: must be finite, within 1e6 m per axis");
+  auto ok = agent.Step(in);
+  ASSERT_TRUE(ok.ok()) << ok.status().ToString();
+  EXPECT_TRUE(ok->command.p_m.allFinite());
 }
 
 }  // namespace

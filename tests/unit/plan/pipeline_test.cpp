@@ -189,6 +189,13 @@ TEST(ExtrudedFieldTest, BilinearBetweenCentresAndClampedByFloorAndCeiling) {
   s = SampleExtrudedDistance(*grid, 0.0, 10.0, Vec3(1.5, 1.0, 0.4));
   EXPECT_DOUBLE_EQ(s.distance_m, 0.4);
   EXPECT_EQ(s.gradient, Vec3(0, 0, 1));
+  // A point that is not finite has no distance (before, its cell index was an undefined cast).
+  for (const Vec3& bad :
+       {Vec3(std::nan(""), 1.0, 5.0), Vec3(1.0, INFINITY, 5.0), Vec3(1.0, 1.0, -INFINITY)}) {
+    s = f(bad);
+    EXPECT_TRUE(std::isnan(s.distance_m));
+    EXPECT_EQ(s.gradient, Vec3::Zero());
+  }
 }
 
 TEST(ResampleGuideTest, EqualArcLengthsOnAnLShape) {

@@ -221,11 +221,19 @@ struct NeighbourMessage {
   std::optional<map::MissionState> mission_state;
 };
 
+/// Bounds of AgentInputs past any UAV's data (finite values beyond them would overflow the
+/// trajectory arithmetic); Agent::Step refuses inputs outside them (BadInput). Positions and
+/// yaw as the cloud readers bound coordinates (1e6 m).
+inline constexpr double kMaxInputTimeS = 1e9;      ///< |t_s|: 31 years
+inline constexpr double kMaxInputPositionM = 1e6;  ///< per axis: odometry, cloud origin, messages
+inline constexpr double kMaxInputSpeedMps = 1e3;   ///< per axis
+inline constexpr double kMaxInputAccelerationMps2 = 1e4;  ///< per axis
+
 /// Everything the agent gets at one step.
 struct AgentInputs {
-  /// Mission time, seconds; finite, never decreasing from step to step.
+  /// Mission time, seconds; |t_s| <= kMaxInputTimeS, never decreasing from step to step.
   double t_s = 0.0;
-  /// Measured state; finite.
+  /// Measured state; finite, within the kMaxInput* bounds.
   Odometry odometry;
   /// The latest point cloud, if a new one arrived since the last step.
   std::optional<CloudInput> cloud;

@@ -133,7 +133,8 @@ DistanceField MakeExtrudedDistanceField(std::shared_ptr<const map::Grid2D<float>
 
 /// One sample of MakeExtrudedDistanceField's field at `p` (world, metres), computed in place: the
 /// same value and gradient bit for bit, without the std::function call (for callers that sample
-/// it inside their own field). Precondition: floor_z_m < ceiling_z_m (not re-checked).
+/// it inside their own field). A point that is not finite has no distance: NaN, gradient 0 (the
+/// safety check rejects it). Precondition: floor_z_m < ceiling_z_m (not re-checked).
 DistanceSample SampleExtrudedDistance(const map::Grid2D<float>& distance_m, double floor_z_m,
                                       double ceiling_z_m, const core::Vec3& p);
 
