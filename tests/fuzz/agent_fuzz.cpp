@@ -49,6 +49,15 @@ const graph::RegionGraph& SixRooms() {
 
 bool Finite(const core::Vec3& v) { return v.allFinite(); }
 
+// UAV 0 of a team of `num_uavs`, flying r1 then r4.
+agent::AgentMission Mission(int num_uavs) {
+  agent::AgentMission mission;
+  mission.uav = 0;
+  mission.num_uavs = num_uavs;
+  mission.sequence = {"r1", "r4"};
+  return mission;
+}
+
 // Points on the faces of a vertical box [x0, x1] x [y0, y1] x [1.2, 1.8] m every 0.1 m.
 std::vector<Eigen::Vector3d> BoxPoints(double x0, double x1, double y0, double y1) {
   std::vector<Eigen::Vector3d> pts;
@@ -127,12 +136,8 @@ map::MissionState MutatedState(const map::MissionState& base, ByteReader& r) {
 // Inputs mode (see the file comment).
 int FuzzStepInputs(const std::uint8_t* data, std::size_t size) {
   const graph::RegionGraph& g = SixRooms();
-  agent::AgentMission mission;
-  mission.uav = 0;
-  mission.num_uavs = 3;
-  mission.sequence = {"r1", "r4"};
   core::Result<agent::Agent> created =
-      agent::Agent::Create(g, core::Pose2::Identity(), mission, agent::AgentOptions{});
+      agent::Agent::Create(g, core::Pose2::Identity(), Mission(3), agent::AgentOptions{});
   fuzz::Expect(created.ok(), "the default agent builds");
   agent::Agent& a = *created;
   ByteReader r(data, size);
@@ -207,12 +212,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   fuzz::Expect(options.Validate().ok(), "the harness's caps keep the options valid");
 
   const graph::RegionGraph& g = SixRooms();
-  agent::AgentMission mission;
-  mission.uav = 0;
-  mission.num_uavs = 2;
-  mission.sequence = {"r1", "r4"};
   core::Result<agent::Agent> created =
-      agent::Agent::Create(g, core::Pose2::Identity(), mission, options);
+      agent::Agent::Create(g, core::Pose2::Identity(), Mission(2), options);
   if (!created.ok()) {
     fuzz::Expect(created.status().code() == core::ErrorCode::kBadInput,
                  "Create fails only with BadInput");
