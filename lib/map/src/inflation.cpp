@@ -182,10 +182,9 @@ void SquaredDistances(const OccupancyGrid& occupancy, const CellWindow& edt, con
   }
 }
 
-// C_base by squared distance in cells k = 0..margin^2: k = 0 is an occupied cell; the distance is
-// rounded to float first, exactly as the whole-grid transform stores it.
-// C_base of a cell at squared distance d2 (cells^2; 0: occupied) from the nearest occupied cell,
-// rounded to float as the layer stores it (the distance too, as the table always did).
+// C_base of a cell at squared distance d2 (cells^2; 0: an occupied cell) from the nearest
+// occupied cell; the distance is rounded to float first, exactly as the whole-grid transform
+// stores it.
 float BaseCostAtSquaredDistance(double d2, double resolution_m, const DynamicLayerOptions& o) {
   if (d2 == 0.0) return static_cast<float>(BaseCost(true, 0.0, o));
   const float d_m = static_cast<float>(std::sqrt(d2) * resolution_m);
