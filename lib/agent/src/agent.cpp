@@ -23,7 +23,8 @@ std::string Pt(const Vec2& p) {
 
 bool Finite(const Vec3& v) { return v.allFinite(); }
 // Every component finite and within [-bound, bound].
-bool Within(const Vec3& v, double bound) {
+template <typename Derived>
+bool Within(const Eigen::MatrixBase<Derived>& v, double bound) {
   return v.allFinite() && v.cwiseAbs().maxCoeff() <= bound;
 }
 
@@ -458,8 +459,7 @@ core::Result<AgentOutputs> Agent::Step(const AgentInputs& in) {
                             std::to_string(m.uav) + ": must be another UAV of the team [0, " +
                             std::to_string(s.mission.num_uavs) + ")");
     }
-    if (m.position_m &&
-        !(m.position_m->allFinite() && m.position_m->cwiseAbs().maxCoeff() <= kMaxInputPositionM)) {
+    if (m.position_m && !Within(*m.position_m, kMaxInputPositionM)) {
       return core::BadInput("inputs.messages[" + std::to_string(i) +
                             "].position_m: must be finite, within 1e6 m per axis");
     }
