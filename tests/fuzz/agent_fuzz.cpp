@@ -85,38 +85,9 @@ void ExpectSaneOutputs(const agent::AgentOutputs& o) {
                "the hover flag is the mode's");
 }
 
-// The fuzz input read as numbers; past its end every read gives 0.
-class ByteReader {
- public:
-  ByteReader(const std::uint8_t* data, std::size_t size) : p_(data), end_(data + size) {}
-  bool done() const { return p_ == end_; }
-  std::uint8_t U8() { return p_ == end_ ? 0 : *p_++; }
-  // centre + span * [-1, 1), or now and then a value no sensor should send.
-  double Value(double centre, double span) {
-    const std::uint8_t tag = U8();
-    if (tag == 255) {
-      static constexpr double kSpecial[] = {std::numeric_limits<double>::quiet_NaN(),
-                                            std::numeric_limits<double>::infinity(),
-                                            -std::numeric_limits<double>::infinity(),
-                                            1e300,
-                                            -1e300,
-                                            1e-300,
-                                            1e9,
-                                            -1e9};
-      return kSpecial[U8() % 8];
-    }
-    const int v = static_cast<std::int16_t>(tag | (U8() << 8));
-    return centre + span * v / 32768.0;
-  }
-
- private:
-  const std::uint8_t* p_;
-  const std::uint8_t* end_;
-};
-
 // A region state mutated from `base` by the reader: the kinds of messages another UAV, another
 // team or a corrupted log could send.
-map::MissionState MutatedState(const map::MissionState& base, ByteReader& r) {
+map::MissionState MutatedState(const map::MissionState& base, fuzz::ByteReader& r) {
   map::MissionState m = base;
   const std::uint8_t what = r.U8();
   if (what & 1) m.num_uavs = static_cast<int>(r.U8() % 5) - 1;
@@ -140,7 +111,7 @@ int FuzzStepInputs(const std::uint8_t* data, std::size_t size) {
       agent::Agent::Create(g, core::Pose2::Identity(), Mission(3), agent::AgentOptions{});
   fuzz::Expect(created.ok(), "the default agent builds");
   agent::Agent& a = *created;
-  ByteReader r(data, size);
+  fuzz::ByteReader r(data, size);
   const core::Vec2 start = g.FindRegion("r3")->task_point;
   map::MissionState last_state;
   double t = 0.0;

@@ -12,6 +12,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <string>
 
 namespace sketchnav::fuzz {
@@ -50,5 +51,35 @@ inline void Expect(bool ok, const char* what) {
     std::abort();
   }
 }
+
+/// The fuzz input read as numbers; past its end every read gives 0: for targets that build
+/// structured inputs (poses, points, options) from the bytes.
+class ByteReader {
+ public:
+  ByteReader(const std::uint8_t* data, std::size_t size) : p_(data), end_(data + size) {}
+  bool done() const { return p_ == end_; }
+  std::uint8_t U8() { return p_ == end_ ? 0 : *p_++; }
+  // centre + span * [-1, 1), or now and then a value no sensor should send.
+  double Value(double centre, double span) {
+    const std::uint8_t tag = U8();
+    if (tag == 255) {
+      static constexpr double kSpecial[] = {std::numeric_limits<double>::quiet_NaN(),
+                                            std::numeric_limits<double>::infinity(),
+                                            -std::numeric_limits<double>::infinity(),
+                                            1e300,
+                                            -1e300,
+                                            1e-300,
+                                            1e9,
+                                            -1e9};
+      return kSpecial[U8() % 8];
+    }
+    const int v = static_cast<std::int16_t>(tag | (U8() << 8));
+    return centre + span * v / 32768.0;
+  }
+
+ private:
+  const std::uint8_t* p_;
+  const std::uint8_t* end_;
+};
 
 }  // namespace sketchnav::fuzz

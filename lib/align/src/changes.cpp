@@ -128,10 +128,10 @@ class WallBuckets {
   }
 
   int CellX(double x) const {
-    return std::clamp(static_cast<int>((x - origin_.x()) / cell_m_), 0, nx_ - 1);
+    return core::SaturatingCast((x - origin_.x()) / cell_m_, 0, nx_ - 1);
   }
   int CellY(double y) const {
-    return std::clamp(static_cast<int>((y - origin_.y()) / cell_m_), 0, ny_ - 1);
+    return core::SaturatingCast((y - origin_.y()) / cell_m_, 0, ny_ - 1);
   }
 
   const std::vector<graph::WallSegment>& walls_;
@@ -161,6 +161,18 @@ Status Positive(const char* name, double v) {
                           ": must be > 0 and finite");
 }
 
+// A length that sets a step of the analysis (its cost grows as 1 / v).
+Status AtLeast(const char* name, double v, double min) {
+  if (v >= min && std::isfinite(v)) return Status::Ok();
+  return core::UsageError(
+      core::FieldMessage(name, v, "must be >= " + core::FormatNumber(min) + " and finite"));
+}
+
+// Wall pieces per wall and bins per portal at most: a wall or an opening longer than that many
+// steps (kilometres) is cut into longer ones, so that the work stays bounded.
+constexpr int kMaxWallPieces = 1 << 16;
+constexpr int kMaxPortalBins = 1 << 16;
+
 }  // namespace
 
 Status ChangeOptions::Validate() const {
@@ -170,8 +182,8 @@ Status ChangeOptions::Validate() const {
     return core::UsageError("min_cluster_points = " + std::to_string(min_cluster_points) +
                             ": must be >= 1");
   }
-  SKETCHNAV_RETURN_IF_ERROR(Positive("wall_piece_m", wall_piece_m));
-  SKETCHNAV_RETURN_IF_ERROR(Positive("wall_support_m", wall_support_m));
+  SKETCHNAV_RETURN_IF_ERROR(AtLeast("wall_piece_m", wall_piece_m, 0.01));
+  SKETCHNAV_RETURN_IF_ERROR(AtLeast("wall_support_m", wall_support_m, 0.01));
   if (min_rays_through < 1) {
     return core::UsageError("min_rays_through = " + std::to_string(min_rays_through) +
                             ": must be >= 1");
@@ -181,7 +193,7 @@ Status ChangeOptions::Validate() const {
                             ": must be >= 0 and finite");
   }
   SKETCHNAV_RETURN_IF_ERROR(Positive("portal_band_m", portal_band_m));
-  SKETCHNAV_RETURN_IF_ERROR(Positive("portal_bin_m", portal_bin_m));
+  SKETCHNAV_RETURN_IF_ERROR(AtLeast("portal_bin_m", portal_bin_m, 0.001));
   if (!(portal_blocked_fraction > 0.0 && portal_blocked_fraction <= 1.0)) {
     return core::UsageError("portal_blocked_fraction = " +
                             core::FormatNumber(portal_blocked_fraction) + ": must be in (0, 1]");
@@ -252,7 +264,22 @@ Result<ChangeReport> DetectChanges(const graph::RegionGraph& graph, const std::s
   if (graph.FindFloor(floor_id) == nullptr) {
     return core::BadInput("floor \"" + floor_id + "\" does not exist");
   }
-  const std::vector<Eigen::Vector3d>& pts = cloud_sketch.points;
+  // Points with a non-finite coordinate are not analysed (Align does not use them either); the
+  // indices reported (Obstacle::first_index) stay those of cloud_sketch.
+  const std::vector<Eigen::Vector3d>& given = cloud_sketch.points;
+  const bool all_finite = std::all_of(given.begin(), given.end(),
+                                      [](const Eigen::Vector3d& p) { return p.allFinite(); });
+  std::vector<Eigen::Vector3d> finite;
+  std::vector<size_t> source;  // index in `given` of each finite point (only when some are not)
+  if (!all_finite) {
+    for (size_t i = 0; i < given.size(); ++i) {
+      if (!given[i].allFinite()) continue;
+      finite.push_back(given[i]);
+      source.push_back(i);
+    }
+  }
+  const std::vector<Eigen::Vector3d>& pts = all_finite ? given : finite;
+  auto given_index = [&](size_t i) { return all_finite ? i : source[i]; };
   ChangeReport report;
   report.points_analysed = pts.size();
   report.scan_origin_m = scan_origin_m;
@@ -308,15 +335,17 @@ Result<ChangeReport> DetectChanges(const graph::RegionGraph& graph, const std::s
       continue;
     }
     const double len = (portal.p1 - portal.p0).norm();
-    const int bins = std::max(1, static_cast<int>(std::ceil(len / options.portal_bin_m)));
+    const double bin_m = std::max(options.portal_bin_m, len / kMaxPortalBins);
+    const int bins = core::SaturatingCast(std::ceil(len / bin_m), 1, kMaxPortalBins);
     auto bin_of = [&](double u) {
-      return static_cast<size_t>(std::clamp(static_cast<int>(u / options.portal_bin_m), 0, bins - 1));
+      return core::SaturatingCast(u / bin_m, size_t{0}, static_cast<size_t>(bins - 1));
     };
     std::vector<int> stopped(static_cast<size_t>(bins), 0);
     size_t near = 0;
     for (size_t i = 0; i < pts.size(); ++i) {
       const Projection pr = Project(pts[i].head<2>(), portal.p0, portal.p1);
-      if (pr.dist > options.portal_band_m || pr.u < 0.0 || pr.u > len) continue;
+      // Written to be false for NaN (a point so far away that the projection overflowed).
+      if (!(pr.dist <= options.portal_band_m && pr.u >= 0.0 && pr.u <= len)) continue;
       in_portal[i] = true;
       ++near;
       ++stopped[bin_of(pr.u)];
@@ -409,7 +438,7 @@ Result<ChangeReport> DetectChanges(const graph::RegionGraph& graph, const std::s
     o.centroid_m = sum / static_cast<double>(c.size());
     const graph::Region* r = index.RegionAt(o.centroid_m, floor_id);
     o.region = r == nullptr ? "" : r->id;
-    o.first_index = free_src[static_cast<size_t>(c.front())];
+    o.first_index = given_index(free_src[static_cast<size_t>(c.front())]);
     report.obstacles.push_back(o);
   }
 
@@ -458,7 +487,8 @@ Result<ChangeReport> DetectChanges(const graph::RegionGraph& graph, const std::s
     const Vec2 a = walls[w].a;
     const Vec2 b = walls[w].b;
     const double len = (b - a).norm();
-    const int pieces = std::max(1, static_cast<int>(std::lround(len / options.wall_piece_m)));
+    const int pieces =
+        core::SaturatingCast(std::round(len / options.wall_piece_m), 1, kMaxWallPieces);
     bool open = false;
     RemovedWall run;
     auto close = [&]() {

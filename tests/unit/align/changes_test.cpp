@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <cstdlib>
+#include <limits>
 #include <string>
 
 #include "common/schema_check.hpp"
@@ -79,6 +80,20 @@ TEST(ChangeOptionsTest, BadOptionsAreNamed) {
   o = ChangeOptions();
   o.max_see_through = 0.0;
   EXPECT_EQ(o.Validate().message(), "max_see_through = 0: must be in (0, 1]");
+  // The steps of the analysis have a floor: its cost grows as their inverse.
+  o = ChangeOptions();
+  o.wall_piece_m = 0.009;
+  EXPECT_EQ(o.Validate().message(), "wall_piece_m = 0.009: must be >= 0.01 and finite");
+  o = ChangeOptions();
+  o.wall_support_m = 1e-9;
+  EXPECT_EQ(o.Validate().message(), "wall_support_m = 1e-09: must be >= 0.01 and finite");
+  o = ChangeOptions();
+  o.portal_bin_m = 0.0005;
+  EXPECT_EQ(o.Validate().message(), "portal_bin_m = 0.0005: must be >= 0.001 and finite");
+  o.portal_bin_m = 0.001;
+  o.wall_piece_m = 0.01;
+  o.wall_support_m = 0.01;
+  EXPECT_TRUE(o.Validate().ok());
 }
 
 TEST(ChangesTest, ObstaclesAreClusteredInFirstIndexOrder) {
@@ -106,6 +121,55 @@ TEST(ChangesTest, ObstaclesAreClusteredInFirstIndexOrder) {
   EXPECT_NEAR(r->obstacles[1].min_m.z(), 0.5, 1e-9);
   EXPECT_EQ(r->points_free, 99u);  // two blobs and the noise point
   EXPECT_TRUE(r->removed_walls.empty());
+  EXPECT_TRUE(r->blocked_portals.empty());
+}
+
+// A library caller may pass points the readers would have dropped: they are not analysed, and
+// the indices reported are still those of the cloud given. Points so far away that the geometry
+// overflows (1e300 m) are analysed without harm.
+TEST(ChangesTest, NonFinitePointsAreSkippedAndIndicesKept) {
+  const graph::RegionGraph g = TwoRooms(true);
+  Cloud c;
+  constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  c.points.emplace_back(kNaN, 1.0, 1.0);
+  c.points.emplace_back(1.0, kInf, 1.0);
+  AddBlob(c, 6.0, 2.0, 1.0);  // indices 2 .. 50
+  Cloud walls = OuterWalls();
+  c.points.insert(c.points.end(), walls.points.begin(), walls.points.end());
+  AddLine(c, {4, 0}, {4, 1.5}, 1.5);
+  AddLine(c, {4, 2.5}, {4, 4}, 1.5);
+  c.points.emplace_back(1e300, -1e300, 1.0);
+  c.points.emplace_back(4.0, 2.0, kNaN);  // in the doorway
+  const core::Result<ChangeReport> r =
+      DetectChanges(g, "f0", Walls(g), c, {2.0, 2.0}, ChangeOptions());
+  ASSERT_TRUE(r.ok()) << r.status().ToString();
+  EXPECT_EQ(r->points_analysed, c.points.size() - 3);
+  ASSERT_EQ(r->obstacles.size(), 1u);
+  EXPECT_EQ(r->obstacles[0].first_index, 2u);
+  EXPECT_EQ(r->obstacles[0].points, 49u);
+  EXPECT_TRUE(r->blocked_portals.empty());
+  EXPECT_TRUE(r->removed_walls.empty());
+}
+
+// A wall or an opening of kilometres at the finest steps allowed is cut into at most 65536
+// pieces or bins (the work stays bounded) and analysed as usual.
+TEST(ChangesTest, HugeWallsAndOpeningsHaveBoundedPiecesAndBins) {
+  graph::RegionGraph g;
+  g.floors.push_back(MakeFloor("f0"));
+  g.regions.push_back(MakeRegion("r1", "f0", {Rect(0, 0, 5000, 4), {}}));
+  g.regions.push_back(MakeRegion("r2", "f0", {Rect(0, 4, 5000, 8), {}}));
+  g.portals.push_back(MakePortal("d1", "r1", "r2", {1, 4}, {4999, 4}, 4998.0));
+  ChangeOptions o;
+  o.wall_piece_m = 0.01;
+  o.portal_bin_m = 0.001;
+  Cloud c;
+  AddLine(c, {2, 0}, {12, 0}, 1.5);
+  AddBlob(c, 6.0, 2.0, 1.0);
+  const core::Result<ChangeReport> r = DetectChanges(g, "f0", Walls(g), c, {6.0, 1.0}, o);
+  ASSERT_TRUE(r.ok()) << r.status().ToString();
+  ASSERT_EQ(r->obstacles.size(), 1u);
+  EXPECT_EQ(r->obstacles[0].region, "r1");
   EXPECT_TRUE(r->blocked_portals.empty());
 }
 
@@ -296,7 +360,7 @@ TEST(ChangesTest, UnknownFloorAndBadOptions) {
   ChangeOptions o;
   o.wall_piece_m = -1;
   EXPECT_EQ(DetectChanges(g, "f0", {}, Cloud{}, {0, 0}, o).status().message(),
-            "wall_piece_m = -1: must be > 0 and finite");
+            "wall_piece_m = -1: must be >= 0.01 and finite");
 }
 
 TEST(CloudHelpersTest, BandTransformAndInliers) {

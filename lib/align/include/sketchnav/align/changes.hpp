@@ -54,11 +54,12 @@ struct ChangeOptions {
   double cluster_tolerance_m = 0.20;
   /// Clusters with fewer points are noise, not obstacles; >= 1. Default 10.
   int min_cluster_points = 10;
-  /// Length of the wall pieces examined for removal, metres; > 0. Default 0.5 m.
+  /// Length of the wall pieces examined for removal, metres; >= 0.01. Default 0.5 m. (A wall
+  /// longer than 65536 pieces is cut into 65536 longer ones.)
   double wall_piece_m = 0.5;
   /// A point within this distance of a wall piece supports it, if no other wall segment is
   /// nearer to the point (a cross wall's points do not hold up the wall they meet), metres;
-  /// > 0. Default 0.15 m.
+  /// >= 0.01. Default 0.15 m.
   double wall_support_m = 0.15;
   /// A piece is "seen" when at least this many rays (scan origin -> point) cross it and end
   /// farther than wall_support_m beyond it; >= 1. Default 5.
@@ -70,7 +71,8 @@ struct ChangeOptions {
   /// A bin of the opening is covered when more points stop in it than rays pass through it (with
   /// single_scan; formats/changes.md). Default 0.15 m.
   double portal_band_m = 0.15;
-  /// Bin width along a portal's opening, metres; > 0. Default 0.05 m.
+  /// Bin width along a portal's opening, metres; >= 0.001. Default 0.05 m. (An opening wider
+  /// than 65536 bins gets 65536 wider ones.)
   double portal_bin_m = 0.05;
   /// A portal is blocked when at least this share of its bins is covered; in (0, 1].
   /// Default 0.5.
@@ -135,6 +137,8 @@ struct ChangeReport {
 /// graph::FloorWallSegments; `scan_origin_m` is the sensor position in the sketch frame (for a
 /// single scan, T_sketch_cloud applied to the cloud origin): the "seen" rule of removed walls
 /// assumes the cloud is one scan from there (an aggregated map cloud gives too few or wrong rays).
+/// Points with a non-finite coordinate are not analysed (not counted in points_analysed; the
+/// indices reported stay those of `cloud_sketch`).
 /// Errors: invalid options (UsageError naming the field), unknown floor (BadInput).
 core::Result<ChangeReport> DetectChanges(const graph::RegionGraph& graph,
                                          const std::string& floor_id,
