@@ -16,36 +16,38 @@ using core::internal::FieldMessage;
 
 constexpr double kSqrt2 = 1.4142135623730951;
 
-// An open-list entry with its priority packed into two integers compared lexicographically:
-// the bits of f (a non-negative double, so its bit pattern orders like its value), then the bits
-// of h rounded to float (also non-negative) above the cell index. Same order as (f, h, index),
-// except that h values equal after rounding to float fall through to the index.
-using internal::OpenEntry;
+// The open list's priority of a cell as one 64-bit integer: f' truncated to the precision left
+// beside the cell index, above the index, so that integer order is the order (f', cell index).
+// f' >= 0 (+inf included), so its bit pattern orders like its value and its sign bit is 0: the
+// top 64 - b bits take the double's bits from the exponent down, b the bit width of the padded
+// cell count, which keeps 53 - b mantissa bits (33 on a 1000 x 1000 grid; a float has 23).
+// Truncation is monotone. (A negative f', from a negative cost, makes a key of no meaning; the
+// search returns BadInput at the end of that expansion, and the index bits stay intact.)
+class KeyFormat {
+ public:
+  explicit KeyFormat(std::size_t cells) {
+    while ((std::size_t{1} << index_bits_) < cells) ++index_bits_;
+    index_mask_ = (std::uint64_t{1} << index_bits_) - 1;
+  }
+  std::uint64_t Key(double f, std::int32_t cell) const {
+    std::uint64_t b;
+    std::memcpy(&b, &f, sizeof b);
+    return ((b >> (index_bits_ - 1)) << index_bits_) | static_cast<std::uint64_t>(cell);
+  }
+  std::int32_t CellOf(std::uint64_t key) const {
+    return static_cast<std::int32_t>(key & index_mask_);
+  }
 
-std::uint64_t DoubleBits(double v) {
-  std::uint64_t b;
-  std::memcpy(&b, &v, sizeof b);
-  return b;
-}
-
-std::uint64_t TieKey(double h, std::int32_t index) {
-  const float hf = static_cast<float>(h);
-  std::uint32_t b;
-  std::memcpy(&b, &hf, sizeof b);
-  return (static_cast<std::uint64_t>(b) << 32) | static_cast<std::uint32_t>(index);
-}
+ private:
+  int index_bits_ = 1;
+  std::uint64_t index_mask_ = 1;
+};
 
 // The search loop is one large function; GCC's size limits otherwise leave the heap operations
 // and the heuristic out of line (measured ~30 % slower).
 #define SKETCHNAV_ASTAR_INLINE [[gnu::always_inline]] inline
 #define SKETCHNAV_ASTAR_LAMBDA_INLINE __attribute__((always_inline))
 
-// True when a should be popped before b: (f_bits, tie) compared as one 128-bit integer, which
-// compiles to a branch-free cmp + sbb (heap comparisons are unpredictable; this was the search's
-// bottleneck).
-__extension__ using Key128 = unsigned __int128;  // GCC / Clang: one cmp + sbb per comparison
-inline Key128 Key(const OpenEntry& e) { return (static_cast<Key128>(e.f_bits) << 64) | e.tie; }
-inline bool Before(const OpenEntry& a, const OpenEntry& b) { return Key(a) < Key(b); }
 // v, hidden from the optimiser (an empty asm that may have changed it): arithmetic on the result
 // cannot be turned back into a branch on how v was computed.
 [[gnu::always_inline]] inline std::size_t Opaque(std::size_t v) {
@@ -53,54 +55,55 @@ inline bool Before(const OpenEntry& a, const OpenEntry& b) { return Key(a) < Key
   return v;
 }
 
-// An indexed 4-ary min-heap on Before with decrease-key, behind a one-entry front slot: each
-// open cell has exactly one entry (no stale duplicates to pop and skip), and nodes[cell].heap_slot
-// is its slot (kInFront for the front entry). The front entry, when present, is smaller than every
-// heap entry, so the pop order is the heap's alone; but a pushed entry that would be popped next
-// (most often a successor of the cell just expanded, on a good heuristic) never enters the heap.
-// The 4 children of an entry share one 64-byte cache line (the heap starts 3 entries before a
-// line boundary), so a pop walks half the levels of a binary heap, one line per level (measured:
-// as fast as the binary heap on the dense 1000 x 1000 searches, faster on short ones).
+// An indexed 8-ary min-heap of priority keys with decrease-key, behind a one-entry front slot:
+// each open cell has exactly one entry (no stale duplicates to pop and skip), and
+// nodes[cell].heap_slot is its slot (kInFront for the front entry). The front entry, when
+// present, is smaller than every heap entry, so the pop order is the heap's alone; but a pushed
+// entry that would be popped next (most often a successor of the cell just expanded, on a good
+// heuristic) never enters the heap. A key holds its cell, and the 8 children of an entry fill one
+// 64-byte line (keys_[1] starts a line), so a pop reads one line per level over a third of the
+// levels of a binary heap, comparing 64-bit integers (the open list of a 1000 x 1000 search of
+// plan_bench peaks at 2600-4600 cells: four levels). Paired runs against the earlier 4-ary heap
+// of 16-byte (f as double, h, cell) entries: 6-16 % more expansions per second on every
+// 1000 x 1000 search of plan_bench; an 8-ary heap of those 16-byte entries was 8 % slower.
 class OpenList {
  public:
-  OpenList(std::vector<OpenEntry>& storage, internal::SearchNode* nodes)
-      : storage_(storage), nodes_(nodes) {
+  OpenList(std::vector<std::uint64_t>& keys, internal::SearchNode* nodes, const KeyFormat& format)
+      : key_storage_(keys), nodes_(nodes), format_(format) {
     Reserve(1024);
   }
   bool empty() const { return !has_front_ && size_ == 0; }
-  static std::int32_t CellOf(const OpenEntry& e) {
-    return static_cast<std::int32_t>(e.tie & 0xffffffffu);
-  }
-  SKETCHNAV_ASTAR_INLINE void Push(const OpenEntry& e) {
+  SKETCHNAV_ASTAR_INLINE void Push(std::uint64_t key) {
     if (has_front_) {
-      if (Before(e, front_)) {
+      if (key < front_) {
         HeapPush(front_);
-        SetFront(e);
+        SetFront(key);
       } else {
-        HeapPush(e);
+        HeapPush(key);
       }
-    } else if (size_ == 0 || Before(e, heap_[0])) {
-      SetFront(e);
+    } else if (size_ == 0 || key < keys_[0]) {
+      SetFront(key);
     } else {
-      HeapPush(e);
+      HeapPush(key);
     }
   }
-  // The entry of `cell` (open) gets the smaller priority `e`.
-  SKETCHNAV_ASTAR_INLINE void Decrease(std::int32_t cell, const OpenEntry& e) {
-    const std::int32_t slot = nodes_[cell].heap_slot;
+  // The entry of the (open) cell of `key` gets that smaller priority.
+  SKETCHNAV_ASTAR_INLINE void Decrease(std::uint64_t key) {
+    const std::int32_t slot = nodes_[format_.CellOf(key)].heap_slot;
     if (slot == kInFront) {
-      front_ = e;
+      front_ = key;
       return;
     }
-    SiftUp(static_cast<std::size_t>(slot), e);
-    if (has_front_ && Before(heap_[0], front_)) SwapFrontAndTop();  // e is now the smallest
+    SiftUp(static_cast<std::size_t>(slot), key);
+    if (has_front_ && keys_[0] < front_) SwapFrontAndTop();  // key is now the smallest
   }
-  SKETCHNAV_ASTAR_INLINE OpenEntry Pop() {
+  // The cell of the smallest entry, removed.
+  SKETCHNAV_ASTAR_INLINE std::int32_t Pop() {
     if (has_front_) {
       has_front_ = false;
-      return front_;
+      return format_.CellOf(front_);
     }
-    return HeapPop();
+    return format_.CellOf(HeapPop());
   }
 
  private:
@@ -109,7 +112,7 @@ class OpenList {
   // The heap's top becomes the front entry and the old front joins the heap (rare: out of line,
   // so that the inlined Decrease stays small).
   [[gnu::noinline]] void SwapFrontAndTop() {
-    const OpenEntry old_front = front_;
+    const std::uint64_t old_front = front_;
     SetFront(HeapPop());
     HeapPush(old_front);
   }
@@ -117,97 +120,105 @@ class OpenList {
   // Room for `capacity` entries; keeps the entries (their slots are logical indices).
   void Reserve(std::size_t capacity) {
     const std::size_t old_offset =
-        heap_ == nullptr ? 0 : static_cast<std::size_t>(heap_ - storage_.data());
-    if (storage_.size() < capacity + 8) storage_.resize(capacity + 8);
-    OpenEntry* data = storage_.data();
-    // The first k >= 0 with data + k + 4 on a 64-byte boundary (none if data is not 16-byte
-    // aligned: then 0, which only costs speed).
+        keys_ == nullptr ? 0 : static_cast<std::size_t>(keys_ - key_storage_.data());
+    if (key_storage_.size() < capacity + 8) key_storage_.resize(capacity + 8);
+    std::uint64_t* data = key_storage_.data();
+    // The first k with keys_ = data + k putting keys_[1] on a 64-byte boundary, so that the
+    // children 8j+1 .. 8j+8 of every entry share a line (none if data is not 8-byte aligned:
+    // then 0, which only costs speed).
     std::size_t k = 0;
-    while (k < 4 && (reinterpret_cast<std::uintptr_t>(data + k + 4) & 63u) != 0) ++k;
-    if (k == 4) k = 0;
-    const std::size_t offset = k + 3;  // heap_[0] at data + k + 3: children 4j+1.. line up
+    while (k < 8 && (reinterpret_cast<std::uintptr_t>(data + k + 1) & 63u) != 0) ++k;
+    if (k == 8) k = 0;
+    const std::size_t offset = k;
     if (size_ > 0 && offset != old_offset) {
-      std::memmove(data + offset, data + old_offset, size_ * sizeof(OpenEntry));
+      std::memmove(data + offset, data + old_offset, size_ * sizeof(std::uint64_t));
     }
-    heap_ = data + offset;
-    capacity_ = storage_.size() - offset;
+    keys_ = data + offset;
+    capacity_ = key_storage_.size() - offset;
   }
-  SKETCHNAV_ASTAR_INLINE void SetFront(const OpenEntry& e) {
-    front_ = e;
+  SKETCHNAV_ASTAR_INLINE void SetFront(std::uint64_t key) {
+    front_ = key;
     has_front_ = true;
-    nodes_[CellOf(e)].heap_slot = kInFront;
+    nodes_[format_.CellOf(key)].heap_slot = kInFront;
   }
-  SKETCHNAV_ASTAR_INLINE void HeapPush(const OpenEntry& e) {
+  SKETCHNAV_ASTAR_INLINE void HeapPush(std::uint64_t key) {
     if (size_ == capacity_) Reserve(2 * capacity_);
     ++size_;
-    SiftUp(size_ - 1, e);
+    SiftUp(size_ - 1, key);
   }
   // Bottom-up deletion: the hole left by the minimum moves down to a leaf along the smallest
-  // children (3 comparisons per level instead of 4), then the last entry sifts up from there
-  // (usually zero or one level: it came from the bottom).
-  SKETCHNAV_ASTAR_INLINE OpenEntry HeapPop() {
-    OpenEntry* heap = heap_;
-    const OpenEntry top = heap[0];
+  // children (7 comparisons per level), then the last entry sifts up from there (usually zero or
+  // one level: it came from the bottom).
+  SKETCHNAV_ASTAR_INLINE std::uint64_t HeapPop() {
+    std::uint64_t* keys = keys_;
+    const std::uint64_t top = keys[0];
     const std::size_t n = --size_;
-    const OpenEntry last = heap[n];
     if (n == 0) return top;
+    const std::uint64_t last = keys[n];
     std::size_t i = 0;
     std::size_t c = 1;
-    while (c + 3 < n) {
-      // The smallest of the 4 children without a branch. This loop's chain of dependent loads
+    while (c + 7 < n) {
+      // The smallest of the 8 children without a branch. This loop's chain of dependent loads
       // (one level's result is the next level's address) bounds the search, so the keys are
-      // loaded once and kept in registers (the pair minima are conditional moves), and the index
-      // is picked with a mask rather than a multiply. GCC turns a select on the last comparison
-      // back into a branch (mispredicted on half the levels) unless the mask is Opaque. Paired
-      // runs, 1000 x 1000 searches: 0.87-0.91 of the time of reloading heap[a] and heap[b] and
-      // a multiply, then 0.81-0.89 for the Opaque mask.
-      const Key128 k0 = Key(heap[c]);
-      const Key128 k1 = Key(heap[c + 1]);
-      const Key128 k2 = Key(heap[c + 2]);
-      const Key128 k3 = Key(heap[c + 3]);
-      const std::size_t f01 = static_cast<std::size_t>(k1 < k0);
-      const std::size_t f23 = static_cast<std::size_t>(k3 < k2);
-      const Key128 ka = f01 ? k1 : k0;
-      const Key128 kb = f23 ? k3 : k2;
-      const std::size_t a = c + f01;
-      const std::size_t b = c + 2 + f23;
-      const std::size_t m = a ^ ((a ^ b) & Opaque(0 - static_cast<std::size_t>(kb < ka)));
-      Place(i, heap[m]);
+      // loaded once (the pair minima are conditional moves) and the index is picked with masks;
+      // GCC turns a select on a comparison back into a branch (mispredicted on half the levels)
+      // unless the mask is Opaque.
+      const std::uint64_t* k = keys + c;
+      const std::size_t f01 = static_cast<std::size_t>(k[1] < k[0]);
+      const std::size_t f23 = static_cast<std::size_t>(k[3] < k[2]);
+      const std::size_t f45 = static_cast<std::size_t>(k[5] < k[4]);
+      const std::size_t f67 = static_cast<std::size_t>(k[7] < k[6]);
+      const std::size_t a = f01;
+      const std::size_t b = 2 + f23;
+      const std::size_t cc = 4 + f45;
+      const std::size_t d = 6 + f67;
+      const std::uint64_t ka = f01 ? k[1] : k[0];
+      const std::uint64_t kb = f23 ? k[3] : k[2];
+      const std::uint64_t kc = f45 ? k[5] : k[4];
+      const std::uint64_t kd = f67 ? k[7] : k[6];
+      const std::size_t ab = a ^ ((a ^ b) & Opaque(0 - static_cast<std::size_t>(kb < ka)));
+      const std::size_t cd = cc ^ ((cc ^ d) & Opaque(0 - static_cast<std::size_t>(kd < kc)));
+      const std::uint64_t kab = kb < ka ? kb : ka;
+      const std::uint64_t kcd = kd < kc ? kd : kc;
+      const std::size_t m =
+          c + (ab ^ ((ab ^ cd) & Opaque(0 - static_cast<std::size_t>(kcd < kab))));
+      Place(i, keys[m]);
       i = m;
-      c = 4 * i + 1;
+      c = 8 * i + 1;
     }
-    if (c < n) {  // the last level: 1 to 3 children
+    if (c < n) {  // the last level: 1 to 7 children
       std::size_t m = c;
-      for (std::size_t k = c + 1; k < n; ++k) {
-        if (Before(heap[k], heap[m])) m = k;
+      for (std::size_t j = c + 1; j < n; ++j) {
+        if (keys[j] < keys[m]) m = j;
       }
-      Place(i, heap[m]);
+      Place(i, keys[m]);
       i = m;
     }
     SiftUp(i, last);
     return top;
   }
-  SKETCHNAV_ASTAR_INLINE void Place(std::size_t i, const OpenEntry& e) {
-    heap_[i] = e;
-    nodes_[CellOf(e)].heap_slot = static_cast<std::int32_t>(i);
+  SKETCHNAV_ASTAR_INLINE void Place(std::size_t i, std::uint64_t key) {
+    keys_[i] = key;
+    nodes_[format_.CellOf(key)].heap_slot = static_cast<std::int32_t>(i);
   }
-  SKETCHNAV_ASTAR_INLINE void SiftUp(std::size_t i, const OpenEntry& e) {
-    const OpenEntry* heap = heap_;
+  SKETCHNAV_ASTAR_INLINE void SiftUp(std::size_t i, std::uint64_t key) {
+    const std::uint64_t* keys = keys_;
     while (i > 0) {
-      const std::size_t p = (i - 1) / 4;
-      if (!Before(e, heap[p])) break;
-      Place(i, heap[p]);
+      const std::size_t p = (i - 1) / 8;
+      if (!(key < keys[p])) break;
+      Place(i, keys[p]);
       i = p;
     }
-    Place(i, e);
+    Place(i, key);
   }
 
-  std::vector<OpenEntry>& storage_;
+  std::vector<std::uint64_t>& key_storage_;
   internal::SearchNode* nodes_;
-  OpenEntry* heap_ = nullptr;  // heap_[0, size_): the heap; in storage_
+  const KeyFormat format_;
+  std::uint64_t* keys_ = nullptr;  // keys_[0, size_): the heap; in key_storage_
   std::size_t size_ = 0;
   std::size_t capacity_ = 0;
-  OpenEntry front_{0, 0};
+  std::uint64_t front_ = 0;
   bool has_front_ = false;
 };
 
@@ -389,7 +400,10 @@ core::Result<AStarResult> AStarPlanner::Plan(const map::CostGrid& costs, const m
                                ? static_cast<float>(options.cost_lower_bound)
                                : std::max(0.0f, MinFreeCost(cost, geo.Size(), lethal));
   const double h_scale = res * static_cast<double>(floor_cost);
-  const double eps = options.eps;
+  // The heuristic's weight: eps, raised by a relative 2^-20 so that among cells of equal
+  // c_acc + eps h the one with the smaller h (the deeper one) comes first (the cell index breaks
+  // the remaining ties; astar.hpp).
+  const double eps_tie = options.eps * (1.0 + kAStarTieBreak);
   const int gx = goal.x;
   const int gy = goal.y;
   auto heuristic = [h_scale, gx, gy](int x, int y) SKETCHNAV_ASTAR_LAMBDA_INLINE {
@@ -404,7 +418,8 @@ core::Result<AStarResult> AStarPlanner::Plan(const map::CostGrid& costs, const m
     return h_scale * ((hi - lo) + kSqrt2 * lo);
   };
   internal::SearchNode* node = nodes_.get();
-  OpenList open(open_, node);
+  const KeyFormat key(np);
+  OpenList open(open_, node, key);
 
   const std::int32_t start_p = (start.y + 1) * pw + start.x + 1;
   const std::int32_t goal_p = (goal.y + 1) * pw + goal.x + 1;
@@ -413,7 +428,7 @@ core::Result<AStarResult> AStarPlanner::Plan(const map::CostGrid& costs, const m
   touch(start_p);
   {
     const double h0 = heuristic(start.x, start.y);
-    open.Push({DoubleBits(eps * h0), TieKey(h0, start_p)});
+    open.Push(key.Key(eps_tie * h0, start_p));
   }
   // Orthogonal steps first, then diagonals; (dx, dy), the padded offset and the offset in
   // `costs` of each. The orthogonal steps of an expansion classify every orthogonal neighbour,
@@ -442,7 +457,7 @@ core::Result<AStarResult> AStarPlanner::Plan(const map::CostGrid& costs, const m
   std::int32_t below_floor = -1;  // a cell (index into `costs`) below floor_cost: BadInput
   bool found = false;
   while (!open.empty()) {
-    const std::int32_t u = OpenList::CellOf(open.Pop());
+    const std::int32_t u = open.Pop();
     state[u] = static_cast<std::uint8_t>((state[u] & ~kStateMask) | kClosed);
     ++result.expansions;
     if (u == goal_p) {
@@ -480,7 +495,7 @@ core::Result<AStarResult> AStarPlanner::Plan(const map::CostGrid& costs, const m
         node[v].g = gv;
         state[v] = static_cast<std::uint8_t>((k << 2) | kOpen);
         const double hv = heuristic(ux + kDx[k], uy + kDy[k]);
-        return OpenEntry{DoubleBits(gv + eps * hv), TieKey(hv, v)};
+        return key.Key(gv + eps_tie * hv, v);
       };
       // One branch on whether v is new (the outcome follows no pattern across expansions).
       if (sv == kUnknown) {
@@ -492,7 +507,7 @@ core::Result<AStarResult> AStarPlanner::Plan(const map::CostGrid& costs, const m
         if (cv < floor_cost) below_floor = u_orig + cost_offset[k];
         open.Push(entry());
       } else if (gv < node[v].g) {
-        open.Decrease(v, entry());
+        open.Decrease(entry());
       }
     };
     relax(std::integral_constant<int, 0>{});

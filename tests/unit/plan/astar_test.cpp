@@ -6,11 +6,11 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdlib>
+#include <cstring>
 #include <functional>
 #include <limits>
 #include <queue>
 #include <string>
-#include <tuple>
 #include <utility>
 #include <vector>
 
@@ -80,8 +80,9 @@ void ExpectValidPath(const CostGrid& c, const AStarResult& r, const Cell& s, con
 }
 
 // A plain A* with the rules PlanAStar documents, written for clarity (std::priority_queue with
-// lazy deletion): the same arithmetic (c_acc in float, f = c_acc + eps h in double, the octile h
-// scaled by the cost floor), the same expansion order ((f, float(h), cell index), smallest first),
+// lazy deletion): the same arithmetic (c_acc in float, the octile h scaled by the cost floor), the
+// same expansion order ((f' = c_acc + eps (1 + kAStarTieBreak) h with its low b - 1 mantissa
+// bits cleared, b the bit width of the padded cell count; cell index), smallest first),
 // the same step order (+x, -x, +y, -y, then the diagonals (1,1), (1,-1), (-1,1), (-1,-1)), no
 // corner cutting, lethal = !(cost < c_lethal), the expansion limit checked after the goal test,
 // and the BadInput of an expansion that looked at a new cell below the floor (the last such cell
@@ -127,16 +128,29 @@ ReferenceOutcome ReferenceAStar(const CostGrid& c, const Cell& s, const Cell& t,
   std::vector<std::uint8_t> state(c.size(), kUnknown);
   std::vector<float> g(c.size(), 0.0f);
   std::vector<int> parent(c.size(), -1);
-  using Item = std::tuple<double, float, int>;  // f, float(h), cell index
+  const double eps_tie = o.eps * (1.0 + kAStarTieBreak);
+  int b = 1;
+  while ((std::size_t{1} << b) <
+         static_cast<std::size_t>(w + 2) * static_cast<std::size_t>(h + 2)) {
+    ++b;
+  }
+  auto truncated = [b](double f) {
+    std::uint64_t bits;
+    std::memcpy(&bits, &f, sizeof bits);
+    bits &= ~((std::uint64_t{1} << (b - 1)) - 1);
+    std::memcpy(&f, &bits, sizeof f);
+    return f;
+  };
+  using Item = std::pair<double, int>;  // f' truncated, cell index
   std::priority_queue<Item, std::vector<Item>, std::greater<Item>> open;
   const int si = s.y * w + s.x, ti = t.y * w + t.x;
   state[si] = kOpen;
-  open.push({o.eps * heuristic(s.x, s.y), static_cast<float>(heuristic(s.x, s.y)), si});
+  open.push({truncated(eps_tie * heuristic(s.x, s.y)), si});
   static constexpr int kDx[8] = {1, -1, 0, 0, 1, 1, -1, -1};
   static constexpr int kDy[8] = {0, 0, 1, -1, 1, -1, 1, -1};
   const double step_m[2] = {res, std::sqrt(2.0) * res};
   while (!open.empty()) {
-    const int u = std::get<2>(open.top());
+    const int u = open.top().second;
     open.pop();
     if (state[u] == kClosed) continue;  // a stale entry
     state[u] = kClosed;
@@ -167,7 +181,7 @@ ReferenceOutcome ReferenceAStar(const CostGrid& c, const Cell& s, const Cell& t,
         g[v] = gv;
         parent[v] = u;
         const double hv = heuristic(vx, vy);
-        open.push({gv + o.eps * hv, static_cast<float>(hv), v});
+        open.push({truncated(gv + eps_tie * hv), v});
       }
     }
     if (below >= 0) {

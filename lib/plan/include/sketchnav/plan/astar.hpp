@@ -11,8 +11,15 @@
 /// cost of the grid when no bound is given), so it is consistent and, with eps = 1, the returned
 /// cost is optimal up to rounding: the search keeps c_acc in float (half the memory traffic), so
 /// paths whose costs differ by less than float precision (~1e-7 relative) may be taken for equal;
-/// AStarResult::cost is then summed in double along the returned path. Ties in f are broken by
-/// smaller h, then smaller cell index: the result is a pure function of the inputs.
+/// AStarResult::cost is then summed in double along the returned path.
+///
+/// Order of expansion (deterministic: the result is a pure function of the inputs): by
+/// f' = c_acc + eps (1 + kAStarTieBreak) h, then by cell index (row-major). f' is compared with
+/// 53 - b bits of mantissa, b the bit width of the padded cell count (w + 2) (h + 2): its
+/// double's low b - 1 mantissa bits are cleared (33 bits are left on a 1000 x 1000 grid, 22 at
+/// the 2^31-cell limit). The factor 1 + 2^-20 breaks ties in f toward the cell nearer the goal
+/// (the deeper one), which keeps a search across a uniform-cost room from expanding every cell of
+/// equal f; it makes the returned cost at most (1 + 2^-20) x eps x the optimum.
 ///
 /// Costs are >= 0 (lib/map's convention); a negative or NaN cost is treated as follows: NaN is
 /// lethal; a negative cost the search would enter is refused (BadInput), as it would make the
@@ -30,6 +37,9 @@
 #include "sketchnav/map/grid2d.hpp"
 
 namespace sketchnav::plan {
+
+/// The search weighs h by eps * (1 + kAStarTieBreak) (the file comment: ties in f).
+inline constexpr double kAStarTieBreak = 1.0 / (1 << 20);
 
 /// Options of PlanAStar.
 struct AStarOptions {
@@ -84,11 +94,6 @@ struct AStarResult {
 };
 
 namespace internal {
-/// An open-list entry of AStarPlanner (priority packed into two integers; see astar.cpp).
-struct OpenEntry {
-  std::uint64_t f_bits;
-  std::uint64_t tie;
-};
 /// Per-cell search data of AStarPlanner: c_acc (float: half the memory traffic of double) and the
 /// cell's heap slot, side by side so one cache line serves both.
 struct SearchNode {
@@ -118,7 +123,7 @@ class AStarPlanner {
   std::size_t touched_count_ = 0;
   // Per padded cell; valid for open / closed cells only.
   core::LargeArray<internal::SearchNode> nodes_;
-  std::vector<internal::OpenEntry> open_;
+  std::vector<std::uint64_t> open_;  // the open list's storage (keys: see astar.cpp)
 };
 
 /// Searches from `start` to `goal` on `costs`. Returns BadInput for invalid options, a negative
