@@ -64,7 +64,7 @@ class KeyFormat {
 // 64-byte line (keys_[1] starts a line), so a pop reads one line per level over a third of the
 // levels of a binary heap, comparing 64-bit integers (the open list of a 1000 x 1000 search of
 // plan_bench peaks at 2600-4600 cells: four levels). Paired runs against the earlier 4-ary heap
-// of 16-byte (f as double, h, cell) entries: 6-16 % more expansions per second on every
+// of 16-byte (f as double, h, cell) entries: 5-16 % more expansions per second on every
 // 1000 x 1000 search of plan_bench; an 8-ary heap of those 16-byte entries was 8 % slower.
 class OpenList {
  public:
