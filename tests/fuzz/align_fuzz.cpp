@@ -45,14 +45,7 @@ namespace {
 using namespace sketchnav;
 
 const graph::RegionGraph& SixRooms() {
-  static const graph::RegionGraph g = [] {
-    core::Result<graph::RegionGraph> r = graph::ReadGraphFile(SKETCHNAV_FUZZ_ALIGN_GRAPH);
-    if (!r.ok()) {
-      std::fprintf(stderr, "fuzz harness: %s\n", r.status().ToString().c_str());
-      std::abort();
-    }
-    return std::move(r).value();
-  }();
+  static const graph::RegionGraph g = fuzz::ReadSceneGraph(SKETCHNAV_FUZZ_ALIGN_GRAPH);
   return g;
 }
 

@@ -14,6 +14,9 @@
 #include <fstream>
 #include <limits>
 #include <string>
+#include <utility>
+
+#include "sketchnav/graph/io.hpp"
 
 namespace sketchnav::fuzz {
 
@@ -41,6 +44,17 @@ inline std::string WriteInput(const std::string& bytes, const std::string& name)
     std::abort();
   }
   return path.string();
+}
+
+/// The graph at `path`, the fixed scene of a target that links sketchnav::graph (call it once,
+/// into a static). Aborts if it cannot be read (a broken harness, not a finding).
+inline graph::RegionGraph ReadSceneGraph(const char* path) {
+  core::Result<graph::RegionGraph> r = graph::ReadGraphFile(path);
+  if (!r.ok()) {
+    std::fprintf(stderr, "fuzz harness: %s\n", r.status().ToString().c_str());
+    std::abort();
+  }
+  return std::move(r).value();
 }
 
 /// A property the code under test promises: when it fails the input is a finding, reported as a
