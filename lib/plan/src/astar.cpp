@@ -65,11 +65,13 @@ class KeyFormat {
 // levels of a binary heap, comparing 64-bit integers (the open list of a 1000 x 1000 search of
 // plan_bench peaks at 2600-4600 cells: four levels). Paired runs against the earlier 4-ary heap
 // of 16-byte (f as double, h, cell) entries: 5-16 % more expansions per second on every
-// 1000 x 1000 search of plan_bench; an 8-ary heap of those 16-byte entries was 8 % slower.
+// 1000 x 1000 search of plan_bench with c_acc in float, 1-17 % with c_acc in double (which
+// costs 3-5 % on the floor plan; astar.hpp says why it is double); an 8-ary heap of those
+// 16-byte entries was 8 % slower.
 class OpenList {
  public:
-  OpenList(std::vector<std::uint64_t>& keys, internal::SearchNode* nodes, const KeyFormat& format)
-      : key_storage_(keys), nodes_(nodes), format_(format) {
+  OpenList(std::vector<std::uint64_t>& keys, std::int32_t* slots, const KeyFormat& format)
+      : key_storage_(keys), slots_(slots), format_(format) {
     Reserve(1024);
   }
   bool empty() const { return !has_front_ && size_ == 0; }
@@ -89,7 +91,7 @@ class OpenList {
   }
   // The entry of the (open) cell of `key` gets that smaller priority.
   SKETCHNAV_ASTAR_INLINE void Decrease(std::uint64_t key) {
-    const std::int32_t slot = nodes_[format_.CellOf(key)].heap_slot;
+    const std::int32_t slot = slots_[format_.CellOf(key)];
     if (slot == kInFront) {
       front_ = key;
       return;
@@ -139,7 +141,7 @@ class OpenList {
   SKETCHNAV_ASTAR_INLINE void SetFront(std::uint64_t key) {
     front_ = key;
     has_front_ = true;
-    nodes_[format_.CellOf(key)].heap_slot = kInFront;
+    slots_[format_.CellOf(key)] = kInFront;
   }
   SKETCHNAV_ASTAR_INLINE void HeapPush(std::uint64_t key) {
     if (size_ == capacity_) Reserve(2 * capacity_);
@@ -199,7 +201,7 @@ class OpenList {
   }
   SKETCHNAV_ASTAR_INLINE void Place(std::size_t i, std::uint64_t key) {
     keys_[i] = key;
-    nodes_[format_.CellOf(key)].heap_slot = static_cast<std::int32_t>(i);
+    slots_[format_.CellOf(key)] = static_cast<std::int32_t>(i);
   }
   SKETCHNAV_ASTAR_INLINE void SiftUp(std::size_t i, std::uint64_t key) {
     const std::uint64_t* keys = keys_;
@@ -213,7 +215,7 @@ class OpenList {
   }
 
   std::vector<std::uint64_t>& key_storage_;
-  internal::SearchNode* nodes_;
+  std::int32_t* slots_;  // per padded cell: the heap slot of its entry
   const KeyFormat format_;
   std::uint64_t* keys_ = nullptr;  // keys_[0, size_): the heap; in key_storage_
   std::size_t size_ = 0;
@@ -366,7 +368,8 @@ core::Result<AStarResult> AStarPlanner::Plan(const map::CostGrid& costs, const m
     // is added to touched_ at most once per search, and node data is read only for open or
     // closed cells.
     touched_ = core::MakeLargeArray<std::int32_t>(np);
-    nodes_ = core::MakeLargeArray<internal::SearchNode>(np);
+    g_ = core::MakeLargeArray<double>(np);
+    heap_slot_ = core::MakeLargeArray<std::int32_t>(np);
     state_.assign(np, kUnknown);
     std::fill(state_.begin(), state_.begin() + pw, kBlocked);
     std::fill(state_.end() - pw, state_.end(), kBlocked);
@@ -417,13 +420,13 @@ core::Result<AStarResult> AStarPlanner::Plan(const map::CostGrid& costs, const m
     const int hi = dx - neg;
     return h_scale * ((hi - lo) + kSqrt2 * lo);
   };
-  internal::SearchNode* node = nodes_.get();
+  double* const g = g_.get();
   const KeyFormat key(np);
-  OpenList open(open_, node, key);
+  OpenList open(open_, heap_slot_.get(), key);
 
   const std::int32_t start_p = (start.y + 1) * pw + start.x + 1;
   const std::int32_t goal_p = (goal.y + 1) * pw + goal.x + 1;
-  node[start_p].g = 0.0f;
+  g[start_p] = 0.0;
   state[start_p] = kOpen;
   touch(start_p);
   {
@@ -473,7 +476,7 @@ core::Result<AStarResult> AStarPlanner::Plan(const map::CostGrid& costs, const m
         static_cast<int>((static_cast<std::uint64_t>(u) * div_pw_mul) >> div_pw_shift) - 1;
     const int ux = u - (uy + 1) * pw - 1;
     const std::int32_t u_orig = uy * w + ux;  // index into `costs`
-    const double gu = node[u].g;
+    const double gu = g[u];
     // One step k; instantiated for each of the 8 steps so direction, length and the diagonal
     // test are compile-time constants.
     auto relax = [&](auto step) SKETCHNAV_ASTAR_LAMBDA_INLINE {
@@ -489,10 +492,10 @@ core::Result<AStarResult> AStarPlanner::Plan(const map::CostGrid& costs, const m
       }
       const float cv = cost[u_orig + cost_offset[k]];
       // METHOD.md sec. 4, c_acc: summed Cbar
-      const float gv = static_cast<float>(gu + step_m[kDiagonal] * cv);
+      const double gv = gu + step_m[kDiagonal] * cv;
       // The entry of v with c_acc gv (METHOD.md sec. 4, f = c_acc + eps h).
       auto entry = [&]() SKETCHNAV_ASTAR_LAMBDA_INLINE {
-        node[v].g = gv;
+        g[v] = gv;
         state[v] = static_cast<std::uint8_t>((k << 2) | kOpen);
         const double hv = heuristic(ux + kDx[k], uy + kDy[k]);
         return key.Key(gv + eps_tie * hv, v);
@@ -506,7 +509,7 @@ core::Result<AStarResult> AStarPlanner::Plan(const map::CostGrid& costs, const m
         }
         if (cv < floor_cost) below_floor = u_orig + cost_offset[k];
         open.Push(entry());
-      } else if (gv < node[v].g) {
+      } else if (gv < g[v]) {
         open.Decrease(entry());
       }
     };
@@ -535,7 +538,7 @@ core::Result<AStarResult> AStarPlanner::Plan(const map::CostGrid& costs, const m
   std::reverse(result.path_cells.begin(), result.path_cells.end());
   result.path_m.reserve(result.path_cells.size());
   for (const map::Cell& c : result.path_cells) result.path_m.push_back(geo.CellCenter(c));
-  // The search compares costs in float; the reported cost is summed in double along the path.
+  // The reported cost is summed along the path (the same steps as c_acc, in path order).
   result.cost = CellPathCost(costs, result.path_cells);
   result.termination = AStarTermination::kFound;
   result.message = "path of " + std::to_string(result.path_cells.size()) + " cells, cost " +

@@ -80,7 +80,7 @@ void ExpectValidPath(const CostGrid& c, const AStarResult& r, const Cell& s, con
 }
 
 // A plain A* with the rules PlanAStar documents, written for clarity (std::priority_queue with
-// lazy deletion): the same arithmetic (c_acc in float, the octile h scaled by the cost floor), the
+// lazy deletion): the same arithmetic (c_acc in double, the octile h scaled by the cost floor), the
 // same expansion order ((f' = c_acc + eps (1 + kAStarTieBreak) h with its low b - 1 mantissa
 // bits cleared, b the bit width of the padded cell count; cell index), smallest first),
 // the same step order (+x, -x, +y, -y, then the diagonals (1,1), (1,-1), (-1,1), (-1,-1)), no
@@ -126,7 +126,7 @@ ReferenceOutcome ReferenceAStar(const CostGrid& c, const Cell& s, const Cell& t,
   };
   enum State : std::uint8_t { kUnknown, kOpen, kClosed };
   std::vector<std::uint8_t> state(c.size(), kUnknown);
-  std::vector<float> g(c.size(), 0.0f);
+  std::vector<double> g(c.size(), 0.0);
   std::vector<int> parent(c.size(), -1);
   const double eps_tie = o.eps * (1.0 + kAStarTieBreak);
   int b = 1;
@@ -175,7 +175,7 @@ ReferenceOutcome ReferenceAStar(const CostGrid& c, const Cell& s, const Cell& t,
       if (k >= 4 && (!free_cell(vx, uy) || !free_cell(ux, vy))) continue;
       const float cv = c.at(vx, vy);
       if (state[v] == kUnknown && cv < floor_cost) below = v;
-      const float gv = static_cast<float>(static_cast<double>(g[u]) + step_m[k >= 4] * cv);
+      const double gv = g[u] + step_m[k >= 4] * cv;
       if (state[v] == kUnknown || gv < g[v]) {
         state[v] = kOpen;
         g[v] = gv;
@@ -357,6 +357,24 @@ TEST(AStarTest, ExpansionLimit) {
   EXPECT_EQ(r->expansions, 3);
 }
 
+// Across a uniform room every cell between the straight and the diagonal leg of an octile path
+// has the same f (here 60 x 140 cells): the tie rule (h weighed by 1 + kAStarTieBreak) takes the
+// one nearer the goal first, so the search runs down one optimal path instead of flooding the
+// band of equal f. Same with eps > 1, and on a 5 cm grid, whose f values are not integers.
+TEST(AStarTest, TiesInFGoTowardTheGoal) {
+  for (const double res : {1.0, 0.05}) {
+    for (const double eps : {1.0, 1.5}) {
+      AStarOptions o;
+      o.eps = eps;
+      auto r = PlanAStar(Uniform(200, 100, 1.0f, res), {0, 0}, {199, 60}, o);
+      ASSERT_TRUE(r.ok() && r->found());
+      EXPECT_EQ(r->path_cells.size(), 200u);
+      EXPECT_NEAR(r->cost, res * (139.0 + 60.0 * std::sqrt(2.0)), 1e-4 * res);
+      EXPECT_LE(r->expansions, 400) << "res " << res << " eps " << eps;
+    }
+  }
+}
+
 // With eps = 1 the cost equals Dijkstra's; with eps = 2 it is within twice the optimum.
 TEST(AStarTest, OptimalOnRandomGridsAgainstDijkstra) {
   core::Rng rng(2024, 7);
@@ -412,9 +430,9 @@ TEST(AStarTest, OptimalOnRandomGridsAgainstDijkstra) {
   EXPECT_GE(found, 30);  // the test exercises found paths, not only no-path cases
 }
 
-// Longer paths: the search keeps c_acc in float, so its choice is optimal up to float rounding
-// (relative ~1e-7 per step); the reported cost is summed in double along the returned path.
-TEST(AStarTest, OptimalUpToFloatRoundingOnLargerGrids) {
+// Longer paths (5 cm cells, continuous costs): optimal within the tie factor 1 + kAStarTieBreak
+// (and the key's 2^-33 relative precision), never below the optimum.
+TEST(AStarTest, OptimalWithinTheTieFactorOnLargerGrids) {
   core::Rng rng(88, 2);
   int found = 0;
   for (int trial = 0; trial < 3; ++trial) {
@@ -429,7 +447,7 @@ TEST(AStarTest, OptimalUpToFloatRoundingOnLargerGrids) {
     auto r = PlanAStar(c, {0, 0}, {199, 149});
     ASSERT_TRUE(r->found()) << "trial " << trial;
     ++found;
-    EXPECT_NEAR(r->cost, ref, 1e-5 * ref) << "trial " << trial;
+    EXPECT_LE(r->cost, ref * (1.0 + kAStarTieBreak) + 1e-9 * ref) << "trial " << trial;
     EXPECT_GE(r->cost, ref - 1e-9 * ref) << "trial " << trial;  // never below the optimum
     ExpectValidPath(c, *r, {0, 0}, {199, 149});
   }
@@ -605,9 +623,9 @@ TEST(AStarTest, SameSearchAsAPlainReferenceOnLargerGrids) {
 }
 
 // Costs over six orders of magnitude (log-uniform in [1e-3, 200]), so the heuristic's cost floor
-// is near zero and f spreads over many octaves: c_acc in float loses the small steps' costs to
-// rounding on long paths, and with eps up to 4 f falls along a search. The planner must still
-// take the reference's steps exactly.
+// is near zero and f spreads over many octaves (the key's truncated f' must order them as the
+// reference does), and with eps up to 4 f falls along a search. The planner must still take the
+// reference's steps exactly.
 TEST(AStarTest, SameSearchAsAPlainReferenceWithCostsOverManyOctaves) {
   AStarPlanner planner;
   core::Rng rng(77, 3);

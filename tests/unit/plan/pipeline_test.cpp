@@ -384,7 +384,10 @@ TEST(StaticMapFrameTest, GraphInWorldAndRouteInTheWorldFrame) {
   EXPECT_NEAR(to.x(), expect.x(), 1e-9);
   EXPECT_NEAR(to.y(), expect.y(), 1e-9);
   EXPECT_DOUBLE_EQ(to.z(), 2.0);
-  EXPECT_NEAR(rw->length_m, rs->length_m, 1e-6);
+  // The same route up to the choice among grid paths of equal cost: A* breaks the last ties by
+  // row-major cell index, an order a quarter turn changes, so the two guides may take different
+  // but equally cheap steps, which the smoothing leaves a fraction of a millimetre apart.
+  EXPECT_NEAR(rw->length_m, rs->length_m, 1e-3);
   // Maps placed differently cannot be mixed.
   std::vector<FloorMap> mixed = {sketch_maps[0], world_maps[0]};
   mixed[1].floor = "f1";

@@ -42,8 +42,9 @@ struct StructuralLayerOptions {
   /// Largest grid, in cells, that BuildStructuralLayer makes; in [1, 2^31 - 1]. A floor whose
   /// extent needs more is refused (BadInput naming the grid), not allocated: a graph drawn in
   /// millimetres, or one stray far-away vertex, would otherwise ask for tens of gigabytes
-  /// (`sketchnav plan` peaks at about 48 bytes per cell: 362 MB for a 3780 x 1980 grid).
-  /// Default 2^27 (134 M cells: 580 m x 580 m at 5 cm, about 6.5 GB for `plan`).
+  /// (`sketchnav plan` peaks at about 48 bytes per cell, 362 MB for a 3780 x 1980 grid, measured
+  /// before A* kept c_acc in double, which adds up to 4 bytes per cell it reaches).
+  /// Default 2^27 (134 M cells: 580 m x 580 m at 5 cm, about 6.5-7 GB for `plan`).
   std::int64_t max_cells = std::int64_t{1} << 27;
 
   /// Ok, or the first violated rule: "<field> = <value>: <rule>".

@@ -9,9 +9,9 @@
 /// corner cutting). The heuristic is the octile distance to the goal (metres) times a lower bound
 /// of the non-lethal cell costs (AStarOptions::cost_lower_bound, or the smallest non-lethal cell
 /// cost of the grid when no bound is given), so it is consistent and, with eps = 1, the returned
-/// cost is optimal up to rounding: the search keeps c_acc in float (half the memory traffic), so
-/// paths whose costs differ by less than float precision (~1e-7 relative) may be taken for equal;
-/// AStarResult::cost is then summed in double along the returned path.
+/// cost is optimal within the tie factor below. c_acc is summed in double (in float, the rounding
+/// of a long sum outweighs the tie factor, and ties across a uniform room are lost to noise);
+/// AStarResult::cost is summed again along the returned path.
 ///
 /// Order of expansion (deterministic: the result is a pure function of the inputs): by
 /// f' = c_acc + eps (1 + kAStarTieBreak) h, then by cell index (row-major). f' is compared with
@@ -93,15 +93,6 @@ struct AStarResult {
   bool found() const { return termination == AStarTermination::kFound; }
 };
 
-namespace internal {
-/// Per-cell search data of AStarPlanner: c_acc (float: half the memory traffic of double) and the
-/// cell's heap slot, side by side so one cache line serves both.
-struct SearchNode {
-  float g;
-  std::int32_t heap_slot;
-};
-}  // namespace internal
-
 /// The search of PlanAStar with buffers kept between calls: repeated searches (a replanning loop)
 /// skip the O(cells) allocations and the page faults of fresh memory, and reset only the cells
 /// the previous search touched (the per-call set-up is O(cells) only on the first call, when the
@@ -121,8 +112,10 @@ class AStarPlanner {
   // [0, touched_count_): the padded cells whose state_ is not 0 (room for every cell).
   core::LargeArray<std::int32_t> touched_;
   std::size_t touched_count_ = 0;
-  // Per padded cell; valid for open / closed cells only.
-  core::LargeArray<internal::SearchNode> nodes_;
+  // Per padded cell, valid for open / closed cells only: c_acc, and the slot of the cell's
+  // open-list entry.
+  core::LargeArray<double> g_;
+  core::LargeArray<std::int32_t> heap_slot_;
   std::vector<std::uint64_t> open_;  // the open list's storage (keys: see astar.cpp)
 };
 
