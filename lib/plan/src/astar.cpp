@@ -57,7 +57,7 @@ class KeyFormat {
 
 // An indexed 8-ary min-heap of priority keys with decrease-key, behind a one-entry front slot:
 // each open cell has exactly one entry (no stale duplicates to pop and skip), and
-// nodes[cell].heap_slot is its slot (kInFront for the front entry). The front entry, when
+// slots[cell] is its slot (kInFront for the front entry). The front entry, when
 // present, is smaller than every heap entry, so the pop order is the heap's alone; but a pushed
 // entry that would be popped next (most often a successor of the cell just expanded, on a good
 // heuristic) never enters the heap. A key holds its cell, and the 8 children of an entry fill one
