@@ -4,6 +4,7 @@ sketchnav_add_module(sketch
     # shared by both pipelines
     src/classify.cpp
     src/labels.cpp
+    src/repair.cpp
     # raster pipeline
     src/raster_graph.cpp
     src/raster_input.cpp

@@ -100,9 +100,23 @@ std::string Plural(size_t n, const char* word) {
   return std::to_string(n) + " " + word + (n == 1 ? "" : "s");
 }
 
-void PrintSummary(const graph::RegionGraph& g, const std::vector<std::string>& written,
-                  double seconds) {
-  for (const graph::Floor& f : g.floors) {
+// Raster floors: the share of the free space inside the building that the regions cover, as
+// "97.4 % of 1234.5 m^2"; empty for DXF floors.
+std::string CoverageText(const sketch::SketchStats& s) {
+  if (!(s.building_free_m2 > 0.0)) return "";
+  char buf[96];
+  std::snprintf(buf, sizeof(buf), "%.1f %% of %.1f m^2",
+                100.0 * s.covered_free_m2 / s.building_free_m2, s.building_free_m2);
+  return buf;
+}
+
+// Below this share of the building's free space in regions, a floor is warned about.
+constexpr double kLowCoverage = 0.9;
+
+void PrintSummary(const graph::RegionGraph& g, const std::vector<sketch::SketchResult>& parts,
+                  const std::vector<std::string>& written, double seconds) {
+  for (size_t i = 0; i < g.floors.size(); ++i) {
+    const graph::Floor& f = g.floors[i];
     std::map<std::string, int> kinds;
     size_t regions = 0;
     for (const graph::Region& r : g.regions) {
@@ -116,6 +130,10 @@ void PrintSummary(const graph::RegionGraph& g, const std::vector<std::string>& w
     }
     std::printf("floor %s: %s (%s)\n", f.id.c_str(), Plural(regions, "region").c_str(),
                 by_kind.c_str());
+    const std::string coverage = i < parts.size() ? CoverageText(parts[i].stats) : "";
+    if (!coverage.empty()) {
+      std::printf("  free space inside the building in regions: %s\n", coverage.c_str());
+    }
   }
   std::map<std::string, int> portal_kinds;
   for (const graph::Portal& p : g.portals) ++portal_kinds[graph::ToString(p.kind)];
@@ -242,8 +260,16 @@ core::Status Run(Sketch2GraphArgs args) {
   const std::vector<std::string> written = outputs.Paths();
   SKETCHNAV_RETURN_IF_ERROR(outputs.Commit());
 
-  for (const sketch::SketchResult& p : parts) {
+  for (size_t i = 0; i < parts.size(); ++i) {
+    const sketch::SketchResult& p = parts[i];
     for (const std::string& w : p.warnings) std::fprintf(stderr, "sketchnav: warning: %s\n", w.c_str());
+    const sketch::SketchStats& s = p.stats;
+    if (s.building_free_m2 > 0.0 && s.covered_free_m2 < kLowCoverage * s.building_free_m2) {
+      std::fprintf(stderr,
+                   "sketchnav: warning: floor %s: the regions cover only %s of the free space "
+                   "inside the building (below %.0f %%); see the preview (--preview)\n",
+                   merged.floors[i].id.c_str(), CoverageText(s).c_str(), 100.0 * kLowCoverage);
+    }
   }
   for (const std::string& w : report.warnings) {
     std::fprintf(stderr, "sketchnav: warning: %s\n", w.c_str());
@@ -253,7 +279,7 @@ core::Status Run(Sketch2GraphArgs args) {
   }
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  PrintSummary(merged, written, seconds);
+  PrintSummary(merged, parts, written, seconds);
   return core::Status::Ok();
 }
 

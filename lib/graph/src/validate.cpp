@@ -166,8 +166,10 @@ std::pair<Vec2, double> DeepestPenetration(const std::vector<Vec2>& samples,
   return {Vec2::Zero(), -1.0};
 }
 
+// Appends an error for every pair of overlapping regions, and the indices of both regions of
+// each pair to `overlapping`.
 void CheckOverlaps(const RegionGraph& g, const std::vector<bool>& usable, double tol,
-                   std::vector<std::string>& errors) {
+                   std::vector<std::string>& errors, std::vector<size_t>& overlapping) {
   const size_t n = g.regions.size();
   std::vector<core::Box2> boxes(n);
   std::vector<std::vector<Vec2>> samples(n);
@@ -204,6 +206,8 @@ void CheckOverlaps(const RegionGraph& g, const std::vector<bool>& usable, double
                        ": point " + Pt(hit.first) + " of " + inner->id + " is " +
                        Num(hit.second) + " m inside " + outer->id + " (tolerance " + Num(tol) +
                        " m)");
+      overlapping.push_back(i);
+      overlapping.push_back(j);
     }
   }
 }
@@ -343,10 +347,15 @@ ValidationReport ValidateGraph(const RegionGraph& g, const ValidationOptions& op
       errors.push_back(label + ": floor \"" + r.floor + "\" does not exist; floors are " +
                        (floor_ids.empty() ? std::string("none") : internal::JoinIds(floor_ids)));
     }
+    const size_t errors_before = errors.size();
     usable[i] = CheckRegionGeometry(r, label, errors);
+    if (errors.size() > errors_before) rep.invalid_regions.push_back(i);
   }
 
-  CheckOverlaps(g, usable, options.overlap_tolerance_m, errors);
+  CheckOverlaps(g, usable, options.overlap_tolerance_m, errors, rep.invalid_regions);
+  std::sort(rep.invalid_regions.begin(), rep.invalid_regions.end());
+  rep.invalid_regions.erase(std::unique(rep.invalid_regions.begin(), rep.invalid_regions.end()),
+                            rep.invalid_regions.end());
 
   seen.clear();
   const int n = static_cast<int>(g.regions.size());
@@ -357,6 +366,7 @@ ValidationReport ValidateGraph(const RegionGraph& g, const ValidationOptions& op
   for (size_t i = 0; i < g.portals.size(); ++i) {
     const Portal& p = g.portals[i];
     const std::string label = ItemLabel("portals", i, p.id);
+    const size_t errors_before = errors.size();
     if (p.id.empty()) {
       errors.push_back(label + ": id is empty");
     } else if (!seen.emplace(p.id, i).second) {
@@ -369,6 +379,7 @@ ValidationReport ValidateGraph(const RegionGraph& g, const ValidationOptions& op
       // Union towards the lower index, so each root is its component's lowest region index.
       if (ra != rb) parent[static_cast<size_t>(std::max(ra, rb))] = std::min(ra, rb);
     }
+    if (errors.size() > errors_before) rep.invalid_portals.push_back(i);
   }
 
   // Reachability: the largest component wins; ties go to the lowest root (lowest region index).

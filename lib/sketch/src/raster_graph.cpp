@@ -12,8 +12,10 @@
 
 #include "raster_input.hpp"
 #include "raster_segment.hpp"
+#include "repair.hpp"
 #include "sketchnav/core/check.hpp"
 #include "sketchnav/graph/naming.hpp"
+#include "sketchnav/graph/validate.hpp"
 #include "sketchnav/sketch/classify.hpp"
 #include "sketchnav/sketch/sketch.hpp"
 
@@ -432,6 +434,92 @@ bool DoorSymbolAt(const cv::Mat& ink, const Vec2& q0, const Vec2& q1, int wall_p
   return false;
 }
 
+// An opening between regions a and b (indices into the graph's regions), with two segments
+// across it in pixel-centre coordinates (col/row): moved to its narrowest cross-section, and
+// fitted to the pixel boundary between the two regions.
+struct PortalCandidate {
+  int a = -1;
+  int b = -1;
+  Vec2 snap0, snap1;
+  Vec2 fit0, fit1;
+};
+
+enum class PortalChoice { kNone, kSnapped, kFitted };
+
+struct PortalPlacement {
+  std::vector<PortalChoice> choice;  ///< One per candidate.
+  std::vector<std::string> warnings;
+};
+
+// True if every sample of the segment p0-p1 (metres), taken every tol / 4, lies within `tol` of
+// the boundaries of both polygons.
+bool OnSharedBoundary(const core::Polygon& pa, const core::Polygon& pb, const Vec2& p0,
+                      const Vec2& p1, double tol) {
+  const double len = (p1 - p0).norm();
+  const int steps = std::max(1, static_cast<int>(std::min(std::ceil(4.0 * len / tol), 1e5)));
+  for (int i = 0; i <= steps; ++i) {
+    const Vec2 s = p0 + (p1 - p0) * (static_cast<double>(i) / steps);
+    if (core::PolygonBoundaryDistance(pa, s) > tol || core::PolygonBoundaryDistance(pb, s) > tol) {
+      return false;
+    }
+  }
+  return true;
+}
+
+// Places each candidate portal on the shared boundary of its regions' final polygons, so the
+// graph passes validation's portal rule (within `rule_tol_m`) by construction, with a margin.
+// Regions whose simplified outline leaves a candidate off the boundary either way take their
+// exact outline `exact[i]` first; then each candidate takes the snapped segment where it lies on
+// both boundaries, else the fitted one, else none (an opening whose pixel boundary no straight
+// segment follows, e.g. around a corner), which is reported in one warning line.
+PortalPlacement PlacePortals(const SourceFrame& frame, const std::vector<PortalCandidate>& cands,
+                             const std::vector<core::Polygon>& exact, double rule_tol_m,
+                             graph::RegionGraph& g) {
+  const double tol = 0.9 * rule_tol_m;
+  auto fits = [&](const PortalCandidate& c, bool snapped) {
+    const Vec2 p0 =
+        frame.PixelToMetres(snapped ? c.snap0.x() : c.fit0.x(), snapped ? c.snap0.y() : c.fit0.y());
+    const Vec2 p1 =
+        frame.PixelToMetres(snapped ? c.snap1.x() : c.fit1.x(), snapped ? c.snap1.y() : c.fit1.y());
+    return OnSharedBoundary(g.regions[static_cast<size_t>(c.a)].polygon,
+                            g.regions[static_cast<size_t>(c.b)].polygon, p0, p1, tol);
+  };
+  std::vector<bool> revert(g.regions.size(), false);
+  for (const PortalCandidate& c : cands) {
+    if (!fits(c, true) && !fits(c, false)) {
+      revert[static_cast<size_t>(c.a)] = true;
+      revert[static_cast<size_t>(c.b)] = true;
+    }
+  }
+  for (size_t i = 0; i < g.regions.size(); ++i) {
+    if (revert[i]) g.regions[i].polygon = exact[i];
+  }
+  PortalPlacement out;
+  std::vector<Vec2> dropped;
+  for (const PortalCandidate& c : cands) {
+    PortalChoice choice = PortalChoice::kNone;
+    if (fits(c, true)) {
+      choice = PortalChoice::kSnapped;
+    } else if (fits(c, false)) {
+      choice = PortalChoice::kFitted;
+    } else {
+      dropped.push_back(
+          frame.PixelToMetres(0.5 * (c.fit0.x() + c.fit1.x()), 0.5 * (c.fit0.y() + c.fit1.y())));
+    }
+    out.choice.push_back(choice);
+  }
+  if (!dropped.empty()) {
+    char buf[64];
+    std::snprintf(buf, sizeof(buf), "(%.2f, %.2f)", dropped[0].x(), dropped[0].y());
+    out.warnings.push_back(std::to_string(dropped.size()) +
+                           (dropped.size() == 1 ? " opening" : " openings") +
+                           " between regions left without a portal: no straight segment across "
+                           "it follows the regions' shared boundary (first at " +
+                           buf + ")");
+  }
+  return out;
+}
+
 }  // namespace
 
 Result<SketchResult> RasterToGraph(const std::string& path, const RasterOptions& options) {
@@ -579,8 +667,10 @@ Result<SketchResult> RasterToGraph(const std::string& path, const RasterOptions&
   shape.max_corridor_width_m = options.max_corridor_width_m;
   shape.min_hall_area_m2 = options.min_hall_area_m2;
 
-  // Region index in g.regions for each label (-1 if the polygon was degenerate).
+  // Region index in g.regions for each label (-1 if the polygon was degenerate), and each
+  // region's exact pixel outline (valid by construction) beside the simplified one it may carry.
   std::vector<int> region_of(static_cast<size_t>(n) + 1, -1);
+  std::vector<core::Polygon> exact;
   const std::vector<std::vector<std::vector<cv::Point>>> loops = TraceRegionLoops(seg.labels, n);
   for (int k = 1; k <= n; ++k) {
     // The outer ring: the loop of largest (positive) area; holes: the clockwise loops inside it.
@@ -596,59 +686,52 @@ Result<SketchResult> RasterToGraph(const std::string& path, const RasterOptions&
       }
     }
     if (outer < 0) continue;
-    graph::Region region;
-    core::Ring exact_outer = std::move(rings[static_cast<size_t>(outer)]);
-    std::vector<core::Ring> exact_holes;
+    core::Polygon exact_polygon;
+    exact_polygon.outer = std::move(rings[static_cast<size_t>(outer)]);
     for (size_t i = 0; i < rings.size(); ++i) {
       if (static_cast<int>(i) == outer || core::SignedArea(rings[i]) >= 0.0) continue;
       // Holes of a few pixels (noise) are not worth a ring.
       if (-core::SignedArea(rings[i]) < 4.0 * res * res + 1e-12) continue;
-      if (!core::RingContains(exact_outer, rings[i].front())) continue;
-      exact_holes.push_back(std::move(rings[i]));
+      if (!core::RingContains(exact_polygon.outer, rings[i].front())) continue;
+      exact_polygon.holes.push_back(std::move(rings[i]));
     }
-    // Simplified rings when they still form a valid polygon, else the exact pixel outline
-    // (always valid on a well-composed label image).
+    graph::Region region;
+    // Simplified rings when they still form a valid polygon, else the exact pixel outline.
+    region.polygon = exact_polygon;
     const double tol = options.simplify_tolerance_m;
-    bool simplified = false;
     if (tol > 0.0) {
-      core::Ring so = core::SimplifyRing(exact_outer, tol);
-      std::vector<core::Ring> sh;
-      for (const core::Ring& h : exact_holes) sh.push_back(core::SimplifyRing(h, tol));
-      if (so.size() >= 3 && PolygonIsValid(so, sh)) {
-        region.polygon.outer = std::move(so);
-        region.polygon.holes = std::move(sh);
-        simplified = true;
+      core::Polygon simple;
+      simple.outer = core::SimplifyRing(exact_polygon.outer, tol);
+      for (const core::Ring& h : exact_polygon.holes) {
+        simple.holes.push_back(core::SimplifyRing(h, tol));
       }
-    }
-    if (!simplified) {
-      region.polygon.outer = std::move(exact_outer);
-      region.polygon.holes = std::move(exact_holes);
+      if (simple.outer.size() >= 3 && PolygonIsValid(simple.outer, simple.holes)) {
+        region.polygon = std::move(simple);
+      }
     }
     const RegionPixels& rp = px[static_cast<size_t>(k)];
     region.task_point = frame.PixelToMetres(rp.task_px.x, rp.task_px.y);
-    if (!core::PolygonContains(region.polygon, region.task_point)) {
-      region.task_point = core::PoleOfInaccessibility(region.polygon, std::max(res, 0.05));
-    }
-    region.area_m2 = core::Area(region.polygon);
-    region.kind = ClassifyByShape(region.polygon, shape);
     region.floor = floor.id;
     region.id = "r" + std::to_string(g.regions.size() + 1);
     region.name = region.id;
     region_of[static_cast<size_t>(k)] = static_cast<int>(g.regions.size());
     g.regions.push_back(std::move(region));
+    exact.push_back(std::move(exact_polygon));
   }
   if (g.regions.empty()) {
     return BadInput("no enclosed region: every region outline is degenerate").WithFile(path);
   }
 
   // Portals: one per opening between two regions; openings narrower than min_door_width_m are
-  // cracks in a wall (broken SLAM walls), not doors.
+  // cracks in a wall (broken SLAM walls), not doors. Each opening offers two segments: the one
+  // moved to the narrowest cross-section of the opening (its jambs), and the fitted one on the
+  // pixel boundary between the two regions.
   std::sort(edges.begin(), edges.end());
-  cv::Mat ink;  // the occupied pixels as drawn, made when the first drawn portal needs them
   // Portals move at most this far (pixels) to the narrowest cross-section of their opening,
   // staying well within a wall's half thickness of the region boundaries.
   const int max_snap_px =
       std::max(1, raster::PixelCount(std::floor(0.1 / res + 1e-9), std::max(rows, cols) + 1));
+  std::vector<PortalCandidate> candidates;
   for (size_t i = 0; i < edges.size();) {
     size_t j = i;
     while (j < edges.size() && edges[j].a == edges[i].a && edges[j].b == edges[i].b) ++j;
@@ -663,34 +746,66 @@ Result<SketchResult> RasterToGraph(const std::string& path, const RasterOptions&
           const bool vertical = std::abs(p.x() - std::round(p.x())) > 0.25;
           along.push_back(vertical ? Vec2(0.0, 1.0) : Vec2(1.0, 0.0));
         }
-        auto [q0, q1] = FitOpening(opening, along);
-        SnapToNarrowest(seg.labels, edges[i].a, edges[i].b, max_snap_px, &q0, &q1);
-        const double width = (q1 - q0).norm() * res;
-        if (width < options.min_door_width_m) continue;
-        graph::Portal portal;
-        portal.a = g.regions[static_cast<size_t>(ra)].id;
-        portal.b = g.regions[static_cast<size_t>(rb)].id;
-        // Door or opening: a drawing shows door symbols; an occupancy grid cannot (a door is
-        // a gap of a door's width there).
-        bool door = false;
-        if (width <= options.max_door_width_m) {
-          if (in.rule.map_server) {
-            door = width <= options.grid_door_max_width_m;
-          } else {
-            if (ink.empty()) ink = classes == raster::kOccupied;
-            door = DoorSymbolAt(ink, q0, q1, seg.wall_thickness_px);
-          }
-        }
-        portal.kind = door ? graph::PortalKind::kDoor : graph::PortalKind::kOpening;
-        portal.p0 = frame.PixelToMetres(q0.x(), q0.y());
-        portal.p1 = frame.PixelToMetres(q1.x(), q1.y());
-        portal.width_m = width;
-        portal.floors = {floor.id};
-        portal.id = "d" + std::to_string(g.portals.size() + 1);
-        g.portals.push_back(std::move(portal));
+        PortalCandidate c;
+        c.a = ra;
+        c.b = rb;
+        std::tie(c.fit0, c.fit1) = FitOpening(opening, along);
+        c.snap0 = c.fit0;
+        c.snap1 = c.fit1;
+        SnapToNarrowest(seg.labels, edges[i].a, edges[i].b, max_snap_px, &c.snap0, &c.snap1);
+        if ((c.snap1 - c.snap0).norm() * res < options.min_door_width_m) continue;
+        candidates.push_back(c);
       }
     }
     i = j;
+  }
+  const PortalPlacement placement =
+      PlacePortals(frame, candidates, exact, graph::ValidationOptions{}.portal_tolerance_m, g);
+  cv::Mat ink;  // the occupied pixels as drawn, made when the first drawn portal needs them
+  for (size_t c = 0; c < candidates.size(); ++c) {
+    const PortalCandidate& cand = candidates[c];
+    const PortalChoice choice = placement.choice[c];
+    if (choice == PortalChoice::kNone) continue;
+    const Vec2 q0 = choice == PortalChoice::kSnapped ? cand.snap0 : cand.fit0;
+    const Vec2 q1 = choice == PortalChoice::kSnapped ? cand.snap1 : cand.fit1;
+    const double width = (q1 - q0).norm() * res;
+    graph::Portal portal;
+    portal.a = g.regions[static_cast<size_t>(cand.a)].id;
+    portal.b = g.regions[static_cast<size_t>(cand.b)].id;
+    // Door or opening: a drawing shows door symbols; an occupancy grid cannot (a door is
+    // a gap of a door's width there).
+    bool door = false;
+    if (width <= options.max_door_width_m) {
+      if (in.rule.map_server) {
+        door = width <= options.grid_door_max_width_m;
+      } else {
+        if (ink.empty()) ink = classes == raster::kOccupied;
+        door = DoorSymbolAt(ink, q0, q1, seg.wall_thickness_px);
+      }
+    }
+    portal.kind = door ? graph::PortalKind::kDoor : graph::PortalKind::kOpening;
+    portal.p0 = frame.PixelToMetres(q0.x(), q0.y());
+    portal.p1 = frame.PixelToMetres(q1.x(), q1.y());
+    portal.width_m = width;
+    portal.floors = {floor.id};
+    portal.id = "d" + std::to_string(g.portals.size() + 1);
+    g.portals.push_back(std::move(portal));
+  }
+  result.warnings.insert(result.warnings.end(), placement.warnings.begin(),
+                         placement.warnings.end());
+  for (graph::Region& region : g.regions) {
+    FinishRegionGeometry(region, std::max(res, 0.05));
+    region.kind = ClassifyByShape(region.polygon, shape);
+  }
+  // By construction the graph is valid; what is not (a bug, or a plan no rule foresaw) is
+  // repaired here rather than refused.
+  const RepairReport repair = EnsureValidGraph(g, exact);
+  result.warnings.insert(result.warnings.end(), repair.warnings.begin(), repair.warnings.end());
+  if (g.regions.empty()) {
+    return BadInput("no enclosed region: no region outline forms a valid polygon").WithFile(path);
+  }
+  for (int& ri : region_of) {
+    if (ri >= 0) ri = repair.region_index[static_cast<size_t>(ri)];
   }
 
   if (options.export_walls) {
@@ -733,11 +848,23 @@ Result<SketchResult> RasterToGraph(const std::string& path, const RasterOptions&
   result.labels.width = cols;
   result.labels.height = rows;
   result.labels.pixels.resize(static_cast<size_t>(rows) * cols);
+  int64_t building_free_px = 0;
+  int64_t covered_free_px = 0;
   for (int r = 0; r < rows; ++r) {
     const int* l = seg.labels.ptr<int>(r);
+    const uint8_t* cls = classes.ptr<uint8_t>(r);
+    const uint8_t* fp = seg.footprint.ptr<uint8_t>(r);
     uint16_t* o = result.labels.pixels.data() + static_cast<size_t>(r) * cols;
-    for (int c = 0; c < cols; ++c) o[c] = lut[static_cast<size_t>(l[c])];
+    for (int c = 0; c < cols; ++c) {
+      o[c] = lut[static_cast<size_t>(l[c])];
+      if (cls[c] == raster::kFree && fp[c]) {
+        ++building_free_px;
+        covered_free_px += o[c] != 0 ? 1 : 0;
+      }
+    }
   }
+  result.stats.building_free_m2 = static_cast<double>(building_free_px) * res * res;
+  result.stats.covered_free_m2 = static_cast<double>(covered_free_px) * res * res;
   return result;
 }
 

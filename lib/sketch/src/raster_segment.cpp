@@ -18,6 +18,15 @@ namespace sketchnav::sketch::raster {
 
 namespace {
 
+// Walls are at most this thick (m): a run of ink between two free spaces that is longer is a
+// block of unexplored space or of the outside, not a wall.
+constexpr double kMaxWallThicknessM = 1.0;
+
+// A laser marks the faces it hits, a cell or a few deep (a wall seen from both sides is marked from
+// both): occupied cells of an occupancy grid deeper than this (m) from every free cell were never
+// seen.
+constexpr double kMaxOccupiedDepthM = 0.25;
+
 // Calls fn(row, c0, c1) for every horizontal run [c0, c1) of nonzero pixels of `mask` (CV_8U).
 template <typename Fn>
 void ForEachRowRun(const cv::Mat& mask, Fn&& fn) {
@@ -59,44 +68,65 @@ void ForEachColumnRun(const cv::Mat& mask, Fn&& fn) {
   }
 }
 
-// Median stroke width of the ink, in pixels: for every ink pixel the shorter of its horizontal and
-// vertical run, counted where the longer run is at least three times as long (a pixel of a
-// stroke, not of a compact blob: furniture and pillars of a SLAM map would otherwise pass for
-// thick walls); walls dominate by area, so thin drawing lines do not move the median. All ink
-// pixels count when none is in a stroke.
-int MedianStrokeWidth(const cv::Mat& ink) {
-  const int rows = ink.rows;
-  const int cols = ink.cols;
-  cv::Mat hrun(rows, cols, CV_16U, cv::Scalar(0));
-  ForEachRowRun(ink, [&](int r, int c0, int c1) {
-    uint16_t* h = hrun.ptr<uint16_t>(r);
-    const uint16_t len = static_cast<uint16_t>(std::min(c1 - c0, 65535));
-    for (int k = c0; k < c1; ++k) h[k] = len;
-  });
-  std::vector<int64_t> hist(257, 0);
-  std::vector<int64_t> hist_all(257, 0);
-  ForEachColumnRun(ink, [&](int c, int start, int end_row) {
-    const int len = end_row - start;
-    for (int r = start; r < end_row; ++r) {
-      const int h = hrun.at<uint16_t>(r, c);
-      const int w = std::min<int>(len, h);
-      const size_t bin = static_cast<size_t>(std::min(w, 256));
-      ++hist_all[bin];
-      if (std::max(len, h) >= 3 * w) ++hist[bin];
-    }
-  });
-  int64_t total = std::accumulate(hist.begin(), hist.end(), int64_t{0});
-  if (total == 0) {
-    hist.swap(hist_all);
-    total = std::accumulate(hist.begin(), hist.end(), int64_t{0});
-  }
-  if (total == 0) return 0;
+// Median of a histogram of widths (bin i = width i), or -1 when it is empty.
+int HistogramMedian(const std::vector<int64_t>& hist) {
+  const int64_t total = std::accumulate(hist.begin(), hist.end(), int64_t{0});
+  if (total == 0) return -1;
   int64_t acc = 0;
   for (size_t w = 0; w < hist.size(); ++w) {
     acc += hist[w];
     if (2 * acc >= total) return static_cast<int>(w);
   }
-  return 256;
+  return static_cast<int>(hist.size()) - 1;
+}
+
+// Median stroke width of the ink, in pixels: for every ink pixel the shorter of its horizontal and
+// vertical run, counted where the longer run is at least three times as long (a pixel of a
+// stroke, not of a compact blob: furniture and pillars of a SLAM map would otherwise pass for
+// thick walls) and the shorter one is at most `max_wall_px` (longer runs between two spaces are
+// blocks of unexplored space or of the outside, which exports that paint everything but free
+// space black are full of). Walls dominate by area, so thin drawing lines do not move the median.
+// The estimate is the thinner of the median over the strokes whose shorter run has free space
+// (`free`, CV_8U nonzero) at both ends - walls between two spaces, which such an export leaves as
+// drawn - and the median over all strokes (a SLAM map sees most walls from one side only, and
+// thinner). All ink pixels count when none is in a stroke.
+int MedianStrokeWidth(const cv::Mat& ink, const cv::Mat& free, int max_wall_px) {
+  const int rows = ink.rows;
+  const int cols = ink.cols;
+  // Run lengths through each ink pixel; the top bit marks a run with free space at both ends.
+  constexpr uint16_t kBetweenFree = 0x8000;
+  constexpr int kMaxRun = 0x7FFF;
+  cv::Mat hrun(rows, cols, CV_16U, cv::Scalar(0));
+  ForEachRowRun(ink, [&](int r, int c0, int c1) {
+    const uint8_t* f = free.ptr<uint8_t>(r);
+    const bool between = c0 > 0 && c1 < cols && f[c0 - 1] && f[c1];
+    uint16_t* h = hrun.ptr<uint16_t>(r);
+    const uint16_t v =
+        static_cast<uint16_t>(std::min(c1 - c0, kMaxRun) | (between ? kBetweenFree : 0));
+    for (int k = c0; k < c1; ++k) h[k] = v;
+  });
+  std::vector<int64_t> hist_between(257, 0);
+  std::vector<int64_t> hist_strokes(257, 0);
+  std::vector<int64_t> hist_all(257, 0);
+  ForEachColumnRun(ink, [&](int c, int start, int end_row) {
+    const int len = end_row - start;
+    const bool v_between = start > 0 && end_row < rows && free.ptr<uint8_t>(start - 1)[c] &&
+                           free.ptr<uint8_t>(end_row)[c];
+    for (int r = start; r < end_row; ++r) {
+      const int hv = hrun.at<uint16_t>(r, c);
+      const int h = hv & kMaxRun;
+      const int w = std::min<int>(len, h);
+      const size_t bin = static_cast<size_t>(std::min(w, 256));
+      ++hist_all[bin];
+      if (std::max(len, h) < 3 * w || w > max_wall_px) continue;
+      ++hist_strokes[bin];
+      if (len <= h ? v_between : (hv & kBetweenFree) != 0) ++hist_between[bin];
+    }
+  });
+  const int strokes = HistogramMedian(hist_strokes);
+  if (strokes < 0) return std::max(0, HistogramMedian(hist_all));
+  const int between = HistogramMedian(hist_between);
+  return between < 0 ? strokes : std::min(strokes, between);
 }
 
 // Morphological closing / opening of a 0/255 mask by a k x k square (any k >= 1), without the
@@ -595,6 +625,23 @@ cv::Mat ExactDistance(const cv::Mat& mask) {
   return g;
 }
 
+cv::Mat BuildingFootprint(const cv::Mat& occupied, double gap_px) {
+  const int rows = occupied.rows;
+  const int cols = occupied.cols;
+  if (!(gap_px > 0.0)) return cv::Mat(rows, cols, CV_8U, cv::Scalar(255));
+  const double radius = 0.5 * gap_px;
+  // Dilation: within `radius` of an occupied pixel; erosion of that: farther than `radius` from
+  // every pixel the dilation left out.
+  const cv::Mat dilated = ExactDistance(occupied == 0) <= radius;
+  const cv::Mat closed = ExactDistance(dilated) > radius;
+  // Holes filled: what a flood from beyond the image border through unclosed pixels misses.
+  cv::Mat outside;
+  cv::copyMakeBorder(closed, outside, 1, 1, 1, 1, cv::BORDER_CONSTANT, cv::Scalar(0));
+  cv::floodFill(outside, cv::Point(0, 0), cv::Scalar(128), nullptr, cv::Scalar(0), cv::Scalar(0),
+                4);
+  return outside(cv::Rect(1, 1, cols, rows)) != 128;
+}
+
 Segmentation SegmentPlan(const cv::Mat& classes, const cv::Mat& lean_free, double res,
                          bool drawing, const RasterOptions& o) {
   SKETCHNAV_CHECK(classes.type() == CV_8U && res > 0.0);
@@ -610,6 +657,17 @@ Segmentation SegmentPlan(const cv::Mat& classes, const cv::Mat& lean_free, doubl
 
   cv::Mat ink = classes == kOccupied;
   cv::Mat unknown = classes == kUnknown;
+  // 0. In an occupancy grid, occupied cells deeper than kMaxOccupiedDepthM from every free cell
+  //    were never seen: an export that paints everything but free space black (walls, the outside
+  //    and unexplored rooms alike) is read like a trinary map.
+  if (!drawing) {
+    const cv::Mat depth = ExactDistance(classes != kFree);
+    const cv::Mat deep = ink & (depth > kMaxOccupiedDepthM / res);
+    if (cv::countNonZero(deep) > 0) {
+      ink.setTo(0, deep);
+      unknown.setTo(255, deep);
+    }
+  }
 
   // 1. Small unknown pieces are anti-aliased ink edges or noise, not unexplored space: each pixel
   //    goes to the nearer of free and ink.
@@ -635,7 +693,7 @@ Segmentation SegmentPlan(const cv::Mat& classes, const cv::Mat& lean_free, doubl
   SetSmallComponents(~ink, door_px, 4, true, static_cast<int64_t>(door_px) * door_px, ink, 255);
 
   // 3. Thin drawing lines (door swings, leaves, furniture outlines) when walls are clearly thicker.
-  seg.wall_thickness_px = MedianStrokeWidth(ink);
+  seg.wall_thickness_px = MedianStrokeWidth(ink, ~(ink | unknown), ceil_px(kMaxWallThicknessM));
   // In a drawing a line is at least one pixel wide however coarse the plan (door swings and
   // furniture outlines are drawn one pixel thin at any scale); in an occupancy grid a pixel is a
   // measured cell, and a one-cell line coarser than max_line_width_m is a real thing.
@@ -654,6 +712,9 @@ Segmentation SegmentPlan(const cv::Mat& classes, const cv::Mat& lean_free, doubl
     // Free-standing drawings made of thin lines only (words, furniture outlines, symbols) go
     // first: closing would join a word that nearly spans its room to the walls on both sides.
     RemoveThinDrawings(ceil_px(o.max_clutter_size_m), line_px + 1, unfilled, ink);
+    // An occupancy grid's free cells were seen free: a gap in its ink is closed only as far as the
+    // opening below needs to keep walls whole, never as wide as a wall (a laser fan, a narrow
+    // passage beside furniture are real free space).
     Close(ink, t);
     if (t >= line_px + 2) {
       Open(ink, line_px + 1);
@@ -801,6 +862,12 @@ Segmentation SegmentPlan(const cv::Mat& classes, const cv::Mat& lean_free, doubl
   // 5. The free space to segment: neither ink nor unknown (clutter counts as free).
   cv::Mat domain = ~(ink | unknown);
   domain.setTo(255, clutter);
+  // The building's outline, in an occupancy grid: every occupied cell is something the laser hit,
+  // and unknown space bounds what it saw. A drawing's outside is the paper around the building,
+  // which reaches the image border. Pieces found to reach the image border leave the footprint
+  // below.
+  seg.footprint = BuildingFootprint(classes != kFree, drawing ? 0.0 : o.max_facade_gap_m / res);
+  domain &= seg.footprint;
   const int factor =
       std::max(1, PixelCount(std::floor(o.segmentation_resolution_m / res + 1e-9), side_px));
   if (factor >= 2) {
@@ -962,12 +1029,16 @@ Segmentation SegmentPlan(const cv::Mat& classes, const cv::Mat& lean_free, doubl
   std::vector<int> new_of_root(static_cast<size_t>(n) + 1, 0);
   int* lp = seg.labels.ptr<int>(0);
   const uint8_t* pil = pillars.ptr<uint8_t>(0);
-  SKETCHNAV_CHECK(pillars.isContinuous() && seg.labels.isContinuous());
+  uint8_t* fp = seg.footprint.ptr<uint8_t>(0);
+  SKETCHNAV_CHECK(pillars.isContinuous() && seg.labels.isContinuous() &&
+                  seg.footprint.isContinuous());
   for (int k = 1; k <= n; ++k) final_id[static_cast<size_t>(k)] = resolve(k);
   for (size_t i = 0; i < npx; ++i) {
     if (lp[i] == 0) continue;
     const int root = final_id[static_cast<size_t>(lp[i])];
     if (outside[static_cast<size_t>(root)] || dropped[static_cast<size_t>(root)] || pil[i]) {
+      // Free space that reaches the image border is outside the building too.
+      if (outside[static_cast<size_t>(root)]) fp[i] = 0;
       lp[i] = 0;
       continue;
     }

@@ -29,12 +29,21 @@ struct Segmentation {
   cv::Mat walls;
   /// Estimated main wall thickness, pixels (median of the ink's local stroke width).
   int wall_thickness_px = 0;
+  /// CV_8U 0/255: the building's footprint (RasterOptions::max_facade_gap_m) less the free pieces
+  /// that reach the image border; free pixels outside it are in no region.
+  cv::Mat footprint;
 };
 
 /// Exact Euclidean distance (pixels, CV_32F) from each pixel to the nearest zero pixel of `mask`
 /// (CV_8U); 0 on zero pixels. Linear time. (OpenCV 4.6's DIST_MASK_PRECISE is wrong on images
 /// wider than 4096 px.)
 cv::Mat ExactDistance(const cv::Mat& mask);
+
+/// The building's footprint (CV_8U 0/255) of `occupied` (CV_8U nonzero = occupied): the pixels
+/// that are occupied, or enclosed by occupied pixels once every gap up to `gap_px` wide between
+/// them is closed (a morphological closing by a disc of diameter `gap_px`, exact, by two distance
+/// transforms), holes filled. `gap_px` <= 0: every pixel. Linear time.
+cv::Mat BuildingFootprint(const cv::Mat& occupied, double gap_px);
 
 /// Segments `classes` (CV_8U PixelClass values) at `resolution_m` metres per pixel; `lean_free`
 /// (CV_8U 0/255) marks pixels nearer to free than to occupied, used for small unknown pieces;
@@ -44,8 +53,10 @@ cv::Mat ExactDistance(const cv::Mat& mask);
 /// free-standing clutter filled, then the free space is flooded from its distance-transform maxima
 /// in decreasing clearance (a max-tree), keeping two basins apart where they meet through a
 /// passage that is at most `max_door_width_m` wide and narrower than both by
-/// `door_narrowing_ratio` (a door). Pieces below `min_region_area_m2` merge into the neighbour
-/// they share most boundary with; pieces touching the image border are outside.
+/// `door_narrowing_ratio` (a door). In an occupancy grid, free space outside the building's
+/// footprint is not flooded (BuildingFootprint of the non-free cells over `max_facade_gap_m`), and
+/// occupied cells far from free space are unknown. Pieces below `min_region_area_m2` merge into the
+/// neighbour they share most boundary with; pieces touching the image border are outside.
 /// Deterministic; O(pixels) apart from the counting sort over clearance levels.
 Segmentation SegmentPlan(const cv::Mat& classes, const cv::Mat& lean_free, double resolution_m,
                          bool drawing, const RasterOptions& options);

@@ -35,6 +35,12 @@ struct ValidationReport {
   /// Ids of regions not connected (through portals) to the largest connected component, in
   /// region order. Ties for the largest component go to the one holding the lowest region index.
   std::vector<std::string> isolated_regions;
+  /// Indices (into graph.regions) of the regions that some error names, ascending: the region's
+  /// own rules, or an overlap (both regions of the pair). Lets a converter repair or drop exactly
+  /// the offending items.
+  std::vector<size_t> invalid_regions;
+  /// Indices (into graph.portals) of the portals that some error names, ascending.
+  std::vector<size_t> invalid_portals;
 
   bool ok() const { return errors.empty(); }
 };

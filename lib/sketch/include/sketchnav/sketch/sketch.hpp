@@ -99,6 +99,14 @@ struct RasterOptions {
   /// are), and the labels are then grown back over every free pixel at full resolution. Coarser
   /// plans are segmented per pixel. Default 0.1 (doors are 0.5 m and wider).
   double segmentation_resolution_m = 0.1;
+  /// Occupancy grids (map_server YAML): the building's outline is the occupied and unknown cells
+  /// with their gaps up to this wide (m, >= 0) closed - windows, open doors, glass the laser saw
+  /// through - and everything they enclose. Free space outside it (laser fans out of windows
+  /// into the open, reaching the image border) belongs to no region, and the rooms it reached are
+  /// kept. 0 = free space is outside only where it reaches the image border, which is also the
+  /// rule for drawings (their outside is the paper around the building). SketchStats' coverage
+  /// figures count the free space inside. Default 3.0.
+  double max_facade_gap_m = 3.0;
   /// Also export the outlines of the walls as graph walls (simplified polylines).
   bool export_walls = true;
 
@@ -174,6 +182,12 @@ struct SketchStats {
   int width_px = 0;      ///< Raster input size.
   int height_px = 0;
   int64_t entities = 0;  ///< DXF entities read (after block expansion).
+  /// Raster inputs: the free space inside the building's footprint (RasterOptions::
+  /// max_facade_gap_m), m^2, and how much of it lies in some region (pixel-exact: the label
+  /// image). Laser fans into the open and space outside the building are not counted; unknown
+  /// space is not free.
+  double building_free_m2 = 0.0;
+  double covered_free_m2 = 0.0;
 };
 
 /// The result of converting one floor plan.
