@@ -55,3 +55,9 @@ add_executable(changes_quality changes_quality.cpp)
 target_link_libraries(changes_quality PRIVATE sketchnav::align sketchnav::sim sketchnav::sketch)
 target_compile_definitions(changes_quality PRIVATE SKETCHNAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 sketchnav_set_warnings(changes_quality)
+
+# RasterToGraph on simulated SLAM maps in three export styles: validity, recall / precision / IoU,
+# coverage of the building's free space, connectivity (issue 17).
+add_executable(slam_quality slam_quality.cpp)
+target_link_libraries(slam_quality PRIVATE sketchnav::sketch opencv_core)
+sketchnav_set_warnings(slam_quality)
