@@ -32,6 +32,14 @@ echo "== segmentation quality on the synthetic test set"
 mkdir -p "$TMP/quality"
 "$BIN/sketch_quality" "$TMP/quality" | tee "$TMP/quality.md"
 
+echo "== RasterToGraph on simulated SLAM maps (three export styles)"
+SLAM_MD=""
+if [[ -x "$BIN/slam_quality" ]]; then
+  mkdir -p "$TMP/slam"
+  "$BIN/slam_quality" "$TMP/slam" | tee "$TMP/slam.md"
+  SLAM_MD="$TMP/slam.md"
+fi
+
 echo "== alignment accuracy on simulated scans of the samples"
 ALIGN_MD=""
 if [[ -x "$BIN/align_quality" ]]; then
@@ -61,7 +69,7 @@ NPROC=$(nproc)
 DATE=$(date -u +%F)
 COMMIT=$(git -C "$ROOT" rev-parse --short HEAD 2>/dev/null || echo unknown)
 
-ALIGN_MD="$ALIGN_MD" CHANGES_MD="$CHANGES_MD" "$PY" - "$TMP" "$OUT" "$CPU" "$NPROC" "$DATE" "$COMMIT" "${others[@]}" <<'EOF'
+SLAM_MD="$SLAM_MD" ALIGN_MD="$ALIGN_MD" CHANGES_MD="$CHANGES_MD" "$PY" - "$TMP" "$OUT" "$CPU" "$NPROC" "$DATE" "$COMMIT" "${others[@]}" <<'EOF'
 import json, os, sys
 tmp, out, cpu, nproc, date, commit = sys.argv[1:7]
 others = sys.argv[7:]
@@ -132,6 +140,26 @@ w("inflate it. On a wider random set (`sketch_quality DIR --wide 120 [--seed S]`
 w("walls 0.05-0.5 m thin / thick / hatched, doors 0.6-1.8 m, 2-8 cm/px, SLAM noise, furniture)")
 w("8 (seed 1) and 5 (seed 2) of 120 maps are below target: noisy 1-3 px SLAM walls at coarse")
 w("resolution, thick-walled stairwells (treads kept as wall) and walls as thin as their swings.")
+slam_md = os.environ.get("SLAM_MD", "")
+if slam_md:
+    w("")
+    w("## Raster pipeline on simulated SLAM maps (issue 17)")
+    w("")
+    w("`slam_quality` (tests/bench/slam_quality.cpp): the buildings of `SlamTestSet()`")
+    w("(lib/sketch/include/sketchnav/sketch/synth_slam.hpp) mapped as SLAM maps them: lib/sim's 2D")
+    w("LiDAR (720 beams, 2 cm noise, 0.2 % outliers, 10-25 m range) along a tour from room to room")
+    w("through the doors (some rooms only seen from their doorway), windows open to the laser,")
+    w("furniture (tables as legs), walking people, a drifting insertion pose (a few cm), a log-odds")
+    w("grid thresholded as map_saver does. Each map exported as map_server trinary PGM + YAML,")
+    w("black-and-white PGM + YAML (unknown black) and a grey-unknown PNG (unknown 128, resolution")
+    w("given), converted by RasterToGraph as `sketch2graph` does. exit = the CLI's exit code (5: the")
+    w("graph fails ValidateGraph); recall / precision as above against the known cells of each")
+    w("room; mean IoU per room; coverage = share of the free cells inside the building (occupied")
+    w("cells closed with a 1.5 m disc, holes filled) that some region's polygon covers;")
+    w("connected = the region graph is connected through its portals.")
+    w("")
+    with open(slam_md) as f:
+        lines.extend(f.read().rstrip("\n").split("\n"))
 align_md = os.environ.get("ALIGN_MD", "")
 if align_md:
     w("")
