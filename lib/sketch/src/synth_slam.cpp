@@ -562,7 +562,7 @@ core::Status SlamSimOptions::Validate() const {
       Range("miss_log_odds", miss_log_odds, -10.0, -0.01),
       Range("clamp_min_log_odds", clamp_min_log_odds, -20.0, -0.01),
       Range("clamp_max_log_odds", clamp_max_log_odds, 0.01, 20.0),
-      Range("border_cells", border_cells, 1, 1000),
+      Range("border_cells", border_cells, 0, 1000),
       Range("min_observed_area_m2", min_observed_area_m2, 0.0, 1e6),
   };
   for (const core::Status& st : checks) {

@@ -174,6 +174,11 @@ std::vector<SlamCase> SlamTestSet(bool small) {
   }
   SlamCase* c = add("slam_offices", SynthLayout::kOfficeCorridor, 1711);
   c->params.rooms_per_side = 5;
+  // The same offices cropped to the known cells (slam_toolbox / cartographer style).
+  SlamCase tight = set.front();
+  tight.name = "slam_offices_tight";
+  tight.sim.border_cells = 0;
+  set.push_back(tight);
   c = add("slam_offices_wings", SynthLayout::kOfficeCorridor, 1712);
   c->params.wings = 2;
   c->params.rooms_per_side = 4;
@@ -189,6 +194,14 @@ std::vector<SlamCase> SlamTestSet(bool small) {
   c->sim.added_window_spacing_m = 3.5;
   c->sim.max_range_m = 25.0;
   c->sim.people = 4;
+  // A glass facade (2.5 m panes every 3 m) and a map cropped to its known cells: fans wider than
+  // any door reach the image border.
+  c = add("slam_hall_glass_tight", SynthLayout::kOpenHall, 1716);
+  c->params.furniture = true;
+  c->sim.added_window_spacing_m = 3.0;
+  c->sim.added_window_width_m = 2.5;
+  c->sim.max_range_m = 25.0;
+  c->sim.border_cells = 0;
   c = add("slam_l_shaped", SynthLayout::kLShaped, 1715);
   c->sim.max_range_m = 20.0;
   c->sim.skip_room_probability = 0.4;

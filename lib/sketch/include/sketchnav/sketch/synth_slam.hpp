@@ -101,7 +101,9 @@ struct SlamSimOptions {
   double miss_log_odds = -0.4;
   double clamp_min_log_odds = -2.0;
   double clamp_max_log_odds = 3.5;
-  /// Unknown cells kept around the known ones when the grid is cropped, in [1, 1000]. Default 20.
+  /// Unknown cells kept around the known ones when the grid is cropped, in [0, 1000]. 0: cropped
+  /// to the known cells, as slam_toolbox and cartographer maps come (laser fans reach the image
+  /// border). Default 20 (a gmapping-like margin of unknown).
   int border_cells = 20;
 
   // --- ground truth ---
@@ -217,9 +219,10 @@ struct SlamCase {
   SlamSimOptions sim;
 };
 
-/// The SLAM benchmark set (fixed seeds): offices along a corridor, two office wings, a hall with
-/// side rooms and furniture, a large open hall with windows and a long-range scanner, an L-shaped
-/// floor. `small`: two quick maps for the regression test (small offices, a small hall).
+/// The SLAM benchmark set (fixed seeds): offices along a corridor (also cropped to its known
+/// cells, border_cells 0), two office wings, a hall with side rooms and furniture, a large open
+/// hall with windows and a long-range scanner, an L-shaped floor. `small`: two quick maps for the
+/// regression test (small offices, a small hall with windows).
 std::vector<SlamCase> SlamTestSet(bool small = false);
 
 }  // namespace sketchnav::sketch
