@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <map>
+#include <ostream>
 #include <string>
 
 #include "common/temp_dir.hpp"
@@ -142,10 +143,17 @@ const Expected kExpected[] = {
      "window) with a segment lying in the fan, 0.171 m from r8's boundary (tolerance 0.15 m)"},
 };
 
+void PrintTo(const Expected& e, std::ostream* os) { *os << e.map << " " << ToString(e.style); }
+
 class SlamPipeline : public ::testing::TestWithParam<Expected> {};
 
 TEST_P(SlamPipeline, ValidatesAndHoldsTodaysScores) {
   const Expected& e = GetParam();
+  if (*e.invalid_today != '\0') {
+    // The raster pipeline is being fixed for this (issue 17 report); clear invalid_today to
+    // enable the case when its graph validates.
+    GTEST_SKIP() << "invalid graph today: " << e.invalid_today;
+  }
   const SlamMap& map = Map(e.map);
   ASSERT_GT(map.occupancy.width, 0);
   testing::TempDir dir;
@@ -162,10 +170,6 @@ TEST_P(SlamPipeline, ValidatesAndHoldsTodaysScores) {
       "IoU %.3f coverage %.3f connected %d\n",
       e.map, ToString(e.style), report.ok(), s.regions, s.truth_rooms, s.segmentation.recall,
       s.segmentation.precision, s.mean_iou, s.coverage, s.connected);
-  if (*e.invalid_today != '\0') {
-    // The raster pipeline is being fixed for this (issue 17 report); enable when it validates.
-    GTEST_SKIP() << "invalid graph today: " << e.invalid_today;
-  }
   EXPECT_TRUE(report.ok()) << report.errors.size() << " errors; first: "
                            << (report.errors.empty() ? "" : report.errors.front());
   EXPECT_GE(s.segmentation.recall, e.min_recall);

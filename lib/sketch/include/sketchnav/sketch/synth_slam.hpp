@@ -175,8 +175,9 @@ struct SlamMapFiles {
   std::string truth_path;   ///< JSON ground truth (SlamTruthJson).
 };
 
-/// Writes `<dir>/<stem>.pgm|.png` (+ `.yaml` for map_server styles), `<stem>.labels.png` and
-/// `<stem>.truth.json` into the existing folder `dir`. Errors: encoding or writing failures.
+/// Writes `<dir>/<stem>.pgm|.png` (+ `.yaml` for map_server styles; kGreyPng with unknown 128),
+/// `<stem>.labels.png` and `<stem>.truth.json` into the existing folder `dir`. Errors: encoding
+/// or writing failures.
 core::Result<SlamMapFiles> WriteSlamMap(const SlamMap& map, SlamExportStyle style,
                                         const std::string& dir, const std::string& stem);
 
