@@ -25,12 +25,8 @@ sketchnav_add_module(sketch
     src/synth.cpp
     src/synth_render.cpp
     src/synth_walls.cpp
-    # SLAM-style maps made with lib/sim's LiDAR (a test fixture; lib/fixtures later)
-    src/synth_slam.cpp
-    src/synth_slam_export.cpp
-    src/synth_slam_score.cpp
   PUBLIC_DEPS sketchnav::graph
-  PRIVATE_DEPS sketchnav::sim opencv_core opencv_imgproc opencv_imgcodecs sketchnav_dxflib CGAL::CGAL)
+  PRIVATE_DEPS opencv_core opencv_imgproc opencv_imgcodecs sketchnav_dxflib CGAL::CGAL)
 # dxf pipeline: CGAL's arrangement DCEL downcasts its own base classes, which UBSan's vptr check
 # reports as a false positive.
 if(SKETCHNAV_SANITIZE)

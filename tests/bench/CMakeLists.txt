@@ -57,7 +57,7 @@ target_compile_definitions(changes_quality PRIVATE SKETCHNAV_SOURCE_DIR="${PROJE
 sketchnav_set_warnings(changes_quality)
 
 # RasterToGraph on simulated SLAM maps in three export styles: validity, recall / precision / IoU,
-# coverage of the building's free space, connectivity (issue 17).
+# coverage of the building's free space, connectivity.
 add_executable(slam_quality slam_quality.cpp)
-target_link_libraries(slam_quality PRIVATE sketchnav::sketch opencv_core)
+target_link_libraries(slam_quality PRIVATE sketchnav::fixtures opencv_core)
 sketchnav_set_warnings(slam_quality)

@@ -18,7 +18,7 @@
 
 #include "sketchnav/graph/validate.hpp"
 #include "sketchnav/sketch/sketch.hpp"
-#include "sketchnav/sketch/synth_slam.hpp"
+#include "sketchnav/fixtures/synth_slam.hpp"
 
 namespace {
 
@@ -46,26 +46,26 @@ int main(int argc, char** argv) {
   cv::setNumThreads(1);
   const std::string dir = argv[1];
   const bool small = argc == 3;
-  const sketch::SlamExportStyle styles[] = {sketch::SlamExportStyle::kTrinary,
-                                            sketch::SlamExportStyle::kBlackWhite,
-                                            sketch::SlamExportStyle::kGreyPng};
+  const fixtures::SlamExportStyle styles[] = {fixtures::SlamExportStyle::kTrinary,
+                                            fixtures::SlamExportStyle::kBlackWhite,
+                                            fixtures::SlamExportStyle::kGreyPng};
   std::printf(
       "| map | style | size (px) | scans | max drift (cm) | exit | valid | GT rooms | "
       "regions | recall | precision | mean IoU | coverage | connected | time (ms) |\n");
   std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
   std::map<std::string, Mean> means;
   std::vector<std::string> notes;
-  for (const sketch::SlamCase& c : sketch::SlamTestSet(small)) {
+  for (const fixtures::SlamCase& c : fixtures::SlamTestSet(small)) {
     const sketch::SynthBuilding building = sketch::GenerateBuilding(c.params, c.seed);
-    const core::Result<sketch::SlamMap> map = sketch::SimulateSlamMap(building, c.sim, c.seed);
+    const core::Result<fixtures::SlamMap> map = fixtures::SimulateSlamMap(building, c.sim, c.seed);
     if (!map.ok()) {
       std::fprintf(stderr, "slam_quality: %s: %s\n", c.name.c_str(),
                    map.status().ToString().c_str());
       return 1;
     }
-    for (sketch::SlamExportStyle style : styles) {
-      const std::string stem = c.name + "_" + sketch::ToString(style);
-      const core::Result<sketch::SlamMapFiles> files = sketch::WriteSlamMap(*map, style, dir, stem);
+    for (fixtures::SlamExportStyle style : styles) {
+      const std::string stem = c.name + "_" + fixtures::ToString(style);
+      const core::Result<fixtures::SlamMapFiles> files = fixtures::WriteSlamMap(*map, style, dir, stem);
       if (!files.ok()) {
         std::fprintf(stderr, "slam_quality: %s\n", files.status().ToString().c_str());
         return 1;
@@ -76,12 +76,12 @@ int main(int argc, char** argv) {
       const core::Result<sketch::SketchResult> r = sketch::RasterToGraph(files->plan_path, options);
       const double ms =
           std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-      Mean& m = means[sketch::ToString(style)];
+      Mean& m = means[fixtures::ToString(style)];
       ++m.maps;
       const bool valid = r.ok() && graph::ValidateGraph(r->graph).ok();
       const int code = ExitCode(r, valid);
       std::printf("| %s | %s | %dx%d | %zu | %.1f | %d | %s |", c.name.c_str(),
-                  sketch::ToString(style), map->occupancy.width, map->occupancy.height,
+                  fixtures::ToString(style), map->occupancy.width, map->occupancy.height,
                   map->path_m.size(), 100.0 * map->max_drift_m, code,
                   r.ok() ? (valid ? "yes" : "**no**") : "-");
       if (!r.ok()) {
@@ -96,7 +96,7 @@ int main(int argc, char** argv) {
         notes.push_back(stem + ": invalid graph (" + std::to_string(report.errors.size()) +
                         " errors; first: " + report.errors.front() + ")");
       }
-      const sketch::SlamScore s = sketch::ScoreSlamMap(*map, *r);
+      const sketch::SlamScore s = fixtures::ScoreSlamMap(*map, *r);
       std::printf(" %d | %d | %.3f | %.3f | %.3f | %.3f | %s | %.0f |\n", s.truth_rooms, s.regions,
                   s.segmentation.recall, s.segmentation.precision, s.mean_iou, s.coverage,
                   s.connected ? "yes" : "**no**", ms);
@@ -110,17 +110,17 @@ int main(int argc, char** argv) {
       m.coverage += s.coverage;
     }
   }
-  for (sketch::SlamExportStyle style : styles) {
-    const Mean& m = means[sketch::ToString(style)];
+  for (fixtures::SlamExportStyle style : styles) {
+    const Mean& m = means[fixtures::ToString(style)];
     if (m.scored == 0) {
       std::printf("| **mean, %s** | | | | | %d of %d converted | | | | | | | | | |\n",
-                  sketch::ToString(style), m.scored, m.maps);
+                  fixtures::ToString(style), m.scored, m.maps);
       continue;
     }
     std::printf(
         "| **mean, %s** | | | | | %d of %d converted | %d valid | | | %.3f | %.3f | %.3f "
         "| %.3f | %d connected | |\n",
-        sketch::ToString(style), m.scored, m.maps, m.valid, m.recall / m.scored,
+        fixtures::ToString(style), m.scored, m.maps, m.valid, m.recall / m.scored,
         m.precision / m.scored, m.iou / m.scored, m.coverage / m.scored, m.connected);
   }
   if (!notes.empty()) {

@@ -16,5 +16,3 @@ target_include_directories(sketch_raster_test PRIVATE ${PROJECT_SOURCE_DIR}/lib/
 # alignment overlay (points on the floor picture)
 sketchnav_add_test(sketch_overlay_test SOURCES overlay_test.cpp
   LIBS sketchnav::sketch opencv_core opencv_imgcodecs)
-# SLAM-style maps (simulated LiDAR runs) and the raster pipeline on them
-sketchnav_add_test(sketch_synth_slam_test SOURCES synth_slam_test.cpp LIBS sketchnav::sketch)
