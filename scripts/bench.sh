@@ -39,6 +39,75 @@ if [[ -x "$BIN/align_quality" ]]; then
   ALIGN_MD="$TMP/align.md"
 fi
 
+echo "== whole commands on a 250 m x 200 m office floor (own processes: time and peak memory)"
+LARGE_MD=""
+SKETCHNAV="$BUILD_DIR/tools/sketchnav/sketchnav"
+if [[ -x "$BIN/align_quality" && -x "$SKETCHNAV" ]]; then
+  LARGE="$TMP/large"
+  mkdir -p "$LARGE"
+  TRUTH=$("$BIN/align_quality" --write-large "$LARGE")
+  timed() {  # timed NAME COMMAND...: runs it under /usr/bin/time -v, keeps its stdout / stderr
+    local name=$1; shift
+    /usr/bin/time -v -o "$LARGE/$name.time" "$@" >"$LARGE/$name.out" 2>"$LARGE/$name.err"
+    cat "$LARGE/$name.out"
+  }
+  timed sketch2graph "$SKETCHNAV" sketch2graph "$LARGE/large.dxf" -o "$LARGE/large.graph.json"
+  timed align "$SKETCHNAV" align --graph "$LARGE/large.graph.json" --cloud "$LARGE/large-scan.pcd" \
+    -o "$LARGE/large.align.json"
+  # From the scan's corridor to the region whose task point is farthest from it.
+  TO=$("$PY" - "$LARGE/large.graph.json" $TRUTH <<'PYEOF'
+import json, math, sys
+g = json.load(open(sys.argv[1]))
+x, y = float(sys.argv[2]), float(sys.argv[3])
+far = max(g["regions"], key=lambda r: math.hypot(r["task_point"][0] - x, r["task_point"][1] - y))
+print(far["id"])
+PYEOF
+)
+  read -r TX TY _ <<<"$TRUTH"
+  timed plan "$SKETCHNAV" plan --graph "$LARGE/large.graph.json" --from "$TX,$TY" --to "$TO" \
+    -o "$LARGE/large.plan.json"
+  "$PY" - "$LARGE" "$TO" $TRUTH >"$TMP/large.md" <<'PYEOF'
+import json, math, re, sys
+d, to = sys.argv[1], sys.argv[2]
+tx, ty, tyaw, w, h = map(float, sys.argv[3:8])
+def usage(name):
+    t = open(f"{d}/{name}.time").read()
+    wall = re.search(r"Elapsed \(wall clock\) time \(h:mm:ss or m:ss\): (\S+)", t).group(1)
+    secs = sum(float(p) * 60 ** i for i, p in enumerate(reversed(wall.split(":"))))
+    cpu = float(re.search(r"User time \(seconds\): (\S+)", t).group(1)) + float(
+        re.search(r"System time \(seconds\): (\S+)", t).group(1))
+    rss = int(re.search(r"Maximum resident set size \(kbytes\): (\d+)", t).group(1)) / 1024
+    return secs, cpu, rss
+g = json.load(open(f"{d}/large.graph.json"))
+a = json.load(open(f"{d}/large.align.json"))
+p = json.load(open(f"{d}/large.plan.json"))
+pose = a["best"]["pose"]
+terr = math.hypot(pose["x_m"] - tx, pose["y_m"] - ty) * 100
+yerr = abs(math.remainder(pose["yaw_rad"] - tyaw, 2 * math.pi)) * 180 / math.pi
+grids = next((l for l in open(f"{d}/align.out") if l.startswith("grids:")), "").strip()
+rows = [
+    ("sketch2graph large.dxf", f"{len(g['regions'])} regions, {len(g['portals'])} portals"),
+    ("align (no guess)", f"error {terr:.1f} cm, {yerr:.3f} deg; ambiguous {str(a['ambiguous']).lower()}; "
+     f"notes {len(a.get('notes', []))}"),
+    (f"plan to {to}", f"resolution {p['request']['resolution_m']} m, route {len(p['route']['regions'])} regions, "
+     f"{p['summary']['length_m']:.1f} m"),
+]
+print(f"Office floor {w:.1f} m x {h:.1f} m (16 corridor wings of 55 offices a side), its DXF, and a")
+print("2D scan (1440 beams, 30 m, 2 cm noise, 10 % outliers) from a corridor; every command with")
+print("default options. Peak memory = maximum resident set size (`/usr/bin/time -v`).")
+print("")
+print("| command | wall time (s) | CPU time (s) | peak memory (MB) | result |")
+print("|---|---|---|---|---|")
+for (name, result), key in zip(rows, ["sketch2graph", "align", "plan"]):
+    secs, cpu, rss = usage(key)
+    print(f"| {name} | {secs:.2f} | {cpu:.2f} | {rss:.0f} | {result} |")
+print("")
+print(f"align's {grids}")
+PYEOF
+  cat "$TMP/large.md"
+  LARGE_MD="$TMP/large.md"
+fi
+
 echo "== change detection on simulated scans of changed buildings"
 CHANGES_MD=""
 if [[ -x "$BIN/changes_quality" ]]; then
@@ -61,7 +130,7 @@ NPROC=$(nproc)
 DATE=$(date -u +%F)
 COMMIT=$(git -C "$ROOT" rev-parse --short HEAD 2>/dev/null || echo unknown)
 
-ALIGN_MD="$ALIGN_MD" CHANGES_MD="$CHANGES_MD" "$PY" - "$TMP" "$OUT" "$CPU" "$NPROC" "$DATE" "$COMMIT" "${others[@]}" <<'EOF'
+ALIGN_MD="$ALIGN_MD" CHANGES_MD="$CHANGES_MD" LARGE_MD="$LARGE_MD" "$PY" - "$TMP" "$OUT" "$CPU" "$NPROC" "$DATE" "$COMMIT" "${others[@]}" <<'EOF'
 import json, os, sys
 tmp, out, cpu, nproc, date, commit = sys.argv[1:7]
 others = sys.argv[7:]
@@ -153,6 +222,13 @@ if align_md:
     w("wrong; median <= 2 cm / 0.2 deg; refinement <= 10 ms, global initialisation <= 200 ms.")
     w("")
     with open(align_md) as f:
+        lines.extend(f.read().rstrip("\n").split("\n"))
+large_md = os.environ.get("LARGE_MD", "")
+if large_md:
+    w("")
+    w("## Large floors: whole commands (issue 17)")
+    w("")
+    with open(large_md) as f:
         lines.extend(f.read().rstrip("\n").split("\n"))
 changes_md = os.environ.get("CHANGES_MD", "")
 if changes_md:

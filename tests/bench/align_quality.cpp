@@ -4,6 +4,10 @@
 // global search" (stages.hpp). Prints one Markdown table for scripts/bench.sh.
 // Usage: align_quality [POSES_PER_CASE [FILTER]]   (default 25 poses; FILTER: only the cases whose
 // "map: case" contains it; samples found via SKETCHNAV_SOURCE_DIR).
+//        align_quality --write-large DIR   writes DIR/large.dxf (the 250 m x 200 m office floor of
+// tests/common/large_floor.hpp), DIR/large-scan.pcd (a corridor scan in it) and prints the scan's
+// true pose "x y yaw" (metres, radians, building frame = the graph's from sketch2graph), then
+// exits: scripts/bench.sh times sketch2graph, align and plan on them.
 
 #include <algorithm>
 #include <cmath>
@@ -13,7 +17,9 @@
 #include <string>
 #include <vector>
 
+#include "../common/large_floor.hpp"
 #include "bench_util.hpp"
+#include "sketchnav/core/file_io.hpp"
 #include "sketchnav/align/align.hpp"
 #include "sketchnav/align/stages.hpp"
 #include "sketchnav/core/geometry.hpp"
@@ -61,7 +67,27 @@ bool Success(double t, double yaw) { return t < 0.10 && yaw < 1.0 * kPi / 180.0;
 
 }  // namespace
 
+// The large floor's plan and scan for scripts/bench.sh (see the usage above).
+int WriteLarge(const std::string& dir) {
+  const sketch::SynthBuilding b = testing::LargeOffice(16, 55);
+  const testing::LargeFloorScan scan = testing::ScanFromCorridor(b, 9, 0.37, 0.4);
+  for (const auto& [name, bytes] : std::vector<std::pair<std::string, std::string>>{
+           {"large.dxf", sketch::WriteBuildingDxf(b)},
+           {"large-scan.pcd", align::EncodeCloud(scan.cloud, align::CloudEncoding::kPcdBinaryCompressed)}}) {
+    const core::Status st = core::WriteFileAtomic(dir + "/" + name, bytes);
+    if (!st.ok()) {
+      std::fprintf(stderr, "align_quality: %s\n", st.ToString().c_str());
+      return 1;
+    }
+  }
+  const core::Box2 box = core::BoundingBox(b.footprint);
+  std::printf("%.6f %.6f %.9f %.1f %.1f\n", scan.T_building_sensor.x_m, scan.T_building_sensor.y_m,
+              scan.T_building_sensor.yaw_rad, box.max.x() - box.min.x(), box.max.y() - box.min.y());
+  return 0;
+}
+
 int main(int argc, char** argv) {
+  if (argc == 3 && std::string(argv[1]) == "--write-large") return WriteLarge(argv[2]);
   const int poses = argc > 1 ? std::atoi(argv[1]) : 25;
   const std::string filter = argc > 2 ? argv[2] : "";
   const bool verbose = std::getenv("ALIGN_QUALITY_VERBOSE") != nullptr;  // per-scan lines

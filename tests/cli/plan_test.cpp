@@ -387,6 +387,25 @@ TEST_F(PlanRun, ResolutionSetsThePlanningGrid) {
   plan("capped.json", {"--max-cells", "85536"});
 }
 
+// A floor whose grid at the default resolution exceeds --max-cells is planned at the finest
+// resolution that fits, with one warning naming it; --resolution given keeps the error (see
+// BadInputsFailWithOneLineAndNoOutput).
+TEST_F(PlanRun, FloorTooLargeForTheCapIsPlannedCoarserWithAWarning) {
+  SixRooms();
+  const RunResult r = Run({"plan", "--graph", "six.graph.json", "--from", "16.4,7.4", "--to", "r4",
+                           "--max-cells", "20000", "-o", "p.json"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_THAT(r.out, HasSubstr("route: r3 -> r2 -> r1 -> r4 (1 legs)\n"));
+  // 396 x 216 cells at 0.05 m; at 0.104 m the grid is 191 x 104 = 19864 cells (0.103 m: 20200).
+  EXPECT_EQ(r.err,
+            "sketchnav: warning: floor f0 needs a grid of 396 x 216 cells at the default "
+            "resolution 0.05 m, more than --max-cells 20000: planning at 0.104 m (--resolution "
+            "sets the resolution; a larger --max-cells keeps 0.05 m)\n");
+  const nlohmann::json j = nlohmann::json::parse(Slurp(Path("p.json")));
+  EXPECT_EQ(j["request"]["resolution_m"], 0.104);
+  EXPECT_EQ(ValidateAgainstSchema("plan.schema.json", {Path("p.json")}), 0);
+}
+
 // Cells wider than half the narrowest door: the plan is made, with a warning naming the door.
 TEST_F(PlanRun, CellsWiderThanHalfTheNarrowestDoorAreWarnedAbout) {
   SixRooms();
@@ -463,7 +482,8 @@ TEST_F(PlanRun, BadInputsFailWithOneLineAndNoOutput) {
                 "--resolution: resolution_m = -0.05: must be > 0 and finite", all_in);
   ExpectFailure(plan("16.4,7.4", "r4", {"--max-cells", "0"}), 2,
                 "--max-cells: max_cells = 0: must be in [1, 2^31 - 1]", all_in);
-  ExpectFailure(plan("16.4,7.4", "r4", {"--max-cells", "85535"}), 3,
+  // With --resolution given, a grid over --max-cells is refused (without it, coarsened: below).
+  ExpectFailure(plan("16.4,7.4", "r4", {"--resolution", "0.05", "--max-cells", "85535"}), 3,
                 "floor 'f0': grid of 396 x 216 cells at resolution_m = 0.05 exceeds max_cells = "
                 "85535 (is the graph in metres? else coarsen the resolution)",
                 all_in);

@@ -87,6 +87,8 @@ double HostileValue(fuzz::ByteReader& r) {
 
 // Sets one option, picked by the reader, to a hostile value.
 void MutateOption(align::AlignOptions& o, fuzz::ByteReader& r) {
+  // field_resolution_m is optional (unset: chosen by the model); a mutation sets it.
+  double field_resolution = o.field_resolution_m.value_or(align::kDefaultFieldResolutionM);
   double* const doubles[] = {&o.wall_column_margin_m,
                              &o.voxel_m,
                              &o.inlier_dist_m,
@@ -96,7 +98,7 @@ void MutateOption(align::AlignOptions& o, fuzz::ByteReader& r) {
                              &o.ambiguity_min_angle_rad,
                              &o.min_scale,
                              &o.max_scale,
-                             &o.field_resolution_m,
+                             &field_resolution,
                              &o.field_max_distance_m,
                              &o.search_resolution_m,
                              &o.search_sigma_m,
@@ -113,6 +115,7 @@ void MutateOption(align::AlignOptions& o, fuzz::ByteReader& r) {
   const std::size_t field = r.U8() % (kDoubles + kInts + 2);
   if (field < kDoubles) {
     *doubles[field] = HostileValue(r);
+    if (doubles[field] == &field_resolution) o.field_resolution_m = field_resolution;
   } else if (field < kDoubles + kInts) {
     static constexpr int kIntValues[] = {0,  -1, 1,       2,
                                          10, 11, 1000000, std::numeric_limits<int>::max()};

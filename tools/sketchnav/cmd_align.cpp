@@ -102,6 +102,22 @@ std::string PoseText(const align::AlignmentEstimate& e, align::AlignMode mode) {
   return s;
 }
 
+// "grids: field 0.05 m, W x H cells, N M held near walls (X MB); search 0.1 m, ..." (memory).
+std::string GridsText(const align::AlignmentResult::Grids& g) {
+  auto millions = [](std::size_t n) { return core::FormatFixed(static_cast<double>(n) / 1e6, 2); };
+  auto mb = [](std::size_t bytes) { return core::FormatFixed(static_cast<double>(bytes) / 1e6, 1); };
+  std::string s = "grids: field " + core::FormatNumber(g.field_resolution_m) + " m, " +
+                  std::to_string(g.field_width) + " x " + std::to_string(g.field_height) +
+                  " cells, " + millions(g.field_cells) + " M held near walls (" +
+                  mb(g.field_bytes) + " MB)";
+  if (g.search_levels > 0) {
+    s += "; search " + core::FormatNumber(g.search_resolution_m) + " m, " +
+         std::to_string(g.search_levels) + " levels of " + millions(g.search_cells) +
+         " M cells (" + mb(g.search_bytes) + " MB)";
+  }
+  return s;
+}
+
 core::Status RunAlign(const AlignArgs& args) {
   const auto t0 = std::chrono::steady_clock::now();
   if (args.graph.empty()) return core::UsageError("--graph is required");
@@ -206,6 +222,8 @@ core::Status RunAlign(const AlignArgs& args) {
               loaded.points_in_file, loaded.dropped_non_finite, res.points_in_band,
               res.points_used);
   std::printf("iterations: icp %d, refine %d\n", res.icp_iterations, res.refine_iterations);
+  std::printf("%s\n", GridsText(res.grids).c_str());
+  for (const std::string& note : res.notes) std::printf("note: %s\n", note.c_str());
   if (res.degenerate) {
     std::printf("DEGENERATE: weakly constrained along (%.3f, %.3f) in the sketch frame\n",
                 res.weak_direction.x(), res.weak_direction.y());

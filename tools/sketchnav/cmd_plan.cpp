@@ -47,6 +47,8 @@ struct PlanArgs {
   int max_iterations = 1000;
   double resolution_m = map::StructuralLayerOptions{}.resolution_m;
   std::int64_t max_cells = map::StructuralLayerOptions{}.max_cells;
+  /// --resolution was given: a floor too large for --max-cells at it is an error, not coarsened.
+  bool resolution_given = false;
 };
 
 struct FromPoint {
@@ -200,6 +202,39 @@ void WarnIfCellsAreTooCoarse(const graph::RegionGraph& g, double resolution_m) {
                core::FormatNumber(0.5 * narrowest_m).c_str());
 }
 
+// The grid resolution: --resolution when given (a floor too large for --max-cells at it is then
+// BuildStructuralLayer's error), else the default or, for a floor whose grid would exceed
+// --max-cells at it, the finest resolution at which every floor fits, with a warning that names it.
+core::Result<double> FittingResolution(const graph::RegionGraph& g, const core::Pose2& T_world_sketch,
+                                       const map::StructuralLayerOptions& options,
+                                       const PlanArgs& args) {
+  if (args.resolution_given) return options.resolution_m;
+  double chosen = options.resolution_m;
+  const graph::Floor* widest = nullptr;
+  for (const graph::Floor& f : g.floors) {
+    SKETCHNAV_ASSIGN_OR_RETURN(const double r,
+                               map::FinestFittingResolution(g, f.id, T_world_sketch, options));
+    if (r > chosen) {
+      chosen = r;
+      widest = &f;
+    }
+  }
+  if (widest != nullptr) {
+    SKETCHNAV_ASSIGN_OR_RETURN(const map::StructuralGridSize size,
+                               map::StructuralGridSizeOf(g, widest->id, T_world_sketch, options));
+    std::fprintf(stderr,
+                 "sketchnav: warning: floor %s needs a grid of %s x %s cells at the default "
+                 "resolution %s m, more than --max-cells %s: planning at %s m (--resolution sets "
+                 "the resolution; a larger --max-cells keeps %s m)\n",
+                 widest->id.c_str(), core::FormatNumber(size.width).c_str(),
+                 core::FormatNumber(size.height).c_str(),
+                 core::FormatNumber(options.resolution_m).c_str(),
+                 std::to_string(options.max_cells).c_str(), core::FormatNumber(chosen).c_str(),
+                 core::FormatNumber(options.resolution_m).c_str());
+  }
+  return chosen;
+}
+
 core::Status Run(const PlanArgs& args) {
   SKETCHNAV_ASSIGN_OR_RETURN(const FromPoint from, ParseFrom(args.from));
   if (!args.png.empty() && core::LowerExtension(args.png) != "png") {
@@ -260,7 +295,13 @@ core::Status Run(const PlanArgs& args) {
   if (!args.obstacles.empty()) {
     SKETCHNAV_ASSIGN_OR_RETURN(obstacles, plan::ReadObstaclesFile(args.obstacles, g));
   }
-  WarnIfCellsAreTooCoarse(g, args.resolution_m);
+  SKETCHNAV_ASSIGN_OR_RETURN(const core::Pose2 T_world_sketch_2d,
+                             plan::LevelPose2(placement.T_world_sketch));
+  SKETCHNAV_ASSIGN_OR_RETURN(
+      map_options.structural.resolution_m,
+      FittingResolution(g, T_world_sketch_2d, map_options.structural, args));
+  const double resolution_m = map_options.structural.resolution_m;
+  WarnIfCellsAreTooCoarse(g, resolution_m);
   std::vector<plan::FloorMap> maps;
   for (const graph::Floor& f : g.floors) {
     SKETCHNAV_ASSIGN_OR_RETURN(
@@ -413,7 +454,7 @@ core::Status Run(const PlanArgs& args) {
                   {"obstacles", obstacles.size()},
                   {"v_max_mps", R6(args.v_max_mps)},
                   {"a_max_mps2", R6(args.a_max_mps2)},
-                  {"resolution_m", args.resolution_m}};
+                  {"resolution_m", resolution_m}};
   // The route aims at the task point unless --goal entrance; SelectGoal's entrance (when the start
   // is outside the region) is then the door the guide enters by.
   const Vec2 goal_point = route.legs.back().guide.guide_m.back();
@@ -537,13 +578,19 @@ void RegisterPlan(CLI::App& app, Outcome& outcome) {
   cmd->add_option("--scale", args->scale, "PNG pixels per metre (default 40)");
   cmd->add_option("--max-iterations", args->max_iterations,
                   "L-BFGS iteration limit per floor (default 1000)");
-  cmd->add_option("--resolution", args->resolution_m,
-                  "Cell size of the planning grid, m (default 0.05); coarser plans large floors "
-                  "faster and in less memory");
+  CLI::Option* resolution =
+      cmd->add_option("--resolution", args->resolution_m,
+                      "Cell size of the planning grid, m (default 0.05, or for a floor too large "
+                      "for --max-cells at 0.05 the finest that fits, with a warning); coarser "
+                      "plans large floors faster and in less memory");
   cmd->add_option("--max-cells", args->max_cells,
                   "Largest planning grid per floor, cells (default 134217728 = 2^27, about 6.5 "
-                  "GB); a floor needing more is refused");
-  cmd->callback([args, &outcome]() { outcome.status = Run(*args); });
+                  "GB); a floor needing more at the default resolution is planned coarser, at "
+                  "a given --resolution it is refused");
+  cmd->callback([args, resolution, &outcome]() {
+    args->resolution_given = resolution->count() > 0;
+    outcome.status = Run(*args);
+  });
 }
 
 }  // namespace sketchnav::tools

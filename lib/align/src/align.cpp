@@ -412,8 +412,9 @@ core::Status AlignOptions::Validate() const {
                "[min_scale, max_scale] = [" + core::FormatNumber(min_scale) + ", " +
                    core::FormatNumber(max_scale) + "] must contain 1");
   }
-  if (!(field_resolution_m >= 1e-3) || !std::isfinite(field_resolution_m)) {
-    return Bad("field_resolution_m", field_resolution_m, "must be >= 0.001 and finite");
+  if (field_resolution_m.has_value() &&
+      (!(*field_resolution_m >= 1e-3) || !std::isfinite(*field_resolution_m))) {
+    return Bad("field_resolution_m", *field_resolution_m, "must be >= 0.001 and finite when set");
   }
   if (!(field_max_distance_m >= inlier_dist_m) || !std::isfinite(field_max_distance_m)) {
     return Bad("field_max_distance_m", field_max_distance_m,
@@ -423,18 +424,25 @@ core::Status AlignOptions::Validate() const {
     return Bad("field_max_distance_m", field_max_distance_m,
                "must be >= refine_gate_m (" + core::FormatNumber(refine_gate_m) + ")");
   }
+  if (max_field_cells < 4096) {
+    return Bad("max_field_cells", static_cast<double>(max_field_cells),
+               "must be >= 4096 (one tile)");
+  }
   if (!(search_resolution_m >= 1e-2) || !std::isfinite(search_resolution_m)) {
     return Bad("search_resolution_m", search_resolution_m, "must be >= 0.01 and finite");
   }
-  // The search scores the field's cells, so a finer step sees nothing more; and its grid is
-  // then no larger than the field's, which the model's size check bounds (a coarse field with
-  // a fine search would allocate a search grid of any size).
-  if (!(search_resolution_m >= field_resolution_m)) {
+  // The search scores the field's cells, so a finer step sees nothing more (its grids have
+  // their own cell budget, PlanSearchGrid).
+  const double field_m = field_resolution_m.value_or(kDefaultFieldResolutionM);
+  if (!(search_resolution_m >= field_m)) {
     return Bad("search_resolution_m", search_resolution_m,
-               "must be >= field_resolution_m (" + core::FormatNumber(field_resolution_m) + ")");
+               "must be >= field_resolution_m (" + core::FormatNumber(field_m) + ")");
   }
   if (!Positive(search_sigma_m))
     return Bad("search_sigma_m", search_sigma_m, "must be > 0 and finite");
+  if (max_search_cells < 65536) {
+    return Bad("max_search_cells", static_cast<double>(max_search_cells), "must be >= 65536");
+  }
   if (search_max_points < 10) return Bad("search_max_points", search_max_points, "must be >= 10");
   if (!(search_angle_bin_rad > 0.0 && search_angle_bin_rad <= 0.1)) {
     return Bad("search_angle_bin_rad", search_angle_bin_rad, "must be in (0, 0.1]");
@@ -486,6 +494,20 @@ core::Result<AlignmentResult> Align(const graph::RegionGraph& graph, const std::
   result.points_input = pre.points_input;
   result.points_in_band = pre.points_in_band;
   result.points_used = pre.points.size();
+  result.grids.field_resolution_m = model.resolution_m;
+  result.grids.field_width = model.width;
+  result.grids.field_height = model.height;
+  result.grids.field_cells = model.nearest->CellsHeld();
+  result.grids.field_bytes = model.nearest->Bytes();
+  if (!model.resolution_note.empty()) result.notes.push_back(model.resolution_note);
+  if (!options.init.has_value()) {
+    const SearchGrid grid = PlanSearchGrid(model, options);
+    result.grids.search_resolution_m = grid.resolution_m;
+    result.grids.search_cells = grid.cells_per_level;
+    result.grids.search_levels = grid.levels;
+    result.grids.search_bytes = grid.Bytes();
+    if (!grid.note.empty()) result.notes.push_back(grid.note);
+  }
 
   std::vector<PoseHypothesis> hypotheses;
   if (options.init.has_value()) {

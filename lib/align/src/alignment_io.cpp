@@ -326,6 +326,14 @@ Result<AlignmentRecord> RecordIn(const Json& json) {
       return BadInput("evidence_z: expected a finite number or null");
     }
   }
+  if (o.Has("notes")) {  // optional: written only when Align made a choice worth a note
+    SKETCHNAV_ASSIGN_OR_RETURN(const Json* notes, o.Get("notes"));
+    if (!notes->is_array()) return BadInput("notes: expected an array of strings");
+    for (size_t i = 0; i < notes->size(); ++i) {
+      if (!(*notes)[i].is_string()) return BadInput(Idx("notes", i) + ": expected a string");
+      res.notes.push_back((*notes)[i].get<std::string>());
+    }
+  }
   SKETCHNAV_ASSIGN_OR_RETURN(const Json* alts, o.Get("alternatives"));
   if (!alts->is_array()) return BadInput("alternatives: expected an array");
   for (size_t i = 0; i < alts->size(); ++i) {
@@ -376,6 +384,7 @@ Json AlignmentToJson(const AlignmentRecord& record) {
   Json alts = Json::array();
   for (const AlignmentEstimate& e : res.alternatives) alts.push_back(EstimateOut(e, res.mode));
   j["alternatives"] = alts;
+  if (!res.notes.empty()) j["notes"] = res.notes;
   return j;
 }
 

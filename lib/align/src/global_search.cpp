@@ -6,9 +6,11 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <string>
 #include <tuple>
 
 #include "sketchnav/align/stages.hpp"
+#include "sketchnav/core/format.hpp"
 #include "stages_internal.hpp"
 
 namespace sketchnav::align {
@@ -128,13 +130,30 @@ struct Pyramid {
   }
 };
 
-Pyramid BuildPyramid(const WallModel& model, const AlignOptions& options, int max_level) {
+// The grid's size at step `resolution` (doubles: no int is formed before the size is known).
+struct GridSize {
+  double width = 0.0;
+  double height = 0.0;
+  double cells = 0.0;  // with the pad
+};
+
+GridSize SizeAt(const WallModel& model, double resolution) {
+  const core::Box2 box = model.bounds.Inflated(2.0 * resolution);
+  GridSize g;
+  g.width = std::ceil((box.max.x() - box.min.x()) / resolution);
+  g.height = std::ceil((box.max.y() - box.min.y()) / resolution);
+  g.cells = (g.width + (1 << kMaxLevel)) * (g.height + (1 << kMaxLevel));
+  return g;
+}
+
+Pyramid BuildPyramid(const WallModel& model, const SearchGrid& grid, const AlignOptions& options,
+                     int max_level) {
   Pyramid p;
-  p.resolution = options.search_resolution_m;
-  const core::Box2 box = model.bounds.Inflated(2.0 * options.search_resolution_m);
+  p.resolution = grid.resolution_m;
+  const core::Box2 box = model.bounds.Inflated(2.0 * p.resolution);
   p.origin = box.min;
-  p.width = static_cast<int>(std::ceil((box.max.x() - box.min.x()) / p.resolution));
-  p.height = static_cast<int>(std::ceil((box.max.y() - box.min.y()) / p.resolution));
+  p.width = grid.width;
+  p.height = grid.height;
   p.pad = 1 << max_level;
   p.stride = p.width + p.pad;
   p.rows = p.height + p.pad;
@@ -285,6 +304,40 @@ class Search {
 
 }  // namespace
 
+SearchGrid PlanSearchGrid(const WallModel& model, const AlignOptions& options) {
+  SearchGrid grid;
+  grid.levels = kMaxLevel + 1;
+  const double wanted = std::max(options.search_resolution_m, model.resolution_m);
+  double r = wanted;
+  GridSize size = SizeAt(model, r);
+  const GridSize first = size;
+  // The cell count follows 1 / r^2 on a floor much larger than the pad: scale by the square root
+  // of the excess, by at least 1 mm, rounded up to the mm.
+  while (!(size.cells <= static_cast<double>(options.max_search_cells))) {
+    const double next = std::max(r * std::sqrt(size.cells / static_cast<double>(options.max_search_cells)), r + 1e-3);
+    r = std::ceil(next * 1e3 - 1e-6) / 1e3;
+    size = SizeAt(model, r);
+  }
+  grid.resolution_m = r;
+  grid.width = static_cast<int>(size.width);
+  grid.height = static_cast<int>(size.height);
+  grid.cells_per_level = static_cast<std::size_t>(size.cells);
+  if (r > options.search_resolution_m) {
+    if (r == model.resolution_m) {
+      grid.note = "search_resolution_m " + core::FormatNumber(r) + " (not " +
+                  core::FormatNumber(options.search_resolution_m) +
+                  "): the field's resolution, as the search scores field cells";
+    } else {
+      grid.note = "search_resolution_m " + core::FormatNumber(r) + " (not " +
+                  core::FormatNumber(wanted) + "): at " + core::FormatNumber(wanted) +
+                  " m the search grids would hold " + core::FormatFixed(first.cells / 1e6, 1) +
+                  " million cells per level, more than max_search_cells " +
+                  core::FormatFixed(static_cast<double>(options.max_search_cells) / 1e6, 1) + " million";
+    }
+  }
+  return grid;
+}
+
 std::vector<PoseHypothesis> GlobalSearch(const WallModel& model, const PreprocessedCloud& cloud,
                                          const AlignOptions& options) {
   if (cloud.points.empty() || model.segments.empty()) return {};
@@ -292,7 +345,7 @@ std::vector<PoseHypothesis> GlobalSearch(const WallModel& model, const Preproces
   // Normals of all points for the direction histogram (cheap, and steadier).
   const std::vector<double> peaks = RotationPeaks(model, cloud.normals, options);
 
-  const Pyramid pyramid = BuildPyramid(model, options, kMaxLevel);
+  const Pyramid pyramid = BuildPyramid(model, PlanSearchGrid(model, options), options, kMaxLevel);
   Vec2 centroid = Vec2::Zero();
   for (const Vec2& q : pts) centroid += q;
   centroid /= static_cast<double>(pts.size());

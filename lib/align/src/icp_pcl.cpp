@@ -49,8 +49,7 @@ class FieldSearch : public pcl::search::KdTree<pcl::PointXYZ> {
         points_(m.points),
         first_(m.segments.size(), 0),
         count_(m.segments.size(), 0) {
-    SKETCHNAV_CHECK(field_ != nullptr &&
-                    field_->size() == static_cast<std::size_t>(width_) * height_);
+    SKETCHNAV_CHECK(field_ != nullptr && field_->width == width_ && field_->height == height_);
     for (std::size_t i = m.segment_of.size(); i-- > 0;) {
       const auto k = static_cast<std::size_t>(m.segment_of[i]);
       first_[k] = static_cast<int>(i);
@@ -71,8 +70,7 @@ class FieldSearch : public pcl::search::KdTree<pcl::PointXYZ> {
       const double fx = (point.x - origin_.x()) / resolution_;
       const double fy = (point.y - origin_.y()) / resolution_;
       if (fx >= 0.0 && fy >= 0.0 && fx < width_ && fy < height_) {
-        const int seg = (*field_)[static_cast<std::size_t>(static_cast<int>(fy)) * width_ +
-                                  static_cast<int>(fx)];
+        const int seg = field_->At(static_cast<int>(fx), static_cast<int>(fy));
         if (seg >= 0) {
           const auto s = static_cast<std::size_t>(seg);
           const graph::WallSegment& w = segments_[s];
@@ -130,7 +128,7 @@ class FieldSearch : public pcl::search::KdTree<pcl::PointXYZ> {
   Vec2 origin_;
   double resolution_;
   int width_, height_;
-  std::shared_ptr<const std::vector<int>> field_;  // the model's WallModel::nearest
+  std::shared_ptr<const NearestField> field_;  // the model's WallModel::nearest
   std::vector<graph::WallSegment> segments_;
   std::vector<Vec2> points_;
   std::vector<int> first_, count_;

@@ -3,7 +3,11 @@
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
+#include <cstdint>
+#include <limits>
 #include <memory>
+#include <string>
+#include <utility>
 #include <vector>
 
 #if defined(__SSE2__)
@@ -17,26 +21,26 @@
 namespace sketchnav::align {
 namespace {
 
-constexpr double kMaxFieldCells = 16e6;
+constexpr double kMaxWallSamples = 16e6;
 
 // The centre of field cell (i, j): the one expression used to build and to read the field.
 Vec2 CellCentre(const Vec2& origin, double resolution_m, int i, int j) {
   return origin + Vec2(i + 0.5, j + 0.5) * resolution_m;
 }
 
-// Cell index of `p`, or -1 outside the field.
-std::ptrdiff_t CellOf(const WallModel& m, const Vec2& p, int* i, int* j) {
+// Cell (i, j) of `p`; false outside the field.
+bool CellOf(const WallModel& m, const Vec2& p, int* i, int* j) {
   const double fx = (p.x() - m.origin.x()) / m.resolution_m;
   const double fy = (p.y() - m.origin.y()) / m.resolution_m;
-  if (!(fx >= 0.0 && fy >= 0.0 && fx < m.width && fy < m.height)) return -1;
+  if (!(fx >= 0.0 && fy >= 0.0 && fx < m.width && fy < m.height)) return false;
   *i = static_cast<int>(fx);
   *j = static_cast<int>(fy);
-  return static_cast<std::ptrdiff_t>(*j) * m.width + *i;
+  return true;
 }
 
 // Field tiles of kTile x kTile cells are filled one at a time: the running minimum per cell
-// lives in a tile-sized buffer (in cache) instead of a field-sized one.
-constexpr int kTile = 64;
+// lives in a tile-sized buffer (in cache), and a tile is kept only when some cell has a wall.
+constexpr int kTile = NearestField::kTile;
 
 // core::PointSegmentDistance(c, a, b) with the same operations in the same order (bit for bit
 // the same value), inlined into the field's inner loop.
@@ -97,45 +101,129 @@ void UpdateRow(const WallModel& m, const Vec2& a, const Vec2& ab, double len2, i
   }
 }
 
-// The nearest-segment field (see WallModel::nearest): per cell the exact minimum over the
-// segments of core::PointSegmentDistance to the cell's centre, in double, strictly below
-// max_distance_m, ties to the lowest segment index. Each segment visits only the cells of its
-// bounding box inflated by max_distance_m (no cell outside it is that near), tile by tile in
-// increasing segment order, so the result is that of one pass over all segments per cell.
-std::vector<int> NearestField(const WallModel& m) {
-  const std::size_t cells = static_cast<std::size_t>(m.width) * m.height;
-  std::vector<int> nearest(cells, -1);
-  const int tiles_x = (m.width + kTile - 1) / kTile;
-  const int tiles_y = (m.height + kTile - 1) / kTile;
-  struct Range {
-    int i0, i1, j0, j1;  // inclusive cell range
+// Inclusive cell range.
+struct Range {
+  int i0, i1, j0, j1;
+};
+
+// Distance from segment a-b to the box [lo, hi] (0 when they meet): in the plane the nearest
+// points of a segment and a box that do not meet include a vertex of one of them.
+double SegmentBoxDistance(const Vec2& a, const Vec2& b, const Vec2& lo, const Vec2& hi) {
+  auto inside = [&](const Vec2& p) {
+    return p.x() >= lo.x() && p.x() <= hi.x() && p.y() >= lo.y() && p.y() <= hi.y();
   };
-  std::vector<Range> ranges(m.segments.size());
-  std::vector<std::vector<int>> tile_segments(static_cast<std::size_t>(tiles_x) * tiles_y);
+  if (inside(a) || inside(b)) return 0.0;
+  const Vec2 corners[4] = {lo, Vec2(hi.x(), lo.y()), hi, Vec2(lo.x(), hi.y())};
+  double best = std::numeric_limits<double>::infinity();
+  for (int c = 0; c < 4; ++c) {
+    const Vec2& p = corners[c];
+    const Vec2& q = corners[(c + 1) % 4];
+    if (core::SegmentsIntersect(a, b, p, q)) return 0.0;
+    best = std::min({best, core::PointSegmentDistance(p, a, b)});
+  }
+  auto box_distance = [&](const Vec2& p) {
+    const double dx = std::max({lo.x() - p.x(), 0.0, p.x() - hi.x()});
+    const double dy = std::max({lo.y() - p.y(), 0.0, p.y() - hi.y()});
+    return std::hypot(dx, dy);
+  };
+  return std::min({best, box_distance(a), box_distance(b)});
+}
+
+// Which tiles each segment can reach at one resolution: the tiles of its bounding box inflated by
+// max_distance_m whose cell-centre box comes within max_distance_m of it (with a margin for
+// rounding: a tile kept in vain only costs time, and is dropped when filled).
+struct FieldLayout {
+  double wx = 0.0;  // field cells along x and y (double: sized before any int is formed)
+  double wy = 0.0;
+  double tiles = 0.0;  // of the bounding box
+  int tiles_x = 0;
+  int tiles_y = 0;
+  std::vector<Range> ranges;  // per segment
+  // Per tile (CSR: offsets has tiles + 1 entries) the segments reaching it, increasing.
+  std::vector<std::int64_t> offsets;
+  std::vector<std::int32_t> segments;
+  std::size_t tiles_reached = 0;
+
+  double CellsReached() const { return static_cast<double>(tiles_reached) * kTile * kTile; }
+  bool Fits(std::size_t max_cells) const {
+    return tiles <= static_cast<double>(kMaxFieldTiles) &&
+           CellsReached() <= static_cast<double>(max_cells);
+  }
+};
+
+FieldLayout PlanField(const WallModel& m) {
+  FieldLayout f;
+  const core::Box2 box = m.bounds.Inflated(m.max_distance_m + m.resolution_m);
+  f.wx = std::ceil((box.max.x() - box.min.x()) / m.resolution_m);
+  f.wy = std::ceil((box.max.y() - box.min.y()) / m.resolution_m);
+  f.tiles = std::ceil(f.wx / kTile) * std::ceil(f.wy / kTile);
+  if (!(f.tiles <= static_cast<double>(kMaxFieldTiles))) return f;  // no int formed yet
+  const int width = static_cast<int>(f.wx);
+  const int height = static_cast<int>(f.wy);
+  f.tiles_x = (width + kTile - 1) / kTile;
+  f.tiles_y = (height + kTile - 1) / kTile;
+  const Vec2 origin = box.min;
+  const double reach = m.max_distance_m * (1.0 + 1e-9) + 1e-9 * (1.0 + box.max.cwiseAbs().maxCoeff());
+  std::vector<std::pair<std::int32_t, std::int32_t>> pairs;  // (tile, segment), by segment
+  f.ranges.resize(m.segments.size());
   for (std::size_t k = 0; k < m.segments.size(); ++k) {
     const graph::WallSegment& s = m.segments[k];
     core::Box2 sb;
     sb.Extend(s.a);
     sb.Extend(s.b);
     sb = sb.Inflated(m.max_distance_m);
-    Range& r = ranges[k];
-    r.i0 = std::max(0, static_cast<int>((sb.min.x() - m.origin.x()) / m.resolution_m));
-    r.j0 = std::max(0, static_cast<int>((sb.min.y() - m.origin.y()) / m.resolution_m));
-    r.i1 = std::min(m.width - 1, static_cast<int>((sb.max.x() - m.origin.x()) / m.resolution_m));
-    r.j1 = std::min(m.height - 1, static_cast<int>((sb.max.y() - m.origin.y()) / m.resolution_m));
+    Range& r = f.ranges[k];
+    r.i0 = std::max(0, static_cast<int>((sb.min.x() - origin.x()) / m.resolution_m));
+    r.j0 = std::max(0, static_cast<int>((sb.min.y() - origin.y()) / m.resolution_m));
+    r.i1 = std::min(width - 1, static_cast<int>((sb.max.x() - origin.x()) / m.resolution_m));
+    r.j1 = std::min(height - 1, static_cast<int>((sb.max.y() - origin.y()) / m.resolution_m));
     for (int ty = r.j0 / kTile; ty <= r.j1 / kTile && r.i0 <= r.i1; ++ty) {
       for (int tx = r.i0 / kTile; tx <= r.i1 / kTile; ++tx) {
-        tile_segments[static_cast<std::size_t>(ty) * tiles_x + tx].push_back(static_cast<int>(k));
+        const int ti0 = tx * kTile;
+        const int tj0 = ty * kTile;
+        const Vec2 lo = CellCentre(origin, m.resolution_m, ti0, tj0);
+        const Vec2 hi = CellCentre(origin, m.resolution_m, std::min(width, ti0 + kTile) - 1,
+                                   std::min(height, tj0 + kTile) - 1);
+        if (SegmentBoxDistance(s.a, s.b, lo, hi) > reach) continue;
+        pairs.emplace_back(ty * f.tiles_x + tx, static_cast<std::int32_t>(k));
       }
     }
   }
+  // Counting sort by tile; stable, so each tile's segments stay in increasing order.
+  const std::size_t tiles = static_cast<std::size_t>(f.tiles_x) * f.tiles_y;
+  f.offsets.assign(tiles + 1, 0);
+  for (const auto& [t, k] : pairs) ++f.offsets[static_cast<std::size_t>(t) + 1];
+  for (std::size_t t = 0; t < tiles; ++t) {
+    f.tiles_reached += f.offsets[t + 1] > 0;
+    f.offsets[t + 1] += f.offsets[t];
+  }
+  f.segments.resize(pairs.size());
+  std::vector<std::int64_t> next(f.offsets.begin(), f.offsets.end() - 1);
+  for (const auto& [t, k] : pairs) f.segments[static_cast<std::size_t>(next[t]++)] = k;
+  return f;
+}
+
+// The nearest-segment field (see WallModel::nearest): per cell the exact minimum over the
+// segments of core::PointSegmentDistance to the cell's centre, in double, strictly below
+// max_distance_m, ties to the lowest segment index. Each tile visits the segments that reach it
+// (PlanField), each over the cells of its bounding box inflated by max_distance_m (no cell outside
+// it is that near), in increasing segment order, so the result is that of one pass over all
+// segments per cell. Tiles without a cell that near hold no cells.
+NearestField FillField(const WallModel& m, const FieldLayout& layout) {
+  NearestField field;
+  field.width = m.width;
+  field.height = m.height;
+  field.tiles_x = layout.tiles_x;
+  field.tiles_y = layout.tiles_y;
+  field.tile_first.assign(static_cast<std::size_t>(layout.tiles_x) * layout.tiles_y, -1);
+  field.cells.reserve(layout.tiles_reached * kTile * kTile);
   std::vector<double> best(static_cast<std::size_t>(kTile) * kTile);
   std::vector<int> best_k(best.size());
   std::vector<double> centre_x(kTile);  // of the tile's columns
-  for (int ty = 0; ty < tiles_y; ++ty) {
-    for (int tx = 0; tx < tiles_x; ++tx) {
-      const std::vector<int>& list = tile_segments[static_cast<std::size_t>(ty) * tiles_x + tx];
-      if (list.empty()) continue;
+  for (int ty = 0; ty < layout.tiles_y; ++ty) {
+    for (int tx = 0; tx < layout.tiles_x; ++tx) {
+      const std::size_t t = static_cast<std::size_t>(ty) * layout.tiles_x + tx;
+      if (layout.offsets[t] == layout.offsets[t + 1]) continue;
       const int ti0 = tx * kTile;
       const int tj0 = ty * kTile;
       const int ti1 = std::min(m.width, ti0 + kTile) - 1;
@@ -146,8 +234,9 @@ std::vector<int> NearestField(const WallModel& m) {
         centre_x[static_cast<std::size_t>(i - ti0)] =
             CellCentre(m.origin, m.resolution_m, i, 0).x();
       }
-      for (int k : list) {
-        const Range& r = ranges[static_cast<std::size_t>(k)];
+      for (std::int64_t e = layout.offsets[t]; e < layout.offsets[t + 1]; ++e) {
+        const int k = layout.segments[static_cast<std::size_t>(e)];
+        const Range& r = layout.ranges[static_cast<std::size_t>(k)];
         const graph::WallSegment& s = m.segments[static_cast<std::size_t>(k)];
         const Vec2 ab = s.b - s.a;
         const double len2 = ab.squaredNorm();
@@ -161,13 +250,66 @@ std::vector<int> NearestField(const WallModel& m) {
                     best.data() + row, best_k.data() + row);
         }
       }
-      for (int j = tj0; j <= tj1; ++j) {
-        std::copy_n(best_k.data() + static_cast<std::size_t>(j - tj0) * kTile, ti1 - ti0 + 1,
-                    nearest.data() + static_cast<std::size_t>(j) * m.width + ti0);
-      }
+      if (std::all_of(best_k.begin(), best_k.end(), [](int k) { return k < 0; })) continue;
+      field.tile_first[t] = static_cast<std::int64_t>(field.cells.size());
+      field.cells.insert(field.cells.end(), best_k.begin(), best_k.end());
     }
   }
-  return nearest;
+  field.cells.shrink_to_fit();
+  return field;
+}
+
+std::string Millions(double n) { return core::FormatFixed(n / 1e6, 1) + " million"; }
+
+// "distance field of W x H cells (N million near walls) exceeds ..." for a layout that does not fit.
+std::string FieldTooLarge(const FieldLayout& f, std::size_t max_cells) {
+  if (!(f.tiles <= static_cast<double>(kMaxFieldTiles))) {
+    return "distance field of " + core::FormatNumber(f.wx) + " x " + core::FormatNumber(f.wy) +
+           " cells spans " + Millions(f.tiles) + " tiles of " + std::to_string(kTile) + " x " +
+           std::to_string(kTile) + ", more than " + Millions(kMaxFieldTiles);
+  }
+  return "distance field of " + core::FormatNumber(f.wx) + " x " + core::FormatNumber(f.wy) +
+         " cells needs " + Millions(f.CellsReached()) +
+         " cells near walls, more than max_field_cells " + Millions(max_cells);
+}
+
+// The field's layout at options.field_resolution_m, or when that is unset at the finest
+// resolution from kDefaultFieldResolutionM up that fits (1 mm steps; each try scales the
+// resolution by the square root of the excess, which the cell count follows for a floor full of
+// walls, and by at least 1 mm).
+core::Result<FieldLayout> ChooseField(WallModel& m, const std::string& floor_id,
+                                      const AlignOptions& options) {
+  const bool fixed = options.field_resolution_m.has_value();
+  m.resolution_m = options.field_resolution_m.value_or(kDefaultFieldResolutionM);
+  FieldLayout first;
+  for (int attempt = 0;; ++attempt) {
+    FieldLayout f = PlanField(m);
+    if (f.Fits(options.max_field_cells)) {
+      if (attempt > 0) {
+        m.resolution_note = "field_resolution_m " + core::FormatNumber(m.resolution_m) +
+                            " (not " + core::FormatNumber(kDefaultFieldResolutionM) +
+                            "): at " + core::FormatNumber(kDefaultFieldResolutionM) + " m the " +
+                            FieldTooLarge(first, options.max_field_cells);
+      }
+      return f;
+    }
+    if (attempt == 0) first = f;
+    if (fixed) {
+      return core::BadInput("floor '" + floor_id + "': " + FieldTooLarge(f, options.max_field_cells) +
+                            "; raise field_resolution_m (now " +
+                            core::FormatNumber(m.resolution_m) + ") or max_field_cells");
+    }
+    if (m.resolution_m >= kMaxAutoFieldResolutionM) {
+      return core::BadInput("floor '" + floor_id + "': " + FieldTooLarge(f, options.max_field_cells) + " at " +
+                            core::FormatNumber(m.resolution_m) +
+                            " m, the coarsest resolution chosen automatically; is the sketch in "
+                            "metres? Else set field_resolution_m coarser");
+    }
+    const double excess = std::max(f.tiles / static_cast<double>(kMaxFieldTiles),
+                                   f.CellsReached() / static_cast<double>(options.max_field_cells));
+    const double next = std::max(m.resolution_m * std::sqrt(excess), m.resolution_m + 1e-3);
+    m.resolution_m = std::min(kMaxAutoFieldResolutionM, std::ceil(next * 1e3 - 1e-6) / 1e3);
+  }
 }
 
 }  // namespace
@@ -175,9 +317,8 @@ std::vector<int> NearestField(const WallModel& m) {
 double WallModel::Distance(const Vec2& p) const {
   int i = 0;
   int j = 0;
-  const std::ptrdiff_t idx = CellOf(*this, p, &i, &j);
-  if (idx < 0) return max_distance_m;
-  const int k = (*nearest)[static_cast<std::size_t>(idx)];
+  if (!CellOf(*this, p, &i, &j)) return max_distance_m;
+  const int k = nearest->At(i, j);
   if (k < 0) return static_cast<float>(max_distance_m);
   const graph::WallSegment& s = segments[static_cast<std::size_t>(k)];
   return static_cast<float>(
@@ -203,17 +344,8 @@ core::Result<WallModel> BuildWallModel(const graph::RegionGraph& graph, const st
     m.bounds.Extend(s.b);
   }
   // The field's size first: a floor too large is refused before any sampling.
-  m.resolution_m = options.field_resolution_m;
   m.max_distance_m = options.field_max_distance_m;
-  const core::Box2 box = m.bounds.Inflated(m.max_distance_m + m.resolution_m);
-  const double wx = std::ceil((box.max.x() - box.min.x()) / m.resolution_m);
-  const double wy = std::ceil((box.max.y() - box.min.y()) / m.resolution_m);
-  if (wx * wy > kMaxFieldCells) {
-    return core::BadInput("floor '" + floor_id + "': distance field of " + core::FormatNumber(wx) +
-                          " x " + core::FormatNumber(wy) +
-                          " cells exceeds 16 million; raise field_resolution_m (now " +
-                          core::FormatNumber(m.resolution_m) + ")");
-  }
+  SKETCHNAV_ASSIGN_OR_RETURN(const FieldLayout layout, ChooseField(m, floor_id, options));
   // Sample points along every segment, both end points included: at most 16 million (many long
   // walls at a fine spacing are refused, not allocated; the count is summed in double, so no
   // integer overflows first).
@@ -221,7 +353,7 @@ core::Result<WallModel> BuildWallModel(const graph::RegionGraph& graph, const st
   for (const graph::WallSegment& s : m.segments) {
     samples += std::ceil((s.b - s.a).norm() / options.model_spacing_m) + 1.0;
   }
-  if (samples > kMaxFieldCells) {
+  if (samples > kMaxWallSamples) {
     return core::BadInput("floor '" + floor_id + "': " + core::FormatNumber(samples) +
                           " wall samples exceed 16 million; raise model_spacing_m (now " +
                           core::FormatNumber(options.model_spacing_m) + ")");
@@ -238,10 +370,10 @@ core::Result<WallModel> BuildWallModel(const graph::RegionGraph& graph, const st
       m.segment_of.push_back(static_cast<int>(k));
     }
   }
-  m.origin = box.min;
-  m.width = static_cast<int>(wx);
-  m.height = static_cast<int>(wy);
-  m.nearest = std::make_shared<const std::vector<int>>(NearestField(m));
+  m.origin = m.bounds.Inflated(m.max_distance_m + m.resolution_m).min;
+  m.width = static_cast<int>(layout.wx);
+  m.height = static_cast<int>(layout.wy);
+  m.nearest = std::make_shared<const NearestField>(FillField(m, layout));
   m.icp_target = internal::BuildIcpTarget(m);
   return m;
 }

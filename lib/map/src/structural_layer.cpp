@@ -118,6 +118,38 @@ void OpenPortal(const core::Vec2& w0, const core::Vec2& w1, double width_m, int 
   }
 }
 
+// The grid of `box` (world frame): grown by the margin, origin snapped down to a multiple of the
+// resolution; wx, wy its size in cells (doubles: sized before any int is formed).
+struct GridPlan {
+  GridGeometry geometry;  // width and height not yet set
+  double wx = 0.0;
+  double wy = 0.0;
+};
+
+GridPlan GridFor(const core::Box2& box, const StructuralLayerOptions& options) {
+  const double res = options.resolution_m;
+  GridPlan p;
+  p.geometry.resolution_m = res;
+  const core::Vec2 lo = box.min - core::Vec2::Constant(options.margin_m);
+  const core::Vec2 hi = box.max + core::Vec2::Constant(options.margin_m);
+  p.geometry.origin_m = core::Vec2(std::floor(lo.x() / res + kSnapEps) * res,
+                                   std::floor(lo.y() / res + kSnapEps) * res);
+  p.wx = std::ceil((hi.x() - p.geometry.origin_m.x()) / res - kSnapEps);
+  p.wy = std::ceil((hi.y() - p.geometry.origin_m.y()) / res - kSnapEps);
+  return p;
+}
+
+// The bounding box of `floor`'s region polygons in the world frame (empty without any).
+core::Box2 FloorBox(const graph::RegionGraph& graph, const std::string& floor,
+                    const core::Pose2& T_world_sketch) {
+  core::Box2 box;
+  for (const graph::Region& r : graph.regions) {
+    if (r.floor != floor) continue;
+    for (const core::Vec2& v : r.polygon.outer) box.Extend(T_world_sketch * v);
+  }
+  return box;
+}
+
 }  // namespace
 
 core::Status StructuralLayerOptions::Validate() const {
@@ -197,16 +229,11 @@ core::Result<StructuralLayer> BuildStructuralLayer(const graph::RegionGraph& gra
   if (on_floor.empty() || box.Empty()) {
     return core::BadInput("floor '" + floor + "': has no region polygons");
   }
-  // Grid: the box grown by the margin, origin snapped down to a multiple of the resolution.
   const double res = options.resolution_m;
-  GridGeometry g;
-  g.resolution_m = res;
-  const core::Vec2 lo = box.min - core::Vec2::Constant(options.margin_m);
-  const core::Vec2 hi = box.max + core::Vec2::Constant(options.margin_m);
-  g.origin_m = core::Vec2(std::floor(lo.x() / res + kSnapEps) * res,
-                          std::floor(lo.y() / res + kSnapEps) * res);
-  const double wx = std::ceil((hi.x() - g.origin_m.x()) / res - kSnapEps);
-  const double wy = std::ceil((hi.y() - g.origin_m.y()) / res - kSnapEps);
+  const GridPlan plan = GridFor(box, options);
+  GridGeometry g = plan.geometry;
+  const double wx = plan.wx;
+  const double wy = plan.wy;
   if (!(wx * wy <= static_cast<double>(options.max_cells))) {
     return core::BadInput("floor '" + floor + "': grid of " + core::internal::Num(wx) + " x " +
                           core::internal::Num(wy) + " cells at resolution_m = " +
@@ -244,6 +271,47 @@ core::Result<StructuralLayer> BuildStructuralLayer(const graph::RegionGraph& gra
     OpenPortal(w0, w1, width, graph.RegionIndex(p.a), graph.RegionIndex(p.b), options, &layer);
   }
   return layer;
+}
+
+}  // namespace sketchnav::map
+
+namespace sketchnav::map {
+
+core::Result<StructuralGridSize> StructuralGridSizeOf(const graph::RegionGraph& graph,
+                                                      const std::string& floor,
+                                                      const core::Pose2& T_world_sketch,
+                                                      const StructuralLayerOptions& options) {
+  SKETCHNAV_RETURN_IF_ERROR(options.Validate());
+  if (graph.FindFloor(floor) == nullptr) {
+    return core::BadInput("floor '" + floor + "': not in the region graph");
+  }
+  const core::Box2 box = FloorBox(graph, floor, T_world_sketch);
+  if (box.Empty()) return core::BadInput("floor '" + floor + "': has no region polygons");
+  const GridPlan plan = GridFor(box, options);
+  return StructuralGridSize{plan.wx, plan.wy};
+}
+
+core::Result<double> FinestFittingResolution(const graph::RegionGraph& graph,
+                                             const std::string& floor,
+                                             const core::Pose2& T_world_sketch,
+                                             const StructuralLayerOptions& options) {
+  StructuralLayerOptions o = options;
+  // The excess shrinks by its square root per step on any floor larger than a few cells; 64
+  // steps are far more than any max_cells >= 4 needs (a grid of 2 x 2 cells fits any origin).
+  for (int step = 0; step < 64; ++step) {
+    SKETCHNAV_ASSIGN_OR_RETURN(const StructuralGridSize size,
+                               StructuralGridSizeOf(graph, floor, T_world_sketch, o));
+    const double cells = size.width * size.height;
+    if (cells <= static_cast<double>(o.max_cells)) return o.resolution_m;
+    // Cells follow 1 / r^2 (plus the margin's share): scale by the square root of the excess,
+    // by at least 1 mm, rounded up to the mm.
+    const double next = std::max(o.resolution_m * std::sqrt(cells / static_cast<double>(o.max_cells)),
+                                 o.resolution_m + 1e-3);
+    o.resolution_m = std::ceil(next * 1e3 - 1e-6) / 1e3;
+  }
+  return core::BadInput("floor '" + floor + "': no resolution up to " +
+                        core::internal::Num(o.resolution_m) + " m gives a grid within max_cells = " +
+                        std::to_string(options.max_cells));
 }
 
 }  // namespace sketchnav::map

@@ -19,3 +19,8 @@ target_compile_definitions(align_cloud_io_test PRIVATE ${PCL_DEFINITIONS})
 # Per-hypothesis refinement: Ceres residuals (Jacobian vs finite differences), se2 / sim2 /
 # xyz-yaw known answers, ICP's field-backed nearest-point search (alignspd).
 sketchnav_add_test(align_refine_test SOURCES refine_test.cpp LIBS sketchnav::align sketchnav::graph)
+
+# A 250 m x 200 m synthetic office floor aligned from no guess with default options (issue 17).
+sketchnav_add_test(align_large_floor_test
+  SOURCES large_floor_test.cpp
+  LIBS sketchnav::align sketchnav::graph sketchnav::sim sketchnav::sketch)

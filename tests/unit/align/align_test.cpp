@@ -156,7 +156,11 @@ TEST(AlignTest, ValidateNamesFieldValueAndRule) {
   o.init = Pose2{NAN, 0.0, 0.0};
   EXPECT_EQ(o.Validate().message(), "init = (nan, 0, 0): must be finite");
   o = AlignOptions{};
-  o.field_resolution_m = 0.5;  // a search grid finer than the field would be unbounded
+  o.field_resolution_m = 0.0;
+  EXPECT_EQ(o.Validate().message(),
+            "field_resolution_m = 0: must be >= 0.001 and finite when set");
+  o = AlignOptions{};
+  o.field_resolution_m = 0.5;  // a search step finer than the field's sees nothing more
   EXPECT_EQ(o.Validate().message(),
             "search_resolution_m = 0.1: must be >= field_resolution_m (0.5)");
   o = AlignOptions{};

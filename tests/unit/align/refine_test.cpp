@@ -247,9 +247,8 @@ int FieldMismatches(const WallModel& m, int* near_cells) {
           best_k = static_cast<int>(k);
         }
       }
-      const std::size_t idx = static_cast<std::size_t>(j) * m.width + i;
       mismatched += m.Distance(c) != static_cast<double>(static_cast<float>(best)) ||
-                    (*m.nearest)[idx] != best_k || m.Nearest(c) != best_k;
+                    m.nearest->At(i, j) != best_k || m.Nearest(c) != best_k;
       *near_cells += best_k >= 0;
     }
   }
@@ -263,7 +262,8 @@ TEST(WallModelTest, FieldMatchesBruteForce) {
   ASSERT_GT(m.width, 150);  // several of the builder's 64-cell tiles, the last ones partial
   ASSERT_GT(m.height, 120);
   ASSERT_NE(m.nearest, nullptr);
-  ASSERT_EQ(m.nearest->size(), static_cast<std::size_t>(m.width) * m.height);
+  ASSERT_EQ(m.nearest->width, m.width);
+  ASSERT_EQ(m.nearest->height, m.height);
   int near_cells = 0;
   EXPECT_EQ(FieldMismatches(m, &near_cells), 0);
   EXPECT_GT(near_cells, 10000);  // the walls' 1 m bands: most of the field

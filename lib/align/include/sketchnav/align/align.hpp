@@ -10,6 +10,7 @@
 /// registration headers, and src/refine.cpp with Ceres).
 
 #include <Eigen/Core>
+#include <cstddef>
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -38,6 +39,9 @@ enum class RobustLoss {
   kHuber,   ///< Quadratic within refine_loss_scale_m, linear beyond.
   kCauchy,  ///< log(1 + (r / scale)^2): stronger down-weighting of far outliers.
 };
+
+/// The distance field's cell size when AlignOptions::field_resolution_m is unset, metres.
+inline constexpr double kDefaultFieldResolutionM = 0.05;
 
 /// Parameters of Align. Defaults suit a 2D or 3D indoor LiDAR scan against a metric floor plan.
 struct AlignOptions {
@@ -90,19 +94,34 @@ struct AlignOptions {
 
   // --- Model (the sketch's walls as a distance field). ---
   /// Cell size of the distance / nearest-wall field used for association and scoring, metres;
-  /// > 0. Default 0.05 m. Smaller is more exact and uses memory quadratically.
-  double field_resolution_m = 0.05;
+  /// >= 0.001 when set. Unset (the default): kDefaultFieldResolutionM (0.05 m), or for a floor
+  /// whose field would not fit the field's cell budget at 5 cm, the finest resolution that does
+  /// (up to 0.2 m; AlignmentResult::notes says so). Set, that resolution or an error naming this
+  /// field. Smaller is more exact in association (the residuals are exact point-to-wall
+  /// distances at any resolution) and uses memory quadratically.
+  std::optional<double> field_resolution_m;
   /// Distances are computed up to this range (beyond: "far from every wall"), metres;
   /// >= inlier_dist_m. Default 1.0 m.
   double field_max_distance_m = 1.0;
+  /// Cells the field may hold (4 bytes each; only tiles of 64 x 64 cells with a wall within
+  /// field_max_distance_m hold cells); >= 4096 (one tile). Default 2^25 = 33.5 million, 128 MiB:
+  /// a 250 m x 250 m floor full of rooms at 5 cm (25 million cells in all). Larger floors get a
+  /// coarser field (see field_resolution_m).
+  std::size_t max_field_cells = std::size_t{1} << 25;
 
   // --- Global search (used when init is absent). ---
   /// Translation step of the correlative search (finest level), metres; >= 0.01 and >=
-  /// field_resolution_m (the search scores field cells). Default 0.1 m.
+  /// field_resolution_m (or kDefaultFieldResolutionM when that is unset: the search scores field
+  /// cells). Default 0.1 m. The search uses a coarser step when the field's is coarser, or when
+  /// its grids would exceed their cell budget at this step (AlignmentResult::notes says so).
   double search_resolution_m = 0.10;
   /// Width of the Gaussian likelihood exp(-d^2 / 2 sigma^2) of a point at distance d from a wall,
   /// metres; > 0. Default 0.15 m (tolerates the search's translation and rotation steps).
   double search_sigma_m = 0.15;
+  /// Cells per level of the search's precomputation grids (8 levels of 4 bytes per cell, over the
+  /// walls' bounding box); >= 65536. Default 2^23 = 8.4 million, 256 MiB in all: a 250 m x 250 m
+  /// floor at 0.1 m needs 6.9 million. Larger floors are searched at a coarser step.
+  std::size_t max_search_cells = std::size_t{1} << 23;
   /// Points used by the search (an evenly spaced subset of the voxelised scan); >= 10.
   /// Default 1500.
   int search_max_points = 1500;
@@ -188,6 +207,22 @@ struct AlignmentResult {
   std::size_t points_input = 0;    ///< Finite points given.
   std::size_t points_in_band = 0;  ///< After the height band.
   std::size_t points_used = 0;     ///< After the voxel grid.
+  /// The grids Align built, for the memory report.
+  struct Grids {
+    double field_resolution_m = 0.0;  ///< Nearest-wall field cell, metres.
+    int field_width = 0;              ///< Field cells along x (its bounding box).
+    int field_height = 0;             ///< Field cells along y.
+    std::size_t field_cells = 0;      ///< Cells held: the tiles near walls (NearestField).
+    std::size_t field_bytes = 0;
+    double search_resolution_m = 0.0;  ///< Global search step, metres; 0 with options.init.
+    std::size_t search_cells = 0;      ///< Per level of the search's grids; 0 with options.init.
+    int search_levels = 0;
+    std::size_t search_bytes = 0;
+  };
+  Grids grids;
+  /// Choices Align made that the options did not fix, one sentence each: a field or search grid
+  /// coarser than the default because the floor is large. Empty for most floors.
+  std::vector<std::string> notes;
 };
 
 /// Fewest cloud points Align works with, after the height band and the voxel grid: a pose fitted

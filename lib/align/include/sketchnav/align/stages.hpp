@@ -10,6 +10,8 @@
 /// stages work on points projected to the floor plane (x, y of the cloud frame).
 
 #include <Eigen/Core>
+#include <cstddef>
+#include <cstdint>
 #include <memory>
 #include <optional>
 #include <string>
@@ -70,6 +72,39 @@ core::Result<PreprocessedCloud> PreprocessCloud(const Cloud& cloud, const graph:
 /// Opaque PCL search structure over the model points (defined in src/icp_pcl.cpp).
 struct IcpTarget;
 
+/// The nearest-wall field of a WallModel, stored sparsely: the grid of width x height cells is
+/// cut into tiles of kTile x kTile cells, and only tiles with a cell centre nearer than the
+/// field's range to some wall hold cells (4 bytes each); every cell of another tile is "no wall
+/// within range" (-1), which is what a dense grid would hold there. So a building whose bounding
+/// box is mostly far from walls (courtyards, halls, an L's empty corner) costs only its walls'
+/// bands, and every lookup answers as the dense grid would.
+struct NearestField {
+  static constexpr int kTileBits = 6;
+  static constexpr int kTile = 1 << kTileBits;  ///< 64 cells: 3.2 m at 5 cm.
+  int width = 0;    ///< Cells along x.
+  int height = 0;   ///< Cells along y.
+  int tiles_x = 0;  ///< ceil(width / kTile).
+  int tiles_y = 0;  ///< ceil(height / kTile).
+  /// Per tile (row-major, ty * tiles_x + tx) the index of its first cell in `cells`, or -1 for a
+  /// tile without cells. Tiles hold their kTile x kTile cells row-major (partial edge tiles too).
+  std::vector<std::int64_t> tile_first;
+  /// Segment index per cell of the allocated tiles (see WallModel::nearest).
+  std::vector<std::int32_t> cells;
+
+  /// The segment index of cell (i, j); precondition 0 <= i < width, 0 <= j < height.
+  int At(int i, int j) const {
+    const std::int64_t first = tile_first[static_cast<std::size_t>(j >> kTileBits) * tiles_x +
+                                          static_cast<std::size_t>(i >> kTileBits)];
+    if (first < 0) return -1;
+    return cells[static_cast<std::size_t>(first) +
+                 static_cast<std::size_t>(((j & (kTile - 1)) << kTileBits) | (i & (kTile - 1)))];
+  }
+  /// Cells held (allocated tiles x kTile^2).
+  std::size_t CellsHeld() const { return cells.size(); }
+  /// Bytes of the two arrays.
+  std::size_t Bytes() const { return cells.size() * 4 + tile_first.size() * 8; }
+};
+
 /// The sketch's walls of one floor as sampled points, normals and a distance field.
 struct WallModel {
   std::vector<graph::WallSegment> segments;
@@ -79,18 +114,24 @@ struct WallModel {
   std::vector<Vec2> normals;
   std::vector<int> segment_of;
   core::Box2 bounds;  ///< Of the segments.
-  /// Nearest-wall field over bounds inflated by field_max_distance_m + field_resolution_m: cell
+  /// Nearest-wall field over bounds inflated by field_max_distance_m + resolution_m: cell
   /// (i, j) has centre origin + (i + 0.5, j + 0.5) * resolution_m (sketch frame, metres).
   Vec2 origin = Vec2::Zero();
+  /// The field's cell size, metres: options.field_resolution_m when set, else the finest of
+  /// kDefaultFieldResolutionM and coarser steps that keeps the field within options.max_field_cells
+  /// (see BuildWallModel).
   double resolution_m = 0.05;
   double max_distance_m = 1.0;
   int width = 0;   ///< Cells along x.
   int height = 0;  ///< Cells along y.
-  /// Per cell (row-major, index j * width + i) the index into `segments` of the segment nearest
-  /// to the cell's centre, or -1 when none is nearer than max_distance_m; ties -> lowest index.
-  /// Built once and never changed: copies of the model and RunIcp's correspondence search share
-  /// the one array (4 bytes per cell). Null only in a default-constructed model.
-  std::shared_ptr<const std::vector<int>> nearest;
+  /// Per cell the index into `segments` of the segment nearest to the cell's centre, or -1 when
+  /// none is nearer than max_distance_m; ties -> lowest index. Built once and never changed:
+  /// copies of the model and RunIcp's correspondence search share it. Null only in a
+  /// default-constructed model.
+  std::shared_ptr<const NearestField> nearest;
+  /// Set when resolution_m was chosen coarser than kDefaultFieldResolutionM to fit the field
+  /// within options.max_field_cells: says so, with the sizes (for AlignmentResult::notes).
+  std::string resolution_note;
   /// Floor elevation and ceiling height of the sketch's floor (for xyz-yaw), metres.
   double elevation_m = 0.0;
   double ceiling_m = 3.0;
@@ -107,13 +148,25 @@ struct WallModel {
     const double fx = (p.x() - origin.x()) / resolution_m;
     const double fy = (p.y() - origin.y()) / resolution_m;
     if (!(fx >= 0.0 && fy >= 0.0 && fx < width && fy < height)) return -1;
-    const std::size_t cell = static_cast<std::size_t>(static_cast<int>(fy)) * width;
-    return (*nearest)[cell + static_cast<std::size_t>(static_cast<int>(fx))];
+    return nearest->At(static_cast<int>(fx), static_cast<int>(fy));
   }
 };
 
-/// Builds the model of floor `floor_id`. Errors (BadInput): unknown floor, a floor without walls,
-/// a field over 16 million cells (names the size and the resolution to raise).
+/// Tiles of the field's bounding box at most (8 bytes each, 8 MiB): at 5 cm a box of 3.3 km x
+/// 3.3 km.
+inline constexpr std::size_t kMaxFieldTiles = std::size_t{1} << 20;
+/// The coarsest cell size BuildWallModel chooses by itself, metres: the field associates points
+/// with walls cell by cell, and beyond 0.2 m a cell spans two inlier distances.
+inline constexpr double kMaxAutoFieldResolutionM = 0.2;
+
+/// Builds the model of floor `floor_id`. The field's resolution is options.field_resolution_m
+/// when set; unset, it is kDefaultFieldResolutionM, or for a floor whose field would hold more
+/// than options.max_field_cells cells (or span more than kMaxFieldTiles tiles) there, the finest
+/// resolution in 1 mm steps up to kMaxAutoFieldResolutionM that fits, said in
+/// WallModel::resolution_note. Errors (BadInput): unknown floor, a floor without walls, a field
+/// over options.max_field_cells cells or kMaxFieldTiles tiles at the resolution set (or at
+/// kMaxAutoFieldResolutionM; names the size and field_resolution_m), more than 16 million wall
+/// samples (names model_spacing_m).
 core::Result<WallModel> BuildWallModel(const graph::RegionGraph& graph, const std::string& floor_id,
                                        const AlignOptions& options);
 
@@ -132,6 +185,26 @@ struct PoseHypothesis {
 /// ambiguity_min_distance_m or ambiguity_min_angle_rad. Deterministic (ties by index).
 std::vector<PoseHypothesis> GlobalSearch(const WallModel& model, const PreprocessedCloud& cloud,
                                          const AlignOptions& options);
+
+/// The translation grid of GlobalSearch (its precomputation grids: kSearchLevels levels over the
+/// model's bounds inflated by 2 steps, plus a pad of 2^(kSearchLevels - 1) cells on one side).
+struct SearchGrid {
+  /// Translation step, metres: max(options.search_resolution_m, model.resolution_m) (the search
+  /// scores field cells: a finer step sees nothing more), or for a floor whose grids would hold
+  /// more than options.max_search_cells cells per level at that step, the finest step in 1 mm steps that
+  /// fits.
+  double resolution_m = 0.1;
+  int width = 0;   ///< Cells along x, without the pad.
+  int height = 0;  ///< Cells along y, without the pad.
+  std::size_t cells_per_level = 0;  ///< With the pad.
+  int levels = 0;
+  /// Set when resolution_m is coarser than options.search_resolution_m: says why.
+  std::string note;
+  std::size_t Bytes() const { return cells_per_level * static_cast<std::size_t>(levels) * 4; }
+};
+
+/// The grid GlobalSearch uses for `model` (computed, not allocated). Deterministic.
+SearchGrid PlanSearchGrid(const WallModel& model, const AlignOptions& options);
 
 /// What RunIcp did.
 struct IcpResult {

@@ -74,6 +74,29 @@ core::Result<StructuralLayer> BuildStructuralLayer(const graph::RegionGraph& gra
                                                    const core::Pose2& T_world_sketch,
                                                    const StructuralLayerOptions& options);
 
+/// Size in cells of the grid BuildStructuralLayer makes (doubles: a floor of any size is
+/// representable).
+struct StructuralGridSize {
+  double width = 0.0;   ///< Cells along x.
+  double height = 0.0;  ///< Cells along y.
+};
+
+/// The size of the grid BuildStructuralLayer would make for `floor` with `options` (computed, not
+/// allocated; max_cells not applied). Errors (BadInput): invalid options; unknown floor; a floor
+/// without regions.
+core::Result<StructuralGridSize> StructuralGridSizeOf(const graph::RegionGraph& graph,
+                                                      const std::string& floor,
+                                                      const core::Pose2& T_world_sketch,
+                                                      const StructuralLayerOptions& options);
+
+/// The finest resolution, options.resolution_m or coarser in 1 mm steps, at which `floor`'s grid
+/// holds at most options.max_cells cells (metres). Terminates: each step at least 1 mm coarser,
+/// and a grid shrinks to 1 x 1 cells plus the margin. Errors: as StructuralGridSizeOf.
+core::Result<double> FinestFittingResolution(const graph::RegionGraph& graph,
+                                             const std::string& floor,
+                                             const core::Pose2& T_world_sketch,
+                                             const StructuralLayerOptions& options);
+
 /// Fills `value` into every cell of `grid` whose centre lies inside `polygon` (world frame, even-
 /// odd over the outer ring and the holes) and for which `pred(current value)` holds. Exposed for
 /// tests and for other layers (e.g. obstacle polygons).
