@@ -19,9 +19,9 @@
 
 #include "../common/large_floor.hpp"
 #include "bench_util.hpp"
-#include "sketchnav/core/file_io.hpp"
 #include "sketchnav/align/align.hpp"
 #include "sketchnav/align/stages.hpp"
+#include "sketchnav/core/file_io.hpp"
 #include "sketchnav/core/geometry.hpp"
 #include "sketchnav/core/rng.hpp"
 #include "sketchnav/sim/lidar.hpp"
@@ -73,7 +73,8 @@ int WriteLarge(const std::string& dir) {
   const testing::LargeFloorScan scan = testing::ScanFromCorridor(b, 9, 0.37, 0.4);
   for (const auto& [name, bytes] : std::vector<std::pair<std::string, std::string>>{
            {"large.dxf", sketch::WriteBuildingDxf(b)},
-           {"large-scan.pcd", align::EncodeCloud(scan.cloud, align::CloudEncoding::kPcdBinaryCompressed)}}) {
+           {"large-scan.pcd",
+            align::EncodeCloud(scan.cloud, align::CloudEncoding::kPcdBinaryCompressed)}}) {
     const core::Status st = core::WriteFileAtomic(dir + "/" + name, bytes);
     if (!st.ok()) {
       std::fprintf(stderr, "align_quality: %s\n", st.ToString().c_str());

@@ -44,7 +44,7 @@ inline graph::RegionGraph WallGraph(const sketch::SynthBuilding& b) {
 
 /// A scan of `b` with its true pose.
 struct LargeFloorScan {
-  align::Cloud cloud;            ///< Sensor frame (z = 0: the scan plane).
+  align::Cloud cloud;             ///< Sensor frame (z = 0: the scan plane).
   core::Pose2 T_building_sensor;  ///< Ground truth (building = sketch frame).
 };
 

@@ -105,15 +105,17 @@ std::string PoseText(const align::AlignmentEstimate& e, align::AlignMode mode) {
 // "grids: field 0.05 m, W x H cells, N M held near walls (X MB); search 0.1 m, ..." (memory).
 std::string GridsText(const align::AlignmentResult::Grids& g) {
   auto millions = [](std::size_t n) { return core::FormatFixed(static_cast<double>(n) / 1e6, 2); };
-  auto mb = [](std::size_t bytes) { return core::FormatFixed(static_cast<double>(bytes) / 1e6, 1); };
+  auto mb = [](std::size_t bytes) {
+    return core::FormatFixed(static_cast<double>(bytes) / 1e6, 1);
+  };
   std::string s = "grids: field " + core::FormatNumber(g.field_resolution_m) + " m, " +
                   std::to_string(g.field_width) + " x " + std::to_string(g.field_height) +
                   " cells, " + millions(g.field_cells) + " M held near walls (" +
                   mb(g.field_bytes) + " MB)";
   if (g.search_levels > 0) {
     s += "; search " + core::FormatNumber(g.search_resolution_m) + " m, " +
-         std::to_string(g.search_levels) + " levels of " + millions(g.search_cells) +
-         " M cells (" + mb(g.search_bytes) + " MB)";
+         std::to_string(g.search_levels) + " levels of " + millions(g.search_cells) + " M cells (" +
+         mb(g.search_bytes) + " MB)";
   }
   return s;
 }

@@ -205,7 +205,8 @@ void WarnIfCellsAreTooCoarse(const graph::RegionGraph& g, double resolution_m) {
 // The grid resolution: --resolution when given (a floor too large for --max-cells at it is then
 // BuildStructuralLayer's error), else the default or, for a floor whose grid would exceed
 // --max-cells at it, the finest resolution at which every floor fits, with a warning that names it.
-core::Result<double> FittingResolution(const graph::RegionGraph& g, const core::Pose2& T_world_sketch,
+core::Result<double> FittingResolution(const graph::RegionGraph& g,
+                                       const core::Pose2& T_world_sketch,
                                        const map::StructuralLayerOptions& options,
                                        const PlanArgs& args) {
   if (args.resolution_given) return options.resolution_m;
@@ -297,9 +298,8 @@ core::Status Run(const PlanArgs& args) {
   }
   SKETCHNAV_ASSIGN_OR_RETURN(const core::Pose2 T_world_sketch_2d,
                              plan::LevelPose2(placement.T_world_sketch));
-  SKETCHNAV_ASSIGN_OR_RETURN(
-      map_options.structural.resolution_m,
-      FittingResolution(g, T_world_sketch_2d, map_options.structural, args));
+  SKETCHNAV_ASSIGN_OR_RETURN(map_options.structural.resolution_m,
+                             FittingResolution(g, T_world_sketch_2d, map_options.structural, args));
   const double resolution_m = map_options.structural.resolution_m;
   WarnIfCellsAreTooCoarse(g, resolution_m);
   std::vector<plan::FloorMap> maps;

@@ -313,10 +313,27 @@ SearchGrid PlanSearchGrid(const WallModel& model, const AlignOptions& options) {
   const GridSize first = size;
   // The cell count follows 1 / r^2 on a floor much larger than the pad: scale by the square root
   // of the excess, by at least 1 mm, rounded up to the mm.
-  while (!(size.cells <= static_cast<double>(options.max_search_cells))) {
-    const double next = std::max(r * std::sqrt(size.cells / static_cast<double>(options.max_search_cells)), r + 1e-3);
+  const auto fits = [&](const GridSize& g) {
+    return g.cells <= static_cast<double>(options.max_search_cells);
+  };
+  double lo = r;  // does not fit while the loop runs
+  while (!fits(size)) {
+    lo = r;
+    const double next = std::max(
+        r * std::sqrt(size.cells / static_cast<double>(options.max_search_cells)), r + 1e-3);
     r = std::ceil(next * 1e3 - 1e-6) / 1e3;
     size = SizeAt(model, r);
+  }
+  // Bisect back in 1 mm steps between the last step that did not fit and the first that did.
+  while (r - lo > 1.5e-3) {
+    const double mid = std::ceil(0.5 * (lo + r) * 1e3 - 1e-6) / 1e3;
+    const GridSize g = SizeAt(model, mid);
+    if (fits(g)) {
+      r = mid;
+      size = g;
+    } else {
+      lo = mid;
+    }
   }
   grid.resolution_m = r;
   grid.width = static_cast<int>(size.width);
@@ -330,9 +347,10 @@ SearchGrid PlanSearchGrid(const WallModel& model, const AlignOptions& options) {
     } else {
       grid.note = "search_resolution_m " + core::FormatNumber(r) + " (not " +
                   core::FormatNumber(wanted) + "): at " + core::FormatNumber(wanted) +
-                  " m the search grids would hold " + core::FormatFixed(first.cells / 1e6, 1) +
-                  " million cells per level, more than max_search_cells " +
-                  core::FormatFixed(static_cast<double>(options.max_search_cells) / 1e6, 1) + " million";
+                  " m the search grids would hold " +
+                  std::to_string(static_cast<long long>(first.cells)) +
+                  " cells per level, more than max_search_cells " +
+                  std::to_string(options.max_search_cells);
     }
   }
   return grid;

@@ -163,7 +163,8 @@ FieldLayout PlanField(const WallModel& m) {
   f.tiles_x = (width + kTile - 1) / kTile;
   f.tiles_y = (height + kTile - 1) / kTile;
   const Vec2 origin = box.min;
-  const double reach = m.max_distance_m * (1.0 + 1e-9) + 1e-9 * (1.0 + box.max.cwiseAbs().maxCoeff());
+  const double reach =
+      m.max_distance_m * (1.0 + 1e-9) + 1e-9 * (1.0 + box.max.cwiseAbs().maxCoeff());
   std::vector<std::pair<std::int32_t, std::int32_t>> pairs;  // (tile, segment), by segment
   f.ranges.resize(m.segments.size());
   for (std::size_t k = 0; k < m.segments.size(); ++k) {
@@ -259,57 +260,76 @@ NearestField FillField(const WallModel& m, const FieldLayout& layout) {
   return field;
 }
 
-std::string Millions(double n) { return core::FormatFixed(n / 1e6, 1) + " million"; }
+// `r` rounded up to a whole millimetre (r within 1e-9 m of one stays).
+double RoundUpToMm(double r) { return std::ceil(r * 1e3 - 1e-6) / 1e3; }
 
-// "distance field of W x H cells (N million near walls) exceeds ..." for a layout that does not fit.
+std::string Count(double n) { return std::to_string(static_cast<long long>(n)); }
+
+// "distance field of W x H cells needs N cells near walls, more than ..." (a layout that does not
+// fit).
 std::string FieldTooLarge(const FieldLayout& f, std::size_t max_cells) {
   if (!(f.tiles <= static_cast<double>(kMaxFieldTiles))) {
     return "distance field of " + core::FormatNumber(f.wx) + " x " + core::FormatNumber(f.wy) +
-           " cells spans " + Millions(f.tiles) + " tiles of " + std::to_string(kTile) + " x " +
-           std::to_string(kTile) + ", more than " + Millions(kMaxFieldTiles);
+           " cells spans " + Count(f.tiles) + " tiles of " + std::to_string(kTile) + " x " +
+           std::to_string(kTile) + ", more than " + Count(kMaxFieldTiles);
   }
   return "distance field of " + core::FormatNumber(f.wx) + " x " + core::FormatNumber(f.wy) +
-         " cells needs " + Millions(f.CellsReached()) +
-         " cells near walls, more than max_field_cells " + Millions(max_cells);
+         " cells needs " + Count(f.CellsReached()) +
+         " cells near walls, more than max_field_cells " + Count(static_cast<double>(max_cells));
 }
 
 // The field's layout at options.field_resolution_m, or when that is unset at the finest
-// resolution from kDefaultFieldResolutionM up that fits (1 mm steps; each try scales the
-// resolution by the square root of the excess, which the cell count follows for a floor full of
-// walls, and by at least 1 mm).
+// resolution from kDefaultFieldResolutionM up that fits, to 1 mm.
 core::Result<FieldLayout> ChooseField(WallModel& m, const std::string& floor_id,
                                       const AlignOptions& options) {
   const bool fixed = options.field_resolution_m.has_value();
   m.resolution_m = options.field_resolution_m.value_or(kDefaultFieldResolutionM);
-  FieldLayout first;
-  for (int attempt = 0;; ++attempt) {
-    FieldLayout f = PlanField(m);
-    if (f.Fits(options.max_field_cells)) {
-      if (attempt > 0) {
-        m.resolution_note = "field_resolution_m " + core::FormatNumber(m.resolution_m) +
-                            " (not " + core::FormatNumber(kDefaultFieldResolutionM) +
-                            "): at " + core::FormatNumber(kDefaultFieldResolutionM) + " m the " +
-                            FieldTooLarge(first, options.max_field_cells);
-      }
-      return f;
-    }
-    if (attempt == 0) first = f;
-    if (fixed) {
-      return core::BadInput("floor '" + floor_id + "': " + FieldTooLarge(f, options.max_field_cells) +
-                            "; raise field_resolution_m (now " +
-                            core::FormatNumber(m.resolution_m) + ") or max_field_cells");
-    }
-    if (m.resolution_m >= kMaxAutoFieldResolutionM) {
-      return core::BadInput("floor '" + floor_id + "': " + FieldTooLarge(f, options.max_field_cells) + " at " +
-                            core::FormatNumber(m.resolution_m) +
+  const FieldLayout first = PlanField(m);
+  if (first.Fits(options.max_field_cells)) return first;
+  if (fixed) {
+    return core::BadInput("floor '" + floor_id +
+                          "': " + FieldTooLarge(first, options.max_field_cells) +
+                          "; raise field_resolution_m (now " + core::FormatNumber(m.resolution_m) +
+                          ") or max_field_cells");
+  }
+  // Grow the resolution until the field fits (by the square root of the excess, which the cell
+  // count follows on a floor full of walls, at least 1 mm), then bisect back in 1 mm steps between
+  // the last that did not fit and the first that did.
+  double lo = m.resolution_m;  // does not fit
+  double hi = lo;
+  FieldLayout f = first;
+  while (!f.Fits(options.max_field_cells)) {
+    if (hi >= kMaxAutoFieldResolutionM) {
+      return core::BadInput("floor '" + floor_id +
+                            "': " + FieldTooLarge(f, options.max_field_cells) + " at " +
+                            core::FormatNumber(hi) +
                             " m, the coarsest resolution chosen automatically; is the sketch in "
                             "metres? Else set field_resolution_m coarser");
     }
+    lo = hi;
     const double excess = std::max(f.tiles / static_cast<double>(kMaxFieldTiles),
                                    f.CellsReached() / static_cast<double>(options.max_field_cells));
-    const double next = std::max(m.resolution_m * std::sqrt(excess), m.resolution_m + 1e-3);
-    m.resolution_m = std::min(kMaxAutoFieldResolutionM, std::ceil(next * 1e3 - 1e-6) / 1e3);
+    hi = std::min(kMaxAutoFieldResolutionM,
+                  RoundUpToMm(std::max(hi * std::sqrt(excess), hi + 1e-3)));
+    m.resolution_m = hi;
+    f = PlanField(m);
   }
+  while (hi - lo > 1.5e-3) {
+    m.resolution_m = RoundUpToMm(0.5 * (lo + hi));
+    FieldLayout mid = PlanField(m);
+    if (mid.Fits(options.max_field_cells)) {
+      hi = m.resolution_m;
+      f = std::move(mid);
+    } else {
+      lo = m.resolution_m;
+    }
+  }
+  m.resolution_m = hi;
+  m.resolution_note = "field_resolution_m " + core::FormatNumber(hi) + " (not " +
+                      core::FormatNumber(kDefaultFieldResolutionM) + "): at " +
+                      core::FormatNumber(kDefaultFieldResolutionM) + " m the " +
+                      FieldTooLarge(first, options.max_field_cells);
+  return f;
 }
 
 }  // namespace

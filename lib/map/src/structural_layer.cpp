@@ -296,22 +296,39 @@ core::Result<double> FinestFittingResolution(const graph::RegionGraph& graph,
                                              const core::Pose2& T_world_sketch,
                                              const StructuralLayerOptions& options) {
   StructuralLayerOptions o = options;
-  // The excess shrinks by its square root per step on any floor larger than a few cells; 64
-  // steps are far more than any max_cells >= 4 needs (a grid of 2 x 2 cells fits any origin).
-  for (int step = 0; step < 64; ++step) {
+  auto cells_at = [&](double r) -> core::Result<double> {
+    o.resolution_m = r;
     SKETCHNAV_ASSIGN_OR_RETURN(const StructuralGridSize size,
                                StructuralGridSizeOf(graph, floor, T_world_sketch, o));
-    const double cells = size.width * size.height;
-    if (cells <= static_cast<double>(o.max_cells)) return o.resolution_m;
-    // Cells follow 1 / r^2 (plus the margin's share): scale by the square root of the excess,
-    // by at least 1 mm, rounded up to the mm.
-    const double next = std::max(o.resolution_m * std::sqrt(cells / static_cast<double>(o.max_cells)),
-                                 o.resolution_m + 1e-3);
-    o.resolution_m = std::ceil(next * 1e3 - 1e-6) / 1e3;
+    return size.width * size.height;
+  };
+  const double max_cells = static_cast<double>(options.max_cells);
+  double hi = options.resolution_m;
+  SKETCHNAV_ASSIGN_OR_RETURN(double cells, cells_at(hi));
+  if (cells <= max_cells) return hi;
+  // Grow by the square root of the excess (cells follow 1 / r^2, plus the margin's share), at
+  // least 1 mm, rounded up to the mm; then bisect back to 1 mm between the last resolution that
+  // did not fit and the first that did. The excess shrinks by its square root per step on any
+  // floor of more than a few cells: 64 steps are far more than any max_cells >= 4 needs (a grid of
+  // 2 x 2 cells fits any origin).
+  double lo = hi;
+  int step = 0;
+  for (; cells > max_cells && step < 64; ++step) {
+    lo = hi;
+    hi = std::ceil(std::max(hi * std::sqrt(cells / max_cells), hi + 1e-3) * 1e3 - 1e-6) / 1e3;
+    SKETCHNAV_ASSIGN_OR_RETURN(cells, cells_at(hi));
   }
-  return core::BadInput("floor '" + floor + "': no resolution up to " +
-                        core::internal::Num(o.resolution_m) + " m gives a grid within max_cells = " +
-                        std::to_string(options.max_cells));
+  if (cells > max_cells) {
+    return core::BadInput(
+        "floor '" + floor + "': no resolution up to " + core::internal::Num(hi) +
+        " m gives a grid within max_cells = " + std::to_string(options.max_cells));
+  }
+  while (hi - lo > 1.5e-3) {
+    const double mid = std::ceil(0.5 * (lo + hi) * 1e3 - 1e-6) / 1e3;
+    SKETCHNAV_ASSIGN_OR_RETURN(const double c, cells_at(mid));
+    (c <= max_cells ? hi : lo) = mid;
+  }
+  return hi;
 }
 
 }  // namespace sketchnav::map

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "sketchnav/align/stages.hpp"
+#include "sketchnav/core/format.hpp"
 #include "sketchnav/core/rng.hpp"
 #include "sketchnav/graph/walls.hpp"
 #include "unit/graph/test_graphs.hpp"
@@ -157,8 +158,7 @@ TEST(AlignTest, ValidateNamesFieldValueAndRule) {
   EXPECT_EQ(o.Validate().message(), "init = (nan, 0, 0): must be finite");
   o = AlignOptions{};
   o.field_resolution_m = 0.0;
-  EXPECT_EQ(o.Validate().message(),
-            "field_resolution_m = 0: must be >= 0.001 and finite when set");
+  EXPECT_EQ(o.Validate().message(), "field_resolution_m = 0: must be >= 0.001 and finite when set");
   o = AlignOptions{};
   o.field_resolution_m = 0.5;  // a search step finer than the field's sees nothing more
   EXPECT_EQ(o.Validate().message(),
@@ -268,6 +268,47 @@ TEST(AlignTest, FloorsTooLargeAreRefusedBeforeSampling) {
   EXPECT_NE(r.status().message().find("wall samples exceed 16 million; raise model_spacing_m"),
             std::string::npos)
       << r.status().message();
+}
+
+// Budgets too small for the floor at the default resolutions: Align picks coarser grids, says so
+// in notes, reports their sizes, and still finds the pose to the small floors' tolerance (the
+// refinement's residuals are exact wall distances; the grids only associate and seed).
+TEST(AlignTest, GridsCoarsenedToFitTheirBudgetsAreNotedAndKeepTheAccuracy) {
+  const RegionGraph g = graph::ScaledGraph(Office(), 3.0);  // 30 m x 30 m
+  ScanSpec spec;
+  spec.T_sketch_cloud = Pose2{3.1, -2.4, 0.6};
+  const Cloud cloud = MakeScan(g, spec);
+  AlignOptions o;
+  o.max_field_cells = 64 * 4096;  // at 5 cm the field's 11 x 11 tiles are all near walls
+  o.max_search_cells = 65536;     // at 0.1 m: 436 x 436 cells with the pad
+  const auto r = Align(g, "f0", cloud, o);
+  ASSERT_TRUE(r.ok()) << r.status().ToString();
+  EXPECT_LT(TranslationError(r->best, spec.T_sketch_cloud), 0.02);
+  EXPECT_LT(YawError(r->best, spec.T_sketch_cloud), 0.1 * kDeg);
+  ASSERT_EQ(r->notes.size(), 2u);
+  EXPECT_EQ(
+      r->notes[0].rfind("field_resolution_m " + core::FormatNumber(r->grids.field_resolution_m) +
+                            " (not 0.05): at 0.05 m the distance field of ",
+                        0),
+      0u)
+      << r->notes[0];
+  EXPECT_EQ(r->notes[1].rfind("search_resolution_m " +
+                                  core::FormatNumber(r->grids.search_resolution_m) + " (not 0.1)",
+                              0),
+            0u)
+      << r->notes[1];
+  EXPECT_GT(r->grids.field_resolution_m, 0.05);
+  EXPECT_LE(r->grids.field_cells, o.max_field_cells);
+  EXPECT_GT(r->grids.search_resolution_m, 0.1);
+  EXPECT_LE(r->grids.search_cells, o.max_search_cells);
+  EXPECT_EQ(r->grids.search_levels, 8);
+  EXPECT_EQ(r->grids.search_bytes, r->grids.search_cells * 8 * 4);
+  // The defaults on the same floor: no notes, the default resolutions.
+  const auto d = Align(g, "f0", cloud, AlignOptions{});
+  ASSERT_TRUE(d.ok());
+  EXPECT_TRUE(d->notes.empty());
+  EXPECT_EQ(d->grids.field_resolution_m, 0.05);
+  EXPECT_EQ(d->grids.search_resolution_m, 0.1);
 }
 
 TEST(AlignTest, TwoRoomPartialScanWithoutInitialGuess) {

@@ -1,10 +1,11 @@
 // A floor far larger than the samples (issue 17): an office floor of about 250 m x 200 m aligned
 // from no guess with default options, its nearest-wall field and search grids sized to the floor.
+#include "common/large_floor.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
 
-#include "common/large_floor.hpp"
 #include "sketchnav/align/align.hpp"
 #include "sketchnav/core/geometry.hpp"
 

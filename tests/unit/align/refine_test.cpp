@@ -291,6 +291,55 @@ TEST(WallModelTest, FieldMatchesBruteForceObliqueWalls) {
   EXPECT_GT(near_cells, 20000);
 }
 
+// Two rooms 40 m apart: most of the field's box is far from every wall. Only the tiles near walls
+// hold cells, and every cell, held or not, answers as the brute-force minimum.
+TEST(WallModelTest, FieldHoldsOnlyTilesNearWallsAndAnswersEverywhere) {
+  graph::RegionGraph g;
+  g.floors.push_back(graph::testing::MakeFloor("f0"));
+  g.regions.push_back(
+      graph::testing::MakeRegion("r1", "f0", {graph::testing::Rect(0, 0, 4, 4), {}}));
+  g.regions.push_back(
+      graph::testing::MakeRegion("r2", "f0", {graph::testing::Rect(40, 40, 44, 44), {}}));
+  const WallModel m = BuildWallModel(g, "f0", AlignOptions{}).value();
+  EXPECT_EQ(m.resolution_m, 0.05);
+  EXPECT_EQ(m.resolution_note, "");
+  ASSERT_EQ(m.width, 922);  // (44 + 2 x 1.05) / 0.05
+  ASSERT_EQ(m.height, 922);
+  // A room of 4 m with its 1 m band spans 6 m: at most 3 x 3 tiles of 3.2 m, or 4 x 4 where the
+  // band straddles tile edges; 15 x 15 tiles in all.
+  EXPECT_LE(m.nearest->CellsHeld(), 2u * 16 * 4096);
+  EXPECT_GE(m.nearest->CellsHeld(), 2u * 4 * 4096);
+  int near_cells = 0;
+  EXPECT_EQ(FieldMismatches(m, &near_cells), 0);
+  // Per room 120 x 120 cells less the 2 x 2 m core (1600) and the rounded outer corners (343).
+  EXPECT_GT(near_cells, 24000);
+}
+
+// A floor too large for max_field_cells at 5 cm: unset, the field takes the finest resolution
+// that fits and says so; set, the resolution is refused with the sizes and the field to raise.
+TEST(WallModelTest, FieldTooLargeAtTheDefaultIsCoarsenedOrRefusedWhenSet) {
+  const graph::RegionGraph g = TwoRooms();
+  AlignOptions o;
+  o.max_field_cells = 4 * 4096;
+  const WallModel m = BuildWallModel(g, "f0", o).value();
+  // 203 x 162 cells at 5 cm: 11 of 4 x 3 tiles near walls. At 0.079 m 2 x 2 tiles (0.078 m:
+  // 130 x 104 cells, 3 x 2 tiles).
+  EXPECT_EQ(m.resolution_m, 0.079);
+  EXPECT_LE(m.nearest->CellsHeld(), o.max_field_cells);
+  EXPECT_EQ(m.resolution_note,
+            "field_resolution_m 0.079 (not 0.05): at 0.05 m the distance field of 203 x 162 cells "
+            "needs 45056 cells near walls, more than max_field_cells 16384");
+  int near_cells = 0;
+  EXPECT_EQ(FieldMismatches(m, &near_cells), 0);
+  o.field_resolution_m = 0.05;
+  const core::Result<WallModel> fixed = BuildWallModel(g, "f0", o);
+  ASSERT_FALSE(fixed.ok());
+  EXPECT_EQ(fixed.status().code(), core::ErrorCode::kBadInput);
+  EXPECT_EQ(fixed.status().message(),
+            "floor 'f0': distance field of 203 x 162 cells needs 45056 cells near walls, more "
+            "than max_field_cells 16384; raise field_resolution_m (now 0.05) or max_field_cells");
+}
+
 // A copy of the model shares the field with the original and its ICP search; the copy stays
 // valid (and RunIcp answers the same) after the original is gone.
 TEST(WallModelTest, CopySharesTheFieldAndOutlivesTheOriginal) {

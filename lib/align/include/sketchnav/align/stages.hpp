@@ -81,10 +81,10 @@ struct IcpTarget;
 struct NearestField {
   static constexpr int kTileBits = 6;
   static constexpr int kTile = 1 << kTileBits;  ///< 64 cells: 3.2 m at 5 cm.
-  int width = 0;    ///< Cells along x.
-  int height = 0;   ///< Cells along y.
-  int tiles_x = 0;  ///< ceil(width / kTile).
-  int tiles_y = 0;  ///< ceil(height / kTile).
+  int width = 0;                                ///< Cells along x.
+  int height = 0;                               ///< Cells along y.
+  int tiles_x = 0;                              ///< ceil(width / kTile).
+  int tiles_y = 0;                              ///< ceil(height / kTile).
   /// Per tile (row-major, ty * tiles_x + tx) the index of its first cell in `cells`, or -1 for a
   /// tile without cells. Tiles hold their kTile x kTile cells row-major (partial edge tiles too).
   std::vector<std::int64_t> tile_first;
@@ -191,11 +191,11 @@ std::vector<PoseHypothesis> GlobalSearch(const WallModel& model, const Preproces
 struct SearchGrid {
   /// Translation step, metres: max(options.search_resolution_m, model.resolution_m) (the search
   /// scores field cells: a finer step sees nothing more), or for a floor whose grids would hold
-  /// more than options.max_search_cells cells per level at that step, the finest step in 1 mm steps that
-  /// fits.
+  /// more than options.max_search_cells cells per level at that step, the finest step in 1 mm steps
+  /// that fits.
   double resolution_m = 0.1;
-  int width = 0;   ///< Cells along x, without the pad.
-  int height = 0;  ///< Cells along y, without the pad.
+  int width = 0;                    ///< Cells along x, without the pad.
+  int height = 0;                   ///< Cells along y, without the pad.
   std::size_t cells_per_level = 0;  ///< With the pad.
   int levels = 0;
   /// Set when resolution_m is coarser than options.search_resolution_m: says why.
