@@ -33,6 +33,7 @@ include(dependencies)
 
 add_subdirectory(lib/core)
 add_subdirectory(lib/graph)
+add_subdirectory(lib/io)
 add_subdirectory(lib/align)
 add_subdirectory(lib/sim)
 add_subdirectory(lib/map)

@@ -3,7 +3,18 @@ find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3.11 REQUIRED)
 find_package(yaml-cpp REQUIRED)
 find_package(CLI11 REQUIRED)
-find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
+# The product uses OpenCV's core and imgproc only. imgcodecs (whose Debian build links GDAL, HDF5
+# and ~130 more libraries) is for tests that write test images; lib/io holds the product's codecs.
+if(SKETCHNAV_BUILD_TESTS)
+  find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
+else()
+  find_package(OpenCV REQUIRED COMPONENTS core imgproc)
+endif()
+# Image codecs of lib/io (libpng-dev, libjpeg62-turbo-dev, libtiff-dev, zlib1g-dev).
+find_package(PNG REQUIRED)
+find_package(JPEG REQUIRED)
+find_package(TIFF 4.5 REQUIRED)
+find_package(ZLIB REQUIRED)
 find_package(CGAL REQUIRED)
 find_package(Ceres 2.1 REQUIRED)
 # PCL's VTK config needs MPI::MPI_C to exist (shared/DEPENDENCIES.md, "PCL note").

@@ -1,4 +1,5 @@
-# OpenCV (raster plans), dxflib + CGAL (CAD plans) stay private to this module.
+# OpenCV core + imgproc (raster plans), dxflib + CGAL (CAD plans) stay private to this module;
+# image files are read and written through sketchnav::io.
 sketchnav_add_module(sketch
   SOURCES
     # shared by both pipelines
@@ -17,6 +18,7 @@ sketchnav_add_module(sketch
     src/dxf_to_graph.cpp
     # rendering
     src/render.cpp
+    src/mat_image.cpp
     src/overlay.cpp
     src/plan_render.cpp
     # synthetic plans and scoring
@@ -30,7 +32,7 @@ sketchnav_add_module(sketch
     src/synth_slam_export.cpp
     src/synth_slam_score.cpp
   PUBLIC_DEPS sketchnav::graph
-  PRIVATE_DEPS sketchnav::sim opencv_core opencv_imgproc opencv_imgcodecs sketchnav_dxflib CGAL::CGAL)
+  PRIVATE_DEPS sketchnav::io sketchnav::sim opencv_core opencv_imgproc sketchnav_dxflib CGAL::CGAL)
 # dxf pipeline: CGAL's arrangement DCEL downcasts its own base classes, which UBSan's vptr check
 # reports as a false positive.
 if(SKETCHNAV_SANITIZE)

@@ -32,3 +32,4 @@ sketchnav_add_fuzz_target(align LIBS sketchnav::align sketchnav::graph sketchnav
   DEFINES SKETCHNAV_FUZZ_ALIGN_GRAPH="${PROJECT_SOURCE_DIR}/tests/data/agent/six-rooms.graph.json")
 sketchnav_add_fuzz_target(cloud LIBS sketchnav::align)
 sketchnav_add_fuzz_target(sketch LIBS sketchnav::sketch)
+sketchnav_add_fuzz_target(image LIBS sketchnav::io sketchnav::graph)

@@ -1,5 +1,5 @@
 // Fuzz target: a floor plan as `sketchnav sketch2graph` reads it, picked by the first byte: a
-// raster image (any format OpenCV decodes; 5 cm per pixel), a DXF drawing, or a map_server YAML
+// raster image (any format lib/io decodes; 5 cm per pixel), a DXF drawing, or a map_server YAML
 // beside a fixed two-room map.pgm. A crash, a hang or an exception out of the library is a
 // finding; a refusal (a Status) is not.
 #include <cstddef>

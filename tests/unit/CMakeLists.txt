@@ -1,5 +1,6 @@
 add_subdirectory(core)
 add_subdirectory(graph)
+add_subdirectory(io)
 add_subdirectory(sketch)
 add_subdirectory(map)
 add_subdirectory(plan)

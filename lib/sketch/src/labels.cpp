@@ -1,46 +1,48 @@
 #include "sketchnav/sketch/labels.hpp"
 
-#include <opencv2/core.hpp>
-#include <opencv2/imgcodecs.hpp>
+#include "sketchnav/io/image.hpp"
 
 namespace sketchnav::sketch {
+
+namespace {
+
+// A bound on a label file's pixels before they are allocated: 2^31 (4 GiB of 16-bit labels), far
+// above any plan's and below what a forged 65535 x 65535 header would ask for.
+constexpr int64_t kMaxLabelPixels = int64_t{1} << 31;
+
+}  // namespace
 
 core::Result<std::string> EncodeLabelsPng(const LabelImage& labels) {
   if (labels.width <= 0 || labels.height <= 0 ||
       labels.pixels.size() != static_cast<size_t>(labels.width) * labels.height) {
     return core::InternalError("label image is empty or inconsistent");
   }
-  // cv::Mat over our buffer without a copy; imencode only reads it.
-  const cv::Mat mat(labels.height, labels.width, CV_16UC1,
-                    const_cast<uint16_t*>(labels.pixels.data()));
-  std::vector<uchar> buffer;
-  try {
-    if (!cv::imencode(".png", mat, buffer)) return core::InternalError("PNG encoding failed");
-  } catch (const cv::Exception& e) {
-    return core::InternalError(std::string("PNG encoding failed: ") + e.what());
-  }
-  return std::string(buffer.begin(), buffer.end());
+  io::Image image;
+  image.width = labels.width;
+  image.height = labels.height;
+  image.channels = 1;
+  image.bit_depth = 16;
+  image.samples16 = labels.pixels;
+  return io::EncodePng(image, io::PngEffort::kFast);
 }
 
 core::Result<LabelImage> DecodeLabelsPng(const std::string& bytes, const std::string& source) {
-  cv::Mat mat;
-  try {
-    const cv::Mat raw(1, static_cast<int>(bytes.size()), CV_8UC1, const_cast<char*>(bytes.data()));
-    mat = cv::imdecode(raw, cv::IMREAD_UNCHANGED);
-  } catch (const cv::Exception&) {
-    mat.release();
+  io::DecodeOptions options;
+  options.max_pixels = kMaxLabelPixels;
+  core::Result<io::Image> image = io::DecodeImage(bytes, options);
+  if (!image.ok()) {
+    return core::BadInput("not a readable PNG label image").WithFile(source);
   }
-  if (mat.empty()) return core::BadInput("not a readable PNG label image").WithFile(source);
-  if (mat.channels() != 1) return core::BadInput("label image must have one channel").WithFile(source);
-  if (mat.depth() == CV_8U) mat.convertTo(mat, CV_16U);
-  if (mat.depth() != CV_16U) return core::BadInput("label image must be 8 or 16 bit").WithFile(source);
+  if (image->channels != 1) {
+    return core::BadInput("label image must have one channel").WithFile(source);
+  }
   LabelImage out;
-  out.width = mat.cols;
-  out.height = mat.rows;
-  out.pixels.resize(static_cast<size_t>(mat.cols) * mat.rows);
-  for (int r = 0; r < mat.rows; ++r) {
-    const uint16_t* row = mat.ptr<uint16_t>(r);
-    std::copy(row, row + mat.cols, out.pixels.begin() + static_cast<long>(r) * mat.cols);
+  out.width = image->width;
+  out.height = image->height;
+  if (image->bit_depth == 16) {
+    out.pixels = std::move(image->samples16);
+  } else {
+    out.pixels.assign(image->samples8.begin(), image->samples8.end());
   }
   return out;
 }

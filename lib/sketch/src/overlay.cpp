@@ -1,11 +1,11 @@
 #include "sketchnav/sketch/overlay.hpp"
 
 #include <opencv2/core.hpp>
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include <cmath>
 
+#include "mat_image.hpp"
 
 namespace sketchnav::sketch {
 
@@ -43,14 +43,11 @@ Result<std::string> RenderAlignmentOverlayPng(const graph::RegionGraph& graph,
                                               const OverlayOptions& options) {
   SKETCHNAV_CHECK(inlier.size() == points_sketch.size());
   SKETCHNAV_RETURN_IF_ERROR(options.Validate());
-  SKETCHNAV_ASSIGN_OR_RETURN(const std::string base, RenderGraphPng(graph, options.render));
+  SKETCHNAV_ASSIGN_OR_RETURN(cv::Mat img, RenderGraphMat(graph, options.render));
   SKETCHNAV_ASSIGN_OR_RETURN(const FloorPixelFrame frame, FloorFrame(graph, options.render));
   const double ppm = frame.pixels_per_metre;
   const double margin = frame.margin_px;
   try {
-    const std::vector<uchar> bytes(base.begin(), base.end());
-    cv::Mat img = cv::imdecode(bytes, cv::IMREAD_COLOR);
-    if (img.empty()) return core::InternalError("overlay: the floor picture does not decode");
     SKETCHNAV_CHECK(img.cols == frame.width_px && img.rows == frame.height_px);
     for (int pass = 0; pass < 2; ++pass) {
       const bool want_inliers = pass == 0;
@@ -72,9 +69,7 @@ Result<std::string> RenderAlignmentOverlayPng(const graph::RegionGraph& graph,
         }
       }
     }
-    std::vector<uchar> out;
-    if (!cv::imencode(".png", img, out)) return core::InternalError("PNG encoding failed");
-    return std::string(out.begin(), out.end());
+    return EncodeMatPng(img);
   } catch (const cv::Exception& e) {
     return core::InternalError(std::string("overlay rendering failed: ") + e.what());
   }

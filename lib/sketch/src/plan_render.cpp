@@ -1,12 +1,12 @@
 #include "sketchnav/sketch/plan_render.hpp"
 
 #include <opencv2/core.hpp>
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include <algorithm>
 #include <cmath>
 
+#include "mat_image.hpp"
 #include "sketchnav/core/format.hpp"
 
 namespace sketchnav::sketch {
@@ -85,10 +85,7 @@ core::Result<std::string> RenderPlanPng(const graph::RegionGraph& graph, const P
       const FloorPixelFrame& fr = frames[k];
       RenderOptions o = options;
       o.floor = f.floor;
-      SKETCHNAV_ASSIGN_OR_RETURN(const std::string png, RenderGraphPng(graph, o));
-      const cv::Mat base =
-          cv::imdecode(std::vector<uchar>(png.begin(), png.end()), cv::IMREAD_COLOR);
-      if (base.empty()) return core::InternalError("decoding the floor picture failed");
+      SKETCHNAV_ASSIGN_OR_RETURN(const cv::Mat base, RenderGraphMat(graph, o));
       base.copyTo(img(cv::Rect(x0, 0, base.cols, base.rows)));
       auto px = [&fr, x0](const core::Vec2& p) {
         return core::Vec2(x0 + fr.margin_px + (p.x() - fr.min_x_m) * fr.pixels_per_metre,
@@ -155,9 +152,7 @@ core::Result<std::string> RenderPlanPng(const graph::RegionGraph& graph, const P
     Text(img, "goal", cv::Point(sx + 114, top + 11), 0.45);
     cv::circle(img, cv::Point(sx + 102, top + 30), 6, cv::Scalar(200, 80, 0), 2, cv::LINE_AA);
     Text(img, "stairs", cv::Point(sx + 114, top + 35), 0.45);
-    std::vector<uchar> buf;
-    if (!cv::imencode(".png", img, buf)) return core::InternalError("PNG encoding failed");
-    return std::string(buf.begin(), buf.end());
+    return EncodeMatPng(img);
   } catch (const cv::Exception& e) {
     return core::InternalError(std::string("rendering the plan failed: ") + e.what());
   }

@@ -1,7 +1,7 @@
 #pragma once
 /// @file
-/// Raster plan input (private to lib/sketch): image headers read without decoding, map_server YAML,
-/// decoding to 8-bit grey, and pixel classification into free / unknown / occupied.
+/// Raster plan input (private to lib/sketch): map_server YAML, decoding to 8-bit grey (through
+/// lib/io), and pixel classification into free / unknown / occupied.
 
 #include <opencv2/core.hpp>
 
@@ -9,25 +9,15 @@
 
 #include "sketchnav/core/geometry.hpp"
 #include "sketchnav/core/status.hpp"
+#include "sketchnav/io/image.hpp"
 #include "sketchnav/sketch/sketch.hpp"
 
 namespace sketchnav::sketch::raster {
 
-/// Image container formats recognised from their first bytes.
-enum class ImageFormat { kPng, kJpeg, kBmp, kTiff, kPnm };
-
-/// What a header says, before any decoding.
-struct ImageHeader {
-  ImageFormat format = ImageFormat::kPng;
-  int64_t width = 0;   ///< Pixels.
-  int64_t height = 0;  ///< Pixels.
-};
-
-/// Reads width x height from the header of a PNG (IHDR), JPEG (SOFn), BMP, TIFF (first IFD) or
-/// PGM/PPM/PBM, and checks that the file is complete (PNG: chunks up to IEND; JPEG: an EOI marker;
-/// BMP / binary PNM: enough pixel bytes). Errors (bad input, without the file name): not an
-/// image, truncated, unsupported variant.
-core::Result<ImageHeader> ReadImageHeader(const std::string& bytes);
+/// Image headers are read by the codec module (lib/io); the raster pipeline refers to them here.
+using io::ImageFormat;
+using io::ImageHeader;
+using io::ReadImageHeader;
 
 /// Pixel classes of the classified plan (values of the CV_8U class image).
 enum PixelClass : uint8_t { kFree = 0, kUnknown = 1, kOccupied = 2 };

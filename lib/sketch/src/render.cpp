@@ -2,7 +2,6 @@
 #include "sketchnav/sketch/render.hpp"
 
 #include <opencv2/core.hpp>
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include <algorithm>
@@ -10,6 +9,7 @@
 #include <cstdio>
 #include <sstream>
 
+#include "mat_image.hpp"
 #include "raster_input.hpp"
 
 namespace sketchnav::sketch {
@@ -202,16 +202,6 @@ void DrawOverlay(cv::Mat& img, const RegionGraph& g, const std::string& floor, c
   }
 }
 
-Result<std::string> EncodePng(const cv::Mat& img) {
-  std::vector<uchar> buf;
-  try {
-    if (!cv::imencode(".png", img, buf)) return core::InternalError("PNG encoding failed");
-  } catch (const cv::Exception& e) {
-    return core::InternalError(std::string("PNG encoding failed: ") + e.what());
-  }
-  return std::string(buf.begin(), buf.end());
-}
-
 std::string XmlEscape(const std::string& s) {
   std::string out;
   for (char c : s) {
@@ -276,7 +266,7 @@ Result<FloorPixelFrame> FloorFrame(const RegionGraph& graph, const RenderOptions
   return f;
 }
 
-Result<std::string> RenderGraphPng(const RegionGraph& graph, const RenderOptions& options) {
+Result<cv::Mat> RenderGraphMat(const RegionGraph& graph, const RenderOptions& options) {
   SKETCHNAV_ASSIGN_OR_RETURN(const Layout l, MakeLayout(graph, options));
   const std::string& floor = l.floor->id;
   auto to_px = [&l](const Vec2& p) { return l.ToPx(p); };
@@ -300,10 +290,15 @@ Result<std::string> RenderGraphPng(const RegionGraph& graph, const RenderOptions
                     cv::Scalar(0, 0, 0), wall_px, cv::LINE_AA, kShift);
     }
     DrawOverlay(img, graph, floor, to_px, l.ppm, options.draw_names, options.draw_portal_widths);
-    return EncodePng(img);
+    return img;
   } catch (const cv::Exception& e) {
     return core::InternalError(std::string("rendering failed: ") + e.what());
   }
+}
+
+Result<std::string> RenderGraphPng(const RegionGraph& graph, const RenderOptions& options) {
+  SKETCHNAV_ASSIGN_OR_RETURN(const cv::Mat img, RenderGraphMat(graph, options));
+  return EncodeMatPng(img);
 }
 
 Result<std::string> RenderPreviewPng(const RegionGraph& graph, const LabelImage& labels,
@@ -369,7 +364,7 @@ Result<std::string> RenderPreviewPng(const RegionGraph& graph, const LabelImage&
     // OpenCV puts pixel centres at integer coordinates, as MetresToPixel does.
     auto to_px = [&frame](const Vec2& p) { return frame.MetresToPixel(p); };
     DrawOverlay(img, graph, floor->id, to_px, 1.0 / frame.resolution_m, true, true);
-    return EncodePng(img);
+    return EncodeMatPng(img);
   } catch (const cv::Exception& e) {
     return core::InternalError(std::string("preview rendering failed: ") + e.what());
   }

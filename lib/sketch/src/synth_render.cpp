@@ -6,12 +6,12 @@
 #include <vector>
 
 #include <opencv2/core.hpp>
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "sketchnav/core/check.hpp"
 #include "sketchnav/core/file_io.hpp"
 #include "sketchnav/core/rng.hpp"
+#include "sketchnav/io/image.hpp"
 #include "sketchnav/sketch/synth.hpp"
 #include "synth_internal.hpp"
 
@@ -495,28 +495,16 @@ core::Result<std::string> EncodeGreyImage(const GreyImage& image, const std::str
       image.pixels.size() != static_cast<size_t>(image.width) * image.height) {
     return core::BadInput("EncodeGreyImage: image is empty or its size does not match its pixels");
   }
-  std::string ext;
-  std::vector<int> params;
-  if (format == "png") {
-    ext = ".png";
-    params = {cv::IMWRITE_PNG_COMPRESSION, 9};
-  } else if (format == "pgm") {
-    ext = ".pgm";
-    params = {cv::IMWRITE_PXM_BINARY, 1};
-  } else {
-    return core::BadInput("EncodeGreyImage: format = \"" + format + "\": must be png or pgm");
-  }
-  const cv::Mat mat(image.height, image.width, CV_8UC1,
-                    const_cast<uint8_t*>(image.pixels.data()));
-  std::vector<uchar> buf;
-  try {
-    if (!cv::imencode(ext, mat, buf, params)) {
-      return core::InternalError("EncodeGreyImage: OpenCV could not encode " + format);
-    }
-  } catch (const cv::Exception& e) {
-    return core::InternalError(std::string("EncodeGreyImage: ") + e.what());
-  }
-  return std::string(buf.begin(), buf.end());
+  io::Image grey;
+  grey.width = image.width;
+  grey.height = image.height;
+  grey.channels = 1;
+  grey.bit_depth = 8;
+  grey.samples8 = image.pixels;
+  // The committed samples are these bytes: PNG at the smallest setting, binary PGM.
+  if (format == "png") return io::EncodePng(grey, io::PngEffort::kSmallest);
+  if (format == "pgm") return io::EncodePgm(grey);
+  return core::BadInput("EncodeGreyImage: format = \"" + format + "\": must be png or pgm");
 }
 
 std::string MapServerYaml(const std::string& image_file, double resolution_m,

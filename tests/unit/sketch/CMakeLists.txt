@@ -11,7 +11,7 @@ sketchnav_add_test(sketch_synth_test SOURCES synth_test.cpp score_test.cpp LIBS 
 sketchnav_add_test(sketch_quality_test SOURCES segmentation_quality_test.cpp LIBS sketchnav::sketch)
 # raster pipeline (tests include its private headers from lib/sketch/src)
 sketchnav_add_test(sketch_raster_test SOURCES raster_input_test.cpp raster_graph_test.cpp
-  LIBS sketchnav::sketch opencv_core opencv_imgproc opencv_imgcodecs)
+  LIBS sketchnav::sketch sketchnav::io opencv_core opencv_imgproc opencv_imgcodecs)
 target_include_directories(sketch_raster_test PRIVATE ${PROJECT_SOURCE_DIR}/lib/sketch/src)
 # alignment overlay (points on the floor picture)
 sketchnav_add_test(sketch_overlay_test SOURCES overlay_test.cpp
