@@ -39,3 +39,10 @@ function(sketchnav_add_module name)
   target_compile_features(sketchnav_${name} PUBLIC cxx_std_17)
   sketchnav_set_warnings(sketchnav_${name})
 endfunction()
+
+# Link options of an executable, for a short start: only the shared libraries it uses become
+# NEEDED (Debian's GCC passes --as-needed by default, Clang and other toolchains do not), and the
+# GNU hash table shortens every symbol lookup of the dynamic loader.
+function(sketchnav_set_lean_linking target)
+  target_link_options(${target} PRIVATE -Wl,--as-needed -Wl,-O1 -Wl,--hash-style=gnu)
+endfunction()

@@ -23,6 +23,10 @@ find_package(MPI COMPONENTS C)
 # strict about untrusted files) and would pull VTK into the link.
 find_package(PCL 1.13 REQUIRED COMPONENTS common kdtree search filters features registration segmentation)
 
+# FLANN's headers (the k-d tree that lib/align compiles from PCL's headers) call LZ4 in their
+# index serialisation; liblz4-dev has no CMake config.
+find_library(SKETCHNAV_LZ4_LIBRARY NAMES lz4 REQUIRED)
+
 # dxflib ships no CMake config.
 find_path(DXFLIB_INCLUDE_DIR dxflib/dl_dxf.h REQUIRED)
 find_library(DXFLIB_LIBRARY NAMES dxflib REQUIRED)

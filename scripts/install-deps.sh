@@ -6,7 +6,7 @@ set -euo pipefail
 packages=(
   build-essential cmake pkg-config ccache
   libeigen3-dev libopencv-dev libcgal-dev libpcl-dev libceres-dev libdxflib-dev
-  libpng-dev libjpeg62-turbo-dev libtiff-dev zlib1g-dev
+  libpng-dev libjpeg62-turbo-dev libtiff-dev zlib1g-dev liblz4-dev
   nlohmann-json3-dev libyaml-cpp-dev libcli11-dev libspdlog-dev libfmt-dev libcairo2-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   librosbag-storage-dev libstd-msgs-dev libsensor-msgs-dev libnav-msgs-dev
