@@ -28,6 +28,17 @@ for size in 1000 4000; do
     --benchmark_out="$TMP/raster_${size}.json" --benchmark_out_format=json
 done
 
+# Whole processes (issue 17): start-up and loading included, as a user sees them.
+SKETCHNAV="$BUILD_DIR/tools/sketchnav/sketchnav"
+RES_1000=$(sed -n 's|^plan_1000.png: .*, \([0-9.]*\) m/px,.*|\1|p' "$TMP/plans.txt")
+echo "== whole process: sketchnav --version; sketch2graph on the 1000 x 1000 px plan"
+ldd "$SKETCHNAV" | wc -l > "$TMP/process_libs.txt"
+"$PY" "$ROOT/scripts/whole_process.py" --runs 20 --json "$TMP/process_version.json" -- \
+  "$SKETCHNAV" --version
+"$PY" "$ROOT/scripts/whole_process.py" --runs 10 --json "$TMP/process_sketch2graph.json" -- \
+  "$SKETCHNAV" sketch2graph "$TMP/plan_1000.png" --resolution "$RES_1000" \
+  -o "$TMP/plan_1000.graph.json"
+
 echo "== segmentation quality on the synthetic test set"
 mkdir -p "$TMP/quality"
 "$BIN/sketch_quality" "$TMP/quality" | tee "$TMP/quality.md"
@@ -117,6 +128,30 @@ for size in (1000, 4000):
 w("")
 w("The reference implementation of the 2016 survey needs 1.6 s (morphological) to 13 s (Voronoi)")
 w("per map of the 1000 x 1000 px kind.")
+w("")
+w("## Whole process: start-up and sketch2graph (issue 17)")
+w("")
+w("The `sketchnav` binary of this build run as a user runs it, from exec to exit (the dynamic")
+w("loader, static initialisers, reading the PNG, writing the graph), by scripts/whole_process.py:")
+w("each run one child (posix_spawn, wait4), wall time from a monotonic clock around it, CPU time")
+w("(user + system) and peak resident memory (ru_maxrss) from the kernel's accounting of that child;")
+w("one warm-up run, then 20 runs (`--version`) or 10 (`sketch2graph`, on the 1000 x 1000 px plan")
+w("above, at its resolution). As in the RasterToGraph table, `met` compares the median CPU time")
+w("with the target: it is the wall time the command needs on a free core (files are in the page")
+w("cache), while the wall times beside it grow when other jobs share the machine.")
+w("")
+with open(os.path.join(tmp, "process_libs.txt")) as f:
+    libs = f.read().strip()
+w(f"Shared libraries loaded (`ldd sketchnav | wc -l`): {libs}.")
+w("")
+w("| command | wall min (s) | wall median (s) | CPU median (s) | peak memory median (MB) | target (s) | met | runs |")
+w("|---|---|---|---|---|---|---|---|")
+for name, label, target in (("version", "`sketchnav --version`", 0.030),
+                            ("sketch2graph", "`sketchnav sketch2graph` 1000 x 1000 px plan", 0.15)):
+    with open(os.path.join(tmp, f"process_{name}.json")) as f:
+        p = json.load(f)
+    met = "yes" if p["cpu_s"]["median"] <= target else "**no**"
+    w(f"| {label} | {p['wall_s']['min']:.4f} | {p['wall_s']['median']:.4f} | {p['cpu_s']['median']:.4f} | {p['peak_rss_MB']['median']:.0f} | {target} | {met} | {p['runs']} |")
 w("")
 w("## Room-segmentation quality (issue 2, sec. 6)")
 w("")
