@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.22)
-# C is enabled only because PCL's VTK config needs MPI::MPI_C (see shared/DEPENDENCIES.md).
+# C is enabled only because PCL's VTK config needs MPI::MPI_C (see docs/architecture.md).
 project(sketchnav VERSION 0.1.0 LANGUAGES C CXX)
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
@@ -33,6 +33,7 @@ include(dependencies)
 
 add_subdirectory(lib/core)
 add_subdirectory(lib/graph)
+add_subdirectory(lib/io)
 add_subdirectory(lib/align)
 add_subdirectory(lib/sim)
 add_subdirectory(lib/map)

@@ -1,11 +1,12 @@
 #!/usr/bin/env bash
-# Installs the Debian packages sketchnav needs (shared/DEPENDENCIES.md), only those missing.
+# Installs the Debian packages sketchnav needs (docs/architecture.md), only those missing.
 # Idempotent: runs `apt-get update` at most once, and not at all when everything is present.
 set -euo pipefail
 
 packages=(
   build-essential cmake pkg-config ccache
   libeigen3-dev libopencv-dev libcgal-dev libpcl-dev libceres-dev libdxflib-dev
+  libpng-dev libjpeg62-turbo-dev libtiff-dev zlib1g-dev liblz4-dev
   nlohmann-json3-dev libyaml-cpp-dev libcli11-dev libspdlog-dev libfmt-dev libcairo2-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   librosbag-storage-dev libstd-msgs-dev libsensor-msgs-dev libnav-msgs-dev
