@@ -8,7 +8,7 @@
 //   not monotone along a weighted search: an open list tuned for eps = 1 alone can lose here).
 //   BM_AStar1000Building/<eps x 10>: the same 1000 x 1000 size on a floor plan: 10 x 10 rooms of
 //   5 m with 15 cm walls, a 1 m door in every wall between neighbouring rooms, furniture blocks,
-//   and the planning cost the agent searches (inflation of METHOD.md sec. 2 with the default
+//   and the planning cost the agent searches (inflation of docs/method.md sec. 2 with the default
 //   options, plus c_n = 1, passed as the bound); corner room to corner room: a search of the
 //   agent's kind over a whole floor (walls, not the i.i.d. lethal cells of the grids above).
 //   The A* rows are the median of 5 repetitions.

@@ -141,8 +141,9 @@ core::Status MakeSamples(const SamplesArgs& args) {
     out.Add(Join(dir, "six-rooms.dxf"), sketch::WriteBuildingDxf(b));
     SKETCHNAV_RETURN_IF_ERROR(AddSixRoomsScan(out, dir, b));
     out.Add(Join(dir, "README.md"),
-            "# six-rooms\n\nA building like METHOD.md's comparative environment: six rooms r1..r6 "
-            "(19 m x 10 m, two rows of three; r1 r2 r3 on top, r4 r5 r6 below, so reading order "
+            "# six-rooms\n\nA building like docs/method.md's comparative environment: six rooms "
+            "r1..r6 (19 m x 10 m, two rows of three; r1 r2 r3 on top, r4 r5 r6 below, "
+            "so reading order "
             "gives r1..r6) joined by doors (r1-r4 0.9 m, r2-r5 1.0 m, r3-r6 0.9 m, r2-r3 1.0 m, "
             "r5-r6 none) and passages (r1-r2 1.6 m, r4-r5 1.6 m); start in r3, mission r1 -> r4 -> "
             "r2 -> r5 -> r3 -> r6. Files: six-rooms.png + six-rooms.yaml (architectural drawing, "
@@ -156,7 +157,7 @@ core::Status MakeSamples(const SamplesArgs& args) {
             "walk.csv is a walk from r2 through the r2-r3 door into r3, as t,x,y,z,yaw in the "
             "scan's frame, for `sketchnav align locate`. " + how + "\n");
     index += "- `six-rooms/`: six rooms r1..r6 joined by doors and passages, as PNG + YAML and "
-             "as DXF (METHOD.md's comparative environment).\n";
+             "as DXF (docs/method.md's comparative environment).\n";
   }
   if (wanted("narrow-room")) {
     const std::string dir = Join(args.out, "narrow-room");

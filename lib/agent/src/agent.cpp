@@ -261,7 +261,7 @@ struct Agent::State {
     const map::CellWindow w = cplan.geometry().Clip(window);
     if (w.Empty()) return;
     const map::CostGrid& dyn = updater->layer().dyn();
-    // map::PlanCost (METHOD.md sec. 4) cell by cell, written out here on row pointers so the
+    // map::PlanCost (docs/method.md sec. 4) cell by cell, written out here on row pointers so the
     // loop over the window (about 10^5 cells per update) is inlined; the same operations in the
     // same order, so the same bits (agent_test checks against map::PlanCost).
     const map::PlanCostOptions& pc = options.plan_cost;
@@ -472,7 +472,7 @@ core::Result<AgentOutputs> Agent::Step(const AgentInputs& in) {
   AgentOutputs out;
   AgentTrace& tr = out.trace;
 
-  // ---- 1. Messages (radio up only), then the map update (METHOD.md sec. 2).
+  // ---- 1. Messages (radio up only), then the map update (docs/method.md sec. 2).
   const map::MissionState before = s.tracker->state();
   if (in.radio_up) {
     for (std::size_t i = 0; i < in.messages.size(); ++i) {
@@ -507,7 +507,7 @@ core::Result<AgentOutputs> Agent::Step(const AgentInputs& in) {
     s.local->UpdateDistanceField();
   }
 
-  // ---- 2. Region states (METHOD.md sec. 3).
+  // ---- 2. Region states (docs/method.md sec. 3).
   const map::GridGeometry& geo = s.cplan.geometry();
   const map::Cell here = geo.WorldToCell(p2);
   if (geo.InBounds(here) && s.structural.region.at(here) >= 0) {
@@ -571,7 +571,7 @@ core::Result<AgentOutputs> Agent::Step(const AgentInputs& in) {
                       core::FormatNumber(o.region_state.max_comm_wait_s) + " s)");
   }
 
-  // ---- 3. Goal of the active region (METHOD.md sec. 4). The guide always ends at the task
+  // ---- 3. Goal of the active region (docs/method.md sec. 4). The guide always ends at the task
   // location: planned from outside, it enters the region through the portal A* finds cheapest
   // (the entrance), so the UAV does not stop in the door as it would with the entrance as goal.
   const bool inside =
@@ -661,7 +661,7 @@ core::Result<AgentOutputs> Agent::Step(const AgentInputs& in) {
   }
   const Vec2 start2 = head.p_m.head<2>();
 
-  // The guide (METHOD.md sec. 4) by plan::PlanGuide: A*, pruning, smoothing through the portal
+  // The guide (docs/method.md sec. 4) by plan::PlanGuide: A*, pruning, smoothing through the portal
   // crossings. Replanned when due or when something invalidated it; otherwise the local
   // trajectory is re-optimised on the current guide.
   const bool guide_due = s.guide.empty() || !s.have_traj || goal_changed || new_data ||
@@ -701,7 +701,7 @@ core::Result<AgentOutputs> Agent::Step(const AgentInputs& in) {
         s.CostPerMetre(LocalSegment(s.guide, start2, o.velocity.lookahead_m + o.horizon_m, 0));
   }
 
-  // Forward risk -> adaptive limits and the hover condition (METHOD.md sec. 5), on the guide
+  // Forward risk -> adaptive limits and the hover condition (docs/method.md sec. 5), on the guide
   // ahead (from the segment the UAV has reached).
   const std::size_t from = std::min(s.guide_from, s.guide.size() - 1);
   const std::vector<Vec2> guide_ahead(s.guide.begin() + static_cast<std::ptrdiff_t>(from),
@@ -717,7 +717,7 @@ core::Result<AgentOutputs> Agent::Step(const AgentInputs& in) {
                            Pt(risk.worst_m));
   }
 
-  // The local guide segment lifted to flight height -> optimised MINCO (METHOD.md sec. 6).
+  // The local guide segment lifted to flight height -> optimised MINCO (docs/method.md sec. 6).
   const std::vector<Vec2> segment =
       LocalSegment(s.guide, start2, o.horizon_m, s.guide_from, &s.guide_from);
   if (segment.size() < 2 || plan::PolylineLength(segment) < 0.5 * geo.resolution_m) {
@@ -755,8 +755,8 @@ core::Result<AgentOutputs> Agent::Step(const AgentInputs& in) {
     s.hover_latched = false;
     return finish(AgentMode::kFlying, "published a trajectory: " + check.message);
   }
-  // Rejected (METHOD.md sec. 6): replan next step, or hover on high forward risk. Until then the
-  // UAV keeps the active trajectory if it is still safe (not unsafe on this step's map), else
+  // Rejected (docs/method.md sec. 6): replan next step, or hover on high forward risk. Until then
+  // the UAV keeps the active trajectory if it is still safe (not unsafe on this step's map), else
   // holds where it is. The next replan plans a new guide.
   s.guide_for_target = false;
   const bool old_ok =

@@ -444,7 +444,7 @@ core::Result<DynamicUpdateStats> DynamicMapUpdater::Update(const DynamicObservat
   st.changed = g.Clip(changed);
 
   // (3) Costs: one time step of the layer over the bounds grown by the inflation margin, C_base
-  // recomputed only near the changes (METHOD.md sec. 2 via DynamicLayer).
+  // recomputed only near the changes (docs/method.md sec. 2 via DynamicLayer).
   if (b.Empty()) return st;
   st.cost_window = g.Clip(b.Inflated(InflationMarginCells(g, layer_.options())));
   SKETCHNAV_RETURN_IF_ERROR(layer_.Update(occupancy_, st.cost_window, st.changed));

@@ -218,7 +218,7 @@ float BaseCostOf(const std::vector<float>& table, double d2, int margin, double 
   return d2 <= m * m ? BaseCostAtSquaredDistance(d2, resolution_m, o) : 0.0f;
 }
 
-// S of METHOD.md sec. 2 for one cell: the sum of the valid non-zero scores of its ring of W
+// S of docs/method.md sec. 2 for one cell: the sum of the valid non-zero scores of its ring of W
 // slots (bit k of `nonzero`: slot k holds one; zero scores are not stored), in chronological
 // order from `oldest`, the slot the next score will overwrite, in double precision.
 double ChronologicalScoreSum(const float* ring, std::uint32_t nonzero, int oldest, int W) {
@@ -263,13 +263,13 @@ Grid2D<float> DistanceTransform(const OccupancyGrid& occupancy, const CellWindow
 }
 
 double InflationCost(double d_m, const DynamicLayerOptions& options) {
-  // METHOD.md sec. 2, C_inf
+  // docs/method.md sec. 2, C_inf
   if (!(d_m <= options.r_inf_m)) return 0.0;
   return options.beta * std::exp(-options.alpha * (d_m - options.r_ins_m));
 }
 
 double BaseCost(bool occupied, double d_m, const DynamicLayerOptions& options) {
-  // METHOD.md sec. 2, C_base = min(C_lethal, C_obs + C_inf)
+  // docs/method.md sec. 2, C_base = min(C_lethal, C_obs + C_inf)
   const double c_obs = occupied ? options.c_lethal : 0.0;
   return std::min(options.c_lethal, c_obs + InflationCost(d_m, options));
 }
@@ -381,8 +381,8 @@ void DynamicLayer::Step(const CellWindow& window, const CellWindow& region,
   const double k_t = options_.k_t;
   const double c_lethal = options_.c_lethal;
   const std::uint32_t all_valid = W == 32 ? ~0u : (1u << W) - 1u;
-  // One time step of cell i with C_base c (METHOD.md sec. 2). Scores of exactly 0 (a cell whose
-  // C_base did not change: almost every cell of a typical update) are not stored; only the
+  // One time step of cell i with C_base c (docs/method.md sec. 2). Scores of exactly 0 (a cell
+  // whose C_base did not change: almost every cell of a typical update) are not stored; only the
   // `nonzero_` bit says so. Summing only the non-zero valid scores gives the same bits as summing
   // all of them (the sum starts at +0 and adding +-0 to it changes nothing).
   auto step_cell = [&](std::size_t i, float c) {
@@ -401,7 +401,7 @@ void DynamicLayer::Step(const CellWindow& window, const CellWindow& region,
     }
     float* ring = &scores_[i * static_cast<std::size_t>(W)];
     if (observed_[i] != 0) {
-      // METHOD.md sec. 2, dC and its score k_d * dC.
+      // docs/method.md sec. 2, dC and its score k_d * dC.
       const float score = static_cast<float>(k_d * (static_cast<double>(c) - base_[i]));
       valid_[i] |= bit;
       if (score != 0.0f) {
@@ -418,7 +418,7 @@ void DynamicLayer::Step(const CellWindow& window, const CellWindow& region,
     head_[i] = static_cast<std::uint8_t>(next);
     observed_[i] = 1;
     base_[i] = c;
-    // METHOD.md sec. 2, S, Sbar (mean of the valid scores), C_trend, C_dyn. S sums the ring in
+    // docs/method.md sec. 2, S, Sbar (mean of the valid scores), C_trend, C_dyn. S sums the ring in
     // chronological order, oldest score (the new head) first: a cell at rest skips its steps
     // without advancing its head (see below), which rotates its ring of zeros but not the order
     // in which its later scores are summed.

@@ -28,7 +28,7 @@ core::Status PlanCostOptions::Validate() const {
 
 double PlanCost(double c_struct, double c_dyn, const PlanCostOptions& options) {
   if (c_struct >= options.c_lethal || c_dyn >= options.c_lethal) return options.c_lethal;
-  // METHOD.md sec. 4, C_plan and Cbar
+  // docs/method.md sec. 4, C_plan and Cbar
   const double c_plan = options.w_s * c_struct + options.w_d * c_dyn + options.c_n;
   return std::min(c_plan, options.c_lethal);
 }

@@ -85,7 +85,7 @@ std::optional<double> PolicyMetAt(const MissionStep& step, int num_uavs,
 }
 
 bool ShouldWaitForRadio(double since_last_message_s, const RegionStateOptions& options) {
-  // METHOD.md sec. 3: wait at most max_comm_wait for the radio.
+  // docs/method.md sec. 3: wait at most max_comm_wait for the radio.
   return since_last_message_s < options.max_comm_wait_s;
 }
 

@@ -252,7 +252,7 @@ core::Result<StructuralLayer> BuildStructuralLayer(const graph::RegionGraph& gra
         world[k], static_cast<std::int32_t>(on_floor[k]), [](std::int32_t v) { return v < 0; },
         &layer.region);
   }
-  // METHOD.md sec. 1: inside a region its kind's cost; everything else lethal.
+  // docs/method.md sec. 1: inside a region its kind's cost; everything else lethal.
   for (std::size_t i = 0; i < layer.region.size(); ++i) {
     const std::int32_t r = layer.region[i];
     if (r < 0) continue;

@@ -491,9 +491,9 @@ core::Result<AStarResult> AStarPlanner::Plan(const map::CostGrid& costs, const m
         return;
       }
       const float cv = cost[u_orig + cost_offset[k]];
-      // METHOD.md sec. 4, c_acc: summed Cbar
+      // docs/method.md sec. 4, c_acc: summed Cbar
       const double gv = gu + step_m[kDiagonal] * cv;
-      // The entry of v with c_acc gv (METHOD.md sec. 4, f = c_acc + eps h).
+      // The entry of v with c_acc gv (docs/method.md sec. 4, f = c_acc + eps h).
       auto entry = [&]() SKETCHNAV_ASTAR_LAMBDA_INLINE {
         g[v] = gv;
         state[v] = static_cast<std::uint8_t>((k << 2) | kOpen);

@@ -180,7 +180,7 @@ core::Vec3 MincoS3::Evaluate(double t_s, int derivative) const {
 }
 
 double MincoS3::JerkEnergy() const {
-  // METHOD.md sec. 6, J_smooth: integral of (6 c3 + 24 c4 t + 60 c5 t^2)^2 over each piece.
+  // docs/method.md sec. 6, J_smooth: integral of (6 c3 + 24 c4 t + 60 c5 t^2)^2 over each piece.
   double j = 0.0;
   for (int i = 0; i < num_pieces(); ++i) {
     const double t1 = durations_[i], t2 = t1 * t1, t3 = t2 * t1, t4 = t3 * t1, t5 = t4 * t1;

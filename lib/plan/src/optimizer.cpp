@@ -293,10 +293,10 @@ TrajectoryCost::Evaluation TrajectoryCost::Evaluate(const Eigen::VectorXd& x) co
   const MincoS3 traj = Trajectory(x);
   const OptimizerOptions& o = options_;
   Evaluation e;
-  // METHOD.md sec. 6, J_smooth and its partials.
+  // docs/method.md sec. 6, J_smooth and its partials.
   e.terms.smooth = traj.JerkEnergy();
   CoefficientGradient partials = traj.JerkEnergyPartials();
-  // METHOD.md sec. 6, J_obs and J_feas: trapezoidal time integrals over each piece.
+  // docs/method.md sec. 6, J_obs and J_feas: trapezoidal time integrals over each piece.
   const int kappa = o.samples_per_piece;
   const double v2 = o.v_max_mps * o.v_max_mps;
   const double a2 = o.a_max_mps2 * o.a_max_mps2;
@@ -344,19 +344,19 @@ TrajectoryCost::Evaluation TrajectoryCost::Evaluate(const Eigen::VectorXd& x) co
           w * (g / kappa + dt * s * (dg_dp.dot(v) + dg_dv.dot(a) + dg_da.dot(jerk)));
     }
   }
-  // METHOD.md sec. 6, J_t.
+  // docs/method.md sec. 6, J_t.
   e.terms.time = traj.total_duration();
   partials.durations.array() += o.lambda_t;
   const ParameterGradient pg = traj.Propagate(partials);
   e.gradient.resize(NumParameters());
   for (int j = 0; j < k; ++j) {
-    // METHOD.md sec. 6, J_wp: p(t_j) is the intermediate point q_j.
+    // docs/method.md sec. 6, J_wp: p(t_j) is the intermediate point q_j.
     const Vec3 diff = x.segment<3>(3 * j) - Vec3(reference_.col(j));
     e.terms.wp += diff.squaredNorm();
     e.gradient.segment<3>(3 * j) = pg.points.col(j) + 2.0 * o.lambda_wp * diff;
   }
-  // METHOD.md sec. 6, J_var: the variance of the M segment lengths L_i = |q_i - q_{i-1}| of the
-  // polyline head, q_1 .. q_{M-1}, tail. dJ_var/dL_i = 2 (L_i - mean) / M (the mean's own
+  // docs/method.md sec. 6, J_var: the variance of the M segment lengths L_i = |q_i - q_{i-1}| of
+  // the polyline head, q_1 .. q_{M-1}, tail. dJ_var/dL_i = 2 (L_i - mean) / M (the mean's own
   // derivative cancels: the deviations sum to zero); dL_i/dq_i = u_i, dL_i/dq_{i-1} = -u_i with
   // u_i the unit direction (zero for a degenerate segment).
   {

@@ -142,7 +142,8 @@ core::Result<SafetyCheckResult> CheckTrajectoryClearance(const MincoS3& trajecto
     return result;
   }
   result.verdict = SafetyVerdict::kReject;
-  // METHOD.md sec. 6: rejected -> replan or hover, depending on forward risk (sec. 5's C_stop).
+  // docs/method.md sec. 6: rejected -> replan or hover, depending on the forward risk
+  // (sec. 5's C_stop).
   const bool hover = AdaptLimits(c_front, options.velocity).hover;
   result.action = hover ? SafetyAction::kHover : SafetyAction::kReplan;
   result.message = "minimum clearance " + Num(result.min_clearance_m) + " m" + where +

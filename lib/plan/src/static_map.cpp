@@ -198,7 +198,7 @@ core::Result<FloorMap> BuildFloorMap(const graph::RegionGraph& graph, const std:
   for (std::size_t i = 0; i < occupancy.size(); ++i) {
     occupancy[i] = m.occupied[i] >= lethal ? 1 : 0;
   }
-  // METHOD.md sec. 2: C_base = min(C_lethal, C_obs + C_inf); one time step, so C_dyn = C_base.
+  // docs/method.md sec. 2: C_base = min(C_lethal, C_obs + C_inf); one time step, so C_dyn = C_base.
   m.c_dyn = map::ComputeBaseCost(occupancy, geo.Full(), options.inflation);
   SKETCHNAV_ASSIGN_OR_RETURN(m.c_plan,
                              map::ComputePlanCost(m.occupied, m.c_dyn, options.plan_cost));

@@ -59,20 +59,20 @@ core::Status VelocityOptions::Validate() const {
 VelocityLimits AdaptLimits(double c_front, const VelocityOptions& options) {
   SKETCHNAV_CHECK(options.Validate().ok());
   VelocityLimits out;
-  if (c_front < options.c_s) {  // METHOD.md sec. 5, nominal limits
+  if (c_front < options.c_s) {  // docs/method.md sec. 5, nominal limits
     out.gamma = 1.0;
     out.v_max_mps = options.v_max_mps;
     out.a_max_mps2 = options.a_max_mps2;
     return out;
   }
-  if (c_front < options.c_stop) {  // METHOD.md sec. 5, gamma, v'max, a'max
+  if (c_front < options.c_stop) {  // docs/method.md sec. 5, gamma, v'max, a'max
     out.gamma =
         1.0 - (c_front - options.c_s) / (options.c_stop - options.c_s) * (1.0 - options.gamma_min);
     out.v_max_mps = std::max(options.v_min_mps, out.gamma * options.v_max_mps);
     out.a_max_mps2 = std::max(options.a_min_mps2, out.gamma * options.a_max_mps2);
     return out;
   }
-  // METHOD.md sec. 5, C_front >= C_stop (and NaN): hover.
+  // docs/method.md sec. 5, C_front >= C_stop (and NaN): hover.
   out.gamma = 0.0;
   out.v_max_mps = 0.0;
   out.a_max_mps2 = options.a_max_mps2;
@@ -126,7 +126,7 @@ core::Result<ForwardRisk> ForwardCost(const map::CostGrid& c_dyn,
       risk.worst_m = p;
     }
   };
-  // METHOD.md sec. 5, S_p: samples every sample_spacing_m from the nearest guide point.
+  // docs/method.md sec. 5, S_p: samples every sample_spacing_m from the nearest guide point.
   const int n = static_cast<int>(std::floor((s_end - s0) / options.sample_spacing_m + 1e-9));
   for (int k = 0; k <= n; ++k) sample(s0 + k * options.sample_spacing_m);
   if (s0 + n * options.sample_spacing_m < s_end - 1e-9) sample(s_end);

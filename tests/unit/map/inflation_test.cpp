@@ -345,10 +345,10 @@ TEST(DynamicLayerTest, EmptyChangeWindowStepsWithUnchangedBase) {
   EXPECT_FLOAT_EQ(layer->dyn().at(0, 0), 254.0f);
 }
 
-// The time step against a per-cell model written from the equations (METHOD.md sec. 2): a queue
-// of the last W scores with validity, S summed oldest first. Random windows and C_base sequences
-// that mostly stay put, so cells come to rest (all scores valid and zero) and are skipped, then
-// change again: trend, dyn, S and the valid count equal the model's bit for bit.
+// The time step against a per-cell model written from the equations (docs/method.md sec. 2): a
+// queue of the last W scores with validity, S summed oldest first. Random windows and C_base
+// sequences that mostly stay put, so cells come to rest (all scores valid and zero) and are
+// skipped, then change again: trend, dyn, S and the valid count equal the model's bit for bit.
 TEST(DynamicLayerTest, StepsMatchPerCellModelOnRandomSequences) {
   struct Model {
     bool observed = false;

@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// One UAV's navigation stack wired together (METHOD.md secs. 2-6, issue 4 "lib/agent"):
+/// One UAV's navigation stack wired together (docs/method.md secs. 2-6, issue 4 "lib/agent"):
 /// `Agent::Step(inputs at time t) -> outputs`. Per step:
 ///   1. dynamic layer from the point cloud (and neighbour positions when the radio works), the
 ///      local 3D map from the same cloud;
@@ -146,7 +146,7 @@ struct AgentOptions {
   /// 0.5 m.
   double waypoint_spacing_m = 0.5;
   /// The planning start comes from the active trajectory while the measured position is within
-  /// this distance of it, else from the measured state (METHOD.md sec. 6), metres; >= 0.
+  /// this distance of it, else from the measured state (docs/method.md sec. 6), metres; >= 0.
   /// Default 0.3 m.
   double max_tracking_error_m = 0.3;
   /// A dynamic-map change is "new data" (a replan of the guide) when its cost window comes
@@ -326,7 +326,7 @@ struct AgentOutputs {
   double trajectory_t0_s = 0.0;
   /// The command at t.
   Command command;
-  /// The velocity ratio gamma (METHOD.md sec. 5): 1 nominal, 0 hovering.
+  /// The velocity ratio gamma (docs/method.md sec. 5): 1 nominal, 0 hovering.
   double velocity_ratio = 1.0;
   /// Hover flag: true when the mode is not kFlying.
   bool hover = false;

@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// Feeding the dynamic layer (METHOD.md sec. 2) from point clouds and neighbour positions, the
+/// Feeding the dynamic layer (docs/method.md sec. 2) from point clouds and neighbour positions, the
 /// nav2 way: each update first computes the bounds its data affects, then recomputes costs only
 /// inside them. Points are world-frame (metres, z up); only those in a height band around the
 /// flight height count. Stale obstacles clear by ray casting from the sensor origin through the

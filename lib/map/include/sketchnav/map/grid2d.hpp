@@ -8,7 +8,7 @@
 /// a cell whose cost is >= c_lethal is lethal (never traversed). c_lethal is an option of each
 /// component (default 254, nav2's LETHAL_OBSTACLE), not a global. Float rather than uint8 keeps
 /// the exponential inflation and the trend term exact enough to test against hand values, and
-/// lets weighted sums (METHOD.md sec. 4) exceed 255 before saturation.
+/// lets weighted sums (docs/method.md sec. 4) exceed 255 before saturation.
 
 #include <cstddef>
 #include <cstdint>

@@ -1,7 +1,7 @@
 #pragma once
 /// @file
-/// The dynamic traversability layer of METHOD.md sec. 2: exact Euclidean distance transform of an
-/// occupancy grid, exponential inflation C_inf, base cost C_base, the temporal trend term over a
+/// The dynamic traversability layer of docs/method.md sec. 2: exact Euclidean distance transform of
+/// an occupancy grid, exponential inflation C_inf, base cost C_base, the temporal trend term over a
 /// sliding window of W updates per cell, and C_dyn. Updates touch only a given window of cells
 /// (nav2's contract: bounds first, then costs inside them). All functions are deterministic.
 
@@ -14,7 +14,7 @@
 
 namespace sketchnav::map {
 
-/// Parameters of the dynamic layer (METHOD.md sec. 2). Costs are in the grid's cost units.
+/// Parameters of the dynamic layer (docs/method.md sec. 2). Costs are in the grid's cost units.
 struct DynamicLayerOptions {
   /// Inflation cost at d = r_ins (cost units); >= 0. Default 200 (below lethal 254, so the ring
   /// just outside the inscribed radius is expensive but not forbidden).
@@ -38,10 +38,11 @@ struct DynamicLayerOptions {
   core::Status Validate() const;
 };
 
-/// METHOD.md sec. 2, d(x): exact Euclidean distance (metres) from every cell centre to the centre
-/// of the nearest occupied cell (occupied: value != 0); 0 on occupied cells; +infinity when the
-/// grid has no occupied cell. A scan down and up every column, then the Felzenszwalb-Huttenlocher
-/// (2012) 1D lower envelope along every row: O(width * height), exact (integer squared distances).
+/// docs/method.md sec. 2, d(x): exact Euclidean distance (metres) from every cell centre to the
+/// centre of the nearest occupied cell (occupied: value != 0); 0 on occupied cells; +infinity when
+/// the grid has no occupied cell. A scan down and up every column, then the
+/// Felzenszwalb-Huttenlocher (2012) 1D lower envelope along every row: O(width * height), exact
+/// (integer squared distances).
 Grid2D<float> DistanceTransform(const OccupancyGrid& occupancy);
 
 /// As DistanceTransform, but computed only over `window` (clipped to the grid); cells outside it
@@ -57,11 +58,11 @@ Grid2D<float> DistanceTransform(const OccupancyGrid& occupancy, const CellWindow
 /// cells of it. Precondition: both valid (not re-checked).
 int InflationMarginCells(const GridGeometry& geometry, const DynamicLayerOptions& options);
 
-/// METHOD.md sec. 2, C_inf(d) = beta * exp(-alpha * (d - r_ins)) for d <= r_inf, else 0.
+/// docs/method.md sec. 2, C_inf(d) = beta * exp(-alpha * (d - r_ins)) for d <= r_inf, else 0.
 /// `d_m` in metres (may be +infinity). Precondition: options valid (not re-checked).
 double InflationCost(double d_m, const DynamicLayerOptions& options);
 
-/// METHOD.md sec. 2, C_base = min(C_lethal, C_obs + C_inf(d)), with C_obs = C_lethal on an
+/// docs/method.md sec. 2, C_base = min(C_lethal, C_obs + C_inf(d)), with C_obs = C_lethal on an
 /// occupied cell and 0 elsewhere.
 double BaseCost(bool occupied, double d_m, const DynamicLayerOptions& options);
 
@@ -73,7 +74,7 @@ CostGrid ComputeBaseCost(const OccupancyGrid& occupancy, const CellWindow& windo
                          const DynamicLayerOptions& options);
 
 /// The layer's state over a grid: per cell the last C_base, a ring of the last W scores
-/// k_d * dC with validity bits, and the outputs C_trend and C_dyn (METHOD.md sec. 2).
+/// k_d * dC with validity bits, and the outputs C_trend and C_dyn (docs/method.md sec. 2).
 ///
 /// One call to Update is one time step for every cell of its window; cells outside the window are
 /// not touched (their history and outputs stay). A cell's first update has no previous C_base, so

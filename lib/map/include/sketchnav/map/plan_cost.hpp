@@ -1,14 +1,14 @@
 #pragma once
 /// @file
-/// The planning cost of METHOD.md sec. 4: C_plan = w_s * C_struct + w_d * C_dyn + c_n, saturated
-/// at C_lethal (Cbar). Deterministic.
+/// The planning cost of docs/method.md sec. 4: C_plan = w_s * C_struct + w_d * C_dyn + c_n,
+/// saturated at C_lethal (Cbar). Deterministic.
 
 #include "sketchnav/core/status.hpp"
 #include "sketchnav/map/grid2d.hpp"
 
 namespace sketchnav::map {
 
-/// Weights of the planning cost (METHOD.md sec. 4).
+/// Weights of the planning cost (docs/method.md sec. 4).
 struct PlanCostOptions {
   /// Weight w_s of the structural layer; >= 0. Default 1.
   double w_s = 1.0;
@@ -24,9 +24,9 @@ struct PlanCostOptions {
   core::Status Validate() const;
 };
 
-/// METHOD.md sec. 4: Cbar = min(C_lethal, w_s * C_struct + w_d * C_dyn + c_n). A cell lethal in
-/// either layer (cost >= c_lethal) is lethal whatever the weights: without this rule w_s < 1 would
-/// make walls traversable. Precondition: options valid (not re-checked).
+/// docs/method.md sec. 4: Cbar = min(C_lethal, w_s * C_struct + w_d * C_dyn + c_n). A cell lethal
+/// in either layer (cost >= c_lethal) is lethal whatever the weights: without this rule w_s < 1
+/// would make walls traversable. Precondition: options valid (not re-checked).
 double PlanCost(double c_struct, double c_dyn, const PlanCostOptions& options);
 
 /// PlanCost over two grids of the same geometry. Returns BadInput if the geometries differ or the

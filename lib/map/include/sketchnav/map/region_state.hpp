@@ -1,8 +1,8 @@
 #pragma once
 /// @file
-/// The region-state layer of METHOD.md sec. 3: every step of the mission sequence G = (g1..gM) is
-/// unvisited, active or completed; a step completes when enough UAVs (the completion policy) have
-/// visited its region (the visit rule) while it was their target; then the next step becomes
+/// The region-state layer of docs/method.md sec. 3: every step of the mission sequence G = (g1..gM)
+/// is unvisited, active or completed; a step completes when enough UAVs (the completion policy)
+/// have visited its region (the visit rule) while it was their target; then the next step becomes
 /// active. UAVs exchange MissionState (JSON over the radio) and merge what they receive
 /// monotonically: visits only accumulate and a completed step never goes back. Without the radio a
 /// UAV waits at most max_comm_wait_s for news, then continues on its local state.
@@ -24,7 +24,7 @@
 
 namespace sketchnav::map {
 
-/// State of one mission step (METHOD.md sec. 3).
+/// State of one mission step (docs/method.md sec. 3).
 enum class RegionStatus { kUnvisited, kActive, kCompleted };
 /// How many UAVs must visit a step: every UAV (the default for patrol), any one, or k of n.
 enum class CompletionPolicy { kAll, kAny, kKOfN };
@@ -85,7 +85,7 @@ struct MissionState {
 
   /// Index of the active step: the first not completed; steps.size() when the mission is done.
   int ActiveStep() const;
-  /// METHOD.md sec. 3: completed, active (the first not completed), else unvisited.
+  /// docs/method.md sec. 3: completed, active (the first not completed), else unvisited.
   RegionStatus StepStatus(int step) const;
   /// Status of a region: active if one of its steps is active, completed if all its steps are,
   /// else unvisited; nullopt if the region is not in the sequence.
@@ -116,7 +116,7 @@ struct MissionState {
 std::optional<double> PolicyMetAt(const MissionStep& step, int num_uavs,
                                   const RegionStateOptions& options);
 
-/// The comm-loss rule (METHOD.md sec. 3): wait while the last message is less than
+/// The comm-loss rule (docs/method.md sec. 3): wait while the last message is less than
 /// max_comm_wait_s old.
 bool ShouldWaitForRadio(double since_last_message_s, const RegionStateOptions& options);
 

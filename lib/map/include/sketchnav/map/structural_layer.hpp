@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// The static structural layer of METHOD.md sec. 1: the (aligned) region graph of one floor
+/// The static structural layer of docs/method.md sec. 1: the (aligned) region graph of one floor
 /// rasterised into a world-frame cost grid. Cells inside a region get that region kind's cost;
 /// cells outside every region (walls, outside the building, holes such as pillars) are lethal;
 /// each horizontal portal's opening is carved through the wall gap between its two regions, so a
@@ -53,7 +53,7 @@ struct StructuralLayerOptions {
 
 /// The structural layer of one floor in the world frame.
 struct StructuralLayer {
-  /// C_struct per cell (METHOD.md sec. 1): region kind cost, portal_cost, or c_lethal.
+  /// C_struct per cell (docs/method.md sec. 1): region kind cost, portal_cost, or c_lethal.
   CostGrid cost;
   /// Index into graph.regions of the region containing each cell centre; -1 for walls, opened
   /// portal cells, outside and holes. Where regions overlap the first in graph order wins.

@@ -1,6 +1,7 @@
 #pragma once
 /// @file
-/// Weighted A* on the 8-connected grid of planning costs (METHOD.md sec. 4): f = c_acc + eps * h.
+/// Weighted A* on the 8-connected grid of planning costs (docs/method.md sec. 4):
+/// f = c_acc + eps * h.
 ///
 /// Cost model: entering cell v along a step of length l (resolution, or sqrt(2) * resolution on a
 /// diagonal) adds l * Cbar(v) to c_acc, so path costs are in cost units x metres and a free cell of

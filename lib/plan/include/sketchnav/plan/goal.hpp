@@ -1,7 +1,7 @@
 #pragma once
 /// @file
-/// Goal selection for the 2D guide (METHOD.md sec. 4): "the goal cell is the valid entrance, exit
-/// or task location of the active region". Which of the three is wanted follows from where the
+/// Goal selection for the 2D guide (docs/method.md sec. 4): "the goal cell is the valid entrance,
+/// exit or task location of the active region". Which of the three is wanted follows from where the
 /// UAV is and what it has done:
 ///   start outside the active region's polygon          -> an entrance portal;
 ///   start inside, the region's task not yet done       -> the task point;

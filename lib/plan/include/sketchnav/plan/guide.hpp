@@ -1,11 +1,11 @@
 #pragma once
 /// @file
-/// Post-processing of the A* grid path into the 2D guide P_2D (METHOD.md sec. 4): line-of-sight
-/// pruning on the cost map and a smoothing that keeps must-pass points (portal crossings).
-/// Segment costs are exact integrals over the cells a segment crosses (grid traversal, Amanatides
-/// and Woo 1987): sum of cell cost x length inside the cell, in cost units x metres. A segment
-/// that touches a lethal cell (including through a shared corner) or leaves the grid is blocked.
-/// All functions are deterministic.
+/// Post-processing of the A* grid path into the 2D guide P_2D (docs/method.md sec. 4):
+/// line-of-sight pruning on the cost map and a smoothing that keeps must-pass points (portal
+/// crossings). Segment costs are exact integrals over the cells a segment crosses (grid traversal,
+/// Amanatides and Woo 1987): sum of cell cost x length inside the cell, in cost units x metres. A
+/// segment that touches a lethal cell (including through a shared corner) or leaves the grid is
+/// blocked. All functions are deterministic.
 
 #include <cstddef>
 #include <vector>

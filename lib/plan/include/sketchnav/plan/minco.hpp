@@ -1,7 +1,7 @@
 #pragma once
 /// @file
 /// MINCO minimum-jerk trajectories (s = 3; Wang et al., "Geometrically constrained trajectory
-/// optimization for multicopters", IEEE T-RO 2022), METHOD.md sec. 6.
+/// optimization for multicopters", IEEE T-RO 2022), docs/method.md sec. 6.
 ///
 /// A trajectory of M pieces in 3D, piece i a quintic p_i(t) = sum_k c_{i,k} t^k for t in
 /// [0, T_i]. Given the head state (p, v, a) at t = 0, the tail state at the end, the intermediate
@@ -77,7 +77,7 @@ class MincoS3 {
   /// The `derivative`-th derivative of piece `piece` at its local time t_s (not clamped).
   core::Vec3 EvaluatePiece(int piece, double t_s, int derivative) const;
 
-  /// J_smooth = sum_i integral_0^{T_i} |p_i'''(t)|^2 dt (METHOD.md sec. 6), m^2 / s^5.
+  /// J_smooth = sum_i integral_0^{T_i} |p_i'''(t)|^2 dt (docs/method.md sec. 6), m^2 / s^5.
   double JerkEnergy() const;
   /// Partial derivatives of JerkEnergy with respect to coefficients and durations.
   CoefficientGradient JerkEnergyPartials() const;

@@ -1,7 +1,7 @@
 #pragma once
 /// @file
-/// Guide-driven trajectory optimisation (METHOD.md sec. 6): a MINCO trajectory from a head state
-/// to a tail state through M - 1 intermediate points, minimising
+/// Guide-driven trajectory optimisation (docs/method.md sec. 6): a MINCO trajectory from a head
+/// state to a tail state through M - 1 intermediate points, minimising
 ///   J = J_smooth + l_obs J_obs + l_soft J_soft + l_feas J_feas + l_var J_var + l_wp J_wp + l_t J_t
 /// over the intermediate points q and the durations T (T = DurationFromTau(tau), so T > 0), with
 /// Ceres' gradient-based solver (ceres::GradientProblem, L-BFGS line search).
@@ -76,7 +76,7 @@ struct OptimizerOptions {
   double d_safe_m = 0.4;
   /// Soft clearance d_soft below which J_soft is positive, metres; >= d_safe_m. Default 0.6 m.
   double d_soft_m = 0.6;
-  /// Speed limit for J_feas (METHOD.md sec. 5's v'max), m/s; > 0. Default 1.5.
+  /// Speed limit for J_feas (docs/method.md sec. 5's v'max), m/s; > 0. Default 1.5.
   double v_max_mps = 1.5;
   /// Acceleration limit for J_feas (a'max), m/s^2; > 0. Default 2.0.
   double a_max_mps2 = 2.0;

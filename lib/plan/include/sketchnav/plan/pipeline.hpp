@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// The reusable steps of one planning cycle (METHOD.md sec. 4-6), shared by `sketchnav plan`
+/// The reusable steps of one planning cycle (docs/method.md sec. 4-6), shared by `sketchnav plan`
 /// (one shot on the static map) and lib/agent's Agent::Step (every cycle):
 ///   PlanGuide        start, goal (metres) on a C_plan grid -> A* cells -> pruned and smoothed
 ///                    2D guide (portal crossings kept), with search statistics, or a reason;
@@ -94,8 +94,8 @@ struct GuideResult {
   bool found() const { return termination == GuideTermination::kFound; }
 };
 
-/// Plans the 2D guide on `c_plan` (Cbar of METHOD.md sec. 4) from `start_m` to `goal_m`. The A*
-/// cells are turned into a polyline (start_m, inner cell centres, goal_m); for each crossing in
+/// Plans the 2D guide on `c_plan` (Cbar of docs/method.md sec. 4) from `start_m` to `goal_m`. The
+/// A* cells are turned into a polyline (start_m, inner cell centres, goal_m); for each crossing in
 /// `crossings` that the cell path crosses (consecutive cell centres on opposite sides, first time
 /// only), the vertex nearest to the crossing point is kept by the pruning and is a must-pass
 /// point of the smoothing. Blocked or outside endpoints, no path and the expansion limit are
@@ -183,7 +183,7 @@ struct TrajectoryResult {
 /// Lifts `guide_m` to height `z_m` (world frame), resamples it into M - 1 reference points (see
 /// waypoint_spacing_m; the guide's ends are replaced by head.p_m and tail.p_m), optimises the
 /// MINCO trajectory from `head` to `tail` with the speed and acceleration limits `limits`
-/// (METHOD.md sec. 5; AdaptLimits) and checks it with CheckTrajectoryClearance (`c_front`: the
+/// (docs/method.md sec. 5; AdaptLimits) and checks it with CheckTrajectoryClearance (`c_front`: the
 /// forward risk that decides replan vs hover on a rejection). A rejected trajectory is an
 /// outcome (safety.verdict), not an error. BadInput for invalid options, a guide with fewer than
 /// two points or non-finite values, limits with v_max_mps or a_max_mps2 not > 0 (a hovering UAV

@@ -1,9 +1,9 @@
 #pragma once
 /// @file
-/// The safety check before a trajectory is published (METHOD.md sec. 6, end): the minimum
+/// The safety check before a trajectory is published (docs/method.md sec. 6, end): the minimum
 /// clearance of the trajectory in the (inflated) local 3D map, sampled densely in time and in
 /// space; below the emergency threshold the trajectory is rejected and the caller replans or
-/// hovers according to the forward risk C_front (METHOD.md sec. 5). Deterministic.
+/// hovers according to the forward risk C_front (docs/method.md sec. 5). Deterministic.
 ///
 /// Sampling: piece i of duration T_i is cut into n_i equal time steps,
 ///   n_i = max(1, ceil(T_i / max_time_step_s), ceil(V_i T_i / max_space_step_m)),

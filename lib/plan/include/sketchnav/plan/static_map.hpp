@@ -1,11 +1,11 @@
 #pragma once
 /// @file
 /// The static map of one floor for a one-shot plan (`sketchnav plan`): the structural layer of
-/// the region graph (METHOD.md sec. 1) with optional extra obstacles burnt in, the inflation of
-/// every lethal cell as the dynamic layer's C_base (sec. 2; no trend: one time step), the planning
-/// cost C_plan (sec. 4), and the distance field for the optimiser and the safety check (the 2D
-/// distance to the nearest wall or obstacle, extruded between floor and ceiling). Also the strict
-/// reader of the obstacles file (formats/obstacles.md). Deterministic.
+/// the region graph (docs/method.md sec. 1) with optional extra obstacles burnt in, the inflation
+/// of every lethal cell as the dynamic layer's C_base (sec. 2; no trend: one time step), the
+/// planning cost C_plan (sec. 4), and the distance field for the optimiser and the safety check
+/// (the 2D distance to the nearest wall or obstacle, extruded between floor and ceiling). Also the
+/// strict reader of the obstacles file (formats/obstacles.md). Deterministic.
 
 #include <memory>
 #include <string>

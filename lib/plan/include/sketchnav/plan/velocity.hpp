@@ -1,8 +1,8 @@
 #pragma once
 /// @file
-/// Adaptive velocity limits of METHOD.md sec. 5: the forward risk C_front (max C_dyn over samples
-/// on the guide ahead of the UAV) scales the nominal speed and acceleration limits down between
-/// two thresholds and commands a hover above the upper one. Deterministic.
+/// Adaptive velocity limits of docs/method.md sec. 5: the forward risk C_front (max C_dyn over
+/// samples on the guide ahead of the UAV) scales the nominal speed and acceleration limits down
+/// between two thresholds and commands a hover above the upper one. Deterministic.
 
 #include <vector>
 
@@ -16,7 +16,7 @@ namespace sketchnav::plan {
 /// lookahead_m / sample_spacing_m against it).
 inline constexpr double kMaxForwardSamples = 1e6;
 
-/// Parameters of the adaptive limits (METHOD.md sec. 5). Costs in the C_dyn grid's units.
+/// Parameters of the adaptive limits (docs/method.md sec. 5). Costs in the C_dyn grid's units.
 struct VelocityOptions {
   /// Slow-down threshold C_s: below it the nominal limits hold; >= 0 and < c_stop. Default 50.
   double c_s = 50.0;
@@ -57,7 +57,7 @@ struct VelocityLimits {
   bool hover = false;
 };
 
-/// METHOD.md sec. 5:
+/// docs/method.md sec. 5:
 ///   C_front <  C_s:           gamma = 1, nominal limits;
 ///   C_s <= C_front < C_stop:  gamma = 1 - (C_front - C_s) / (C_stop - C_s) * (1 - gamma_min),
 ///                             v'max = max(v_min, gamma v_max), a'max = max(a_min, gamma a_max);

@@ -159,7 +159,7 @@ std::vector<graph::WallSegment> BuildingWallFaces(const SynthBuilding& building)
 
 /// Fixed buildings used by the samples.
 /// `six-rooms`: six regions whose stable names (reading order by task point) are r1..r6, joined
-/// by doors and passages (METHOD.md's comparative environment).
+/// by doors and passages (docs/method.md's comparative environment).
 SynthBuilding SixRoomsBuilding();
 /// `narrow-room`: open r1, room r2 with a 0.8 m entrance and a 1.2 m exit, open r3.
 SynthBuilding NarrowRoomBuilding();
