@@ -100,6 +100,19 @@ std::string Plural(size_t n, const char* word) {
   return std::to_string(n) + " " + word + (n == 1 ? "" : "s");
 }
 
+// "3 of 43 regions are not reachable from the largest connected component (40 regions): r1, r2,
+// r9, r10, r22 and 1 more".
+std::string IsolatedRegionsLine(const graph::RegionGraph& g, const std::vector<std::string>& ids) {
+  constexpr size_t kShown = 5;
+  std::string list;
+  for (size_t i = 0; i < ids.size() && i < kShown; ++i) list += (i ? ", " : "") + ids[i];
+  if (ids.size() > kShown) list += " and " + std::to_string(ids.size() - kShown) + " more";
+  return std::to_string(ids.size()) + " of " + Plural(g.regions.size(), "region") +
+         (ids.size() == 1 ? " is" : " are") +
+         " not reachable from the largest connected component (" +
+         Plural(g.regions.size() - ids.size(), "region") + "): " + list;
+}
+
 void PrintSummary(const graph::RegionGraph& g, const std::vector<std::string>& written,
                   double seconds) {
   for (const graph::Floor& f : g.floors) {
@@ -245,8 +258,10 @@ core::Status Run(Sketch2GraphArgs args) {
   for (const sketch::SketchResult& p : parts) {
     for (const std::string& w : p.warnings) std::fprintf(stderr, "sketchnav: warning: %s\n", w.c_str());
   }
-  for (const std::string& w : report.warnings) {
-    std::fprintf(stderr, "sketchnav: warning: %s\n", w.c_str());
+  // The validation's per-region "not reachable" warnings as one line with a count.
+  if (!report.isolated_regions.empty()) {
+    std::fprintf(stderr, "sketchnav: warning: %s\n",
+                 IsolatedRegionsLine(merged, report.isolated_regions).c_str());
   }
   for (const std::string& e : report.errors) {
     std::fprintf(stderr, "sketchnav: warning: invalid graph written (--allow-invalid): %s\n", e.c_str());

@@ -10,7 +10,22 @@
 namespace sketchnav::sketch {
 namespace {
 
-char Lower(char c) { return static_cast<char>(std::tolower(static_cast<unsigned char>(c))); }
+// Lower case of ASCII letters and of the upper-case Latin-1 letters in UTF-8 (U+00C0..U+00DE
+// without U+00D7, i.e. 0xC3 0x80..0x9E -> 0xC3 0xA0..0xBE), so that "WÄNDE" matches "*wände*".
+std::string Fold(const std::string& s) {
+  std::string out = s;
+  for (size_t i = 0; i < out.size(); ++i) {
+    const unsigned char c = static_cast<unsigned char>(out[i]);
+    if (c < 0x80) {
+      out[i] = static_cast<char>(std::tolower(c));
+    } else if (c == 0xC3 && i + 1 < out.size()) {
+      const unsigned char n = static_cast<unsigned char>(out[i + 1]);
+      if (n >= 0x80 && n <= 0x9E && n != 0x97) out[i + 1] = static_cast<char>(n + 0x20);
+      ++i;
+    }
+  }
+  return out;
+}
 
 // Reads one role: a YAML sequence of non-empty strings.
 core::Result<std::vector<std::string>> ReadPatterns(const YAML::Node& node,
@@ -32,14 +47,16 @@ core::Result<std::vector<std::string>> ReadPatterns(const YAML::Node& node,
 
 }  // namespace
 
-bool LayerGlobMatch(const std::string& pattern, const std::string& name) {
+bool LayerGlobMatch(const std::string& pattern_in, const std::string& name_in) {
+  const std::string pattern = Fold(pattern_in);
+  const std::string name = Fold(name_in);
   // Iterative wildcard matching with one backtrack point (the last '*'): O(|p| * |n|) worst case.
   size_t p = 0;
   size_t n = 0;
   size_t star = std::string::npos;
   size_t star_n = 0;
   while (n < name.size()) {
-    if (p < pattern.size() && (pattern[p] == '?' || Lower(pattern[p]) == Lower(name[n]))) {
+    if (p < pattern.size() && (pattern[p] == '?' || pattern[p] == name[n])) {
       ++p;
       ++n;
     } else if (p < pattern.size() && pattern[p] == '*') {
@@ -72,6 +89,7 @@ core::Result<DxfOptions> LoadLayerRoles(const std::string& yaml_path, DxfOptions
       {"walls", &base.wall_layers},     {"doors", &base.door_layers},
       {"windows", &base.window_layers}, {"stairs", &base.stair_layers},
       {"elevators", &base.elevator_layers}, {"texts", &base.text_layers},
+      {"rooms", &base.room_layers},     {"ignore", &base.ignore_layers},
       {"door_blocks", &base.door_blocks}};
   for (const auto& [key, target] : roles) {
     YAML::Node node = map->Find(key);
@@ -83,7 +101,8 @@ core::Result<DxfOptions> LoadLayerRoles(const std::string& yaml_path, DxfOptions
   core::Status finish = map->Finish();
   if (!finish.ok()) {
     return core::BadInput(finish.message() +
-                          " (known keys: walls, doors, windows, stairs, elevators, texts, door_blocks)")
+                          " (known keys: walls, doors, windows, stairs, elevators, texts, rooms, ignore, "
+                          "door_blocks)")
         .WithFile(yaml_path);
   }
   return base;

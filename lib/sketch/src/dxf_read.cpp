@@ -1120,14 +1120,30 @@ class Expander {
 
   std::vector<std::string> Layers() const { return {layers_.begin(), layers_.end()}; }
 
+  // One line for all INSERTs of undefined blocks: "3 INSERTs place blocks that are not defined
+  // (\"A\" 2, \"B\" 1): skipped", or "".
+  std::string UndefinedBlocksWarning() const {
+    if (undefined_.empty()) return "";
+    int total = 0;
+    std::string names;
+    int shown = 0;
+    for (const auto& [name, count] : undefined_) {
+      total += count;
+      if (shown++ < 5) names += (names.empty() ? "\"" : ", \"") + name + "\" " + std::to_string(count);
+    }
+    if (undefined_.size() > 5) names += ", ...";
+    return std::to_string(total) + (total == 1 ? " INSERT places a block" : " INSERTs place blocks") +
+           " that " + (undefined_.size() == 1 ? "is" : "are") + " not defined (" + names +
+           "): skipped";
+  }
+
  private:
   core::Status ExpandInsert(const RawEntity& e, const Affine2& M, const std::string& layer,
                             int door_insert, int depth) {
     const std::string key = Upper(e.name);
     auto it = blocks_.find(key);
     if (it == blocks_.end()) {
-      out_->warnings.push_back("INSERT on layer " + layer + " places block \"" + e.name +
-                               "\", which is not defined: skipped");
+      ++undefined_[e.name];
       return core::Status::Ok();
     }
     if (std::find(stack_.begin(), stack_.end(), key) != stack_.end()) {
@@ -1174,6 +1190,7 @@ class Expander {
   Drawing* out_;
   std::vector<std::string> stack_;
   std::set<std::string> layers_;
+  std::map<std::string, int> undefined_;  // undefined block name -> INSERTs placing it
   int next_door_ = 0;
   bool in_door_block_ = false;  // inside an INSERT of a block named as a door
 };
@@ -1210,6 +1227,9 @@ core::Result<Drawing> ReadDxf(const std::string& path, const std::string& bytes,
                                     "", -1, 0);
   if (!st.ok()) return st.WithFile(path);
   drawing.layers = expander.Layers();
+  if (const std::string w = expander.UndefinedBlocksWarning(); !w.empty()) {
+    drawing.warnings.push_back(w);
+  }
   return drawing;
 }
 

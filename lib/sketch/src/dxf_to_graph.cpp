@@ -15,6 +15,8 @@
 
 #include "dxf_arrangement.hpp"
 #include "dxf_read.hpp"
+#include "dxf_repair.hpp"
+#include "dxf_units.hpp"
 #include "sketchnav/core/file_io.hpp"
 #include "sketchnav/core/format.hpp"
 #include "sketchnav/core/numeric.hpp"
@@ -43,6 +45,7 @@ core::Status DxfOptions::Validate() const {
       {"wall_layers", &wall_layers},         {"door_layers", &door_layers},
       {"window_layers", &window_layers},     {"stair_layers", &stair_layers},
       {"elevator_layers", &elevator_layers}, {"text_layers", &text_layers},
+      {"room_layers", &room_layers},         {"ignore_layers", &ignore_layers},
       {"door_blocks", &door_blocks}};
   for (const auto& [name, list] : roles) {
     for (size_t i = 0; i < list->size(); ++i) {
@@ -82,6 +85,9 @@ core::Status DxfOptions::Validate() const {
   if (!(min_region_area_m2 >= 0.0) || !finite(min_region_area_m2)) {
     return FieldError("min_region_area_m2", min_region_area_m2, "must be >= 0 and finite");
   }
+  if (!(max_furniture_size_m >= 0.0) || !finite(max_furniture_size_m)) {
+    return FieldError("max_furniture_size_m", max_furniture_size_m, "must be >= 0 and finite");
+  }
   if (max_entities <= 0) {
     return core::BadInput("max_entities = " + std::to_string(max_entities) + ": must be > 0");
   }
@@ -107,7 +113,73 @@ namespace {
 constexpr double kParallelCos = 0.9962;  // cos 5 deg
 constexpr double kPerpSin = 0.1736;      // sin 10 deg
 
-enum class Role { kNone, kWall, kDoor, kStair, kElevator };
+enum class Role { kNone, kWall, kDoor, kStair, kElevator, kRoom, kIgnored };
+
+// The role of each layer by name (DxfOptions' patterns, ignore_layers first), computed once per
+// layer. With `fallback_walls`, layers of no role hold walls (no layer matched wall_layers).
+class LayerRoles {
+ public:
+  explicit LayerRoles(const DxfOptions& options) : options_(options) {}
+
+  Role Of(const std::string& layer) const {
+    auto it = cache_.find(layer);
+    if (it != cache_.end()) return it->second;
+    Role role = Role::kNone;
+    if (LayerMatchesAny(options_.ignore_layers, layer)) {
+      role = Role::kIgnored;
+    } else if (LayerMatchesAny(options_.room_layers, layer)) {
+      role = Role::kRoom;
+    } else if (LayerMatchesAny(options_.wall_layers, layer) ||
+               LayerMatchesAny(options_.window_layers, layer)) {
+      role = Role::kWall;
+    } else if (LayerMatchesAny(options_.door_layers, layer)) {
+      role = Role::kDoor;
+    } else if (LayerMatchesAny(options_.stair_layers, layer)) {
+      role = Role::kStair;
+    } else if (LayerMatchesAny(options_.elevator_layers, layer)) {
+      role = Role::kElevator;
+    }
+    if (role == Role::kNone && fallback_walls_) role = Role::kWall;
+    cache_.emplace(layer, role);
+    return role;
+  }
+  void SetFallbackWalls() {
+    fallback_walls_ = true;
+    cache_.clear();
+  }
+  bool fallback_walls() const { return fallback_walls_; }
+
+ private:
+  const DxfOptions& options_;
+  bool fallback_walls_ = false;
+  mutable std::map<std::string, Role> cache_;
+};
+
+// A swing arc: sweep 75-105 degrees (a quarter circle about the hinge).
+bool QuarterArc(const dxf::Shape& s) {
+  if (!s.is_arc) return false;
+  const Vec2 u = s.arc_start - s.arc_center;
+  const Vec2 v = s.arc_end - s.arc_center;
+  if (u.norm() <= 0.0 || v.norm() <= 0.0) return false;
+  return std::fabs(u.normalized().dot(v.normalized())) <= 0.2589;  // |cos| <= cos 75 deg
+}
+
+// The role of one shape: door symbols (door blocks, door inserts, and swing arcs of door radius
+// drawn on a wall layer) before the layer's role.
+Role ShapeRole(const dxf::Shape& s, const LayerRoles& roles, const DxfOptions& options) {
+  if (s.door_symbol) return Role::kDoor;
+  const Role layer = roles.Of(s.layer);
+  if (layer == Role::kIgnored) return Role::kNone;
+  if (layer == Role::kWall) {
+    if (QuarterArc(s)) {
+      const double r = (s.arc_start - s.arc_center).norm();
+      if (r >= 0.9 * options.min_door_width_m && r <= options.max_door_width_m) return Role::kDoor;
+    }
+    return Role::kWall;
+  }
+  if (s.door_insert >= 0) return Role::kDoor;
+  return layer;
+}
 
 struct Seg {
   Vec2 a;
@@ -201,35 +273,40 @@ struct Chord {
 
 class Builder {
  public:
-  Builder(const DxfOptions& options, const dxf::Drawing& drawing)
-      : options_(options), drawing_(drawing) {}
+  Builder(const DxfOptions& options, const dxf::Drawing& drawing, const LayerRoles& roles)
+      : options_(options), drawing_(drawing), roles_(roles) {}
 
-  Role RoleOf(const dxf::Shape& s) const {
-    if (s.door_symbol) return Role::kDoor;
-    if (LayerMatchesAny(options_.wall_layers, s.layer) ||
-        LayerMatchesAny(options_.window_layers, s.layer)) {
-      return Role::kWall;
-    }
-    if (s.door_insert >= 0 || LayerMatchesAny(options_.door_layers, s.layer)) return Role::kDoor;
-    if (LayerMatchesAny(options_.stair_layers, s.layer)) return Role::kStair;
-    if (LayerMatchesAny(options_.elevator_layers, s.layer)) return Role::kElevator;
-    return Role::kNone;
-  }
+  Role RoleOf(const dxf::Shape& s) const { return ShapeRole(s, roles_, options_); }
 
   // Wall segments of the drawing, endpoints snapped together.
   void CollectWalls() {
     for (const dxf::Shape& s : drawing_.shapes) {
       if (RoleOf(s) != Role::kWall) continue;
+      const int shape = static_cast<int>(wall_shapes_.size());
       wall_shapes_.push_back(&s);
       const size_t n = s.points.size();
       if (n < 2) continue;
       const size_t edges = s.closed ? n : n - 1;
-      for (size_t i = 0; i < edges; ++i) raw_.push_back({s.points[i], s.points[(i + 1) % n]});
+      for (size_t i = 0; i < edges; ++i) {
+        raw_.push_back({s.points[i], s.points[(i + 1) % n]});
+        raw_shape_.push_back(shape);
+      }
     }
   }
   size_t WallSegmentCount() const { return raw_.size(); }
 
+  // Snaps wall endpoints together, drops furniture drawn on wall layers, and indexes the rest.
   void Snap() {
+    Cluster();
+    DropFurniture();
+    Topology();
+  }
+
+  // The warning about furniture found by shape, or "".
+  const std::string& furniture_warning() const { return furniture_warning_; }
+
+ private:
+  void Cluster() {
     // Greedy clustering of endpoints in input order: a point joins the first cluster whose
     // representative lies within the snap tolerance.
     const double tol = options_.snap_tolerance_m;
@@ -261,13 +338,145 @@ class Builder {
     };
     // A wall drawn twice (outline lines plus a hatch of the same wall solid, copies on two
     // layers) counts once: duplicates would double vertex degrees and end caps.
-    std::set<std::pair<int, int>> seen;
-    for (const Seg& s : raw_) {
-      const int a = cluster_of(s.a);
-      const int b = cluster_of(s.b);
-      if (a == b || !seen.insert(std::minmax(a, b)).second) continue;
-      ends_.push_back({a, b});
+    std::map<std::pair<int, int>, int> seen;  // vertex pair -> segment
+    end_shape_.clear();
+    for (size_t i = 0; i < raw_.size(); ++i) {
+      const int a = cluster_of(raw_[i].a);
+      const int b = cluster_of(raw_[i].b);
+      if (a == b) continue;
+      const auto [it, fresh] = seen.emplace(std::minmax(a, b), static_cast<int>(ends_.size()));
+      if (fresh) {
+        ends_.push_back({a, b});
+        end_shape_.push_back(raw_shape_[i]);
+      }
     }
+  }
+
+  // Furniture drawn on a wall layer (DxfOptions::max_furniture_size_m): pieces of connected wall
+  // geometry that touch no larger piece, are small, and have no edge in line with a wall face.
+  void DropFurniture() {
+    const double max_size = options_.max_furniture_size_m;
+    if (max_size <= 0.0 || ends_.empty()) return;
+    for (const auto& [a, b] : ends_) segs_.push_back({P(a), P(b)});
+    Box2Extent();
+    const SegmentIndex index(segs_, cell_);
+    const size_t n = ends_.size();
+    std::vector<int> parent(n);
+    for (size_t i = 0; i < n; ++i) parent[i] = static_cast<int>(i);
+    std::function<int(int)> find = [&](int x) {
+      while (parent[static_cast<size_t>(x)] != x) {
+        parent[static_cast<size_t>(x)] = parent[static_cast<size_t>(parent[static_cast<size_t>(x)])];
+        x = parent[static_cast<size_t>(x)];
+      }
+      return x;
+    };
+    auto unite = [&](int x, int y) {
+      x = find(x);
+      y = find(y);
+      if (x != y) parent[static_cast<size_t>(std::max(x, y))] = std::min(x, y);
+    };
+    std::vector<int> first_at(points_.size(), -1);
+    const double tol = options_.snap_tolerance_m;
+    for (size_t i = 0; i < n; ++i) {
+      for (int v : {ends_[i].first, ends_[i].second}) {
+        int& f = first_at[static_cast<size_t>(v)];
+        if (f < 0) f = static_cast<int>(i);
+        else unite(f, static_cast<int>(i));
+      }
+      const Seg& s = segs_[i];
+      for (int j : index.Query(s.a.cwiseMin(s.b), s.a.cwiseMax(s.b), tol)) {
+        if (static_cast<size_t>(j) <= i) continue;
+        const Seg& t = segs_[static_cast<size_t>(j)];
+        if (SegmentDistance(s.a, s.b, t.a, t.b) <= tol) unite(static_cast<int>(i), j);
+      }
+    }
+    std::map<int, core::Box2> boxes;  // root -> extent (ordered: deterministic)
+    for (size_t i = 0; i < n; ++i) {
+      core::Box2& box = boxes[find(static_cast<int>(i))];
+      box.Extend(segs_[i].a);
+      box.Extend(segs_[i].b);
+    }
+    auto small = [&](int root) {
+      const core::Box2& b = boxes[root];
+      return std::max(b.max.x() - b.min.x(), b.max.y() - b.min.y()) <= max_size;
+    };
+    bool any_large = false;
+    for (const auto& [root, box] : boxes) any_large = any_large || !small(root);
+    if (!any_large) {
+      segs_.clear();
+      return;
+    }
+    // A small piece stays when one of its edges runs in line with a face of a large piece
+    // within an opening's width (a pier between two doors, a wall stub beside a gap).
+    std::map<int, bool> keep;
+    for (size_t i = 0; i < n; ++i) {
+      const int root = find(static_cast<int>(i));
+      if (!small(root)) continue;
+      bool& k = keep[root];
+      if (k) continue;
+      const Seg& s = segs_[i];
+      const double len = (s.b - s.a).norm();
+      if (len < 0.05) continue;
+      const Vec2 u = (s.b - s.a) / len;
+      for (int j : index.Query(s.a.cwiseMin(s.b), s.a.cwiseMax(s.b), options_.max_opening_width_m)) {
+        if (small(find(j))) continue;
+        const Seg& w = segs_[static_cast<size_t>(j)];
+        const double wl = (w.b - w.a).norm();
+        if (wl <= 0.0) continue;
+        const Vec2 v = (w.b - w.a) / wl;
+        if (std::fabs(Cross(u, v)) > 0.0872) continue;  // sin 5 deg
+        if (std::fabs(Cross(v, s.a - w.a)) <= 0.02 && std::fabs(Cross(v, s.b - w.a)) <= 0.02 &&
+            SegmentDistance(s.a, s.b, w.a, w.b) <= options_.max_opening_width_m) {
+          k = true;
+          break;
+        }
+      }
+    }
+    std::vector<std::pair<int, int>> kept_ends;
+    std::vector<int> kept_shape;
+    std::vector<bool> shape_kept(wall_shapes_.size(), false);
+    std::vector<bool> shape_dropped(wall_shapes_.size(), false);
+    int pieces = 0;
+    std::set<int> dropped_roots;
+    for (size_t i = 0; i < n; ++i) {
+      const int root = find(static_cast<int>(i));
+      const size_t shape = static_cast<size_t>(end_shape_[i]);
+      if (small(root) && !keep[root]) {
+        if (dropped_roots.insert(root).second) ++pieces;
+        shape_dropped[shape] = true;
+        continue;
+      }
+      shape_kept[shape] = true;
+      kept_ends.push_back(ends_[i]);
+      kept_shape.push_back(end_shape_[i]);
+    }
+    segs_.clear();
+    if (pieces == 0) return;
+    ends_ = std::move(kept_ends);
+    end_shape_ = std::move(kept_shape);
+    std::map<std::string, int> per_layer;
+    std::vector<const dxf::Shape*> shapes;
+    for (size_t s = 0; s < wall_shapes_.size(); ++s) {
+      if (shape_dropped[s] && !shape_kept[s]) {
+        ++per_layer[wall_shapes_[s]->layer];
+      } else {
+        shapes.push_back(wall_shapes_[s]);
+      }
+    }
+    wall_shapes_ = std::move(shapes);
+    std::string layers;
+    for (const auto& [layer, count] : per_layer) {
+      layers += (layers.empty() ? "" : ", ") + layer + ": " + std::to_string(count);
+    }
+    furniture_warning_ = "furniture by shape: " + std::to_string(pieces) +
+                         (pieces == 1 ? " free-standing piece" : " free-standing pieces") +
+                         " on wall layers, at most " +
+                         core::FormatNumber(max_size) +
+                         " m and not in line with a wall, are not walls (shapes per layer: " +
+                         layers + "; max_furniture_size_m)";
+  }
+
+  void Topology() {
     degree_.assign(points_.size(), 0);
     for (const auto& [a, b] : ends_) {
       ++degree_[static_cast<size_t>(a)];
@@ -278,11 +487,14 @@ class Builder {
       incident_[static_cast<size_t>(ends_[i].first)].push_back(static_cast<int>(i));
       incident_[static_cast<size_t>(ends_[i].second)].push_back(static_cast<int>(i));
     }
+    segs_.clear();
     for (const auto& [a, b] : ends_) segs_.push_back({P(a), P(b)});
     splits_.assign(segs_.size(), {});
     Box2Extent();
     index_ = std::make_unique<SegmentIndex>(segs_, cell_);
   }
+
+ public:
 
   // Door chords and gap closures, in this order: facing wall ends (centre-line walls), facing end
   // caps (wall solids), short gaps to any wall, door swing arcs.
@@ -290,6 +502,7 @@ class Builder {
     FacingEnds();
     FacingCaps();
     ShortGaps();
+    DoorLines();
     SwingArcs();
     MarkDoorSymbols();
   }
@@ -464,8 +677,13 @@ class Builder {
         const Vec2 ma = 0.5 * (gi.a + ja);
         const Vec2 mb = 0.5 * (gi.b + jb);
         if (Clear(gi.a, ja) && Clear(gi.b, jb) && Clear(ma, mb)) {
-          closures_.push_back({gi.a, ja});
-          closures_.push_back({gi.b, jb});
+          // Each jamb closure in two halves that meet at the chord's end: a computed midpoint
+          // is not exactly on the segment (off axis), and the exact arrangement would leave a
+          // hair gap beside the chord through which the rooms merge.
+          closures_.push_back({gi.a, ma});
+          closures_.push_back({ma, ja});
+          closures_.push_back({gi.b, mb});
+          closures_.push_back({mb, jb});
           AddGap(ma, mb);
           continue;
         }
@@ -517,9 +735,13 @@ class Builder {
       caps.push_back({static_cast<int>(i), 0.5 * (P(p) + P(q)), -(wp + wq).normalized(), len});
     }
     std::vector<int> best(caps.size(), -1);
+    std::vector<Seg> mids;
+    for (const Cap& c : caps) mids.push_back({c.mid, c.mid});
+    const SegmentIndex cap_index(mids, std::max(cell_, options_.max_opening_width_m));
     for (size_t i = 0; i < caps.size(); ++i) {
       double best_d = std::numeric_limits<double>::infinity();
-      for (size_t j = 0; j < caps.size(); ++j) {
+      for (int jj : cap_index.Near(caps[i].mid, options_.max_opening_width_m)) {
+        const size_t j = static_cast<size_t>(jj);
         if (i == j) continue;
         const Vec2 v = caps[j].mid - caps[i].mid;
         const double d = v.norm();
@@ -666,6 +888,28 @@ class Builder {
     return false;
   }
 
+  // Door-layer lines across an opening (threshold or door-marker lines, a closed leaf): both ends
+  // on walls, the middle clear of them, nothing crossed, of door width. Each becomes a door
+  // chord unless a chord already spans the opening.
+  void DoorLines() {
+    for (const dxf::Shape& s : drawing_.shapes) {
+      if (s.is_arc || s.points.size() != 2 || RoleOf(s) != Role::kDoor) continue;
+      Vec2 a = s.points[0];
+      Vec2 b = s.points[1];
+      const double width = (b - a).norm();
+      if (width < options_.min_door_width_m || width > options_.max_door_width_m) continue;
+      const double tol = 0.05;
+      if (NearestWallDistance(a, 2.0 * tol) > tol || NearestWallDistance(b, 2.0 * tol) > tol) {
+        continue;
+      }
+      if (NearestWallDistance(0.5 * (a + b), 0.5 * width) < std::min(0.1, 0.25 * width)) continue;
+      if (CoveredByChord(a, b) || !Clear(a, b)) continue;
+      SnapToWall(&a, tol);
+      SnapToWall(&b, tol);
+      chords_.push_back({a, b, true});
+    }
+  }
+
   void SwingArcs() {
     struct Swing {
       Vec2 hinge;
@@ -762,8 +1006,12 @@ class Builder {
 
   const DxfOptions& options_;
   const dxf::Drawing& drawing_;
+  const LayerRoles& roles_;
   std::vector<const dxf::Shape*> wall_shapes_;
   std::vector<Seg> raw_;
+  std::vector<int> raw_shape_;  // raw_[i] comes from wall_shapes_[raw_shape_[i]]
+  std::vector<int> end_shape_;  // ends_[i] comes from wall_shapes_[end_shape_[i]] (the first)
+  std::string furniture_warning_;
   std::vector<Vec2> points_;                 // snapped vertices
   std::vector<std::pair<int, int>> ends_;    // wall segments as vertex pairs
   std::vector<Seg> segs_;                    // same, as coordinates
@@ -831,6 +1079,8 @@ double RoomLikeMedianArea(std::vector<double> areas) {
 // Where the unit scale came from, for messages.
 std::string UnitSource(const DxfOptions& options, const dxf::Drawing& drawing) {
   if (options.unit_scale_m > 0.0) return "as set by --units";
+  const double header = dxf::InsunitsToMetres(drawing.insunits);
+  if (drawing.unit_scale_m != (header > 0.0 ? header : 1.0)) return "chosen by the unit check";
   if (drawing.insunits < 0) return "no $INSUNITS: metres";
   if (drawing.insunits == 0) return "$INSUNITS = 0, unitless: metres";
   return "$INSUNITS = " + std::to_string(drawing.insunits);
@@ -936,6 +1186,122 @@ core::Status CheckExtentInMetres(const dxf::Drawing& drawing) {
   return core::Status::Ok();
 }
 
+// When no shape lies on a wall layer: every layer of no other role that is not ignored holds
+// walls. Returns the warning saying so ("" when wall layers exist or nothing would change).
+std::string UseFallbackWalls(const dxf::Drawing& drawing, const DxfOptions& options,
+                             LayerRoles& roles) {
+  for (const dxf::Shape& s : drawing.shapes) {
+    if (ShapeRole(s, roles, options) == Role::kWall) return "";
+  }
+  roles.SetFallbackWalls();
+  std::set<std::string> used;  // sorted: deterministic
+  for (const dxf::Shape& s : drawing.shapes) {
+    if (ShapeRole(s, roles, options) == Role::kWall) used.insert(s.layer);
+  }
+  if (used.empty()) return "";
+  return "no layer matches wall_layers: walls taken from the layers of no other role: " +
+         LayerList(std::vector<std::string>(used.begin(), used.end())) + " (see --layers)";
+}
+
+double Quantile(std::vector<double> v, double q) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  const size_t i = static_cast<size_t>(std::floor(q * static_cast<double>(v.size() - 1) + 0.5));
+  return v[std::min(i, v.size() - 1)];
+}
+
+// The sizes the unit check (dxf_units.hpp) weighs, at the drawing's current scale.
+dxf::UnitEvidence GatherUnitEvidence(const dxf::Drawing& drawing, const LayerRoles& roles) {
+  std::vector<double> xs;
+  std::vector<double> ys;
+  std::vector<double> radii;
+  std::vector<double> areas;
+  for (const dxf::Shape& s : drawing.shapes) {
+    const Role role = roles.Of(s.layer);
+    if (role == Role::kWall && !s.door_symbol) {
+      for (const Vec2& p : s.points) {
+        xs.push_back(p.x());
+        ys.push_back(p.y());
+      }
+    }
+    const bool door = s.door_symbol || (s.door_insert >= 0 && role != Role::kWall) ||
+                      role == Role::kDoor;
+    if (door && QuarterArc(s)) radii.push_back((s.arc_start - s.arc_center).norm());
+    if (role == Role::kRoom && s.closed && s.points.size() >= 3) {
+      const double a = std::fabs(core::SignedArea(s.points));
+      if (a > 0.0) areas.push_back(a);
+    }
+  }
+  dxf::UnitEvidence e;
+  e.extent_w_m = Quantile(xs, 0.99) - Quantile(xs, 0.01);
+  e.extent_h_m = Quantile(ys, 0.99) - Quantile(ys, 0.01);
+  e.doors = static_cast<int>(radii.size());
+  e.door_radius_m = Quantile(radii, 0.5);
+  e.rooms = static_cast<int>(areas.size());
+  e.room_area_m2 = Quantile(areas, 0.5);
+  return e;
+}
+
+// Texts that may name rooms: on text_layers, non-empty, and not on an ignored layer unless that
+// layer is a text or annotation layer by name (dimension texts, furniture labels stay out).
+std::vector<const dxf::Text*> NameTexts(const dxf::Drawing& drawing, const DxfOptions& options,
+                                        const LayerRoles& roles) {
+  static const std::vector<std::string> kTextLayers = {"*TEXT*", "*ANNO*", "*BESCHRIFT*",
+                                                       "*NAME*", "*IDEN*", "*NUM*"};
+  static const std::vector<std::string> kDimensionLayers = {"*DIM*", "*BEMA*", "*COTA*",
+                                                            "*COTE*"};
+  std::vector<const dxf::Text*> out;
+  for (const dxf::Text& t : drawing.texts) {
+    if (t.text.empty() || !LayerMatchesAny(options.text_layers, t.layer)) continue;
+    if (roles.Of(t.layer) == Role::kIgnored &&
+        (!LayerMatchesAny(kTextLayers, t.layer) || LayerMatchesAny(kDimensionLayers, t.layer))) {
+      continue;
+    }
+    out.push_back(&t);
+  }
+  return out;
+}
+
+// Room outlines (closed shapes on room layers, 1-5000 m^2): a region without a name of its own
+// takes the texts inside the outline whose pole lies in it; a region holding the poles of
+// several named outlines gets one warning line (a wall or door may be missing between them).
+void NameFromRoomOutlines(const dxf::Drawing& drawing, const LayerRoles& roles,
+                          const std::vector<const dxf::Text*>& texts, graph::RegionGraph& g,
+                          std::vector<std::string>& warnings) {
+  std::vector<int> outlines_in(g.regions.size(), 0);
+  int merged = 0;
+  std::string first_merged;
+  for (const dxf::Shape& s : drawing.shapes) {
+    if (roles.Of(s.layer) != Role::kRoom || !s.closed || s.points.size() < 3) continue;
+    core::Polygon outline;
+    outline.outer = s.points;
+    if (core::SignedArea(outline.outer) < 0.0) {
+      std::reverse(outline.outer.begin(), outline.outer.end());
+    }
+    const double area = core::Area(outline);
+    if (area < 1.0 || area > 5000.0) continue;
+    std::string name;
+    for (const dxf::Text* t : texts) {
+      if (core::PolygonContains(outline, t->position)) name += (name.empty() ? "" : " ") + t->text;
+    }
+    const Vec2 pole = core::PoleOfInaccessibility(outline, 0.05);
+    for (size_t i = 0; i < g.regions.size(); ++i) {
+      graph::Region& r = g.regions[i];
+      if (!core::PolygonContains(r.polygon, pole)) continue;
+      if (++outlines_in[i] == 2) {
+        if (merged++ == 0) first_merged = r.name;
+      }
+      if (!name.empty() && r.name == r.id) r.name = name;
+      break;
+    }
+  }
+  if (merged > 0) {
+    warnings.push_back(std::to_string(merged) +
+                       " regions hold several room outlines (first: \"" + first_merged +
+                       "\"): a wall or door between them may be missing in the wall layers");
+  }
+}
+
 }  // namespace
 
 core::Result<SketchResult> DxfToGraph(const std::string& path, const DxfOptions& options) {
@@ -952,19 +1318,27 @@ core::Result<SketchResult> DxfToGraph(const std::string& path, const DxfOptions&
   read.is_door_block = [&](const std::string& name) {
     return LayerMatchesAny(options.door_blocks, name);
   };
-  read.keep_layer = [&](const std::string& layer) {
-    return LayerMatchesAny(options.wall_layers, layer) ||
-           LayerMatchesAny(options.window_layers, layer) ||
-           LayerMatchesAny(options.door_layers, layer) ||
-           LayerMatchesAny(options.stair_layers, layer) ||
-           LayerMatchesAny(options.elevator_layers, layer);
-  };
+  LayerRoles roles(options);
+  read.keep_layer = [&](const std::string& layer) { return roles.Of(layer) != Role::kIgnored; };
   SKETCHNAV_ASSIGN_OR_RETURN(dxf::Drawing drawing, dxf::ReadDxf(path, bytes, read));
-  SKETCHNAV_RETURN_IF_ERROR(CheckExtentInMetres(drawing).WithFile(path));
 
   SketchResult result;
   result.warnings = drawing.warnings;
-  Builder builder(options, drawing);
+  const std::string fallback = UseFallbackWalls(drawing, options, roles);
+  if (!fallback.empty()) result.warnings.push_back(fallback);
+  if (options.unit_scale_m == 0.0 && options.infer_units) {
+    const dxf::UnitChoice units =
+        dxf::ChooseUnits(GatherUnitEvidence(drawing, roles), drawing.unit_scale_m,
+                         dxf::InsunitsToMetres(drawing.insunits), drawing.insunits);
+    if (units.unit_scale_m != drawing.unit_scale_m) {
+      dxf::ScaleDrawing(units.unit_scale_m / drawing.unit_scale_m, &drawing);
+      drawing.unit_scale_m = units.unit_scale_m;  // exactly the unit, not a product
+    }
+    if (!units.warning.empty()) result.warnings.push_back(units.warning);
+  }
+  SKETCHNAV_RETURN_IF_ERROR(CheckExtentInMetres(drawing).WithFile(path));
+
+  Builder builder(options, drawing, roles);
   builder.CollectWalls();
   if (builder.WallSegmentCount() == 0) {
     const std::string layers = drawing.layers.empty()
@@ -983,6 +1357,7 @@ core::Result<SketchResult> DxfToGraph(const std::string& path, const DxfOptions&
         .WithFile(path);
   }
   builder.Snap();
+  if (!builder.furniture_warning().empty()) result.warnings.push_back(builder.furniture_warning());
   builder.FindGaps();
   const dxf::ArrangementResult arr = dxf::BuildArrangement(builder.ArrangementInput());
 
@@ -1083,6 +1458,7 @@ core::Result<SketchResult> DxfToGraph(const std::string& path, const DxfOptions&
     return core::RingContains(ring, c.task) || core::PolygonContains(c.polygon, core::Centroid(ring));
   };
 
+  const std::vector<const dxf::Text*> name_texts = NameTexts(drawing, options, roles);
   ShapeClassOptions shape;
   shape.min_corridor_elongation = options.min_corridor_elongation;
   shape.max_corridor_width_m = options.max_corridor_width_m;
@@ -1104,9 +1480,8 @@ core::Result<SketchResult> DxfToGraph(const std::string& path, const DxfOptions&
     }
     // Names: the texts inside, in reading order (top to bottom, then left to right).
     std::vector<const dxf::Text*> inside;
-    for (const dxf::Text& t : drawing.texts) {
-      if (t.text.empty() || !LayerMatchesAny(options.text_layers, t.layer)) continue;
-      if (core::PolygonContains(c.polygon, t.position)) inside.push_back(&t);
+    for (const dxf::Text* t : name_texts) {
+      if (core::PolygonContains(c.polygon, t->position)) inside.push_back(t);
     }
     std::stable_sort(inside.begin(), inside.end(), [](const dxf::Text* x, const dxf::Text* y) {
       if (x->position.y() != y->position.y()) return x->position.y() > y->position.y();
@@ -1228,6 +1603,8 @@ core::Result<SketchResult> DxfToGraph(const std::string& path, const DxfOptions&
   }
   for (const auto& c : builder.closures()) g.walls.push_back({"f0", {c.a, c.b}});
 
+  NameFromRoomOutlines(drawing, roles, name_texts, g, result.warnings);
+  dxf::RepairGraph(g, result.warnings);
   graph::AssignStableIds(g);
   return result;
 }

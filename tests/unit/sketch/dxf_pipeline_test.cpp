@@ -413,13 +413,12 @@ TEST_F(GeneratedDxf, DoorBlocks) {
 TEST_F(GeneratedDxf, DoorBlockByNameOnAWallLayer) {
   const SketchResult r = Convert("door_block_on_wall.dxf");
   ExpectThreeSpacePlan(r.graph, 3.0, 4.0, "ood");
-  // Without the block-name rule the swing arc and leaf are walls: no door between A and B.
+  // Without the block-name rule the swing arc on the wall layer is still a door swing by its
+  // shape (a quarter arc of door radius), and the leaf a dangling wall line: the same plan.
   DxfOptions o;
   o.door_blocks = {};
   const SketchResult walls = Convert("door_block_on_wall.dxf", o);
-  for (const graph::Portal& p : walls.graph.portals) {
-    EXPECT_NE(p.kind, graph::PortalKind::kDoor) << p.id << " " << p.a << "-" << p.b;
-  }
+  ExpectThreeSpacePlan(walls.graph, 3.0, 4.0, "ood");
 }
 
 TEST_F(GeneratedDxf, WithoutTheDoorSymbolTheRoomsMerge) {
@@ -439,9 +438,19 @@ TEST_F(GeneratedDxf, MillimetreUnitsFromTheHeader) {
 }
 
 TEST_F(GeneratedDxf, WrongUnitsHeaderGivesAWarningAndUnitsFixIt) {
-  // Millimetre coordinates read as metres: 1000 m door gaps are no doors, so the plan is one
-  // 6e7 m^2 space, and the areas give the header away.
-  const SketchResult wrong = Convert("wrong_units.dxf");
+  // Millimetre coordinates read as metres would be a 10 km building: the unit check reads them as
+  // millimetres and says why.
+  const SketchResult checked = Convert("wrong_units.dxf");
+  ExpectThreeSpacePlan(checked.graph, 1.0, 1.9);
+  EXPECT_EQ(checked.graph.floors[0].frame.unit_scale_m, 0.001);
+  EXPECT_THAT(checked.warnings,
+              ElementsAre("units: $INSUNITS = 6 (m) makes walls span 10000 x 6000 m: read as mm "
+                          "instead (walls span 10.0 x 6.00 m); --units overrides"));
+  // Without the check, 1000 m door gaps are no doors, so the plan is one 6e7 m^2 space, and
+  // the areas give the header away.
+  DxfOptions raw;
+  raw.infer_units = false;
+  const SketchResult wrong = Convert("wrong_units.dxf", raw);
   ASSERT_EQ(wrong.graph.regions.size(), 1u);
   EXPECT_NEAR(wrong.graph.regions[0].area_m2, 60.0e6, 1.0);
   EXPECT_THAT(wrong.warnings,
@@ -455,8 +464,15 @@ TEST_F(GeneratedDxf, WrongUnitsHeaderGivesAWarningAndUnitsFixIt) {
 }
 
 TEST_F(GeneratedDxf, ImplausibleAreasSuggestTheUnits) {
-  // Centimetre coordinates, unitless header: one 600000 m^2 space; centimetres make it 60 m^2.
-  const SketchResult cm = Convert("units_cm_unitless.dxf");
+  // Centimetre coordinates, unitless header: the unit check reads centimetres.
+  const SketchResult checked = Convert("units_cm_unitless.dxf");
+  ExpectThreeSpacePlan(checked.graph, 1.0, 1.9);
+  EXPECT_THAT(checked.warnings, ElementsAre("units: $INSUNITS = 0 (unitless): read as cm (walls "
+                                            "span 10.0 x 6.00 m); --units overrides"));
+  // Without the check: one 600000 m^2 space; centimetres make it 60 m^2.
+  DxfOptions raw;
+  raw.infer_units = false;
+  const SketchResult cm = Convert("units_cm_unitless.dxf", raw);
   EXPECT_THAT(cm.warnings,
               ElementsAre("room areas look implausible: median 600000 m^2 at 1 m per drawing "
                           "unit ($INSUNITS = 0, unitless: metres); --units cm would make it 60 "
@@ -541,10 +557,26 @@ TEST(DxfBadInputTest, LeadingWhitespaceIsFine) {
 TEST(DxfBadInputTest, NoWallLayer) {
   TempDir tmp;
   const std::string path =
+      tmp.Write("plan.dxf", Entities(Square("A-ANNO", 0, 0, 3) + Square("A-FURN", 5, 0, 3)));
+  DxfOptions o;
+  o.wall_layers = {"A-WALL*"};
+  EXPECT_EQ(ErrorOf(path, o), path + ": no wall layer: layers are A-ANNO, A-FURN (wall layer "
+                                     "patterns: A-WALL*; see --layers)");
+}
+
+// No layer matches the wall patterns: the layers of no other role (here "0"; A-ANNO is an
+// ignored annotation layer) hold the walls, and a warning says so.
+TEST(DxfBadInputTest, NoWallLayerFallsBackToLayersOfNoRole) {
+  TempDir tmp;
+  const std::string path =
       tmp.Write("plan.dxf", Entities(Square("A-ANNO", 0, 0, 3) + Square("0", 5, 0, 3)));
-  EXPECT_EQ(ErrorOf(path), path +
-                               ": no wall layer: layers are 0, A-ANNO (wall layer patterns: "
-                               "A-WALL*, WALL*, *WALLS*, MAUER*, 0-WALL*; see --layers)");
+  auto r = DxfToGraph(path, DxfOptions());
+  ASSERT_TRUE(r.ok()) << r.status().ToString();
+  EXPECT_EQ(r->graph.regions.size(), 1u);
+  EXPECT_THAT(r->warnings, ElementsAre("no layer matches wall_layers: walls taken from the layers "
+                                       "of no other role: 0 (see --layers)",
+                                       "units: no $INSUNITS: read as m (walls span 3.00 x 3.00 "
+                                       "m); --units overrides"));
 }
 
 TEST(DxfBadInputTest, NanCoordinate) {
@@ -579,7 +611,9 @@ TEST(DxfBadInputTest, CoordinatesBeyondReachInMetresAfterTheUnit) {
   // 8e9 m, where a double has no sub-metre precision left; the snap grid's cell index overflowed
   // there (found by tests/fuzz/sketch_fuzz).
   const std::string path = tmp.Write("plan.dxf", WithInsunits(17, Square("A-WALL", 8, 0, 3)));
-  EXPECT_EQ(ErrorOf(path), path + ": a point of a LINE on layer A-WALL at (8e+09, 0) m, beyond "
+  DxfOptions o;
+  o.infer_units = false;  // the unit check would read it as metres
+  EXPECT_EQ(ErrorOf(path, o), path + ": a point of a LINE on layer A-WALL at (8e+09, 0) m, beyond "
                                   "1e+08 m at 1e+09 m per drawing unit: is the unit right "
                                   "(--units)?");
 }
@@ -596,7 +630,9 @@ TEST(DxfBadInputTest, NoEnclosedRegionHintsAtUnits) {
   TempDir tmp;
   // A 5 x 5 room drawn in metres but labelled millimetres: 2.5e-5 m^2; metres make it 25 m^2.
   const std::string path = tmp.Write("plan.dxf", WithInsunits(4, Square("A-WALL", 0, 0, 5)));
-  EXPECT_EQ(ErrorOf(path), path + ": no enclosed region: the walls form no closed room; are door "
+  DxfOptions o;
+  o.infer_units = false;  // the unit check would read it as metres (next test)
+  EXPECT_EQ(ErrorOf(path, o), path + ": no enclosed region: the walls form no closed room; are door "
                                   "gaps wider than 4 m (max_opening_width_m)? (the walls span "
                                   "0.005 x 0.005 m at 0.001 m per drawing unit ($INSUNITS = 4); "
                                   "--units m would make it 5 x 5 m)");
@@ -609,6 +645,21 @@ TEST(DxfBadInputTest, NoEnclosedRegionHintsAtUnits) {
                                 "gaps wider than 4 m (max_opening_width_m)? (enclosed faces "
                                 "look implausible: median 0.25 m^2 at 0.001 m per drawing unit "
                                 "($INSUNITS = 4); --units cm would make it 25 m^2)");
+}
+
+// The unit check: a 5 x 5 room labelled millimetres spans 5 mm, no building; metres make it
+// one, and the warning says which unit was read and why.
+TEST(DxfUnitCheckTest, MislabelledPlanIsReadInThePlausibleUnit) {
+  TempDir tmp;
+  const std::string path = tmp.Write("plan.dxf", WithInsunits(4, Square("A-WALL", 0, 0, 5)));
+  auto r = DxfToGraph(path, DxfOptions());
+  ASSERT_TRUE(r.ok()) << r.status().ToString();
+  ASSERT_EQ(r->graph.regions.size(), 1u);
+  EXPECT_NEAR(r->graph.regions[0].area_m2, 25.0, 1e-9);
+  EXPECT_EQ(r->graph.floors[0].frame.unit_scale_m, 1.0);
+  EXPECT_THAT(r->warnings, ElementsAre("units: $INSUNITS = 4 (mm) makes walls span 0.01 x 0.01 m: "
+                                       "read as m instead (walls span 5.00 x 5.00 m); --units "
+                                       "overrides"));
 }
 
 TEST(DxfBadInputTest, TooManyEntities) {

@@ -122,6 +122,35 @@ TEST(LayerGlobTest, CaseInsensitiveWildcards) {
   EXPECT_FALSE(LayerMatchesAny({}, "DOORS"));
 }
 
+// Latin-1 letters in UTF-8 fold like ASCII ones: German and French layer names match either case.
+TEST(LayerGlobTest, Latin1LettersFoldCase) {
+  EXPECT_TRUE(LayerGlobMatch("*WÄNDE*", "Wände"));
+  EXPECT_TRUE(LayerGlobMatch("*wände*", "AUSSENWÄNDE"));
+  EXPECT_TRUE(LayerGlobMatch("*FENÊTRE*", "fenêtres"));
+  EXPECT_FALSE(LayerGlobMatch("*WÄNDE*", "Wande"));
+}
+
+// The default roles of layers as architects name them, by what the pipeline keeps out of walls.
+TEST(LayerGlobTest, DefaultRolesKeepFurnitureOutOfWalls) {
+  const DxfOptions o;
+  for (const char* furniture : {"A-FURN", "Möbel", "MOBILIER-CHAISES", "Einrichtung", "Stühle",
+                                "A-ANNO-DIMS", "Bemaßung", "A-WALL-PATT", "Schraffur", "P-SANR-FIXT",
+                                "WC-Details", "Achsen", "Wandschrank"}) {
+    EXPECT_TRUE(LayerMatchesAny(o.ignore_layers, furniture)) << furniture;
+  }
+  for (const char* wall : {"A-WALL", "Wände", "MURS", "Wand", "Innenwand"}) {
+    EXPECT_TRUE(LayerMatchesAny(o.wall_layers, wall)) << wall;
+    EXPECT_FALSE(LayerMatchesAny(o.ignore_layers, wall)) << wall;
+  }
+  for (const char* room : {"Offices", "Meeting rooms", "Rooms", "Raum", "Räume", "Space",
+                           "A-AREA", "RAUMPOLYGON", "ROOM-NUMBERS"}) {
+    EXPECT_TRUE(LayerMatchesAny(o.room_layers, room)) << room;
+  }
+  for (const char* door : {"Türen", "TUER", "PORTES", "doors_marker"}) {
+    EXPECT_TRUE(LayerMatchesAny(o.door_layers, door)) << door;
+  }
+}
+
 class LayerRolesTest : public ::testing::Test {
  protected:
   void SetUp() override {
@@ -164,7 +193,7 @@ TEST_F(LayerRolesTest, Errors) {
   std::string path = Write("walls: [A-WALL]\nwals: [X]\n");
   EXPECT_EQ(LoadLayerRoles(path, DxfOptions()).status().ToString(),
             path + ": wals: unknown key (known keys: walls, doors, windows, stairs, elevators, "
-                   "texts, door_blocks)");
+                   "texts, rooms, ignore, door_blocks)");
   path = Write("walls: A-WALL\n");
   EXPECT_EQ(LoadLayerRoles(path, DxfOptions()).status().ToString(),
             path + ":1: walls: expected a list of layer patterns, e.g. walls: [A-WALL, \"WALL*\"]");

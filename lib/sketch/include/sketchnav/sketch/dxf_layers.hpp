@@ -13,7 +13,8 @@
 namespace sketchnav::sketch {
 
 /// True if `name` matches the glob `pattern`: `*` matches any run of characters (also none), `?`
-/// exactly one character, everything else itself; ASCII letters compare case-insensitively.
+/// exactly one byte, everything else itself; ASCII letters and the Latin-1 letters of UTF-8
+/// (Ä/ä, É/é, ...) compare case-insensitively.
 bool LayerGlobMatch(const std::string& pattern, const std::string& name);
 
 /// True if `name` matches any of `patterns`.
@@ -27,6 +28,8 @@ bool LayerMatchesAny(const std::vector<std::string>& patterns, const std::string
 ///     stairs: [STAIRS]
 ///     elevators: [LIFT*]
 ///     texts: [A-ANNO-RMNM]
+///     rooms: [A-AREA, Raumpolygon]   # closed room outlines (DxfOptions::room_layers)
+///     ignore: ["*FURN*"]             # never walls, doors, ... (DxfOptions::ignore_layers)
 ///     door_blocks: ["*DOOR*"]   # block names, not layers (DxfOptions::door_blocks)
 ///
 /// Every key is optional; a key that is present replaces that role's whole list (an empty list

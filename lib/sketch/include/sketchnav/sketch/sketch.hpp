@@ -110,18 +110,51 @@ struct RasterOptions {
 /// unit conversion), areas m^2. Defaults suit architectural plans of buildings.
 struct DxfOptions {
   /// Metres per drawing unit (>= 0); 0 = take it from the header's `$INSUNITS` (1 in, 2 ft, 4 mm,
-  /// 5 cm, 6 m, ...; metres if absent or 0 = unitless). Set it when the header is wrong.
+  /// 5 cm, 6 m, ...) and check it (see `infer_units`). Set it when the header is wrong.
   double unit_scale_m = 0.0;
-  /// Layer roles: glob patterns (case-insensitive, `*` and `?`) per role. A layer matching no
-  /// pattern is ignored. Defaults cover common CAD names. Entities on layer "0" inside a block take
-  /// the layer of the INSERT that places them (the DXF rule), so door blocks drawn on layer 0 and
-  /// inserted on A-DOOR are doors. Window layers close their openings like walls.
-  std::vector<std::string> wall_layers = {"A-WALL*", "WALL*", "*WALLS*", "MAUER*", "0-WALL*"};
-  std::vector<std::string> door_layers = {"A-DOOR*", "DOOR*", "*DOORS*"};
-  std::vector<std::string> window_layers = {"A-GLAZ*", "WINDOW*", "*WINDOWS*"};
-  std::vector<std::string> stair_layers = {"STAIR*", "A-FLOR-STRS*", "*STAIRS*"};
-  std::vector<std::string> elevator_layers = {"ELEV*", "A-FLOR-EVTR*", "*LIFT*"};
+  /// With unit_scale_m = 0: when `$INSUNITS` is absent or 0 (unitless), or gives a building no
+  /// one builds, the unit among mm, cm, m, in and ft that makes the drawing plausible is used
+  /// (walls spanning 2-500 m, door swings 0.6-2.5 m, room outlines 4-200 m^2 in the median;
+  /// unitless drawings prefer metres, others their header's unit, when plausible), with one
+  /// warning naming the unit and why. false = the header's unit, metres if none.
+  bool infer_units = true;
+  /// Layer roles: glob patterns (case-insensitive for ASCII and Latin-1 letters, `*` and `?`)
+  /// per role. A layer matching no pattern is ignored, unless no layer matches `wall_layers`: then
+  /// every layer that has no other role and is not in `ignore_layers` holds walls (with a
+  /// warning). Defaults cover common English, German and French CAD names. Entities on layer "0"
+  /// inside a block take the layer of the INSERT that places them (the DXF rule), so door blocks
+  /// drawn on layer 0 and inserted on A-DOOR are doors. Window layers close their openings like
+  /// walls.
+  std::vector<std::string> wall_layers = {"A-WALL*", "WALL*",   "*WALLS*",   "MAUER*",  "0-WALL*",
+                                          "*WAND*",  "*WÄNDE*", "*WAENDE*",  "MUR",     "MURS",
+                                          "MUR-*",   "MURS-*",  "*-MURS*",   "*MURO*",  "*PARED*",
+                                          "*CLOISON*"};
+  std::vector<std::string> door_layers = {"A-DOOR*", "*DOOR*", "*TÜR*", "*TUER*", "*PORTE*",
+                                          "*PUERTA*"};
+  std::vector<std::string> window_layers = {"A-GLAZ*",   "WINDOW*",   "*WINDOWS*", "*FENSTER*",
+                                            "*FENETRE*", "*FENÊTRE*", "*VENTANA*"};
+  std::vector<std::string> stair_layers = {"STAIR*", "A-FLOR-STRS*", "*STAIRS*", "*TREPPE*",
+                                           "*ESCALIER*"};
+  std::vector<std::string> elevator_layers = {"ELEV*", "A-FLOR-EVTR*", "*LIFT*", "*AUFZUG*",
+                                              "*ASCENSEUR*"};
   std::vector<std::string> text_layers = {"*"};  ///< TEXT/MTEXT on these layers name rooms.
+  /// Room-boundary layers: closed polylines on them outline rooms (usage or area plans). The
+  /// texts inside such an outline name the region that holds it; the outlines also serve the
+  /// unit check (`infer_units`). They are never walls.
+  std::vector<std::string> room_layers = {"*ROOM*",   "*RAUM*",  "*RÄUME*", "*RAEUME*",
+                                          "*SPACE*",  "A-AREA*", "AREA*",   "*OFFICE*",
+                                          "*MEETING*", "*LOCAUX*", "*ZIMMER*", "*NUTZUNG*"};
+  /// Layers that are never walls, doors, windows, stairs or elevators, whatever the patterns
+  /// above say (checked first): furniture, chairs, sanitary fixtures, equipment, dimensions,
+  /// hatching, text, grids and axes, in English, German and French CAD usage. Texts on them
+  /// still name rooms unless they are dimension layers. `[]` turns the exclusion off.
+  std::vector<std::string> ignore_layers = {
+      "*FURN*",   "*MÖBEL*",   "*MOEBEL*", "*MOBIL*",    "*EINRICHT*", "*INVENTAR*", "*CHAIR*",
+      "*STUHL*",  "*STÜHLE*",  "*STUEHLE*", "*SEAT*",    "*DESK*",     "*TABLE*",    "*TISCH*",
+      "*SCHRANK*", "*EQUIP*",  "*SANIT*",  "*PLUMB*",    "*WC*",       "*TOILET*",   "*FIXT*",
+      "*DIM*",    "*BEMA*",    "*COTA*",   "*COTE*",     "*HATCH*",    "*SCHRAFF*",  "*HACHUR*",
+      "*PATT*",   "*TEXT*",    "*ANNO*",   "*BESCHRIFT*", "*GRID*",    "*ACHS*",     "*AXIS*",
+      "*AXES*",   "*PATH*",    "*DEFPOINTS*", "*TITLE*", "*OBJECT*",   "*OBJEKT*"};
   /// Block names (glob patterns, case-insensitive) that are door symbols wherever they are
   /// inserted: their layer-0 geometry is a door symbol even when the INSERT sits on a wall layer
   /// (a door block placed on A-WALL would otherwise draw its swing arc as a wall). Geometry on
@@ -154,6 +187,12 @@ struct DxfOptions {
   double max_wall_thickness_m = 0.6;
   /// Faces smaller than this (m^2, >= 0) are not regions (wall solids, shafts).
   double min_region_area_m2 = 1.0;
+  /// Furniture drawn on a wall layer: a connected piece of wall-layer geometry that touches no
+  /// larger piece, is at most this long (m, bounding-box side, >= 0) and has no edge in line
+  /// with a wall face within max_opening_width_m (a pier between two doors has) is dropped
+  /// (desks, machines, pillars: their area belongs to the room around them). 0 = keep all.
+  /// Default 2.5.
+  double max_furniture_size_m = 2.5;
   /// Refuse drawings with more entities than this (> 0; after block expansion, each flattened arc
   /// counted once and each wall segment once more).
   int64_t max_entities = 2'000'000;

@@ -1,0 +1,302 @@
+// Repairs of the DXF pipeline's graph (dxf_repair.hpp).
+
+#include "dxf_repair.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <map>
+#include <set>
+#include <utility>
+
+#include "sketchnav/core/geometry.hpp"
+#include "sketchnav/graph/validate.hpp"
+
+namespace sketchnav::sketch::dxf {
+namespace {
+
+using core::Ring;
+using core::Vec2;
+
+constexpr double kSame = 1e-9;  // m: vertices this close are one point
+constexpr double kMinPortalM = 0.05;
+
+std::string Place(const Vec2& p) {
+  char buf[64];
+  std::snprintf(buf, sizeof(buf), "(%.2f, %.2f)", p.x(), p.y());
+  return buf;
+}
+
+// One kind of repair: how many and where (the first three).
+struct Tally {
+  int count = 0;
+  std::string places;
+  void Add(const Vec2& where) {
+    if (count < 3) places += (count ? ", " : "") + Place(where);
+    ++count;
+  }
+  std::string Text(const std::string& what) const {
+    return std::to_string(count) + " " + what + " (at " + places + (count > 3 ? ", ..." : "") +
+           " m)";
+  }
+};
+
+// Inserts into `ring` every vertex that lies on a non-adjacent edge (so that touching becomes a
+// repeated vertex), then removes consecutive duplicates.
+Ring SplitEdgesAtVertices(const Ring& ring) {
+  Ring out;
+  const size_t n = ring.size();
+  for (size_t i = 0; i < n; ++i) {
+    const Vec2& a = ring[i];
+    const Vec2& b = ring[(i + 1) % n];
+    std::vector<std::pair<double, Vec2>> on;
+    const Vec2 d = b - a;
+    const double len2 = d.squaredNorm();
+    for (size_t j = 0; j < n && len2 > 0.0; ++j) {
+      if (j == i || j == (i + 1) % n) continue;
+      const Vec2& p = ring[j];
+      if (core::PointSegmentDistance(p, a, b) > kSame) continue;
+      const double t = (p - a).dot(d) / len2;
+      if (t > 0.0 && t < 1.0) on.emplace_back(t, p);
+    }
+    std::sort(on.begin(), on.end(), [](const auto& x, const auto& y) { return x.first < y.first; });
+    out.push_back(a);
+    for (const auto& [t, p] : on) out.push_back(p);
+  }
+  Ring clean;
+  for (const Vec2& p : out) {
+    if (clean.empty() || (p - clean.back()).norm() > kSame) clean.push_back(p);
+  }
+  while (clean.size() > 1 && (clean.front() - clean.back()).norm() <= kSame) clean.pop_back();
+  return clean;
+}
+
+// Splits a closed ring at repeated vertices into loops without repeats.
+std::vector<Ring> SplitAtRepeats(const Ring& ring) {
+  std::vector<Ring> loops;
+  Ring stack;
+  for (const Vec2& p : ring) {
+    size_t found = stack.size();
+    for (size_t k = 0; k < stack.size(); ++k) {
+      if ((stack[k] - p).norm() <= kSame) {
+        found = k;
+        break;
+      }
+    }
+    if (found < stack.size()) {
+      Ring loop(stack.begin() + static_cast<std::ptrdiff_t>(found), stack.end());
+      stack.resize(found + 1);
+      if (loop.size() >= 3) loops.push_back(std::move(loop));
+      continue;
+    }
+    stack.push_back(p);
+  }
+  if (stack.size() >= 3) loops.push_back(std::move(stack));
+  return loops;
+}
+
+// True if hole `h` lies strictly inside `outer`: every vertex inside and off its boundary, no
+// edges touching.
+bool StrictlyInside(const Ring& h, const Ring& outer) {
+  for (const Vec2& p : h) {
+    if (!core::RingContains(outer, p)) return false;
+  }
+  for (size_t i = 0; i < h.size(); ++i) {
+    const Vec2& a0 = h[i];
+    const Vec2& a1 = h[(i + 1) % h.size()];
+    for (size_t j = 0; j < outer.size(); ++j) {
+      if (core::SegmentsIntersect(a0, a1, outer[j], outer[(j + 1) % outer.size()])) return false;
+    }
+  }
+  return true;
+}
+
+// Rebuilds a region's polygon from its rings: touching points split, the largest
+// counter-clockwise loop is the outer ring, clockwise loops and holes strictly inside it stay.
+void RepairPolygon(graph::Region& r) {
+  std::vector<Ring> ccw;
+  std::vector<Ring> cw;
+  auto sort_in = [&](const Ring& ring) {
+    for (Ring& loop : SplitAtRepeats(SplitEdgesAtVertices(ring))) {
+      const double a = core::SignedArea(loop);
+      if (a > 0.0) ccw.push_back(std::move(loop));
+      else if (a < 0.0) cw.push_back(std::move(loop));
+    }
+  };
+  sort_in(r.polygon.outer);
+  for (const Ring& h : r.polygon.holes) sort_in(h);
+  if (ccw.empty()) {
+    r.polygon.outer.clear();
+    return;
+  }
+  size_t best = 0;
+  for (size_t i = 1; i < ccw.size(); ++i) {
+    if (core::SignedArea(ccw[i]) > core::SignedArea(ccw[best])) best = i;
+  }
+  core::Polygon poly;
+  poly.outer = ccw[best];
+  for (Ring& h : cw) {
+    if (StrictlyInside(h, poly.outer)) poly.holes.push_back(std::move(h));
+  }
+  r.polygon = std::move(poly);
+  r.area_m2 = core::Area(r.polygon);
+  if (!core::PolygonContains(r.polygon, r.task_point)) {
+    r.task_point = core::PoleOfInaccessibility(r.polygon, 0.05);
+  }
+}
+
+// The longest part of portal p's segment whose samples (every 1 cm) lie within `tol` of both
+// regions' boundaries; false if shorter than kMinPortalM.
+bool ClipPortal(graph::Portal& p, const graph::Region& a, const graph::Region& b, double tol) {
+  const double len = (p.p1 - p.p0).norm();
+  const int n = std::max(2, static_cast<int>(std::ceil(len / 0.01)));
+  int run_start = -1;
+  int best_start = -1;
+  int best_end = -1;
+  for (int i = 0; i <= n + 1; ++i) {
+    bool on = false;
+    if (i <= n) {
+      const Vec2 s = p.p0 + (p.p1 - p.p0) * (static_cast<double>(i) / n);
+      on = core::PolygonBoundaryDistance(a.polygon, s) <= tol &&
+           core::PolygonBoundaryDistance(b.polygon, s) <= tol;
+    }
+    if (on && run_start < 0) run_start = i;
+    if (!on && run_start >= 0) {
+      if (best_start < 0 || i - 1 - run_start > best_end - best_start) {
+        best_start = run_start;
+        best_end = i - 1;
+      }
+      run_start = -1;
+    }
+  }
+  if (best_start < 0) return false;
+  const Vec2 q0 = p.p0 + (p.p1 - p.p0) * (static_cast<double>(best_start) / n);
+  const Vec2 q1 = p.p0 + (p.p1 - p.p0) * (static_cast<double>(best_end) / n);
+  if ((q1 - q0).norm() < kMinPortalM) return false;
+  p.p0 = q0;
+  p.p1 = q1;
+  p.width_m = (q1 - q0).norm();
+  return true;
+}
+
+// "regions[12] (r3): ..." -> 12; -1 if `e` does not start with `prefix`[index].
+int ItemIndex(const std::string& e, const std::string& prefix) {
+  if (e.compare(0, prefix.size(), prefix) != 0) return -1;
+  size_t i = prefix.size();
+  int v = 0;
+  bool any = false;
+  while (i < e.size() && e[i] >= '0' && e[i] <= '9') {
+    v = v * 10 + (e[i] - '0');
+    any = true;
+    ++i;
+  }
+  return any && i < e.size() && e[i] == ']' ? v : -1;
+}
+
+// "regions r3 and r7 overlap on floor ..." -> {"r3", "r7"}.
+std::pair<std::string, std::string> OverlapIds(const std::string& e) {
+  const std::string head = "regions ";
+  if (e.compare(0, head.size(), head) != 0) return {};
+  const size_t and_at = e.find(" and ", head.size());
+  const size_t overlap_at = e.find(" overlap", and_at == std::string::npos ? 0 : and_at);
+  if (and_at == std::string::npos || overlap_at == std::string::npos) return {};
+  return {e.substr(head.size(), and_at - head.size()),
+          e.substr(and_at + 5, overlap_at - and_at - 5)};
+}
+
+}  // namespace
+
+void RepairGraph(graph::RegionGraph& g, std::vector<std::string>& warnings) {
+  const graph::ValidationOptions options;
+  // Portals are clipped a little inside the validator's tolerance, so rounding cannot push them
+  // back out.
+  const double clip_tol = 0.9 * options.portal_tolerance_m;
+  Tally repaired, dropped_regions, clipped, dropped_portals;
+  std::set<std::string> tried;  // regions whose polygon was rebuilt once already
+  for (int round = 0; round < 4; ++round) {
+    const graph::ValidationReport report = graph::ValidateGraph(g, options);
+    if (report.ok()) break;
+    std::set<size_t> bad_regions;
+    std::set<size_t> bad_portals;
+    std::set<std::string> drop;
+    std::map<std::string, size_t> index;
+    for (size_t i = 0; i < g.regions.size(); ++i) index.emplace(g.regions[i].id, i);
+    for (const std::string& e : report.errors) {
+      const int r = ItemIndex(e, "regions[");
+      const int p = ItemIndex(e, "portals[");
+      const auto [ida, idb] = OverlapIds(e);
+      if (r >= 0 && static_cast<size_t>(r) < g.regions.size()) bad_regions.insert(r);
+      if (p >= 0 && static_cast<size_t>(p) < g.portals.size()) bad_portals.insert(p);
+      if (!ida.empty() && index.count(ida) && index.count(idb)) {
+        const graph::Region& a = g.regions[index[ida]];
+        const graph::Region& b = g.regions[index[idb]];
+        drop.insert(a.area_m2 < b.area_m2 ? a.id : b.id);
+      }
+    }
+    for (size_t i : bad_regions) {
+      graph::Region& r = g.regions[i];
+      if (tried.insert(r.id).second) {
+        RepairPolygon(r);
+        if (r.polygon.outer.size() >= 3) {
+          repaired.Add(r.task_point);
+          continue;
+        }
+      }
+      drop.insert(r.id);
+    }
+    for (size_t i : bad_portals) {
+      graph::Portal& p = g.portals[i];
+      const auto ia = index.find(p.a);
+      const auto ib = index.find(p.b);
+      if (ia == index.end() || ib == index.end() || drop.count(p.a) || drop.count(p.b) ||
+          bad_regions.count(ia->second) || bad_regions.count(ib->second)) {
+        continue;  // decided with its regions (or on the next round)
+      }
+      const Vec2 mid = p.Midpoint();
+      if (ClipPortal(p, g.regions[ia->second], g.regions[ib->second], clip_tol)) {
+        clipped.Add(mid);
+      } else {
+        p.id.clear();  // marks it for removal
+        dropped_portals.Add(mid);
+      }
+    }
+    std::vector<graph::Region> kept;
+    for (graph::Region& r : g.regions) {
+      if (drop.count(r.id)) {
+        dropped_regions.Add(r.task_point);
+      } else {
+        kept.push_back(std::move(r));
+      }
+    }
+    g.regions = std::move(kept);
+    std::vector<graph::Portal> kept_portals;
+    for (graph::Portal& p : g.portals) {
+      if (p.id.empty()) continue;
+      if (drop.count(p.a) || drop.count(p.b)) {
+        dropped_portals.Add(p.Midpoint());
+        continue;
+      }
+      kept_portals.push_back(std::move(p));
+    }
+    g.portals = std::move(kept_portals);
+  }
+  if (repaired.count > 0) {
+    warnings.push_back("repaired " + repaired.Text("region polygons that touched themselves or had "
+                                                   "holes not inside them (split at the touching "
+                                                   "points)"));
+  }
+  if (dropped_regions.count > 0) {
+    warnings.push_back("dropped " + dropped_regions.Text("regions that could not be made valid "
+                                                         "(polygons not simple, or overlapping a "
+                                                         "larger region)"));
+  }
+  if (clipped.count > 0) {
+    warnings.push_back("clipped " + clipped.Text("portals to their regions' shared boundary"));
+  }
+  if (dropped_portals.count > 0) {
+    warnings.push_back("dropped " + dropped_portals.Text("portals off their regions' shared "
+                                                         "boundary or of dropped regions"));
+  }
+}
+
+}  // namespace sketchnav::sketch::dxf
