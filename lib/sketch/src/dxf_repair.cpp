@@ -20,6 +20,7 @@ using core::Vec2;
 
 constexpr double kSame = 1e-9;  // m: vertices this close are one point
 constexpr double kMinPortalM = 0.05;
+constexpr double kMinPieceM2 = 1.0;  // split-off pieces smaller than this are dropped
 
 std::string Place(const Vec2& p) {
   char buf[64];
@@ -113,7 +114,9 @@ bool StrictlyInside(const Ring& h, const Ring& outer) {
 
 // Rebuilds a region's polygon from its rings: touching points split, the largest
 // counter-clockwise loop is the outer ring, clockwise loops and holes strictly inside it stay.
-void RepairPolygon(graph::Region& r) {
+// Returns the other counter-clockwise loops of at least 1 m^2 (pieces split off), largest first,
+// each with the clockwise loops inside it.
+std::vector<core::Polygon> RepairPolygon(graph::Region& r) {
   std::vector<Ring> ccw;
   std::vector<Ring> cw;
   auto sort_in = [&](const Ring& ring) {
@@ -127,22 +130,26 @@ void RepairPolygon(graph::Region& r) {
   for (const Ring& h : r.polygon.holes) sort_in(h);
   if (ccw.empty()) {
     r.polygon.outer.clear();
-    return;
+    return {};
   }
-  size_t best = 0;
-  for (size_t i = 1; i < ccw.size(); ++i) {
-    if (core::SignedArea(ccw[i]) > core::SignedArea(ccw[best])) best = i;
+  std::stable_sort(ccw.begin(), ccw.end(), [](const Ring& x, const Ring& y) {
+    return core::SignedArea(x) > core::SignedArea(y);
+  });
+  std::vector<core::Polygon> pieces;
+  for (Ring& outer : ccw) {
+    core::Polygon poly;
+    poly.outer = std::move(outer);
+    for (const Ring& h : cw) {
+      if (StrictlyInside(h, poly.outer)) poly.holes.push_back(h);
+    }
+    if (pieces.empty() || core::Area(poly) >= kMinPieceM2) pieces.push_back(std::move(poly));
   }
-  core::Polygon poly;
-  poly.outer = ccw[best];
-  for (Ring& h : cw) {
-    if (StrictlyInside(h, poly.outer)) poly.holes.push_back(std::move(h));
-  }
-  r.polygon = std::move(poly);
+  r.polygon = std::move(pieces.front());
   r.area_m2 = core::Area(r.polygon);
   if (!core::PolygonContains(r.polygon, r.task_point)) {
     r.task_point = core::PoleOfInaccessibility(r.polygon, 0.05);
   }
+  return {std::make_move_iterator(pieces.begin() + 1), std::make_move_iterator(pieces.end())};
 }
 
 // The longest part of portal p's segment whose samples (every 1 cm) lie within `tol` of both
@@ -233,17 +240,29 @@ void RepairGraph(graph::RegionGraph& g, std::vector<std::string>& warnings) {
         drop.insert(a.area_m2 < b.area_m2 ? a.id : b.id);
       }
     }
+    std::vector<graph::Region> split_off;
     for (size_t i : bad_regions) {
       graph::Region& r = g.regions[i];
       if (tried.insert(r.id).second) {
-        RepairPolygon(r);
+        std::vector<core::Polygon> pieces = RepairPolygon(r);
         if (r.polygon.outer.size() >= 3) {
           repaired.Add(r.task_point);
+          for (size_t k = 0; k < pieces.size(); ++k) {
+            graph::Region piece = r;
+            piece.id = r.id + "." + std::to_string(k + 2);
+            if (r.name == r.id) piece.name = piece.id;
+            piece.polygon = std::move(pieces[k]);
+            piece.area_m2 = core::Area(piece.polygon);
+            piece.task_point = core::PoleOfInaccessibility(piece.polygon, 0.05);
+            tried.insert(piece.id);
+            split_off.push_back(std::move(piece));
+          }
           continue;
         }
       }
       drop.insert(r.id);
     }
+    for (graph::Region& piece : split_off) g.regions.push_back(std::move(piece));
     for (size_t i : bad_portals) {
       graph::Portal& p = g.portals[i];
       const auto ia = index.find(p.a);
@@ -283,7 +302,8 @@ void RepairGraph(graph::RegionGraph& g, std::vector<std::string>& warnings) {
   if (repaired.count > 0) {
     warnings.push_back("repaired " + repaired.Text("region polygons that touched themselves or had "
                                                    "holes not inside them (split at the touching "
-                                                   "points)"));
+                                                   "points into separate regions; holes not "
+                                                   "inside dropped)"));
   }
   if (dropped_regions.count > 0) {
     warnings.push_back("dropped " + dropped_regions.Text("regions that could not be made valid "

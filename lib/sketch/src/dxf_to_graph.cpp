@@ -352,18 +352,116 @@ class Builder {
     }
   }
 
-  // Furniture drawn on a wall layer (DxfOptions::max_furniture_size_m): pieces of connected wall
-  // geometry that touch no larger piece, are small, and have no edge in line with a wall face.
+  // Furniture drawn on a wall layer (DxfOptions::max_furniture_size_m). Small closed shapes
+  // (closed polylines, circles) are judged one by one: furniture unless they touch the wall
+  // structure or continue a wall face; desks, chairs and tables that touch each other stay
+  // furniture. Other small connected pieces are furniture unless they continue a wall face. The
+  // structure is what is left: connected pieces larger than max_size. A drawing whose walls are
+  // all small closed shapes (wall pieces drawn one by one) is judged by connected pieces alone.
   void DropFurniture() {
     const double max_size = options_.max_furniture_size_m;
     if (max_size <= 0.0 || ends_.empty()) return;
     for (const auto& [a, b] : ends_) segs_.push_back({P(a), P(b)});
     Box2Extent();
     const SegmentIndex index(segs_, cell_);
+    std::vector<bool> small_closed(wall_shapes_.size(), false);
+    for (size_t k = 0; k < wall_shapes_.size(); ++k) {
+      const dxf::Shape& sh = *wall_shapes_[k];
+      if (!sh.closed || sh.points.size() < 3) continue;
+      core::Box2 box;
+      for (const Vec2& p : sh.points) box.Extend(p);
+      small_closed[k] = std::max(box.max.x() - box.min.x(), box.max.y() - box.min.y()) <= max_size;
+    }
+    FurniturePieces pieces = Pieces(index, small_closed, true);
+    if (!pieces.any_large) pieces = Pieces(index, small_closed, false);
+    if (!pieces.any_large) {
+      segs_.clear();
+      return;
+    }
     const size_t n = ends_.size();
+    // The structure's segments in an index of their own: dense furniture would make every
+    // query of the full index scan thousands of its segments.
+    std::vector<Seg> structure;
+    for (size_t i = 0; i < n; ++i) {
+      if (!pieces.small.at(pieces.of[i])) structure.push_back(segs_[i]);
+    }
+    const SegmentIndex structure_index(structure, cell_);
+    // Per piece: kept when it continues a wall face, or (small closed shapes) touches the
+    // structure.
+    std::map<int, bool> keep;  // ordered: deterministic
+    for (size_t i = 0; i < n; ++i) {
+      const int piece = pieces.of[i];
+      if (!pieces.small.at(piece)) continue;
+      bool& k = keep[piece];
+      if (!k) {
+        k = ContinuesWallFace(segs_[i], structure, structure_index) ||
+            (pieces.closed[i] && TouchesStructure(segs_[i], structure, structure_index));
+      }
+    }
+    std::vector<std::pair<int, int>> kept_ends;
+    std::vector<int> kept_shape;
+    std::vector<bool> shape_kept(wall_shapes_.size(), false);
+    std::vector<bool> shape_dropped(wall_shapes_.size(), false);
+    std::set<int> dropped;
+    for (size_t i = 0; i < n; ++i) {
+      const int piece = pieces.of[i];
+      const size_t shape = static_cast<size_t>(end_shape_[i]);
+      if (pieces.small.at(piece) && !keep[piece]) {
+        dropped.insert(piece);
+        shape_dropped[shape] = true;
+        continue;
+      }
+      shape_kept[shape] = true;
+      kept_ends.push_back(ends_[i]);
+      kept_shape.push_back(end_shape_[i]);
+    }
+    segs_.clear();
+    if (dropped.empty()) return;
+    ends_ = std::move(kept_ends);
+    end_shape_ = std::move(kept_shape);
+    std::map<std::string, int> per_layer;
+    std::vector<const dxf::Shape*> shapes;
+    for (size_t k = 0; k < wall_shapes_.size(); ++k) {
+      if (shape_dropped[k] && !shape_kept[k]) {
+        ++per_layer[wall_shapes_[k]->layer];
+      } else {
+        shapes.push_back(wall_shapes_[k]);
+      }
+    }
+    wall_shapes_ = std::move(shapes);
+    std::string layers;
+    for (const auto& [layer, count] : per_layer) {
+      layers += (layers.empty() ? "" : ", ") + layer + ": " + std::to_string(count);
+    }
+    const size_t count = dropped.size();
+    furniture_warning_ = "furniture by shape: " + std::to_string(count) +
+                         (count == 1 ? " free-standing piece" : " free-standing pieces") +
+                         " on wall layers, at most " + core::FormatNumber(max_size) +
+                         " m and not in line with a wall, are not walls (shapes per layer: " +
+                         layers + "; max_furniture_size_m)";
+  }
+
+  // Wall segments grouped into pieces: connected through shared vertices or touching (within the
+  // snap tolerance); with `separate_closed`, each small closed shape is a piece of its own that
+  // joins nothing.
+  struct FurniturePieces {
+    std::vector<int> of;          // segment -> piece id (the lowest segment index in it)
+    std::map<int, bool> small;    // piece -> bounding box side <= max_furniture_size_m
+    std::vector<bool> closed;     // segment belongs to a separate small closed shape
+    bool any_large = false;
+  };
+
+  FurniturePieces Pieces(const SegmentIndex& index, const std::vector<bool>& small_closed,
+                         bool separate_closed) const {
+    const size_t n = ends_.size();
+    FurniturePieces out;
+    out.closed.assign(n, false);
+    if (separate_closed) {
+      for (size_t i = 0; i < n; ++i) out.closed[i] = small_closed[static_cast<size_t>(end_shape_[i])];
+    }
     std::vector<int> parent(n);
     for (size_t i = 0; i < n; ++i) parent[i] = static_cast<int>(i);
-    std::function<int(int)> find = [&](int x) {
+    auto find = [&](int x) {
       while (parent[static_cast<size_t>(x)] != x) {
         parent[static_cast<size_t>(x)] = parent[static_cast<size_t>(parent[static_cast<size_t>(x)])];
         x = parent[static_cast<size_t>(x)];
@@ -375,105 +473,84 @@ class Builder {
       y = find(y);
       if (x != y) parent[static_cast<size_t>(std::max(x, y))] = std::min(x, y);
     };
+    // Segments join when they may: two separate closed shapes' segments only within one shape.
+    auto may_join = [&](size_t i, size_t j) {
+      if (!out.closed[i] && !out.closed[j]) return true;
+      return out.closed[i] && out.closed[j] && end_shape_[i] == end_shape_[j];
+    };
     std::vector<int> first_at(points_.size(), -1);
     const double tol = options_.snap_tolerance_m;
     for (size_t i = 0; i < n; ++i) {
       for (int v : {ends_[i].first, ends_[i].second}) {
         int& f = first_at[static_cast<size_t>(v)];
-        if (f < 0) f = static_cast<int>(i);
-        else unite(f, static_cast<int>(i));
+        if (f < 0) {
+          f = static_cast<int>(i);
+        } else if (may_join(static_cast<size_t>(f), i)) {
+          unite(f, static_cast<int>(i));
+        }
       }
       const Seg& s = segs_[i];
       for (int j : index.Query(s.a.cwiseMin(s.b), s.a.cwiseMax(s.b), tol)) {
-        if (static_cast<size_t>(j) <= i) continue;
+        if (static_cast<size_t>(j) <= i || !may_join(i, static_cast<size_t>(j))) continue;
         const Seg& t = segs_[static_cast<size_t>(j)];
         if (SegmentDistance(s.a, s.b, t.a, t.b) <= tol) unite(static_cast<int>(i), j);
       }
     }
-    std::map<int, core::Box2> boxes;  // root -> extent (ordered: deterministic)
+    // Closed shapes sharing a vertex with structure got joined to another piece's vertex only
+    // when may_join allowed it; pieces of separate shapes are whole shapes.
+    std::map<int, core::Box2> boxes;  // ordered: deterministic
+    out.of.resize(n);
     for (size_t i = 0; i < n; ++i) {
-      core::Box2& box = boxes[find(static_cast<int>(i))];
+      out.of[i] = find(static_cast<int>(i));
+      core::Box2& box = boxes[out.of[i]];
       box.Extend(segs_[i].a);
       box.Extend(segs_[i].b);
     }
-    auto small = [&](int root) {
-      const core::Box2& b = boxes[root];
-      return std::max(b.max.x() - b.min.x(), b.max.y() - b.min.y()) <= max_size;
-    };
-    bool any_large = false;
-    for (const auto& [root, box] : boxes) any_large = any_large || !small(root);
-    if (!any_large) {
-      segs_.clear();
-      return;
+    for (const auto& [piece, box] : boxes) {
+      const bool small = std::max(box.max.x() - box.min.x(), box.max.y() - box.min.y()) <=
+                         options_.max_furniture_size_m;
+      out.small[piece] = small;
+      out.any_large = out.any_large || !small;
     }
-    // A small piece stays when one of its edges runs in line with a face of a large piece
-    // within an opening's width (a pier between two doors, a wall stub beside a gap).
-    std::map<int, bool> keep;
-    for (size_t i = 0; i < n; ++i) {
-      const int root = find(static_cast<int>(i));
-      if (!small(root)) continue;
-      bool& k = keep[root];
-      if (k) continue;
-      const Seg& s = segs_[i];
-      const double len = (s.b - s.a).norm();
-      if (len < 0.05) continue;
-      const Vec2 u = (s.b - s.a) / len;
-      for (int j : index.Query(s.a.cwiseMin(s.b), s.a.cwiseMax(s.b), options_.max_opening_width_m)) {
-        if (small(find(j))) continue;
-        const Seg& w = segs_[static_cast<size_t>(j)];
-        const double wl = (w.b - w.a).norm();
-        if (wl <= 0.0) continue;
-        const Vec2 v = (w.b - w.a) / wl;
-        if (std::fabs(Cross(u, v)) > 0.0872) continue;  // sin 5 deg
-        if (std::fabs(Cross(v, s.a - w.a)) <= 0.02 && std::fabs(Cross(v, s.b - w.a)) <= 0.02 &&
-            SegmentDistance(s.a, s.b, w.a, w.b) <= options_.max_opening_width_m) {
-          k = true;
-          break;
-        }
-      }
+    return out;
+  }
+
+  // True if segment s, of length >= 5 cm, continues a face of the structure longer than
+  // max_wall_thickness_m (end caps do not count): parallel (5 deg), on the same line (2 cm),
+  // beyond its end (projections onto the line do not overlap) and at most max_opening_width_m
+  // away (a pier between two doors, a wall stub beside a gap).
+  bool ContinuesWallFace(const Seg& s, const std::vector<Seg>& structure,
+                         const SegmentIndex& index) const {
+    const double len = (s.b - s.a).norm();
+    if (len < 0.05) return false;
+    const Vec2 u = (s.b - s.a) / len;
+    const double reach = options_.max_opening_width_m;
+    for (int j : index.Query(s.a.cwiseMin(s.b), s.a.cwiseMax(s.b), reach)) {
+      const Seg& w = structure[static_cast<size_t>(j)];
+      const double wl = (w.b - w.a).norm();
+      if (wl <= options_.max_wall_thickness_m) continue;  // a jamb's end cap is no face to continue
+      const Vec2 v = (w.b - w.a) / wl;
+      if (std::fabs(Cross(u, v)) > 0.0872) continue;  // sin 5 deg
+      if (std::fabs(Cross(v, s.a - w.a)) > 0.02 || std::fabs(Cross(v, s.b - w.a)) > 0.02) continue;
+      const double s0 = (s.a - w.a).dot(v);
+      const double s1 = (s.b - w.a).dot(v);
+      const double lo = std::min(s0, s1);
+      const double hi = std::max(s0, s1);
+      const double gap = std::max(lo - wl, -hi);  // > 0: disjoint, the distance between them
+      if (gap >= -0.02 && gap <= reach) return true;
     }
-    std::vector<std::pair<int, int>> kept_ends;
-    std::vector<int> kept_shape;
-    std::vector<bool> shape_kept(wall_shapes_.size(), false);
-    std::vector<bool> shape_dropped(wall_shapes_.size(), false);
-    int pieces = 0;
-    std::set<int> dropped_roots;
-    for (size_t i = 0; i < n; ++i) {
-      const int root = find(static_cast<int>(i));
-      const size_t shape = static_cast<size_t>(end_shape_[i]);
-      if (small(root) && !keep[root]) {
-        if (dropped_roots.insert(root).second) ++pieces;
-        shape_dropped[shape] = true;
-        continue;
-      }
-      shape_kept[shape] = true;
-      kept_ends.push_back(ends_[i]);
-      kept_shape.push_back(end_shape_[i]);
+    return false;
+  }
+
+  // True if segment s touches the structure (within the snap tolerance).
+  bool TouchesStructure(const Seg& s, const std::vector<Seg>& structure,
+                        const SegmentIndex& index) const {
+    const double tol = options_.snap_tolerance_m;
+    for (int j : index.Query(s.a.cwiseMin(s.b), s.a.cwiseMax(s.b), tol)) {
+      const Seg& t = structure[static_cast<size_t>(j)];
+      if (SegmentDistance(s.a, s.b, t.a, t.b) <= tol) return true;
     }
-    segs_.clear();
-    if (pieces == 0) return;
-    ends_ = std::move(kept_ends);
-    end_shape_ = std::move(kept_shape);
-    std::map<std::string, int> per_layer;
-    std::vector<const dxf::Shape*> shapes;
-    for (size_t s = 0; s < wall_shapes_.size(); ++s) {
-      if (shape_dropped[s] && !shape_kept[s]) {
-        ++per_layer[wall_shapes_[s]->layer];
-      } else {
-        shapes.push_back(wall_shapes_[s]);
-      }
-    }
-    wall_shapes_ = std::move(shapes);
-    std::string layers;
-    for (const auto& [layer, count] : per_layer) {
-      layers += (layers.empty() ? "" : ", ") + layer + ": " + std::to_string(count);
-    }
-    furniture_warning_ = "furniture by shape: " + std::to_string(pieces) +
-                         (pieces == 1 ? " free-standing piece" : " free-standing pieces") +
-                         " on wall layers, at most " +
-                         core::FormatNumber(max_size) +
-                         " m and not in line with a wall, are not walls (shapes per layer: " +
-                         layers + "; max_furniture_size_m)";
+    return false;
   }
 
   void Topology() {

@@ -13,6 +13,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <nlohmann/json.hpp>
 #include <set>
 #include <string>
@@ -124,6 +125,34 @@ TEST(RealDxfWarnings, OneLinePerKind) {
   for (const std::string& w : result->warnings) furniture += w.rfind("furniture by shape: ", 0) == 0;
   EXPECT_EQ(furniture, 1);
   EXPECT_LE(result->warnings.size(), 3u);
+}
+
+// Furniture by shape, whatever the layer: the office with its desks and chairs moved onto the
+// wall layer (as some drawings have them) still gives its 16 regions, and one warning line
+// counts the pieces. Desks touching each other or a chair stay furniture.
+TEST(RealDxfFurniture, FurnitureOnTheWallLayerIsDroppedByShape) {
+  std::ifstream in(RealDxfPath("office_mm_nounits.dxf"));
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  for (const std::string layer : {"\nA-FURN-CHAR\n", "\nA-FURN\n"}) {
+    for (size_t at = text.find(layer); at != std::string::npos; at = text.find(layer, at)) {
+      text.replace(at, layer.size(), "\nA-WALL\n");
+    }
+  }
+  const std::string path = "/tmp/sketchnav_dxf_furniture_" + std::to_string(::getpid()) + ".dxf";
+  std::ofstream(path) << text;
+  auto result = DxfToGraph(path, DxfOptions());
+  fs::remove(path);
+  ASSERT_TRUE(result.ok()) << result.status().ToString();
+  EXPECT_EQ(result->graph.regions.size(), 16u);
+  EXPECT_TRUE(graph::ValidateGraph(result->graph).ok());
+  int furniture = 0;
+  for (const std::string& w : result->warnings) {
+    if (w.rfind("furniture by shape: ", 0) == 0) {
+      ++furniture;
+      EXPECT_THAT(w, HasSubstr("free-standing pieces on wall layers, at most 2.5 m"));
+    }
+  }
+  EXPECT_EQ(furniture, 1);
 }
 
 // --units (unit_scale_m) overrides the unit check; without the check the unitless school is

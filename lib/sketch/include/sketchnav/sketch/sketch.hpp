@@ -234,13 +234,20 @@ core::Result<SketchResult> RasterToGraph(const std::string& path, const RasterOp
 /// Converts an ASCII DXF sketch (read with dxflib, after our own structural check) into one floor
 /// "f0" (frame kind "dxf", unit_scale_m as used). Model space only; INSERTs are expanded (nested,
 /// scaled, rotated, mirrored, MINSERT arrays); arcs and bulges are flattened with chord error
-/// <= 1 cm. Wall-layer geometry (centre lines or closed wall outlines) plus door chords (facing
-/// wall ends or end caps of door width, door swing arcs and door blocks) form a planar
+/// <= 1 cm. The unit is `unit_scale_m`, else `$INSUNITS` checked against the drawing's sizes
+/// (DxfOptions::infer_units). Wall-layer geometry (centre lines or closed wall outlines; not
+/// ignored layers, not furniture by shape, not door swings) plus door chords (facing wall ends or
+/// end caps of door width, door swing arcs, door blocks, door-marker lines) form a planar
 /// arrangement (CGAL, exact); its bounded faces that are large enough and not inside a wall are
 /// the regions (outer ring CCW, holes CW, metres); a chord between two regions is a portal (door
 /// when a door symbol marks it, else opening; opening too when wider than max_door_width_m).
-/// TEXT/MTEXT inside a region, joined in reading order, name it; closed stair / elevator outlines set the kind, else ClassifyByShape. Ids by
-/// graph::AssignStableIds. Warnings: implausible room areas for the unit, undefined blocks.
+/// TEXT/MTEXT inside a region (or inside the room outline whose centre lies in it), joined in
+/// reading order, name it; closed stair / elevator outlines set the kind, else ClassifyByShape.
+/// The graph then passes graph::ValidateGraph: what fails is repaired (self-touching polygons
+/// split, holes not inside dropped, portals clipped to the shared boundary) or dropped, with a
+/// warning. Ids by graph::AssignStableIds. Warnings (one line per kind, with a count): the unit
+/// chosen and why, walls taken from layers of no role, furniture by shape, repairs, implausible
+/// room areas for the unit, regions holding several room outlines, undefined blocks.
 /// Errors (kBadInput, naming the file and where known the line): unreadable file, not DXF (binary
 /// data, other file types, no leading 0 / SECTION, non-integer group codes, over-long lines),
 /// non-numeric / non-finite / huge coordinates (naming entity and layer), inconsistent vertex
