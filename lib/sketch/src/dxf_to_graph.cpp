@@ -1233,9 +1233,12 @@ std::string LayerList(const std::vector<std::string>& layers) {
   return out;
 }
 
+// The first five patterns, then how many more.
 std::string PatternList(const std::vector<std::string>& patterns) {
+  constexpr size_t kShown = 5;
   std::string out;
-  for (size_t i = 0; i < patterns.size(); ++i) out += (i ? ", " : "") + patterns[i];
+  for (size_t i = 0; i < patterns.size() && i < kShown; ++i) out += (i ? ", " : "") + patterns[i];
+  if (patterns.size() > kShown) out += ", ... (" + std::to_string(patterns.size() - kShown) + " more)";
   return out;
 }
 
@@ -1399,20 +1402,24 @@ core::Result<SketchResult> DxfToGraph(const std::string& path, const DxfOptions&
   read.keep_layer = [&](const std::string& layer) { return roles.Of(layer) != Role::kIgnored; };
   SKETCHNAV_ASSIGN_OR_RETURN(dxf::Drawing drawing, dxf::ReadDxf(path, bytes, read));
 
-  SketchResult result;
-  result.warnings = drawing.warnings;
   const std::string fallback = UseFallbackWalls(drawing, options, roles);
-  if (!fallback.empty()) result.warnings.push_back(fallback);
+  std::string units_warning;
   if (options.unit_scale_m == 0.0 && options.infer_units) {
     const dxf::UnitChoice units =
         dxf::ChooseUnits(GatherUnitEvidence(drawing, roles), drawing.unit_scale_m,
                          dxf::InsunitsToMetres(drawing.insunits), drawing.insunits);
     if (units.unit_scale_m != drawing.unit_scale_m) {
-      dxf::ScaleDrawing(units.unit_scale_m / drawing.unit_scale_m, &drawing);
-      drawing.unit_scale_m = units.unit_scale_m;  // exactly the unit, not a product
+      // Read again in the chosen unit, so that arcs are flattened to 1 cm in metres and the
+      // result is the one --units would give, bit for bit.
+      read.unit_scale_m = units.unit_scale_m;
+      SKETCHNAV_ASSIGN_OR_RETURN(drawing, dxf::ReadDxf(path, bytes, read));
     }
-    if (!units.warning.empty()) result.warnings.push_back(units.warning);
+    units_warning = units.warning;
   }
+  SketchResult result;
+  result.warnings = drawing.warnings;
+  if (!fallback.empty()) result.warnings.push_back(fallback);
+  if (!units_warning.empty()) result.warnings.push_back(units_warning);
   SKETCHNAV_RETURN_IF_ERROR(CheckExtentInMetres(drawing).WithFile(path));
 
   Builder builder(options, drawing, roles);
@@ -1421,8 +1428,14 @@ core::Result<SketchResult> DxfToGraph(const std::string& path, const DxfOptions&
     const std::string layers = drawing.layers.empty()
                                    ? std::string("the drawing has no entities")
                                    : "layers are " + LayerList(drawing.layers);
+    std::vector<std::string> ignored;
+    for (const std::string& layer : drawing.layers) {
+      if (roles.Of(layer) == Role::kIgnored) ignored.push_back(layer);
+    }
+    const std::string never =
+        ignored.empty() ? "" : "; never walls by name (ignore_layers): " + LayerList(ignored);
     return core::BadInput("no wall layer: " + layers + " (wall layer patterns: " +
-                          PatternList(options.wall_layers) + "; see --layers)")
+                          PatternList(options.wall_layers) + never + "; see --layers)")
         .WithFile(path);
   }
   result.stats.entities = drawing.entities;

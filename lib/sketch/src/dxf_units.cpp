@@ -118,15 +118,4 @@ UnitChoice ChooseUnits(const UnitEvidence& evidence, double applied_scale_m, dou
   return out;
 }
 
-void ScaleDrawing(double factor, Drawing* drawing) {
-  for (Shape& s : drawing->shapes) {
-    for (core::Vec2& p : s.points) p *= factor;
-    s.arc_center *= factor;
-    s.arc_start *= factor;
-    s.arc_end *= factor;
-  }
-  for (Text& t : drawing->texts) t.position *= factor;
-  drawing->unit_scale_m *= factor;
-}
-
 }  // namespace sketchnav::sketch::dxf

@@ -36,8 +36,4 @@ struct UnitChoice {
 UnitChoice ChooseUnits(const UnitEvidence& evidence, double applied_scale_m, double header_scale_m,
                        int insunits);
 
-/// Multiplies every coordinate of `drawing` (shapes, arc data, texts) by `factor` (> 0) and
-/// sets its unit_scale_m accordingly.
-void ScaleDrawing(double factor, Drawing* drawing);
-
 }  // namespace sketchnav::sketch::dxf

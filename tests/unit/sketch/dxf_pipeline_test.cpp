@@ -561,7 +561,8 @@ TEST(DxfBadInputTest, NoWallLayer) {
   DxfOptions o;
   o.wall_layers = {"A-WALL*"};
   EXPECT_EQ(ErrorOf(path, o), path + ": no wall layer: layers are A-ANNO, A-FURN (wall layer "
-                                     "patterns: A-WALL*; see --layers)");
+                                     "patterns: A-WALL*; never walls by name (ignore_layers): "
+                                     "A-ANNO, A-FURN; see --layers)");
 }
 
 // No layer matches the wall patterns: the layers of no other role (here "0"; A-ANNO is an
