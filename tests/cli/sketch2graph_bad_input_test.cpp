@@ -188,9 +188,10 @@ TEST_F(Sketch2GraphBadInput, DxfWithoutWallLayer) {
   Write("plan.dxf", DxfLines("FURNITURE", {{"0", "0", "5", "0"}, {"5", "0", "5", "5"},
                                            {"5", "5", "0", "5"}, {"0", "5", "0", "0"}}));
   const RunResult r = ExpectFailure({"plan.dxf"}, {}, 3);
-  EXPECT_EQ(r.err, "sketchnav: error: plan.dxf: no wall layer: layers are FURNITURE (wall layer "
-                   "patterns: A-WALL*, WALL*, *WALLS*, MAUER*, 0-WALL*, ... (11 more); never walls "
-                   "by name (ignore_layers): FURNITURE; see --layers)\n");
+  EXPECT_EQ(r.err,
+            "sketchnav: error: plan.dxf: no wall layer: layers are FURNITURE (wall layer "
+            "patterns: A-WALL*, WALL*, *WALLS*, MAUER*, 0-WALL*, ... (11 more); never walls "
+            "by name (ignore_layers): FURNITURE; see --layers)\n");
 }
 
 TEST_F(Sketch2GraphBadInput, DxfWithNanCoordinates) {

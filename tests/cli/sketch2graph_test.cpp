@@ -115,8 +115,9 @@ TEST_F(Sketch2GraphRun, DoorAndAreaFlagsApplyToDxfPlans) {
   const RunResult narrow = Run({"sketch2graph", dxf, "-o", "narrow.json", "--min-door", "0.95"});
   ASSERT_EQ(narrow.exit_code, 0) << narrow.err;
   EXPECT_THAT(narrow.out, HasSubstr("portals: 4 (2 door, 2 opening)"));
-  EXPECT_EQ(narrow.err, "sketchnav: warning: 1 of 6 regions is not reachable from the largest "
-                        "connected component (5 regions): r6\n");
+  EXPECT_EQ(narrow.err,
+            "sketchnav: warning: 1 of 6 regions is not reachable from the largest "
+            "connected component (5 regions): r6\n");
   // Doors up to 0.95 m only: the 1 m doors become openings.
   const RunResult max = Run({"sketch2graph", dxf, "-o", "max.json", "--max-door", "0.95"});
   ASSERT_EQ(max.exit_code, 0) << max.err;
@@ -151,9 +152,10 @@ TEST_F(Sketch2GraphRun, DxfUnitsCheckedAndOverridden) {
       std::string(SKETCHNAV_SOURCE_DIR) + "/tests/data/dxf/real/school_cm_units0.dxf";
   const RunResult checked = Run({"sketch2graph", dxf, "-o", "checked.json"});
   ASSERT_EQ(checked.exit_code, 0) << checked.err;
-  EXPECT_EQ(checked.err, "sketchnav: warning: units: $INSUNITS = 0 (unitless): read as cm (walls "
-                         "span 48.3 x 18.3 m, door swings 1.00 m (median of 11), room outlines "
-                         "64.4 m^2 (median of 12)); --units overrides\n");
+  EXPECT_EQ(checked.err,
+            "sketchnav: warning: units: $INSUNITS = 0 (unitless): read as cm (walls "
+            "span 48.3 x 18.3 m, door swings 1.00 m (median of 11), room outlines "
+            "64.4 m^2 (median of 12)); --units overrides\n");
   EXPECT_THAT(checked.out, HasSubstr("floor f0: 12 regions"));
   const RunResult given = Run({"sketch2graph", dxf, "-o", "given.json", "--units", "cm"});
   ASSERT_EQ(given.exit_code, 0) << given.err;
@@ -161,8 +163,9 @@ TEST_F(Sketch2GraphRun, DxfUnitsCheckedAndOverridden) {
   EXPECT_EQ(Slurp(Path("checked.json")), Slurp(Path("given.json")));
   const RunResult bad = Run({"sketch2graph", dxf, "-o", "bad.json", "--units", "furlong"});
   EXPECT_EQ(bad.exit_code, 2);
-  EXPECT_EQ(bad.err, "sketchnav: error: --units furlong: expected m, cm, mm, dm, in, ft or metres "
-                     "per unit (> 0)\n");
+  EXPECT_EQ(bad.err,
+            "sketchnav: error: --units furlong: expected m, cm, mm, dm, in, ft or metres "
+            "per unit (> 0)\n");
   EXPECT_FALSE(std::filesystem::exists(Path("bad.json")));
 }
 

@@ -86,10 +86,10 @@ core::Result<DxfOptions> LoadLayerRoles(const std::string& yaml_path, DxfOptions
   auto map = core::YamlMap::Make(root, "");
   if (!map.ok()) return map.status().WithFile(yaml_path);
   const std::pair<const char*, std::vector<std::string>*> roles[] = {
-      {"walls", &base.wall_layers},     {"doors", &base.door_layers},
-      {"windows", &base.window_layers}, {"stairs", &base.stair_layers},
+      {"walls", &base.wall_layers},         {"doors", &base.door_layers},
+      {"windows", &base.window_layers},     {"stairs", &base.stair_layers},
       {"elevators", &base.elevator_layers}, {"texts", &base.text_layers},
-      {"rooms", &base.room_layers},     {"ignore", &base.ignore_layers},
+      {"rooms", &base.room_layers},         {"ignore", &base.ignore_layers},
       {"door_blocks", &base.door_blocks}};
   for (const auto& [key, target] : roles) {
     YAML::Node node = map->Find(key);
@@ -100,9 +100,10 @@ core::Result<DxfOptions> LoadLayerRoles(const std::string& yaml_path, DxfOptions
   }
   core::Status finish = map->Finish();
   if (!finish.ok()) {
-    return core::BadInput(finish.message() +
-                          " (known keys: walls, doors, windows, stairs, elevators, texts, rooms, ignore, "
-                          "door_blocks)")
+    return core::BadInput(
+               finish.message() +
+               " (known keys: walls, doors, windows, stairs, elevators, texts, rooms, ignore, "
+               "door_blocks)")
         .WithFile(yaml_path);
   }
   return base;

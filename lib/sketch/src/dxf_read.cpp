@@ -1129,12 +1129,13 @@ class Expander {
     int shown = 0;
     for (const auto& [name, count] : undefined_) {
       total += count;
-      if (shown++ < 5) names += (names.empty() ? "\"" : ", \"") + name + "\" " + std::to_string(count);
+      if (shown++ < 5)
+        names += (names.empty() ? "\"" : ", \"") + name + "\" " + std::to_string(count);
     }
     if (undefined_.size() > 5) names += ", ...";
-    return std::to_string(total) + (total == 1 ? " INSERT places a block" : " INSERTs place blocks") +
-           " that " + (undefined_.size() == 1 ? "is" : "are") + " not defined (" + names +
-           "): skipped";
+    return std::to_string(total) +
+           (total == 1 ? " INSERT places a block" : " INSERTs place blocks") + " that " +
+           (undefined_.size() == 1 ? "is" : "are") + " not defined (" + names + "): skipped";
   }
 
  private:

@@ -122,8 +122,10 @@ std::vector<core::Polygon> RepairPolygon(graph::Region& r) {
   auto sort_in = [&](const Ring& ring) {
     for (Ring& loop : SplitAtRepeats(SplitEdgesAtVertices(ring))) {
       const double a = core::SignedArea(loop);
-      if (a > 0.0) ccw.push_back(std::move(loop));
-      else if (a < 0.0) cw.push_back(std::move(loop));
+      if (a > 0.0)
+        ccw.push_back(std::move(loop));
+      else if (a < 0.0)
+        cw.push_back(std::move(loop));
     }
   };
   sort_in(r.polygon.outer);

@@ -434,20 +434,21 @@ class Builder {
       layers += (layers.empty() ? "" : ", ") + layer + ": " + std::to_string(count);
     }
     const size_t count = dropped.size();
-    furniture_warning_ = "furniture by shape: " + std::to_string(count) +
-                         (count == 1 ? " free-standing piece" : " free-standing pieces") +
-                         " on wall layers, at most " + core::FormatNumber(max_size) +
-                         " m and not in line with a wall, are not walls (shapes per layer: " +
-                         layers + "; max_furniture_size_m)";
+    furniture_warning_ =
+        "furniture by shape: " + std::to_string(count) +
+        (count == 1 ? " free-standing piece" : " free-standing pieces") +
+        " on wall layers, at most " + core::FormatNumber(max_size) +
+        " m and not in line with a wall, are not walls (shapes per layer: " + layers +
+        "; max_furniture_size_m)";
   }
 
   // Wall segments grouped into pieces: connected through shared vertices or touching (within the
   // snap tolerance); with `separate_closed`, each small closed shape is a piece of its own that
   // joins nothing.
   struct FurniturePieces {
-    std::vector<int> of;          // segment -> piece id (the lowest segment index in it)
-    std::map<int, bool> small;    // piece -> bounding box side <= max_furniture_size_m
-    std::vector<bool> closed;     // segment belongs to a separate small closed shape
+    std::vector<int> of;        // segment -> piece id (the lowest segment index in it)
+    std::map<int, bool> small;  // piece -> bounding box side <= max_furniture_size_m
+    std::vector<bool> closed;   // segment belongs to a separate small closed shape
     bool any_large = false;
   };
 
@@ -457,13 +458,15 @@ class Builder {
     FurniturePieces out;
     out.closed.assign(n, false);
     if (separate_closed) {
-      for (size_t i = 0; i < n; ++i) out.closed[i] = small_closed[static_cast<size_t>(end_shape_[i])];
+      for (size_t i = 0; i < n; ++i)
+        out.closed[i] = small_closed[static_cast<size_t>(end_shape_[i])];
     }
     std::vector<int> parent(n);
     for (size_t i = 0; i < n; ++i) parent[i] = static_cast<int>(i);
     auto find = [&](int x) {
       while (parent[static_cast<size_t>(x)] != x) {
-        parent[static_cast<size_t>(x)] = parent[static_cast<size_t>(parent[static_cast<size_t>(x)])];
+        parent[static_cast<size_t>(x)] =
+            parent[static_cast<size_t>(parent[static_cast<size_t>(x)])];
         x = parent[static_cast<size_t>(x)];
       }
       return x;
@@ -572,7 +575,6 @@ class Builder {
   }
 
  public:
-
   // Door chords and gap closures, in this order: facing wall ends (centre-line walls), facing end
   // caps (wall solids), short gaps to any wall, door swing arcs.
   void FindGaps() {
@@ -1238,7 +1240,8 @@ std::string PatternList(const std::vector<std::string>& patterns) {
   constexpr size_t kShown = 5;
   std::string out;
   for (size_t i = 0; i < patterns.size() && i < kShown; ++i) out += (i ? ", " : "") + patterns[i];
-  if (patterns.size() > kShown) out += ", ... (" + std::to_string(patterns.size() - kShown) + " more)";
+  if (patterns.size() > kShown)
+    out += ", ... (" + std::to_string(patterns.size() - kShown) + " more)";
   return out;
 }
 
@@ -1304,8 +1307,8 @@ dxf::UnitEvidence GatherUnitEvidence(const dxf::Drawing& drawing, const LayerRol
         ys.push_back(p.y());
       }
     }
-    const bool door = s.door_symbol || (s.door_insert >= 0 && role != Role::kWall) ||
-                      role == Role::kDoor;
+    const bool door =
+        s.door_symbol || (s.door_insert >= 0 && role != Role::kWall) || role == Role::kDoor;
     if (door && QuarterArc(s)) radii.push_back((s.arc_start - s.arc_center).norm());
     if (role == Role::kRoom && s.closed && s.points.size() >= 3) {
       const double a = std::fabs(core::SignedArea(s.points));
@@ -1328,8 +1331,7 @@ std::vector<const dxf::Text*> NameTexts(const dxf::Drawing& drawing, const DxfOp
                                         const LayerRoles& roles) {
   static const std::vector<std::string> kTextLayers = {"*TEXT*", "*ANNO*", "*BESCHRIFT*",
                                                        "*NAME*", "*IDEN*", "*NUM*"};
-  static const std::vector<std::string> kDimensionLayers = {"*DIM*", "*BEMA*", "*COTA*",
-                                                            "*COTE*"};
+  static const std::vector<std::string> kDimensionLayers = {"*DIM*", "*BEMA*", "*COTA*", "*COTE*"};
   std::vector<const dxf::Text*> out;
   for (const dxf::Text& t : drawing.texts) {
     if (t.text.empty() || !LayerMatchesAny(options.text_layers, t.layer)) continue;
@@ -1376,8 +1378,8 @@ void NameFromRoomOutlines(const dxf::Drawing& drawing, const LayerRoles& roles,
     }
   }
   if (merged > 0) {
-    warnings.push_back(std::to_string(merged) +
-                       " regions hold several room outlines (first: \"" + first_merged +
+    warnings.push_back(std::to_string(merged) + " regions hold several room outlines (first: \"" +
+                       first_merged +
                        "\"): a wall or door between them may be missing in the wall layers");
   }
 }

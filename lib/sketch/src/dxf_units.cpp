@@ -112,8 +112,8 @@ UnitChoice ChooseUnits(const UnitEvidence& evidence, double applied_scale_m, dou
                   ": read as " + chosen + " instead (" + Sizes(evidence, k_of(best)) +
                   "); --units overrides";
   } else {
-    out.warning = "units: " + header + ": read as " + chosen + " (" +
-                  Sizes(evidence, k_of(best)) + "); --units overrides";
+    out.warning = "units: " + header + ": read as " + chosen + " (" + Sizes(evidence, k_of(best)) +
+                  "); --units overrides";
   }
   return out;
 }

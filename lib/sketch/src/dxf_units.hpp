@@ -10,8 +10,8 @@ namespace sketchnav::sketch::dxf {
 
 /// What a drawing says about its size, in metres at the unit scale it was read with.
 struct UnitEvidence {
-  double extent_w_m = 0.0;  ///< Walls' extent (1st to 99th percentile of their vertices), x.
-  double extent_h_m = 0.0;  ///< Same, y.
+  double extent_w_m = 0.0;     ///< Walls' extent (1st to 99th percentile of their vertices), x.
+  double extent_h_m = 0.0;     ///< Same, y.
   double door_radius_m = 0.0;  ///< Median radius of door swing arcs (sweep 75-105 deg); 0 = none.
   int doors = 0;               ///< How many swing arcs.
   double room_area_m2 = 0.0;   ///< Median area of closed room outlines; 0 = none.

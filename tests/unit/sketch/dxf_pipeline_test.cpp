@@ -560,9 +560,10 @@ TEST(DxfBadInputTest, NoWallLayer) {
       tmp.Write("plan.dxf", Entities(Square("A-ANNO", 0, 0, 3) + Square("A-FURN", 5, 0, 3)));
   DxfOptions o;
   o.wall_layers = {"A-WALL*"};
-  EXPECT_EQ(ErrorOf(path, o), path + ": no wall layer: layers are A-ANNO, A-FURN (wall layer "
-                                     "patterns: A-WALL*; never walls by name (ignore_layers): "
-                                     "A-ANNO, A-FURN; see --layers)");
+  EXPECT_EQ(ErrorOf(path, o), path +
+                                  ": no wall layer: layers are A-ANNO, A-FURN (wall layer "
+                                  "patterns: A-WALL*; never walls by name (ignore_layers): "
+                                  "A-ANNO, A-FURN; see --layers)");
 }
 
 // No layer matches the wall patterns: the layers of no other role (here "0"; A-ANNO is an
@@ -614,7 +615,8 @@ TEST(DxfBadInputTest, CoordinatesBeyondReachInMetresAfterTheUnit) {
   const std::string path = tmp.Write("plan.dxf", WithInsunits(17, Square("A-WALL", 8, 0, 3)));
   DxfOptions o;
   o.infer_units = false;  // the unit check would read it as metres
-  EXPECT_EQ(ErrorOf(path, o), path + ": a point of a LINE on layer A-WALL at (8e+09, 0) m, beyond "
+  EXPECT_EQ(ErrorOf(path, o), path +
+                                  ": a point of a LINE on layer A-WALL at (8e+09, 0) m, beyond "
                                   "1e+08 m at 1e+09 m per drawing unit: is the unit right "
                                   "(--units)?");
 }
@@ -633,7 +635,8 @@ TEST(DxfBadInputTest, NoEnclosedRegionHintsAtUnits) {
   const std::string path = tmp.Write("plan.dxf", WithInsunits(4, Square("A-WALL", 0, 0, 5)));
   DxfOptions o;
   o.infer_units = false;  // the unit check would read it as metres (next test)
-  EXPECT_EQ(ErrorOf(path, o), path + ": no enclosed region: the walls form no closed room; are door "
+  EXPECT_EQ(ErrorOf(path, o), path +
+                                  ": no enclosed region: the walls form no closed room; are door "
                                   "gaps wider than 4 m (max_opening_width_m)? (the walls span "
                                   "0.005 x 0.005 m at 0.001 m per drawing unit ($INSUNITS = 4); "
                                   "--units m would make it 5 x 5 m)");

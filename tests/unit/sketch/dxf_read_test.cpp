@@ -133,17 +133,17 @@ TEST(LayerGlobTest, Latin1LettersFoldCase) {
 // The default roles of layers as architects name them, by what the pipeline keeps out of walls.
 TEST(LayerGlobTest, DefaultRolesKeepFurnitureOutOfWalls) {
   const DxfOptions o;
-  for (const char* furniture : {"A-FURN", "Möbel", "MOBILIER-CHAISES", "Einrichtung", "Stühle",
-                                "A-ANNO-DIMS", "Bemaßung", "A-WALL-PATT", "Schraffur", "P-SANR-FIXT",
-                                "WC-Details", "Achsen", "Wandschrank"}) {
+  for (const char* furniture :
+       {"A-FURN", "Möbel", "MOBILIER-CHAISES", "Einrichtung", "Stühle", "A-ANNO-DIMS", "Bemaßung",
+        "A-WALL-PATT", "Schraffur", "P-SANR-FIXT", "WC-Details", "Achsen", "Wandschrank"}) {
     EXPECT_TRUE(LayerMatchesAny(o.ignore_layers, furniture)) << furniture;
   }
   for (const char* wall : {"A-WALL", "Wände", "MURS", "Wand", "Innenwand"}) {
     EXPECT_TRUE(LayerMatchesAny(o.wall_layers, wall)) << wall;
     EXPECT_FALSE(LayerMatchesAny(o.ignore_layers, wall)) << wall;
   }
-  for (const char* room : {"Offices", "Meeting rooms", "Rooms", "Raum", "Räume", "Space",
-                           "A-AREA", "RAUMPOLYGON", "ROOM-NUMBERS"}) {
+  for (const char* room : {"Offices", "Meeting rooms", "Rooms", "Raum", "Räume", "Space", "A-AREA",
+                           "RAUMPOLYGON", "ROOM-NUMBERS"}) {
     EXPECT_TRUE(LayerMatchesAny(o.room_layers, room)) << room;
   }
   for (const char* door : {"Türen", "TUER", "PORTES", "doors_marker"}) {
@@ -192,8 +192,9 @@ TEST_F(LayerRolesTest, AllKeys) {
 TEST_F(LayerRolesTest, Errors) {
   std::string path = Write("walls: [A-WALL]\nwals: [X]\n");
   EXPECT_EQ(LoadLayerRoles(path, DxfOptions()).status().ToString(),
-            path + ": wals: unknown key (known keys: walls, doors, windows, stairs, elevators, "
-                   "texts, rooms, ignore, door_blocks)");
+            path +
+                ": wals: unknown key (known keys: walls, doors, windows, stairs, elevators, "
+                "texts, rooms, ignore, door_blocks)");
   path = Write("walls: A-WALL\n");
   EXPECT_EQ(LoadLayerRoles(path, DxfOptions()).status().ToString(),
             path + ":1: walls: expected a list of layer patterns, e.g. walls: [A-WALL, \"WALL*\"]");

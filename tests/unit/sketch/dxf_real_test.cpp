@@ -96,7 +96,8 @@ TEST_P(RealDxf, ConvertsToTheDrawnBuilding) {
   // from its outline (the outline is the rooms' inner wall faces).
   for (const nlohmann::json& room : truth["rooms"]) {
     core::Ring ring;
-    for (const nlohmann::json& p : room["ring"]) ring.emplace_back(p[0].get<double>(), p[1].get<double>());
+    for (const nlohmann::json& p : room["ring"])
+      ring.emplace_back(p[0].get<double>(), p[1].get<double>());
     core::Polygon outline;
     outline.outer = ring;
     for (const graph::Wall& w : g.walls) {
@@ -122,7 +123,8 @@ TEST(RealDxfWarnings, OneLinePerKind) {
   auto result = DxfToGraph(RealDxfPath("factory_furniture.dxf"), DxfOptions());
   ASSERT_TRUE(result.ok()) << result.status().ToString();
   int furniture = 0;
-  for (const std::string& w : result->warnings) furniture += w.rfind("furniture by shape: ", 0) == 0;
+  for (const std::string& w : result->warnings)
+    furniture += w.rfind("furniture by shape: ", 0) == 0;
   EXPECT_EQ(furniture, 1);
   EXPECT_LE(result->warnings.size(), 3u);
 }

@@ -55,8 +55,7 @@ graph::Portal Door(const std::string& id, const std::string& a, const std::strin
 // Split there into two regions, both valid, the piece named after the region.
 TEST(RepairGraphTest, SelfTouchingPolygonIsSplitIntoRegions) {
   graph::RegionGraph g = OneFloor();
-  g.regions.push_back(
-      Room("a", {{0, 0}, {4, 0}, {4, 4}, {2.5, 4}, {2, 0}, {1.5, 4}, {0, 4}}));
+  g.regions.push_back(Room("a", {{0, 0}, {4, 0}, {4, 4}, {2.5, 4}, {2, 0}, {1.5, 4}, {0, 4}}));
   ASSERT_FALSE(graph::ValidateGraph(g).ok());
   std::vector<std::string> warnings;
   RepairGraph(g, warnings);
@@ -71,8 +70,8 @@ TEST(RepairGraphTest, SelfTouchingPolygonIsSplitIntoRegions) {
                                     "m)"));
 }
 
-// A hole that reaches out of the outer ring is dropped (the region covers it); a portal that runs past
-// the shared boundary is clipped to it; the smaller of two overlapping regions is dropped with
+// A hole that reaches out of the outer ring is dropped (the region covers it); a portal that runs
+// past the shared boundary is clipped to it; the smaller of two overlapping regions is dropped with
 // its portal.
 TEST(RepairGraphTest, HolesPortalsOverlaps) {
   graph::RegionGraph g = OneFloor();
@@ -81,7 +80,7 @@ TEST(RepairGraphTest, HolesPortalsOverlaps) {
   g.regions[0].area_m2 = core::Area(g.regions[0].polygon);
   g.regions.push_back(Room("b", {{4, 0}, {8, 0}, {8, 4}, {4, 4}}));
   g.regions.push_back(Room("c", {{6, 1}, {7, 1}, {7, 2}, {6, 2}}));  // inside b
-  g.portals.push_back(Door("d1", "a", "b", {4, 1}, {4, 6}));  // 4..6 is off both boundaries
+  g.portals.push_back(Door("d1", "a", "b", {4, 1}, {4, 6}));         // 4..6 is off both boundaries
   g.portals.push_back(Door("d2", "b", "c", {6, 1}, {7, 1}));
   std::vector<std::string> warnings;
   RepairGraph(g, warnings);

@@ -116,7 +116,9 @@ struct DxfOptions {
   /// one builds, the unit among mm, cm, m, in and ft that makes the drawing plausible is used
   /// (walls spanning 2-500 m, door swings 0.6-2.5 m, room outlines 4-200 m^2 in the median;
   /// unitless drawings prefer metres, others their header's unit, when plausible), with one
-  /// warning naming the unit and why. false = the header's unit, metres if none.
+  /// warning naming the unit and why; the file is then read in that unit, as with unit_scale_m.
+  /// Nothing plausible: the header's unit (the area check warns). false = the header's unit,
+  /// metres if none.
   bool infer_units = true;
   /// Layer roles: glob patterns (case-insensitive for ASCII and Latin-1 letters, `*` and `?`)
   /// per role. A layer matching no pattern is ignored, unless no layer matches `wall_layers`: then
@@ -125,12 +127,11 @@ struct DxfOptions {
   /// inside a block take the layer of the INSERT that places them (the DXF rule), so door blocks
   /// drawn on layer 0 and inserted on A-DOOR are doors. Window layers close their openings like
   /// walls.
-  std::vector<std::string> wall_layers = {"A-WALL*", "WALL*",   "*WALLS*",   "MAUER*",  "0-WALL*",
-                                          "*WAND*",  "*WÄNDE*", "*WAENDE*",  "MUR",     "MURS",
-                                          "MUR-*",   "MURS-*",  "*-MURS*",   "*MURO*",  "*PARED*",
-                                          "*CLOISON*"};
-  std::vector<std::string> door_layers = {"A-DOOR*", "*DOOR*", "*TÜR*", "*TUER*", "*PORTE*",
-                                          "*PUERTA*"};
+  std::vector<std::string> wall_layers = {
+      "A-WALL*", "WALL*", "*WALLS*", "MAUER*", "0-WALL*", "*WAND*", "*WÄNDE*", "*WAENDE*",
+      "MUR",     "MURS",  "MUR-*",   "MURS-*", "*-MURS*", "*MURO*", "*PARED*", "*CLOISON*"};
+  std::vector<std::string> door_layers = {"A-DOOR*", "*DOOR*",  "*TÜR*",
+                                          "*TUER*",  "*PORTE*", "*PUERTA*"};
   std::vector<std::string> window_layers = {"A-GLAZ*",   "WINDOW*",   "*WINDOWS*", "*FENSTER*",
                                             "*FENETRE*", "*FENÊTRE*", "*VENTANA*"};
   std::vector<std::string> stair_layers = {"STAIR*", "A-FLOR-STRS*", "*STAIRS*", "*TREPPE*",
@@ -141,20 +142,22 @@ struct DxfOptions {
   /// Room-boundary layers: closed polylines on them outline rooms (usage or area plans). The
   /// texts inside such an outline name the region that holds it; the outlines also serve the
   /// unit check (`infer_units`). They are never walls.
-  std::vector<std::string> room_layers = {"*ROOM*",   "*RAUM*",  "*RÄUME*", "*RAEUME*",
-                                          "*SPACE*",  "A-AREA*", "AREA*",   "*OFFICE*",
+  std::vector<std::string> room_layers = {"*ROOM*",    "*RAUM*",   "*RÄUME*",  "*RAEUME*",
+                                          "*SPACE*",   "A-AREA*",  "AREA*",    "*OFFICE*",
                                           "*MEETING*", "*LOCAUX*", "*ZIMMER*", "*NUTZUNG*"};
   /// Layers that are never walls, doors, windows, stairs or elevators, whatever the patterns
   /// above say (checked first): furniture, chairs, sanitary fixtures, equipment, dimensions,
-  /// hatching, text, grids and axes, in English, German and French CAD usage. Texts on them
-  /// still name rooms unless they are dimension layers. `[]` turns the exclusion off.
+  /// hatching, text, grids and axes, in English, German and French CAD usage. Texts on them name
+  /// rooms only when the layer is also a text or annotation layer by name (*TEXT*, *ANNO*,
+  /// *BESCHRIFT*, *NAME*, *IDEN*, *NUM*) and no dimension layer (*DIM*, *BEMA*, *COTA*, *COTE*).
+  /// `[]` turns the exclusion off.
   std::vector<std::string> ignore_layers = {
-      "*FURN*",   "*MÖBEL*",   "*MOEBEL*", "*MOBIL*",    "*EINRICHT*", "*INVENTAR*", "*CHAIR*",
-      "*STUHL*",  "*STÜHLE*",  "*STUEHLE*", "*SEAT*",    "*DESK*",     "*TABLE*",    "*TISCH*",
-      "*SCHRANK*", "*EQUIP*",  "*SANIT*",  "*PLUMB*",    "*WC*",       "*TOILET*",   "*FIXT*",
-      "*DIM*",    "*BEMA*",    "*COTA*",   "*COTE*",     "*HATCH*",    "*SCHRAFF*",  "*HACHUR*",
-      "*PATT*",   "*TEXT*",    "*ANNO*",   "*BESCHRIFT*", "*GRID*",    "*ACHS*",     "*AXIS*",
-      "*AXES*",   "*PATH*",    "*DEFPOINTS*", "*TITLE*", "*OBJECT*",   "*OBJEKT*"};
+      "*FURN*",    "*MÖBEL*",  "*MOEBEL*",    "*MOBIL*",     "*EINRICHT*", "*INVENTAR*", "*CHAIR*",
+      "*STUHL*",   "*STÜHLE*", "*STUEHLE*",   "*SEAT*",      "*DESK*",     "*TABLE*",    "*TISCH*",
+      "*SCHRANK*", "*EQUIP*",  "*SANIT*",     "*PLUMB*",     "*WC*",       "*TOILET*",   "*FIXT*",
+      "*DIM*",     "*BEMA*",   "*COTA*",      "*COTE*",      "*HATCH*",    "*SCHRAFF*",  "*HACHUR*",
+      "*PATT*",    "*TEXT*",   "*ANNO*",      "*BESCHRIFT*", "*GRID*",     "*ACHS*",     "*AXIS*",
+      "*AXES*",    "*PATH*",   "*DEFPOINTS*", "*TITLE*",     "*OBJECT*",   "*OBJEKT*"};
   /// Block names (glob patterns, case-insensitive) that are door symbols wherever they are
   /// inserted: their layer-0 geometry is a door symbol even when the INSERT sits on a wall layer
   /// (a door block placed on A-WALL would otherwise draw its swing arc as a wall). Geometry on
