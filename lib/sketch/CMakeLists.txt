@@ -16,7 +16,6 @@ sketchnav_add_module(sketch
     src/dxf_layers.cpp
     src/dxf_read.cpp
     src/dxf_to_graph.cpp
-    src/dxf_repair.cpp
     src/dxf_units.cpp
     # rendering
     src/render.cpp

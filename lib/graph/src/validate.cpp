@@ -166,10 +166,10 @@ std::pair<Vec2, double> DeepestPenetration(const std::vector<Vec2>& samples,
   return {Vec2::Zero(), -1.0};
 }
 
-// Appends an error for every pair of overlapping regions, and the indices of both regions of
-// each pair to `overlapping`.
+// Appends an error and the index pair for every pair of overlapping regions.
 void CheckOverlaps(const RegionGraph& g, const std::vector<bool>& usable, double tol,
-                   std::vector<std::string>& errors, std::vector<size_t>& overlapping) {
+                   std::vector<std::string>& errors,
+                   std::vector<std::pair<size_t, size_t>>& overlapping) {
   const size_t n = g.regions.size();
   std::vector<core::Box2> boxes(n);
   std::vector<std::vector<Vec2>> samples(n);
@@ -206,8 +206,7 @@ void CheckOverlaps(const RegionGraph& g, const std::vector<bool>& usable, double
                        ": point " + Pt(hit.first) + " of " + inner->id + " is " +
                        Num(hit.second) + " m inside " + outer->id + " (tolerance " + Num(tol) +
                        " m)");
-      overlapping.push_back(i);
-      overlapping.push_back(j);
+      overlapping.emplace_back(i, j);
     }
   }
 }
@@ -352,10 +351,7 @@ ValidationReport ValidateGraph(const RegionGraph& g, const ValidationOptions& op
     if (errors.size() > errors_before) rep.invalid_regions.push_back(i);
   }
 
-  CheckOverlaps(g, usable, options.overlap_tolerance_m, errors, rep.invalid_regions);
-  std::sort(rep.invalid_regions.begin(), rep.invalid_regions.end());
-  rep.invalid_regions.erase(std::unique(rep.invalid_regions.begin(), rep.invalid_regions.end()),
-                            rep.invalid_regions.end());
+  CheckOverlaps(g, usable, options.overlap_tolerance_m, errors, rep.overlapping_regions);
 
   seen.clear();
   const int n = static_cast<int>(g.regions.size());

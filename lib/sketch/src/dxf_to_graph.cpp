@@ -15,7 +15,7 @@
 
 #include "dxf_arrangement.hpp"
 #include "dxf_read.hpp"
-#include "dxf_repair.hpp"
+#include "repair.hpp"
 #include "dxf_units.hpp"
 #include "sketchnav/core/file_io.hpp"
 #include "sketchnav/core/format.hpp"
@@ -1696,7 +1696,8 @@ core::Result<SketchResult> DxfToGraph(const std::string& path, const DxfOptions&
   for (const auto& c : builder.closures()) g.walls.push_back({"f0", {c.a, c.b}});
 
   NameFromRoomOutlines(drawing, roles, name_texts, g, result.warnings);
-  dxf::RepairGraph(g, result.warnings);
+  const RepairReport repair = EnsureValidGraph(g, {});
+  result.warnings.insert(result.warnings.end(), repair.warnings.begin(), repair.warnings.end());
   graph::AssignStableIds(g);
   return result;
 }

@@ -1,6 +1,9 @@
 #include "repair.hpp"
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
+#include <map>
 #include <set>
 #include <utility>
 
@@ -11,24 +14,177 @@ namespace sketchnav::sketch {
 
 namespace {
 
-std::string Position(const core::Vec2& p) {
+using core::Ring;
+using core::Vec2;
+
+constexpr double kSame = 1e-9;  // m: vertices this close are one point
+constexpr double kMinPortalM = 0.05;
+constexpr double kMinPieceM2 = 1.0;  // split-off pieces smaller than this are dropped
+
+std::string Place(const Vec2& p) {
   char buf[64];
   std::snprintf(buf, sizeof(buf), "(%.2f, %.2f)", p.x(), p.y());
   return buf;
 }
 
-// "N <what>[s] <how> (at (x, y), (x, y), ...)": one line for a kind of repair, the first few
-// positions named.
-std::string CountLine(size_t count, const std::string& what, const std::string& how,
-                      const std::vector<core::Vec2>& where) {
-  std::string line = std::to_string(count) + " " + what + (count == 1 ? " " : "s ") + how;
-  constexpr size_t kNamed = 3;
-  line += " (at ";
-  for (size_t i = 0; i < where.size() && i < kNamed; ++i) {
-    line += (i ? ", " : "") + Position(where[i]);
+// One kind of repair: how many and where (the first three).
+struct Tally {
+  int count = 0;
+  std::string places;
+  void Add(const Vec2& where) {
+    if (count < 3) places += (count ? ", " : "") + Place(where);
+    ++count;
   }
-  line += where.size() > kNamed ? ", ...)" : ")";
-  return line;
+  std::string Text(const std::string& what) const {
+    return std::to_string(count) + " " + what + " (at " + places + (count > 3 ? ", ..." : "") +
+           " m)";
+  }
+};
+
+// Inserts into `ring` every vertex that lies on a non-adjacent edge (so that touching becomes a
+// repeated vertex), then removes consecutive duplicates.
+Ring SplitEdgesAtVertices(const Ring& ring) {
+  Ring out;
+  const size_t n = ring.size();
+  for (size_t i = 0; i < n; ++i) {
+    const Vec2& a = ring[i];
+    const Vec2& b = ring[(i + 1) % n];
+    std::vector<std::pair<double, Vec2>> on;
+    const Vec2 d = b - a;
+    const double len2 = d.squaredNorm();
+    for (size_t j = 0; j < n && len2 > 0.0; ++j) {
+      if (j == i || j == (i + 1) % n) continue;
+      const Vec2& p = ring[j];
+      if (core::PointSegmentDistance(p, a, b) > kSame) continue;
+      const double t = (p - a).dot(d) / len2;
+      if (t > 0.0 && t < 1.0) on.emplace_back(t, p);
+    }
+    std::sort(on.begin(), on.end(), [](const auto& x, const auto& y) { return x.first < y.first; });
+    out.push_back(a);
+    for (const auto& [t, p] : on) out.push_back(p);
+  }
+  Ring clean;
+  for (const Vec2& p : out) {
+    if (clean.empty() || (p - clean.back()).norm() > kSame) clean.push_back(p);
+  }
+  while (clean.size() > 1 && (clean.front() - clean.back()).norm() <= kSame) clean.pop_back();
+  return clean;
+}
+
+// Splits a closed ring at repeated vertices into loops without repeats.
+std::vector<Ring> SplitAtRepeats(const Ring& ring) {
+  std::vector<Ring> loops;
+  Ring stack;
+  for (const Vec2& p : ring) {
+    size_t found = stack.size();
+    for (size_t k = 0; k < stack.size(); ++k) {
+      if ((stack[k] - p).norm() <= kSame) {
+        found = k;
+        break;
+      }
+    }
+    if (found < stack.size()) {
+      Ring loop(stack.begin() + static_cast<std::ptrdiff_t>(found), stack.end());
+      stack.resize(found + 1);
+      if (loop.size() >= 3) loops.push_back(std::move(loop));
+      continue;
+    }
+    stack.push_back(p);
+  }
+  if (stack.size() >= 3) loops.push_back(std::move(stack));
+  return loops;
+}
+
+// True if hole `h` lies strictly inside `outer`: every vertex inside and off its boundary, no
+// edges touching.
+bool StrictlyInside(const Ring& h, const Ring& outer) {
+  for (const Vec2& p : h) {
+    if (!core::RingContains(outer, p)) return false;
+  }
+  for (size_t i = 0; i < h.size(); ++i) {
+    const Vec2& a0 = h[i];
+    const Vec2& a1 = h[(i + 1) % h.size()];
+    for (size_t j = 0; j < outer.size(); ++j) {
+      if (core::SegmentsIntersect(a0, a1, outer[j], outer[(j + 1) % outer.size()])) return false;
+    }
+  }
+  return true;
+}
+
+// Rebuilds a region's polygon from its rings: touching points split, the largest
+// counter-clockwise loop is the outer ring, clockwise loops and holes strictly inside it stay.
+// Returns the other counter-clockwise loops of at least 1 m^2 (pieces split off), largest first,
+// each with the clockwise loops inside it.
+std::vector<core::Polygon> RepairPolygon(graph::Region& r) {
+  std::vector<Ring> ccw;
+  std::vector<Ring> cw;
+  auto sort_in = [&](const Ring& ring) {
+    for (Ring& loop : SplitAtRepeats(SplitEdgesAtVertices(ring))) {
+      const double a = core::SignedArea(loop);
+      if (a > 0.0)
+        ccw.push_back(std::move(loop));
+      else if (a < 0.0)
+        cw.push_back(std::move(loop));
+    }
+  };
+  sort_in(r.polygon.outer);
+  for (const Ring& h : r.polygon.holes) sort_in(h);
+  if (ccw.empty()) {
+    r.polygon.outer.clear();
+    return {};
+  }
+  std::stable_sort(ccw.begin(), ccw.end(), [](const Ring& x, const Ring& y) {
+    return core::SignedArea(x) > core::SignedArea(y);
+  });
+  std::vector<core::Polygon> pieces;
+  for (Ring& outer : ccw) {
+    core::Polygon poly;
+    poly.outer = std::move(outer);
+    for (const Ring& h : cw) {
+      if (StrictlyInside(h, poly.outer)) poly.holes.push_back(h);
+    }
+    if (pieces.empty() || core::Area(poly) >= kMinPieceM2) pieces.push_back(std::move(poly));
+  }
+  r.polygon = std::move(pieces.front());
+  r.area_m2 = core::Area(r.polygon);
+  if (!core::PolygonContains(r.polygon, r.task_point)) {
+    r.task_point = core::PoleOfInaccessibility(r.polygon, 0.05);
+  }
+  return {std::make_move_iterator(pieces.begin() + 1), std::make_move_iterator(pieces.end())};
+}
+
+// The longest part of portal p's segment whose samples (every 1 cm) lie within `tol` of both
+// regions' boundaries; false if shorter than kMinPortalM.
+bool ClipPortal(graph::Portal& p, const graph::Region& a, const graph::Region& b, double tol) {
+  const double len = (p.p1 - p.p0).norm();
+  const int n = std::max(2, static_cast<int>(std::ceil(len / 0.01)));
+  int run_start = -1;
+  int best_start = -1;
+  int best_end = -1;
+  for (int i = 0; i <= n + 1; ++i) {
+    bool on = false;
+    if (i <= n) {
+      const Vec2 s = p.p0 + (p.p1 - p.p0) * (static_cast<double>(i) / n);
+      on = core::PolygonBoundaryDistance(a.polygon, s) <= tol &&
+           core::PolygonBoundaryDistance(b.polygon, s) <= tol;
+    }
+    if (on && run_start < 0) run_start = i;
+    if (!on && run_start >= 0) {
+      if (best_start < 0 || i - 1 - run_start > best_end - best_start) {
+        best_start = run_start;
+        best_end = i - 1;
+      }
+      run_start = -1;
+    }
+  }
+  if (best_start < 0) return false;
+  const Vec2 q0 = p.p0 + (p.p1 - p.p0) * (static_cast<double>(best_start) / n);
+  const Vec2 q1 = p.p0 + (p.p1 - p.p0) * (static_cast<double>(best_end) / n);
+  if ((q1 - q0).norm() < kMinPortalM) return false;
+  p.p0 = q0;
+  p.p1 = q1;
+  p.width_m = (q1 - q0).norm();
+  return true;
 }
 
 }  // namespace
@@ -42,77 +198,169 @@ void FinishRegionGeometry(graph::Region& region, double precision_m) {
 
 RepairReport EnsureValidGraph(graph::RegionGraph& g, const std::vector<core::Polygon>& fallback) {
   SKETCHNAV_CHECK(fallback.empty() || fallback.size() == g.regions.size());
-  RepairReport report;
-  const size_t n0 = g.regions.size();
-  // original[i]: the index before the repair of the region now at index i.
-  std::vector<size_t> original(n0);
-  for (size_t i = 0; i < n0; ++i) original[i] = i;
-  std::vector<bool> replaced(n0, false);
-  std::vector<core::Vec2> replaced_at, dropped_regions_at, dropped_portals_at;
+  const graph::ValidationOptions options;
+  // Portals are clipped a little inside the validator's tolerance, so rounding cannot push them
+  // back out.
+  const double clip_tol = 0.9 * options.portal_tolerance_m;
+  // The original index of each region (-1: split off during the repair), kept beside g.regions.
+  std::vector<int> original(g.regions.size());
+  for (size_t i = 0; i < original.size(); ++i) original[i] = static_cast<int>(i);
+  auto has_fallback = [&](size_t i) {
+    return original[i] >= 0 && !fallback.empty() &&
+           !fallback[static_cast<size_t>(original[i])].outer.empty();
+  };
+  Tally traced, rebuilt, dropped_regions, clipped, dropped_portals;
+  std::set<std::string> tried_regions;  // polygon replaced or rebuilt once already
+  std::set<std::string> tried_portals;  // clipped once already
   while (true) {
-    const graph::ValidationReport v = graph::ValidateGraph(g);
-    if (v.ok()) break;
-    // Floor-level errors (no floor, no region) name no item: nothing left to repair.
-    if (v.invalid_regions.empty() && v.invalid_portals.empty()) break;
-    std::set<std::string> drop_region_ids;
-    for (const size_t i : v.invalid_regions) {
-      graph::Region& r = g.regions[i];
-      const size_t o = original[i];
-      if (!fallback.empty() && !replaced[o] && !fallback[o].outer.empty()) {
-        replaced[o] = true;
-        replaced_at.push_back(r.task_point);
-        r.polygon = fallback[o];
-        FinishRegionGeometry(r, 0.05);
-      } else {
-        drop_region_ids.insert(r.id);
-        dropped_regions_at.push_back(r.task_point);
-      }
+    const graph::ValidationReport report = graph::ValidateGraph(g, options);
+    if (report.ok()) break;
+    if (report.invalid_regions.empty() && report.overlapping_regions.empty() &&
+        report.invalid_portals.empty()) {
+      break;  // floor-level errors name no item
     }
-    std::vector<graph::Portal> portals;
-    for (size_t i = 0, next = 0; i < g.portals.size(); ++i) {
-      const graph::Portal& p = g.portals[i];
-      const bool invalid = next < v.invalid_portals.size() && v.invalid_portals[next] == i;
-      if (invalid) ++next;
-      if (drop_region_ids.count(p.a) || drop_region_ids.count(p.b)) continue;
-      if (invalid) {
-        dropped_portals_at.push_back(p.Midpoint());
+    bool changed = false;
+    std::set<std::string> drop;
+    std::set<std::string> touched;  // regions whose polygon changes this round
+    auto replace_with_fallback = [&](size_t i) {
+      graph::Region& r = g.regions[i];
+      r.polygon = fallback[static_cast<size_t>(original[i])];
+      FinishRegionGeometry(r, 0.05);
+      traced.Add(r.task_point);
+      tried_regions.insert(r.id);
+      touched.insert(r.id);
+      changed = true;
+    };
+    std::vector<graph::Region> split_off;
+    for (const size_t i : report.invalid_regions) {
+      graph::Region& r = g.regions[i];
+      if (tried_regions.count(r.id)) {
+        drop.insert(r.id);
         continue;
       }
-      portals.push_back(p);
-    }
-    g.portals = std::move(portals);
-    if (!drop_region_ids.empty()) {
-      std::vector<graph::Region> regions;
-      std::vector<size_t> kept;
-      for (size_t i = 0; i < g.regions.size(); ++i) {
-        if (drop_region_ids.count(g.regions[i].id)) continue;
-        regions.push_back(std::move(g.regions[i]));
-        kept.push_back(original[i]);
+      if (has_fallback(i)) {
+        replace_with_fallback(i);
+        continue;
       }
-      g.regions = std::move(regions);
-      original = std::move(kept);
+      tried_regions.insert(r.id);
+      touched.insert(r.id);
+      changed = true;
+      std::vector<core::Polygon> pieces = RepairPolygon(r);
+      if (r.polygon.outer.size() < 3) {
+        drop.insert(r.id);
+        continue;
+      }
+      rebuilt.Add(r.task_point);
+      for (size_t k = 0; k < pieces.size(); ++k) {
+        graph::Region piece = r;
+        piece.id = r.id + "." + std::to_string(k + 2);
+        if (r.name == r.id) piece.name = piece.id;
+        piece.polygon = std::move(pieces[k]);
+        piece.area_m2 = core::Area(piece.polygon);
+        piece.task_point = core::PoleOfInaccessibility(piece.polygon, 0.05);
+        tried_regions.insert(piece.id);
+        split_off.push_back(std::move(piece));
+      }
+    }
+    for (const auto& [i, j] : report.overlapping_regions) {
+      const graph::Region& a = g.regions[i];
+      const graph::Region& b = g.regions[j];
+      if (drop.count(a.id) || drop.count(b.id) || touched.count(a.id) || touched.count(b.id)) {
+        continue;  // decided already, or on the next round with the new polygon
+      }
+      if (has_fallback(i) && has_fallback(j) && !tried_regions.count(a.id) &&
+          !tried_regions.count(b.id)) {
+        replace_with_fallback(i);
+        replace_with_fallback(j);
+      } else {
+        drop.insert(a.area_m2 < b.area_m2 ? a.id : b.id);
+      }
+    }
+    std::map<std::string, size_t> index;
+    for (size_t i = 0; i < g.regions.size(); ++i) index.emplace(g.regions[i].id, i);
+    for (const size_t i : report.invalid_portals) {
+      graph::Portal& p = g.portals[i];
+      const auto ia = index.find(p.a);
+      const auto ib = index.find(p.b);
+      if (ia == index.end() || ib == index.end()) {
+        p.id.clear();  // joins a region that does not exist: marks it for removal
+        dropped_portals.Add(p.Midpoint());
+        continue;
+      }
+      if (drop.count(p.a) || drop.count(p.b) || touched.count(p.a) || touched.count(p.b)) {
+        continue;  // decided with its regions, or on the next round
+      }
+      const Vec2 mid = p.Midpoint();
+      if (tried_portals.insert(p.id).second &&
+          ClipPortal(p, g.regions[ia->second], g.regions[ib->second], clip_tol)) {
+        clipped.Add(mid);
+      } else {
+        p.id.clear();
+        dropped_portals.Add(mid);
+      }
+    }
+    std::vector<graph::Region> kept;
+    std::vector<int> kept_original;
+    for (size_t i = 0; i < g.regions.size(); ++i) {
+      if (drop.count(g.regions[i].id)) {
+        dropped_regions.Add(g.regions[i].task_point);
+        continue;
+      }
+      kept.push_back(std::move(g.regions[i]));
+      kept_original.push_back(original[i]);
+    }
+    for (graph::Region& piece : split_off) {
+      kept.push_back(std::move(piece));
+      kept_original.push_back(-1);
+    }
+    g.regions = std::move(kept);
+    original = std::move(kept_original);
+    std::vector<graph::Portal> kept_portals;
+    for (graph::Portal& p : g.portals) {
+      if (p.id.empty()) {
+        changed = true;
+        continue;
+      }
+      if (drop.count(p.a) || drop.count(p.b)) {
+        dropped_portals.Add(p.Midpoint());
+        continue;
+      }
+      kept_portals.push_back(std::move(p));
+    }
+    g.portals = std::move(kept_portals);
+    changed = changed || !drop.empty() || clipped.count > 0;
+    SKETCHNAV_CHECK_MSG(changed, "EnsureValidGraph: a round changed nothing");
+  }
+  RepairReport out;
+  out.region_index.assign(fallback.empty() ? 0 : fallback.size(), -1);
+  for (size_t i = 0; i < original.size(); ++i) {
+    if (original[i] >= 0 && !fallback.empty()) {
+      out.region_index[static_cast<size_t>(original[i])] = static_cast<int>(i);
     }
   }
-  report.region_index.assign(n0, -1);
-  for (size_t i = 0; i < original.size(); ++i) {
-    report.region_index[original[i]] = static_cast<int>(i);
+  if (traced.count > 0) {
+    out.warnings.push_back("kept " + traced.Text("regions at pixel accuracy (their simplified "
+                                                 "outline broke a graph rule)"));
   }
-  if (!replaced_at.empty()) {
-    report.warnings.push_back(CountLine(replaced_at.size(), "region",
-                                        "kept at pixel accuracy: the simplified outline broke "
-                                        "a graph rule",
-                                        replaced_at));
+  if (rebuilt.count > 0) {
+    out.warnings.push_back("repaired " + rebuilt.Text("region polygons that touched themselves or "
+                                                      "had holes not inside them (split at the "
+                                                      "touching points into separate regions; "
+                                                      "holes not inside dropped)"));
   }
-  if (!dropped_regions_at.empty()) {
-    report.warnings.push_back(CountLine(dropped_regions_at.size(), "region",
-                                        "dropped: its outline breaks a graph rule",
-                                        dropped_regions_at));
+  if (dropped_regions.count > 0) {
+    out.warnings.push_back("dropped " + dropped_regions.Text("regions that could not be made "
+                                                             "valid (polygons not simple, or "
+                                                             "overlapping a larger region)"));
   }
-  if (!dropped_portals_at.empty()) {
-    report.warnings.push_back(CountLine(dropped_portals_at.size(), "portal",
-                                        "dropped: it breaks a graph rule", dropped_portals_at));
+  if (clipped.count > 0) {
+    out.warnings.push_back("clipped " + clipped.Text("portals to their regions' shared boundary"));
   }
-  return report;
+  if (dropped_portals.count > 0) {
+    out.warnings.push_back("dropped " + dropped_portals.Text("portals off their regions' shared "
+                                                             "boundary or of dropped regions"));
+  }
+  return out;
 }
 
 }  // namespace sketchnav::sketch

@@ -2,8 +2,10 @@
 /// @file
 /// The last step of both converters (private to lib/sketch): a graph made from a readable plan
 /// must pass graph::ValidateGraph. The pipelines build valid graphs by construction; this step
-/// checks that, and where an item still breaks a rule (a genuinely ambiguous drawing) it repairs
-/// the item or drops it, and says so in one warning line per kind of repair.
+/// checks that, and where an item still breaks a rule (a drawing that is genuinely ambiguous:
+/// faces that touch themselves after rounding, holes that touch their outer ring, a portal beside
+/// the boundary) it repairs the item or drops it, and says so in one warning line per kind of
+/// repair, with a count and the first places.
 
 #include <string>
 #include <vector>
@@ -15,20 +17,30 @@ namespace sketchnav::sketch {
 
 /// What EnsureValidGraph did.
 struct RepairReport {
-  /// For each region index before the repair, its index after, or -1 when it was dropped.
+  /// For each region index before the repair, its index after, or -1 when it was dropped. Regions
+  /// split off a repaired polygon come after the others and have no entry.
   std::vector<int> region_index;
-  /// One line per kind of repair, with a count and the first items' positions (m).
+  /// One line per kind of repair, with a count and the first three places (m).
   std::vector<std::string> warnings;
 };
 
-/// Validates `g` with the default graph::ValidationOptions and repairs it until it passes: a
-/// region that breaks a rule of its own or overlaps another takes `fallback[i]` when that is given
-/// (a non-empty outer ring: the exact outline the pipeline traced before simplifying) and is
-/// dropped otherwise or when that fails too, with every portal that touches it; a portal that
-/// breaks a rule is dropped. Region areas and task points are recomputed where the polygon
-/// changes. Every round removes or replaces at least one item, so the loop ends. Preconditions:
-/// `fallback` is empty or has one polygon per region; the graph's floors are valid (converters
-/// make them). Deterministic.
+/// Validates `g` (default graph::ValidationOptions) and repairs it until it passes, round by
+/// round on the items the report names:
+/// - a region that breaks a rule of its own takes `fallback[i]` when given (a non-empty outer
+///   ring: the exact outline a raster pipeline traced before simplifying); without one, its
+///   polygon is rebuilt once: split where it touches itself (the largest loop keeps the region,
+///   other loops of at least 1 m^2 become regions of their own with the same name and kind, id
+///   `<id>.2`, ...), holes not strictly inside the outer ring dropped; a region still failing is
+///   dropped with its portals;
+/// - of two overlapping regions, both take their fallbacks when given, else the smaller is
+///   dropped;
+/// - a portal that breaks a rule is clipped once to the longest part of its segment within 0.9 x
+///   the portal tolerance of both regions' boundaries (dropped under 5 cm), and dropped when it
+///   still fails.
+/// Areas and task points are recomputed where a polygon changes. Every round replaces or drops at
+/// least one item, so the loop ends, with a valid graph unless the floors themselves are invalid
+/// (converters make them). Ids stay those of `g` (the caller assigns stable ids afterwards).
+/// Precondition: `fallback` is empty or has one polygon per region. Deterministic.
 RepairReport EnsureValidGraph(graph::RegionGraph& g, const std::vector<core::Polygon>& fallback);
 
 /// Sets a region's area and, when its task point is not inside the polygon, moves it to the

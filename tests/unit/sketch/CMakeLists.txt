@@ -2,8 +2,8 @@
 sketchnav_add_test(sketch_classify_test SOURCES classify_test.cpp LIBS sketchnav::sketch)
 # dxf pipeline
 sketchnav_add_test(sketch_dxf_test SOURCES dxf_pipeline_test.cpp dxf_read_test.cpp dxf_synth_test.cpp
-  dxf_real_test.cpp dxf_repair_test.cpp LIBS sketchnav::sketch)
-# dxf_repair_test includes the pipeline's private header dxf_repair.hpp
+  dxf_real_test.cpp repair_test.cpp LIBS sketchnav::sketch)
+# repair_test includes the private header repair.hpp
 target_include_directories(sketch_dxf_test PRIVATE ${PROJECT_SOURCE_DIR}/lib/sketch/src)
 # rendering (PNG / SVG / preview)
 sketchnav_add_test(sketch_render_test SOURCES render_test.cpp

@@ -4,6 +4,7 @@
 /// that a user sees every problem of a file in one run.
 
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "sketchnav/core/status.hpp"
@@ -35,10 +36,12 @@ struct ValidationReport {
   /// Ids of regions not connected (through portals) to the largest connected component, in
   /// region order. Ties for the largest component go to the one holding the lowest region index.
   std::vector<std::string> isolated_regions;
-  /// Indices (into graph.regions) of the regions that some error names, ascending: the region's
-  /// own rules, or an overlap (both regions of the pair). Lets a converter repair or drop exactly
-  /// the offending items.
+  /// Indices (into graph.regions) of the regions that break a rule of their own (geometry, id,
+  /// floor), ascending. With the two lists below, lets a converter repair or drop exactly the
+  /// offending items.
   std::vector<size_t> invalid_regions;
+  /// Pairs of region indices (i < j) that overlap by more than the tolerance, in error order.
+  std::vector<std::pair<size_t, size_t>> overlapping_regions;
   /// Indices (into graph.portals) of the portals that some error names, ascending.
   std::vector<size_t> invalid_portals;
 

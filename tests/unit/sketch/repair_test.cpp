@@ -1,8 +1,8 @@
-// RepairGraph (lib/sketch/src/dxf_repair.hpp), the DXF pipeline's last step: graphs that fail
-// graph::ValidateGraph the ways ambiguous drawings make them fail come out valid, with one
-// warning line per kind of repair.
+// EnsureValidGraph (lib/sketch/src/repair.hpp), both converters' last step: graphs that fail
+// graph::ValidateGraph the ways ambiguous plans make them fail come out valid, with one warning
+// line per kind of repair.
 
-#include "dxf_repair.hpp"
+#include "repair.hpp"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -13,7 +13,7 @@
 #include "sketchnav/core/geometry.hpp"
 #include "sketchnav/graph/validate.hpp"
 
-namespace sketchnav::sketch::dxf {
+namespace sketchnav::sketch {
 namespace {
 
 using core::Vec2;
@@ -29,6 +29,9 @@ graph::Region Room(const std::string& id, core::Ring outer) {
   r.task_point = core::PoleOfInaccessibility(r.polygon, 0.05);
   return r;
 }
+
+// The DXF pipeline's call: no fallback outlines.
+std::vector<std::string> Repair(graph::RegionGraph& g) { return EnsureValidGraph(g, {}).warnings; }
 
 graph::RegionGraph OneFloor() {
   graph::RegionGraph g;
@@ -53,12 +56,11 @@ graph::Portal Door(const std::string& id, const std::string& a, const std::strin
 
 // A ring whose vertex (2, 0) lies on its own bottom edge: two 7 m^2 rooms joined at a point.
 // Split there into two regions, both valid, the piece named after the region.
-TEST(RepairGraphTest, SelfTouchingPolygonIsSplitIntoRegions) {
+TEST(EnsureValidGraphTest, SelfTouchingPolygonIsSplitIntoRegions) {
   graph::RegionGraph g = OneFloor();
   g.regions.push_back(Room("a", {{0, 0}, {4, 0}, {4, 4}, {2.5, 4}, {2, 0}, {1.5, 4}, {0, 4}}));
   ASSERT_FALSE(graph::ValidateGraph(g).ok());
-  std::vector<std::string> warnings;
-  RepairGraph(g, warnings);
+  const std::vector<std::string> warnings = Repair(g);
   const graph::ValidationReport report = graph::ValidateGraph(g);
   for (const std::string& e : report.errors) ADD_FAILURE() << e;
   ASSERT_EQ(g.regions.size(), 2u);
@@ -73,7 +75,7 @@ TEST(RepairGraphTest, SelfTouchingPolygonIsSplitIntoRegions) {
 // A hole that reaches out of the outer ring is dropped (the region covers it); a portal that runs
 // past the shared boundary is clipped to it; the smaller of two overlapping regions is dropped with
 // its portal.
-TEST(RepairGraphTest, HolesPortalsOverlaps) {
+TEST(EnsureValidGraphTest, HolesPortalsOverlaps) {
   graph::RegionGraph g = OneFloor();
   g.regions.push_back(Room("a", {{0, 0}, {4, 0}, {4, 4}, {0, 4}}));
   g.regions[0].polygon.holes.push_back({{1, -0.5}, {1, 1}, {2, 1}});  // pokes out below
@@ -82,8 +84,7 @@ TEST(RepairGraphTest, HolesPortalsOverlaps) {
   g.regions.push_back(Room("c", {{6, 1}, {7, 1}, {7, 2}, {6, 2}}));  // inside b
   g.portals.push_back(Door("d1", "a", "b", {4, 1}, {4, 6}));         // 4..6 is off both boundaries
   g.portals.push_back(Door("d2", "b", "c", {6, 1}, {7, 1}));
-  std::vector<std::string> warnings;
-  RepairGraph(g, warnings);
+  const std::vector<std::string> warnings = Repair(g);
   const graph::ValidationReport report = graph::ValidateGraph(g);
   for (const std::string& e : report.errors) ADD_FAILURE() << e;
   ASSERT_EQ(g.regions.size(), 2u);
@@ -96,18 +97,45 @@ TEST(RepairGraphTest, HolesPortalsOverlaps) {
 }
 
 // A valid graph is left as it is, without warnings.
-TEST(RepairGraphTest, ValidGraphUnchanged) {
+TEST(EnsureValidGraphTest, ValidGraphUnchanged) {
   graph::RegionGraph g = OneFloor();
   g.regions.push_back(Room("a", {{0, 0}, {4, 0}, {4, 4}, {0, 4}}));
   g.regions.push_back(Room("b", {{4, 0}, {8, 0}, {8, 4}, {4, 4}}));
   g.portals.push_back(Door("d1", "a", "b", {4, 1}, {4, 2}));
   const graph::RegionGraph before = g;
-  std::vector<std::string> warnings;
-  RepairGraph(g, warnings);
+  const std::vector<std::string> warnings = Repair(g);
   EXPECT_TRUE(warnings.empty());
   ASSERT_EQ(g.regions.size(), 2u);
   EXPECT_EQ(g.portals[0].p1, before.portals[0].p1);
 }
 
+// The raster pipeline's call: a region whose (simplified) outline breaks a rule takes its exact
+// outline; regions that overlap take theirs; the index map follows the regions.
+TEST(EnsureValidGraphTest, FallbackOutlinesReplaceFailingPolygons) {
+  graph::RegionGraph g = OneFloor();
+  g.regions.push_back(Room("a", {{0, 0}, {4, 0}, {4, 4}, {0, 4}}));
+  g.regions.push_back(Room("b", {{4, 0}, {8, 0}, {8, 4}, {4, 4}}));
+  // a's simplified outline crosses itself; b's reaches 0.5 m into a.
+  g.regions[0].polygon.outer = {{0, 0}, {4, 0}, {0, 4}, {4, 4}};
+  g.regions[1].polygon.outer = {{3.5, 0}, {8, 0}, {8, 4}, {3.5, 4}};
+  g.regions[1].area_m2 = core::Area(g.regions[1].polygon);
+  const std::vector<core::Polygon> exact = {
+      core::Polygon{{{0, 0}, {4, 0}, {4, 4}, {0, 4}}, {}},
+      core::Polygon{{{4, 0}, {8, 0}, {8, 4}, {4, 4}}, {}}};
+  g.portals.push_back(Door("d1", "a", "b", {4, 1}, {4, 2}));
+  const RepairReport report = EnsureValidGraph(g, exact);
+  const graph::ValidationReport v = graph::ValidateGraph(g);
+  for (const std::string& e : v.errors) ADD_FAILURE() << e;
+  ASSERT_EQ(g.regions.size(), 2u);
+  EXPECT_EQ(g.regions[0].polygon.outer, exact[0].outer);
+  EXPECT_EQ(g.regions[1].polygon.outer, exact[1].outer);
+  EXPECT_NEAR(g.regions[1].area_m2, 16.0, 1e-9);
+  EXPECT_THAT(report.region_index, ElementsAre(0, 1));
+  ASSERT_EQ(g.portals.size(), 1u);
+  ASSERT_EQ(report.warnings.size(), 1u);
+  EXPECT_EQ(report.warnings[0].rfind("kept 2 regions at pixel accuracy", 0), 0u)
+      << report.warnings[0];
+}
+
 }  // namespace
-}  // namespace sketchnav::sketch::dxf
+}  // namespace sketchnav::sketch
