@@ -40,6 +40,14 @@ if [[ -x "$BIN/slam_quality" ]]; then
   SLAM_MD="$TMP/slam.md"
 fi
 
+echo "== raster property: generated and perturbed plans through RasterToGraph"
+PROPERTY_MD=""
+if [[ -x "$BIN/raster_property" ]]; then
+  mkdir -p "$TMP/property"
+  "$BIN/raster_property" "$TMP/property" --cases 3000 | tee "$TMP/property.md"
+  PROPERTY_MD="$TMP/property.md"
+fi
+
 echo "== alignment accuracy on simulated scans of the samples"
 ALIGN_MD=""
 if [[ -x "$BIN/align_quality" ]]; then
@@ -69,7 +77,7 @@ NPROC=$(nproc)
 DATE=$(date -u +%F)
 COMMIT=$(git -C "$ROOT" rev-parse --short HEAD 2>/dev/null || echo unknown)
 
-SLAM_MD="$SLAM_MD" ALIGN_MD="$ALIGN_MD" CHANGES_MD="$CHANGES_MD" "$PY" - "$TMP" "$OUT" "$CPU" "$NPROC" "$DATE" "$COMMIT" "${others[@]}" <<'EOF'
+SLAM_MD="$SLAM_MD" PROPERTY_MD="$PROPERTY_MD" ALIGN_MD="$ALIGN_MD" CHANGES_MD="$CHANGES_MD" "$PY" - "$TMP" "$OUT" "$CPU" "$NPROC" "$DATE" "$COMMIT" "${others[@]}" <<'EOF'
 import json, os, sys
 tmp, out, cpu, nproc, date, commit = sys.argv[1:7]
 others = sys.argv[7:]
@@ -159,6 +167,24 @@ if slam_md:
     w("connected = the region graph is connected through its portals.")
     w("")
     with open(slam_md) as f:
+        lines.extend(f.read().rstrip("\n").split("\n"))
+property_md = os.environ.get("PROPERTY_MD", "")
+if property_md:
+    w("")
+    w("## Raster property test (issue 17)")
+    w("")
+    w("`raster_property` (tests/bench/raster_property.cpp): 3000 plans of")
+    w("lib/fixtures/include/sketchnav/fixtures/raster_property.hpp (seed 1): architectural drawings,")
+    w("rendered occupancy maps and simulated SLAM runs of synthetic buildings at 0.02-0.2 m/px, at most")
+    w("300 x 300 px, with random wall thickness, resampling, rotation by any angle (nearest or")
+    w("bilinear), trinary / black-and-white / grey-unknown exports, clutter (blobs, strokes, text),")
+    w("salt-and-pepper and Gaussian noise, crops through rooms; each converted by RasterToGraph and")
+    w("validated. refused = exit 3 (no enclosed region: crops whose rooms all touch the border);")
+    w("invalid = the graph fails ValidateGraph (must be 0); the repair net's actions are counted from")
+    w("the conversion's warnings (items, and cases in which they occur). Time: generating the plans")
+    w("and converting them (writing and reading the files included), one core.")
+    w("")
+    with open(property_md) as f:
         lines.extend(f.read().rstrip("\n").split("\n"))
 align_md = os.environ.get("ALIGN_MD", "")
 if align_md:

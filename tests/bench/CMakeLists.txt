@@ -61,3 +61,9 @@ sketchnav_set_warnings(changes_quality)
 add_executable(slam_quality slam_quality.cpp)
 target_link_libraries(slam_quality PRIVATE sketchnav::fixtures opencv_core)
 sketchnav_set_warnings(slam_quality)
+
+# The raster property test at scale: thousands of generated and perturbed plans through
+# RasterToGraph; invalid graphs, the repair net's actions by kind, refusals, time.
+add_executable(raster_property raster_property.cpp)
+target_link_libraries(raster_property PRIVATE sketchnav::fixtures opencv_core)
+sketchnav_set_warnings(raster_property)

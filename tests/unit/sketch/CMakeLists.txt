@@ -16,3 +16,6 @@ target_include_directories(sketch_raster_test PRIVATE ${PROJECT_SOURCE_DIR}/lib/
 # alignment overlay (points on the floor picture)
 sketchnav_add_test(sketch_overlay_test SOURCES overlay_test.cpp
   LIBS sketchnav::sketch opencv_core opencv_imgcodecs)
+# property test: generated and perturbed raster plans all give valid graphs
+sketchnav_add_test(sketch_raster_property_test SOURCES raster_property_test.cpp
+  LIBS sketchnav::fixtures)
