@@ -712,9 +712,8 @@ Segmentation SegmentPlan(const cv::Mat& classes, const cv::Mat& lean_free, doubl
     // Free-standing drawings made of thin lines only (words, furniture outlines, symbols) go
     // first: closing would join a word that nearly spans its room to the walls on both sides.
     RemoveThinDrawings(ceil_px(o.max_clutter_size_m), line_px + 1, unfilled, ink);
-    // An occupancy grid's free cells were seen free: a gap in its ink is closed only as far as the
-    // opening below needs to keep walls whole, never as wide as a wall (a laser fan, a narrow
-    // passage beside furniture are real free space).
+    // Gaps narrower than a wall are closed in drawings and occupancy grids alike (in a grid: cells
+    // of a wall the laser missed, between two runs of hits).
     Close(ink, t);
     if (t >= line_px + 2) {
       Open(ink, line_px + 1);
