@@ -179,7 +179,7 @@ if property_md:
     w("300 x 300 px, with random wall thickness, resampling, rotation by any angle (nearest or")
     w("bilinear), trinary / black-and-white / grey-unknown exports, clutter (blobs, strokes, text),")
     w("salt-and-pepper and Gaussian noise, crops through rooms; each converted by RasterToGraph and")
-    w("validated. refused = exit 3 (no enclosed region: crops whose rooms all touch the border);")
+    w("validated. refused = exit 3 (no enclosed region or no walls: crops whose rooms all touch the border);")
     w("invalid = the graph fails ValidateGraph (must be 0); the repair net's actions are counted from")
     w("the conversion's warnings (items, and cases in which they occur). Time: generating the plans")
     w("and converting them (writing and reading the files included), one core.")
