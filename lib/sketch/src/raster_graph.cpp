@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <map>
 #include <opencv2/imgproc.hpp>
+#include <optional>
 #include <string>
 #include <tuple>
 #include <vector>
@@ -444,10 +445,16 @@ struct PortalCandidate {
   Vec2 fit0, fit1;
 };
 
-enum class PortalChoice { kNone, kSnapped, kFitted };
+// Where a candidate's portal goes: its segment in pixel-centre coordinates (col/row), and its
+// clear width in pixels (the segment's length; the narrowest cross-section's where the segment
+// had to be clipped).
+struct PlacedPortal {
+  Vec2 q0, q1;
+  double width_px = 0.0;
+};
 
 struct PortalPlacement {
-  std::vector<PortalChoice> choice;  ///< One per candidate.
+  std::vector<std::optional<PlacedPortal>> placed;  ///< One per candidate; nullopt: no portal.
   std::vector<std::string> warnings;
 };
 
@@ -470,19 +477,21 @@ bool OnSharedBoundary(const core::Polygon& pa, const core::Polygon& pb, const Ve
 // graph passes validation's portal rule (within `rule_tol_m`) by construction, with a margin.
 // Regions whose simplified outline leaves a candidate off the boundary either way take their
 // exact outline `exact[i]` first; then each candidate takes the snapped segment where it lies on
-// both boundaries, else the fitted one, else none (an opening whose pixel boundary no straight
-// segment follows, e.g. around a corner), which is reported in one warning line.
+// both boundaries, else the fitted one, else the longest part of the fitted one that does (a
+// diagonal opening whose staircase boundary strays from any straight line by more than the
+// tolerance on a coarse grid) when it is at least half the opening, else none (an opening around
+// a corner), which is reported in one warning line.
 PortalPlacement PlacePortals(const SourceFrame& frame, const std::vector<PortalCandidate>& cands,
                              const std::vector<core::Polygon>& exact, double rule_tol_m,
                              graph::RegionGraph& g) {
   const double tol = 0.9 * rule_tol_m;
+  auto metres = [&](const Vec2& q) { return frame.PixelToMetres(q.x(), q.y()); };
+  auto polygon = [&](int r) -> const core::Polygon& {
+    return g.regions[static_cast<size_t>(r)].polygon;
+  };
   auto fits = [&](const PortalCandidate& c, bool snapped) {
-    const Vec2 p0 =
-        frame.PixelToMetres(snapped ? c.snap0.x() : c.fit0.x(), snapped ? c.snap0.y() : c.fit0.y());
-    const Vec2 p1 =
-        frame.PixelToMetres(snapped ? c.snap1.x() : c.fit1.x(), snapped ? c.snap1.y() : c.fit1.y());
-    return OnSharedBoundary(g.regions[static_cast<size_t>(c.a)].polygon,
-                            g.regions[static_cast<size_t>(c.b)].polygon, p0, p1, tol);
+    return OnSharedBoundary(polygon(c.a), polygon(c.b), metres(snapped ? c.snap0 : c.fit0),
+                            metres(snapped ? c.snap1 : c.fit1), tol);
   };
   std::vector<bool> revert(g.regions.size(), false);
   for (const PortalCandidate& c : cands) {
@@ -497,16 +506,22 @@ PortalPlacement PlacePortals(const SourceFrame& frame, const std::vector<PortalC
   PortalPlacement out;
   std::vector<Vec2> dropped;
   for (const PortalCandidate& c : cands) {
-    PortalChoice choice = PortalChoice::kNone;
+    const double width_px = (c.snap1 - c.snap0).norm();
+    std::optional<PlacedPortal> placed;
     if (fits(c, true)) {
-      choice = PortalChoice::kSnapped;
+      placed = PlacedPortal{c.snap0, c.snap1, width_px};
     } else if (fits(c, false)) {
-      choice = PortalChoice::kFitted;
+      placed = PlacedPortal{c.fit0, c.fit1, (c.fit1 - c.fit0).norm()};
+    } else if (const auto part = LongestPartOnBoundaries(metres(c.fit0), metres(c.fit1),
+                                                         polygon(c.a), polygon(c.b), tol);
+               part && 2.0 * (part->second - part->first).norm() >=
+                           (metres(c.fit1) - metres(c.fit0)).norm()) {
+      placed = PlacedPortal{frame.MetresToPixel(part->first), frame.MetresToPixel(part->second),
+                            width_px};
     } else {
-      dropped.push_back(
-          frame.PixelToMetres(0.5 * (c.fit0.x() + c.fit1.x()), 0.5 * (c.fit0.y() + c.fit1.y())));
+      dropped.push_back(metres(0.5 * (c.fit0 + c.fit1)));
     }
-    out.choice.push_back(choice);
+    out.placed.push_back(placed);
   }
   if (!dropped.empty()) {
     char buf[64];
@@ -764,11 +779,10 @@ Result<SketchResult> RasterToGraph(const std::string& path, const RasterOptions&
   cv::Mat ink;  // the occupied pixels as drawn, made when the first drawn portal needs them
   for (size_t c = 0; c < candidates.size(); ++c) {
     const PortalCandidate& cand = candidates[c];
-    const PortalChoice choice = placement.choice[c];
-    if (choice == PortalChoice::kNone) continue;
-    const Vec2 q0 = choice == PortalChoice::kSnapped ? cand.snap0 : cand.fit0;
-    const Vec2 q1 = choice == PortalChoice::kSnapped ? cand.snap1 : cand.fit1;
-    const double width = (q1 - q0).norm() * res;
+    if (!placement.placed[c]) continue;
+    const Vec2 q0 = placement.placed[c]->q0;
+    const Vec2 q1 = placement.placed[c]->q1;
+    const double width = placement.placed[c]->width_px * res;
     graph::Portal portal;
     portal.a = g.regions[static_cast<size_t>(cand.a)].id;
     portal.b = g.regions[static_cast<size_t>(cand.b)].id;

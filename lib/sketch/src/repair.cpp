@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <map>
+#include <optional>
 #include <set>
 #include <utility>
 
@@ -153,20 +154,32 @@ std::vector<core::Polygon> RepairPolygon(graph::Region& r) {
   return {std::make_move_iterator(pieces.begin() + 1), std::make_move_iterator(pieces.end())};
 }
 
-// The longest part of portal p's segment whose samples (every 1 cm) lie within `tol` of both
-// regions' boundaries; false if shorter than kMinPortalM.
+// Clips portal p to the longest part of its segment on both regions' boundaries; false if no
+// part is or it is shorter than kMinPortalM.
 bool ClipPortal(graph::Portal& p, const graph::Region& a, const graph::Region& b, double tol) {
-  const double len = (p.p1 - p.p0).norm();
-  const int n = std::max(2, static_cast<int>(std::ceil(len / 0.01)));
+  const auto part = LongestPartOnBoundaries(p.p0, p.p1, a.polygon, b.polygon, tol);
+  if (!part || (part->second - part->first).norm() < kMinPortalM) return false;
+  p.p0 = part->first;
+  p.p1 = part->second;
+  p.width_m = (p.p1 - p.p0).norm();
+  return true;
+}
+
+}  // namespace
+
+std::optional<std::pair<Vec2, Vec2>> LongestPartOnBoundaries(const Vec2& p0, const Vec2& p1,
+                                                             const core::Polygon& a,
+                                                             const core::Polygon& b, double tol) {
+  const double len = (p1 - p0).norm();
+  const int n = std::max(2, static_cast<int>(std::min(std::ceil(len / 0.01), 1e6)));
   int run_start = -1;
   int best_start = -1;
   int best_end = -1;
   for (int i = 0; i <= n + 1; ++i) {
     bool on = false;
     if (i <= n) {
-      const Vec2 s = p.p0 + (p.p1 - p.p0) * (static_cast<double>(i) / n);
-      on = core::PolygonBoundaryDistance(a.polygon, s) <= tol &&
-           core::PolygonBoundaryDistance(b.polygon, s) <= tol;
+      const Vec2 s = p0 + (p1 - p0) * (static_cast<double>(i) / n);
+      on = core::PolygonBoundaryDistance(a, s) <= tol && core::PolygonBoundaryDistance(b, s) <= tol;
     }
     if (on && run_start < 0) run_start = i;
     if (!on && run_start >= 0) {
@@ -177,17 +190,10 @@ bool ClipPortal(graph::Portal& p, const graph::Region& a, const graph::Region& b
       run_start = -1;
     }
   }
-  if (best_start < 0) return false;
-  const Vec2 q0 = p.p0 + (p.p1 - p.p0) * (static_cast<double>(best_start) / n);
-  const Vec2 q1 = p.p0 + (p.p1 - p.p0) * (static_cast<double>(best_end) / n);
-  if ((q1 - q0).norm() < kMinPortalM) return false;
-  p.p0 = q0;
-  p.p1 = q1;
-  p.width_m = (q1 - q0).norm();
-  return true;
+  if (best_start < 0) return std::nullopt;
+  return std::make_pair(p0 + (p1 - p0) * (static_cast<double>(best_start) / n),
+                        p0 + (p1 - p0) * (static_cast<double>(best_end) / n));
 }
-
-}  // namespace
 
 void FinishRegionGeometry(graph::Region& region, double precision_m) {
   region.area_m2 = core::Area(region.polygon);
@@ -268,13 +274,14 @@ RepairReport EnsureValidGraph(graph::RegionGraph& g, const std::vector<core::Pol
       if (drop.count(a.id) || drop.count(b.id) || touched.count(a.id) || touched.count(b.id)) {
         continue;  // decided already, or on the next round with the new polygon
       }
-      if (has_fallback(i) && has_fallback(j) && !tried_regions.count(a.id) &&
-          !tried_regions.count(b.id)) {
-        replace_with_fallback(i);
-        replace_with_fallback(j);
-      } else {
-        drop.insert(a.area_m2 < b.area_m2 ? a.id : b.id);
+      bool replaced = false;
+      for (const size_t k : {i, j}) {
+        if (has_fallback(k) && !tried_regions.count(g.regions[k].id)) {
+          replace_with_fallback(k);
+          replaced = true;
+        }
       }
+      if (!replaced) drop.insert(a.area_m2 < b.area_m2 ? a.id : b.id);
     }
     std::map<std::string, size_t> index;
     for (size_t i = 0; i < g.regions.size(); ++i) index.emplace(g.regions[i].id, i);

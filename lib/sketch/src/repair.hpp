@@ -7,7 +7,9 @@
 /// the boundary) it repairs the item or drops it, and says so in one warning line per kind of
 /// repair, with a count and the first places.
 
+#include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "sketchnav/core/geometry.hpp"
@@ -32,8 +34,8 @@ struct RepairReport {
 ///   other loops of at least 1 m^2 become regions of their own with the same name and kind, id
 ///   `<id>.2`, ...), holes not strictly inside the outer ring dropped; a region still failing is
 ///   dropped with its portals;
-/// - of two overlapping regions, both take their fallbacks when given, else the smaller is
-///   dropped;
+/// - of two overlapping regions, each that has a fallback not yet taken takes it; when neither
+///   has, the smaller is dropped;
 /// - a portal that breaks a rule is clipped once to the longest part of its segment within 0.9 x
 ///   the portal tolerance of both regions' boundaries (dropped under 5 cm), and dropped when it
 ///   still fails.
@@ -42,6 +44,15 @@ struct RepairReport {
 /// (converters make them). Ids stay those of `g` (the caller assigns stable ids afterwards).
 /// Precondition: `fallback` is empty or has one polygon per region. Deterministic.
 RepairReport EnsureValidGraph(graph::RegionGraph& g, const std::vector<core::Polygon>& fallback);
+
+/// The longest part of the segment p0-p1 (m) whose samples, every 1 cm (at most 10^6), lie
+/// within `tol` (m) of the boundaries of both polygons, as its two ends; nullopt if no sample
+/// does.
+std::optional<std::pair<core::Vec2, core::Vec2>> LongestPartOnBoundaries(const core::Vec2& p0,
+                                                                         const core::Vec2& p1,
+                                                                         const core::Polygon& a,
+                                                                         const core::Polygon& b,
+                                                                         double tol);
 
 /// Sets a region's area and, when its task point is not inside the polygon, moves it to the
 /// polygon's pole of inaccessibility (precision `precision_m`, > 0).

@@ -3,8 +3,9 @@
 // maps; rotation by any angle, resolution 0.02-0.2 m/px, wall thickness, noise, clutter, crops
 // through rooms, black-and-white and grey-unknown exports) must each convert to a graph that
 // passes ValidateGraph, or be refused with a bad-input error (a crop with no enclosed room).
-// The repair net must act on at most 5 % of the converted plans: it leaves about 3 % of them with
-// an opening without a portal (mostly rotated plans; seed 1: 9 of the 271 converted in 300 cases).
+// The repair net must act on at most 2.5 % of the converted plans: openings that no straight
+// segment along the regions' shared boundary crosses, even clipped to half the opening, get no
+// portal (rotated plans at coarse resolution; seed 1: 2 of the 182 converted in 200 cases).
 //
 // SKETCHNAV_RASTER_PROPERTY_CASES (default 200) and SKETCHNAV_RASTER_PROPERTY_SEED (default 1)
 // select the cases; the bench program raster_property runs thousands.
@@ -89,9 +90,12 @@ TEST(RasterProperty, EveryGraphValidates) {
       cases, static_cast<unsigned long long>(seed), converted, with_portals, refused, invalid,
       repaired);
   EXPECT_EQ(invalid, 0);
-  // The set exercises the pipeline: most plans have rooms joined by doors.
-  EXPECT_GE(4 * with_portals, 3 * cases);
-  EXPECT_LE(20 * repaired, converted);
+  // The set exercises the pipeline: most plans have rooms joined by doors (78 % of the default
+  // 200 cases, 75 % of 1000).
+  EXPECT_GE(3 * with_portals, 2 * cases);
+  // The net acts on 1.1 % of the converted default cases (1.3 % of 1000): rotated plans at coarse
+  // resolution whose openings no straight segment follows.
+  EXPECT_LE(40 * repaired, converted);
 }
 
 }  // namespace
