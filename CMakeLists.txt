@@ -13,9 +13,12 @@ set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 # ccache, when installed, makes rebuilds on the same machine (CI after a session) much faster.
+# CCACHE_BASEDIR makes its keys relative to the source tree, so another checkout of the same
+# commit (a CI clone, a worktree) hits the same cache entries.
 find_program(SKETCHNAV_CCACHE ccache)
 if(SKETCHNAV_CCACHE AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
-  set(CMAKE_CXX_COMPILER_LAUNCHER ${SKETCHNAV_CCACHE})
+  set(CMAKE_CXX_COMPILER_LAUNCHER ${CMAKE_COMMAND} -E env CCACHE_BASEDIR=${CMAKE_SOURCE_DIR}
+                                  ${SKETCHNAV_CCACHE})
 endif()
 
 option(SKETCHNAV_WERROR "Treat compiler warnings as errors" OFF)

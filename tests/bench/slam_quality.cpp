@@ -96,7 +96,7 @@ int main(int argc, char** argv) {
         notes.push_back(stem + ": invalid graph (" + std::to_string(report.errors.size()) +
                         " errors; first: " + report.errors.front() + ")");
       }
-      const sketch::SlamScore s = fixtures::ScoreSlamMap(*map, *r);
+      const fixtures::SlamScore s = fixtures::ScoreSlamMap(*map, *r);
       std::printf(" %d | %d | %.3f | %.3f | %.3f | %.3f | %s | %.0f |\n", s.truth_rooms, s.regions,
                   s.segmentation.recall, s.segmentation.precision, s.mean_iou, s.coverage,
                   s.connected ? "yes" : "**no**", ms);

@@ -57,28 +57,59 @@ std::string WhyNotSimple(const core::Ring& ring) {
              " coincide";
     }
   }
-  for (size_t i = 0; i < n; ++i) {
-    const Vec2& a0 = ring[i];
-    const Vec2& a1 = ring[(i + 1) % n];
-    for (size_t j = i + 1; j < n; ++j) {
-      const Vec2& b0 = ring[j];
-      const Vec2& b1 = ring[(j + 1) % n];
-      const bool next = j == i + 1;
-      const bool wrap = i == 0 && j == n - 1;
-      const std::string edges = "edges " + std::to_string(i) + " and " + std::to_string(j);
-      if (next || wrap) {
-        // Adjacent edges share one vertex; they must not run back along each other.
-        const Vec2& shared = next ? a1 : a0;
-        const Vec2& p = next ? a0 : a1;
-        const Vec2& q = next ? b1 : b0;
-        if (Orient(p, shared, q) == 0.0 && (p - shared).dot(q - shared) > 0.0) {
-          return edges + " fold back onto each other";
-        }
-        continue;
-      }
-      if (core::SegmentsCrossProperly(a0, a1, b0, b1)) return edges + " cross";
-      if (core::SegmentsIntersect(a0, a1, b0, b1)) return edges + " touch";
+  // The offending pair of edges (i < j) that comes first in (i, j) order, as a scan of every pair
+  // would find it; the pairs are found by a sweep along x, so a ring of tens of thousands of
+  // edges (a region traced at pixel accuracy) costs about n log n, not n^2.
+  size_t best_i = n;
+  size_t best_j = n;
+  const char* best_why = nullptr;
+  auto consider = [&](size_t i, size_t j, const char* why) {
+    if (std::make_pair(i, j) < std::make_pair(best_i, best_j)) {
+      best_i = i;
+      best_j = j;
+      best_why = why;
     }
+  };
+  // Adjacent edges share one vertex; they must not run back along each other.
+  auto folds = [&](const Vec2& p, const Vec2& shared, const Vec2& q) {
+    return Orient(p, shared, q) == 0.0 && (p - shared).dot(q - shared) > 0.0;
+  };
+  for (size_t i = 0; i + 1 < n; ++i) {
+    if (folds(ring[i], ring[i + 1], ring[(i + 2) % n]))
+      consider(i, i + 1, "fold back onto each other");
+  }
+  if (folds(ring[1], ring[0], ring[n - 1])) consider(0, n - 1, "fold back onto each other");
+  std::vector<size_t> order(n);
+  std::iota(order.begin(), order.end(), size_t{0});
+  auto x_lo = [&](size_t e) { return std::min(ring[e].x(), ring[(e + 1) % n].x()); };
+  auto x_hi = [&](size_t e) { return std::max(ring[e].x(), ring[(e + 1) % n].x()); };
+  std::sort(order.begin(), order.end(), [&](size_t a, size_t b) {
+    return std::make_pair(x_lo(a), a) < std::make_pair(x_lo(b), b);
+  });
+  for (size_t u = 0; u < n; ++u) {
+    const size_t e = order[u];
+    const Vec2& a0 = ring[e];
+    const Vec2& a1 = ring[(e + 1) % n];
+    const double a_hi = x_hi(e);
+    const double a_ylo = std::min(a0.y(), a1.y());
+    const double a_yhi = std::max(a0.y(), a1.y());
+    for (size_t v = u + 1; v < n && x_lo(order[v]) <= a_hi; ++v) {
+      const size_t f = order[v];
+      const size_t i = std::min(e, f);
+      const size_t j = std::max(e, f);
+      if (j == i + 1 || (i == 0 && j == n - 1)) continue;  // adjacent: checked above
+      const Vec2& b0 = ring[f];
+      const Vec2& b1 = ring[(f + 1) % n];
+      if (std::max(b0.y(), b1.y()) < a_ylo || std::min(b0.y(), b1.y()) > a_yhi) continue;
+      if (core::SegmentsCrossProperly(ring[i], ring[(i + 1) % n], ring[j], ring[(j + 1) % n])) {
+        consider(i, j, "cross");
+      } else if (core::SegmentsIntersect(ring[i], ring[(i + 1) % n], ring[j], ring[(j + 1) % n])) {
+        consider(i, j, "touch");
+      }
+    }
+  }
+  if (best_why != nullptr) {
+    return "edges " + std::to_string(best_i) + " and " + std::to_string(best_j) + " " + best_why;
   }
   if (core::SignedArea(ring) == 0.0) return "it has zero area";
   return "";

@@ -458,21 +458,6 @@ struct PortalPlacement {
   std::vector<std::string> warnings;
 };
 
-// True if every sample of the segment p0-p1 (metres), taken every tol / 4, lies within `tol` of
-// the boundaries of both polygons.
-bool OnSharedBoundary(const core::Polygon& pa, const core::Polygon& pb, const Vec2& p0,
-                      const Vec2& p1, double tol) {
-  const double len = (p1 - p0).norm();
-  const int steps = std::max(1, static_cast<int>(std::min(std::ceil(4.0 * len / tol), 1e5)));
-  for (int i = 0; i <= steps; ++i) {
-    const Vec2 s = p0 + (p1 - p0) * (static_cast<double>(i) / steps);
-    if (core::PolygonBoundaryDistance(pa, s) > tol || core::PolygonBoundaryDistance(pb, s) > tol) {
-      return false;
-    }
-  }
-  return true;
-}
-
 // Places each candidate portal on the shared boundary of its regions' final polygons, so the
 // graph passes validation's portal rule (within `rule_tol_m`) by construction, with a margin.
 // Regions whose simplified outline leaves a candidate off the boundary either way take their
@@ -490,8 +475,8 @@ PortalPlacement PlacePortals(const SourceFrame& frame, const std::vector<PortalC
     return g.regions[static_cast<size_t>(r)].polygon;
   };
   auto fits = [&](const PortalCandidate& c, bool snapped) {
-    return OnSharedBoundary(polygon(c.a), polygon(c.b), metres(snapped ? c.snap0 : c.fit0),
-                            metres(snapped ? c.snap1 : c.fit1), tol);
+    return SegmentOnBoundaries(metres(snapped ? c.snap0 : c.fit0),
+                               metres(snapped ? c.snap1 : c.fit1), polygon(c.a), polygon(c.b), tol);
   };
   std::vector<bool> revert(g.regions.size(), false);
   for (const PortalCandidate& c : cands) {

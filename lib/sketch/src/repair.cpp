@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <map>
 #include <optional>
 #include <set>
@@ -167,22 +168,75 @@ bool ClipPortal(graph::Portal& p, const graph::Region& a, const graph::Region& b
 
 }  // namespace
 
+namespace {
+
+// The edges of every ring of `polygon` that come within `tol` of the bounding box of p0-p1: all
+// a distance query along that segment can need. Polygons traced at pixel accuracy have tens of
+// thousands of edges; a portal is near a few.
+std::vector<std::pair<Vec2, Vec2>> EdgesNear(const core::Polygon& polygon, const Vec2& p0,
+                                             const Vec2& p1, double tol) {
+  const Vec2 lo = p0.cwiseMin(p1) - Vec2(tol, tol);
+  const Vec2 hi = p0.cwiseMax(p1) + Vec2(tol, tol);
+  std::vector<std::pair<Vec2, Vec2>> out;
+  auto add_ring = [&](const Ring& ring) {
+    for (size_t i = 0; i < ring.size(); ++i) {
+      const Vec2& a = ring[i];
+      const Vec2& b = ring[(i + 1) % ring.size()];
+      if (std::max(a.x(), b.x()) < lo.x() || std::min(a.x(), b.x()) > hi.x() ||
+          std::max(a.y(), b.y()) < lo.y() || std::min(a.y(), b.y()) > hi.y()) {
+        continue;
+      }
+      out.emplace_back(a, b);
+    }
+  };
+  add_ring(polygon.outer);
+  for (const Ring& h : polygon.holes) add_ring(h);
+  return out;
+}
+
+double DistanceToEdges(const std::vector<std::pair<Vec2, Vec2>>& edges, const Vec2& p) {
+  double d = std::numeric_limits<double>::infinity();
+  for (const auto& [a, b] : edges) d = std::min(d, core::PointSegmentDistance(p, a, b));
+  return d;
+}
+
+// Which of n + 1 evenly spaced samples of p0-p1 lie within `tol` of both polygons' boundaries.
+std::vector<bool> SamplesOnBoundaries(const Vec2& p0, const Vec2& p1, const core::Polygon& a,
+                                      const core::Polygon& b, double tol, int n) {
+  const auto near_a = EdgesNear(a, p0, p1, tol);
+  const auto near_b = EdgesNear(b, p0, p1, tol);
+  std::vector<bool> on(static_cast<size_t>(n) + 1);
+  for (int i = 0; i <= n; ++i) {
+    const Vec2 s = p0 + (p1 - p0) * (static_cast<double>(i) / n);
+    on[static_cast<size_t>(i)] =
+        DistanceToEdges(near_a, s) <= tol && DistanceToEdges(near_b, s) <= tol;
+  }
+  return on;
+}
+
+}  // namespace
+
+bool SegmentOnBoundaries(const Vec2& p0, const Vec2& p1, const core::Polygon& a,
+                         const core::Polygon& b, double tol) {
+  const double len = (p1 - p0).norm();
+  const int n = std::max(1, static_cast<int>(std::min(std::ceil(4.0 * len / tol), 1e5)));
+  const std::vector<bool> on = SamplesOnBoundaries(p0, p1, a, b, tol, n);
+  return std::all_of(on.begin(), on.end(), [](bool v) { return v; });
+}
+
 std::optional<std::pair<Vec2, Vec2>> LongestPartOnBoundaries(const Vec2& p0, const Vec2& p1,
                                                              const core::Polygon& a,
                                                              const core::Polygon& b, double tol) {
   const double len = (p1 - p0).norm();
   const int n = std::max(2, static_cast<int>(std::min(std::ceil(len / 0.01), 1e6)));
+  const std::vector<bool> on = SamplesOnBoundaries(p0, p1, a, b, tol, n);
   int run_start = -1;
   int best_start = -1;
   int best_end = -1;
   for (int i = 0; i <= n + 1; ++i) {
-    bool on = false;
-    if (i <= n) {
-      const Vec2 s = p0 + (p1 - p0) * (static_cast<double>(i) / n);
-      on = core::PolygonBoundaryDistance(a, s) <= tol && core::PolygonBoundaryDistance(b, s) <= tol;
-    }
-    if (on && run_start < 0) run_start = i;
-    if (!on && run_start >= 0) {
+    const bool here = i <= n && on[static_cast<size_t>(i)];
+    if (here && run_start < 0) run_start = i;
+    if (!here && run_start >= 0) {
       if (best_start < 0 || i - 1 - run_start > best_end - best_start) {
         best_start = run_start;
         best_end = i - 1;

@@ -45,6 +45,11 @@ struct RepairReport {
 /// Precondition: `fallback` is empty or has one polygon per region. Deterministic.
 RepairReport EnsureValidGraph(graph::RegionGraph& g, const std::vector<core::Polygon>& fallback);
 
+/// True if every sample of the segment p0-p1 (m), taken every tol / 4 (at most 10^5), lies within
+/// `tol` (m) of the boundaries of both polygons.
+bool SegmentOnBoundaries(const core::Vec2& p0, const core::Vec2& p1, const core::Polygon& a,
+                         const core::Polygon& b, double tol);
+
 /// The longest part of the segment p0-p1 (m) whose samples, every 1 cm (at most 10^6), lie
 /// within `tol` (m) of the boundaries of both polygons, as its two ends; nullopt if no sample
 /// does.
