@@ -44,7 +44,7 @@ class KeyFormat {
 };
 
 // The search loop is one large function; GCC's size limits otherwise leave the heap operations
-// and the heuristic out of line (measured ~30 % slower).
+// and the heuristic out of line, where they cost much of the loop's time.
 #define SKETCHNAV_ASTAR_INLINE [[gnu::always_inline]] inline
 #define SKETCHNAV_ASTAR_LAMBDA_INLINE __attribute__((always_inline))
 
@@ -63,11 +63,8 @@ class KeyFormat {
 // heuristic) never enters the heap. A key holds its cell, and the 8 children of an entry fill one
 // 64-byte line (keys_[1] starts a line), so a pop reads one line per level over a third of the
 // levels of a binary heap, comparing 64-bit integers (the open list of a 1000 x 1000 search of
-// plan_bench peaks at 2600-4600 cells: four levels). Paired runs against the earlier 4-ary heap
-// of 16-byte (f as double, h, cell) entries: 5-16 % more expansions per second on every
-// 1000 x 1000 search of plan_bench with c_acc in float, 1-17 % with c_acc in double (which
-// costs 3-5 % on the floor plan; astar.hpp says why it is double); an 8-ary heap of those
-// 16-byte entries was 8 % slower.
+// plan_bench peaks at 2600-4600 cells: four levels). docs/benchmarks.md has the measurements
+// against wider entries and other arities.
 class OpenList {
  public:
   OpenList(std::vector<std::uint64_t>& keys, std::int32_t* slots, const KeyFormat& format)

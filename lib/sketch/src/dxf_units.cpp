@@ -17,7 +17,8 @@ struct Unit {
 };
 constexpr Unit kUnits[] = {{"mm", 0.001}, {"cm", 0.01}, {"m", 1.0}, {"in", 0.0254}, {"ft", 0.3048}};
 
-// Typical and plausible sizes (issue 17: rooms 4-200 m^2, doors 0.6-2.5 m, buildings < 500 m).
+// Typical and plausible sizes of buildings as drawn: rooms 4-200 m^2, doors 0.6-2.5 m, buildings
+// under 500 m.
 constexpr double kMinExtentM = 2.0;
 constexpr double kMaxExtentM = 500.0;
 constexpr double kMinDoorM = 0.6;

@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// One UAV's navigation stack wired together (docs/method.md secs. 2-6, issue 4 "lib/agent"):
+/// One UAV's navigation stack wired together (docs/method.md secs. 2-6):
 /// `Agent::Step(inputs at time t) -> outputs`. Per step:
 ///   1. dynamic layer from the point cloud (and neighbour positions when the radio works), the
 ///      local 3D map from the same cloud;

@@ -52,7 +52,7 @@ struct CellWindow {
 struct GridGeometry {
   /// World position of the outer corner of cell (0, 0) (its minimum x and y), metres.
   core::Vec2 origin_m = core::Vec2::Zero();
-  /// Edge length of a square cell, metres; > 0. Default 0.05 m (issue 4).
+  /// Edge length of a square cell, metres; > 0. Default 0.05 m.
   double resolution_m = 0.05;
   /// Cells along x; > 0.
   int width = 0;

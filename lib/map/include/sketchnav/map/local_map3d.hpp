@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// The local 3D occupancy map of issue 4 / docs/method.md sec. 6: a fixed-size rolling window of
+/// The local 3D occupancy map of docs/method.md sec. 6: a fixed-size rolling window of
 /// voxels around the UAV, filled from world-frame point clouds, with an exact Euclidean distance
 /// field (three separable 1D passes, Felzenszwalb-Huttenlocher) and trilinear distance + gradient
 /// queries for trajectory costs (J_obs, J_soft) and the pre-publication clearance check.

@@ -25,7 +25,7 @@ inline constexpr int kNumRegionKinds = 7;
 
 /// Parameters of BuildStructuralLayer.
 struct StructuralLayerOptions {
-  /// Cell edge length, metres; > 0. Default 0.05 m (issue 4).
+  /// Cell edge length, metres; > 0. Default 0.05 m.
   double resolution_m = 0.05;
   /// Lethal border added around the floor's extent on every side, metres; >= 0. Default 0.5 m.
   double margin_m = 0.5;

@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// Routes across floors (issue 4, "Several floors"; docs/method.md "Problem": vertical motion
+/// Routes across floors (docs/method.md "Problem": vertical motion
 /// happens only at transition regions). The region route from the start's region to the goal region
 /// (graph::ShortestRoute, Dijkstra over portals) is cut at its vertical portals (stair, elevator,
 /// shaft); each floor's part becomes a 2D guide (PlanGuide on that floor's C_plan, every door of
