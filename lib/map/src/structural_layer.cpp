@@ -208,14 +208,25 @@ void PolygonRowSpans(const core::Polygon& polygon, const GridGeometry& geometry,
   }
 }
 
-core::Result<StructuralLayer> BuildStructuralLayer(const graph::RegionGraph& graph,
-                                                   const std::string& floor,
-                                                   const core::Pose2& T_world_sketch,
-                                                   const StructuralLayerOptions& options) {
+namespace {
+
+// The checks every entry point makes first: valid options, a floor that is in the graph.
+core::Status CheckOptionsAndFloor(const graph::RegionGraph& graph, const std::string& floor,
+                                  const StructuralLayerOptions& options) {
   SKETCHNAV_RETURN_IF_ERROR(options.Validate());
   if (graph.FindFloor(floor) == nullptr) {
     return core::BadInput("floor '" + floor + "': not in the region graph");
   }
+  return core::Status::Ok();
+}
+
+}  // namespace
+
+core::Result<StructuralLayer> BuildStructuralLayer(const graph::RegionGraph& graph,
+                                                   const std::string& floor,
+                                                   const core::Pose2& T_world_sketch,
+                                                   const StructuralLayerOptions& options) {
+  SKETCHNAV_RETURN_IF_ERROR(CheckOptionsAndFloor(graph, floor, options));
   std::vector<int> on_floor;
   std::vector<core::Polygon> world;
   core::Box2 box;
@@ -273,18 +284,11 @@ core::Result<StructuralLayer> BuildStructuralLayer(const graph::RegionGraph& gra
   return layer;
 }
 
-}  // namespace sketchnav::map
-
-namespace sketchnav::map {
-
 core::Result<StructuralGridSize> StructuralGridSizeOf(const graph::RegionGraph& graph,
                                                       const std::string& floor,
                                                       const core::Pose2& T_world_sketch,
                                                       const StructuralLayerOptions& options) {
-  SKETCHNAV_RETURN_IF_ERROR(options.Validate());
-  if (graph.FindFloor(floor) == nullptr) {
-    return core::BadInput("floor '" + floor + "': not in the region graph");
-  }
+  SKETCHNAV_RETURN_IF_ERROR(CheckOptionsAndFloor(graph, floor, options));
   const core::Box2 box = FloorBox(graph, floor, T_world_sketch);
   if (box.Empty()) return core::BadInput("floor '" + floor + "': has no region polygons");
   const GridPlan plan = GridFor(box, options);
