@@ -263,7 +263,8 @@ RepairReport EnsureValidGraph(graph::RegionGraph& g, const std::vector<core::Pol
   // back out.
   const double clip_tol = 0.9 * options.portal_tolerance_m;
   // The original index of each region (-1: split off during the repair), kept beside g.regions.
-  std::vector<int> original(g.regions.size());
+  const size_t regions_before = g.regions.size();
+  std::vector<int> original(regions_before);
   for (size_t i = 0; i < original.size(); ++i) original[i] = static_cast<int>(i);
   auto has_fallback = [&](size_t i) {
     return original[i] >= 0 && !fallback.empty() &&
@@ -393,11 +394,9 @@ RepairReport EnsureValidGraph(graph::RegionGraph& g, const std::vector<core::Pol
     SKETCHNAV_CHECK_MSG(changed, "EnsureValidGraph: a round changed nothing");
   }
   RepairReport out;
-  out.region_index.assign(fallback.empty() ? 0 : fallback.size(), -1);
+  out.region_index.assign(regions_before, -1);
   for (size_t i = 0; i < original.size(); ++i) {
-    if (original[i] >= 0 && !fallback.empty()) {
-      out.region_index[static_cast<size_t>(original[i])] = static_cast<int>(i);
-    }
+    if (original[i] >= 0) out.region_index[static_cast<size_t>(original[i])] = static_cast<int>(i);
   }
   if (traced.count > 0) {
     out.warnings.push_back("kept " + traced.Text("regions at pixel accuracy (their simplified "

@@ -84,7 +84,9 @@ TEST(EnsureValidGraphTest, HolesPortalsOverlaps) {
   g.regions.push_back(Room("c", {{6, 1}, {7, 1}, {7, 2}, {6, 2}}));  // inside b
   g.portals.push_back(Door("d1", "a", "b", {4, 1}, {4, 6}));         // 4..6 is off both boundaries
   g.portals.push_back(Door("d2", "b", "c", {6, 1}, {7, 1}));
-  const std::vector<std::string> warnings = Repair(g);
+  const RepairReport repair = EnsureValidGraph(g, {});
+  const std::vector<std::string>& warnings = repair.warnings;
+  EXPECT_THAT(repair.region_index, ElementsAre(0, 1, -1));  // c, the smaller, is dropped
   const graph::ValidationReport report = graph::ValidateGraph(g);
   for (const std::string& e : report.errors) ADD_FAILURE() << e;
   ASSERT_EQ(g.regions.size(), 2u);
