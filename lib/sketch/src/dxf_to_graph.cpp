@@ -1698,6 +1698,7 @@ core::Result<SketchResult> DxfToGraph(const std::string& path, const DxfOptions&
   NameFromRoomOutlines(drawing, roles, name_texts, g, result.warnings);
   const RepairReport repair = EnsureValidGraph(g, {});
   result.warnings.insert(result.warnings.end(), repair.warnings.begin(), repair.warnings.end());
+  RecordRepairs(repair, &result.stats);
   graph::AssignStableIds(g);
   return result;
 }

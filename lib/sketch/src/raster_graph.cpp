@@ -455,6 +455,7 @@ struct PlacedPortal {
 
 struct PortalPlacement {
   std::vector<std::optional<PlacedPortal>> placed;  ///< One per candidate; nullopt: no portal.
+  int without_portal = 0;                           ///< Candidates left without one.
   std::vector<std::string> warnings;
 };
 
@@ -508,6 +509,7 @@ PortalPlacement PlacePortals(const SourceFrame& frame, const std::vector<PortalC
     }
     out.placed.push_back(placed);
   }
+  out.without_portal = static_cast<int>(dropped.size());
   if (!dropped.empty()) {
     char buf[64];
     std::snprintf(buf, sizeof(buf), "(%.2f, %.2f)", dropped[0].x(), dropped[0].y());
@@ -800,6 +802,8 @@ Result<SketchResult> RasterToGraph(const std::string& path, const RasterOptions&
   // repaired here rather than refused.
   const RepairReport repair = EnsureValidGraph(g, exact);
   result.warnings.insert(result.warnings.end(), repair.warnings.begin(), repair.warnings.end());
+  RecordRepairs(repair, &result.stats);
+  result.stats.openings_without_portal = placement.without_portal;
   if (g.regions.empty()) {
     return BadInput("no enclosed region: no region outline forms a valid polygon").WithFile(path);
   }

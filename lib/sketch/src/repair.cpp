@@ -249,6 +249,13 @@ std::optional<std::pair<Vec2, Vec2>> LongestPartOnBoundaries(const Vec2& p0, con
                         p0 + (p1 - p0) * (static_cast<double>(best_end) / n));
 }
 
+void RecordRepairs(const RepairReport& report, SketchStats* stats) {
+  stats->repaired_regions = report.regions_traced + report.regions_rebuilt;
+  stats->dropped_regions = report.regions_dropped;
+  stats->clipped_portals = report.portals_clipped;
+  stats->dropped_portals = report.portals_dropped;
+}
+
 void FinishRegionGeometry(graph::Region& region, double precision_m) {
   region.area_m2 = core::Area(region.polygon);
   if (!core::PolygonContains(region.polygon, region.task_point)) {
@@ -398,6 +405,11 @@ RepairReport EnsureValidGraph(graph::RegionGraph& g, const std::vector<core::Pol
   for (size_t i = 0; i < original.size(); ++i) {
     if (original[i] >= 0) out.region_index[static_cast<size_t>(original[i])] = static_cast<int>(i);
   }
+  out.regions_traced = traced.count;
+  out.regions_rebuilt = rebuilt.count;
+  out.regions_dropped = dropped_regions.count;
+  out.portals_clipped = clipped.count;
+  out.portals_dropped = dropped_portals.count;
   if (traced.count > 0) {
     out.warnings.push_back("kept " + traced.Text("regions at pixel accuracy (their simplified "
                                                  "outline broke a graph rule)"));

@@ -14,6 +14,7 @@
 
 #include "sketchnav/core/geometry.hpp"
 #include "sketchnav/graph/region_graph.hpp"
+#include "sketchnav/sketch/sketch.hpp"
 
 namespace sketchnav::sketch {
 
@@ -24,6 +25,12 @@ struct RepairReport {
   std::vector<int> region_index;
   /// One line per kind of repair, with a count and the first three places (m).
   std::vector<std::string> warnings;
+  /// How many items each kind of repair touched (the counts of `warnings`).
+  int regions_traced = 0;   ///< Took their fallback outline.
+  int regions_rebuilt = 0;  ///< Polygon split where it touched itself, or holes dropped.
+  int regions_dropped = 0;
+  int portals_clipped = 0;
+  int portals_dropped = 0;
 };
 
 /// Validates `g` (default graph::ValidationOptions) and repairs it until it passes, round by
@@ -58,6 +65,9 @@ std::optional<std::pair<core::Vec2, core::Vec2>> LongestPartOnBoundaries(const c
                                                                          const core::Polygon& a,
                                                                          const core::Polygon& b,
                                                                          double tol);
+
+/// Copies the counts of `report` into the conversion's counters.
+void RecordRepairs(const RepairReport& report, SketchStats* stats);
 
 /// Sets a region's area and, when its task point is not inside the polygon, moves it to the
 /// polygon's pole of inaccessibility (precision `precision_m`, > 0).

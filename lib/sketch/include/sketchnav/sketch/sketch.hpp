@@ -230,6 +230,16 @@ struct SketchStats {
   /// space is not free.
   double building_free_m2 = 0.0;
   double covered_free_m2 = 0.0;
+  /// What the converter repaired so that the graph validates (each kind is also one warning):
+  /// regions kept at pixel accuracy (raster) or split where they touched themselves (DXF),
+  /// regions dropped, portals clipped to or dropped off their regions' shared boundary, and
+  /// (raster) openings between regions that no straight portal crosses. All 0 on a plan the
+  /// pipelines handle by construction.
+  int repaired_regions = 0;
+  int dropped_regions = 0;
+  int clipped_portals = 0;
+  int dropped_portals = 0;
+  int openings_without_portal = 0;
 };
 
 /// The result of converting one floor plan.
