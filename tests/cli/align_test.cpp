@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <string>
 
+#include "common/graph_items.hpp"
 #include "cli/cli_util.hpp"
 #include "sketchnav/align/alignment_io.hpp"
 #include "sketchnav/core/file_io.hpp"
@@ -40,19 +41,6 @@ graph::Region Room(const std::string& id, core::Ring ring, core::Vec2 task) {
   r.area_m2 = core::Area(r.polygon);
   r.task_point = task;
   return r;
-}
-
-graph::Portal Door(const std::string& id, const std::string& a, const std::string& b,
-                   core::Vec2 p0, core::Vec2 p1) {
-  graph::Portal p;
-  p.id = id;
-  p.a = a;
-  p.b = b;
-  p.p0 = p0;
-  p.p1 = p1;
-  p.width_m = (p1 - p0).norm();
-  p.floors = {"f0"};
-  return p;
 }
 
 // r1 [0,6]x[0,4], r2 [6,10]x[0,4], r3 [0,3]x[4,7]; doors d1 (x = 6, y 1.5..2.5) and

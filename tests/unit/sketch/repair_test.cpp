@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "common/graph_items.hpp"
 #include "sketchnav/core/geometry.hpp"
 #include "sketchnav/graph/validate.hpp"
 
@@ -41,18 +42,7 @@ graph::RegionGraph OneFloor() {
   return g;
 }
 
-graph::Portal Door(const std::string& id, const std::string& a, const std::string& b, Vec2 p0,
-                   Vec2 p1) {
-  graph::Portal p;
-  p.id = id;
-  p.a = a;
-  p.b = b;
-  p.p0 = p0;
-  p.p1 = p1;
-  p.width_m = (p1 - p0).norm();
-  p.floors = {"f0"};
-  return p;
-}
+using testing::Door;
 
 // A ring whose vertex (2, 0) lies on its own bottom edge: two 7 m^2 rooms joined at a point.
 // Split there into two regions, both valid, the piece named after the region.
