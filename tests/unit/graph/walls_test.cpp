@@ -4,6 +4,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <limits>
+#include <vector>
 
 #include "test_graphs.hpp"
 
@@ -193,6 +196,65 @@ TEST(WallsTest, InvalidOptionsAreReported) {
   const auto segs = FloorWallSegments(TwoRooms(), "f0", o);
   ASSERT_FALSE(segs.ok());
   EXPECT_EQ(segs.status().message(), "portal_tolerance_m = -1: must be > 0 and finite");
+}
+
+
+// Distances and box queries of the bucket index equal brute force over the same segments: short
+// walls, long ones, a site-wide line kept outside the buckets, zero-length point obstacles, and
+// query points inside, between and far outside the buckets.
+TEST(WallSegmentIndex, AgreesWithBruteForce) {
+  std::vector<WallSegment> segs;
+  std::uint64_t state = 12345;
+  auto uniform = [&state](double lo, double hi) {
+    state = state * 6364136223846793005ull + 1442695040888963407ull;
+    return lo + (hi - lo) * static_cast<double>(state >> 11) / 9007199254740992.0;
+  };
+  for (int i = 0; i < 300; ++i) {
+    const Vec2 a(uniform(-20, 20), uniform(-10, 10));
+    const Vec2 d(uniform(-3, 3), uniform(-3, 3));
+    segs.push_back({a, i % 10 == 0 ? a : Vec2(a + d)});
+  }
+  segs.push_back({Vec2(-5000, 30), Vec2(5000, 30)});
+  const WallSegmentIndex index(segs, 0.7);
+  ASSERT_EQ(index.size(), segs.size());
+  for (int i = 0; i < 400; ++i) {
+    const double far = i % 4 == 0 ? 200.0 : 25.0;
+    const Vec2 p(uniform(-far, far), uniform(-far, far));
+    double brute = std::numeric_limits<double>::infinity();
+    for (const WallSegment& s : segs) {
+      brute = std::min(brute, core::PointSegmentDistance(p, s.a, s.b));
+    }
+    EXPECT_EQ(index.Distance(p), brute) << p.transpose();
+
+    core::Box2 box;
+    box.Extend(p);
+    box = box.Inflated(uniform(0.0, 4.0));
+    std::vector<int> expected;
+    for (std::size_t k = 0; k < segs.size(); ++k) {
+      core::Box2 b;
+      b.Extend(segs[k].a);
+      b.Extend(segs[k].b);
+      if (b.Intersects(box)) expected.push_back(static_cast<int>(k));
+    }
+    EXPECT_EQ(index.Near(box), expected);
+  }
+  EXPECT_TRUE(std::isinf(WallSegmentIndex().Distance(Vec2(1, 2))));
+  EXPECT_TRUE(std::isinf(index.Distance(Vec2(std::nan(""), 0.0))));
+}
+
+// A graph's wall lines that repeat a region edge are not emitted twice, also among thousands of
+// collinear pieces (the index finds the shared ones).
+TEST(FloorWallSegments, ManyWallPiecesOnRegionEdgesAreEmittedOnce) {
+  RegionGraph g = TwoRooms();
+  Wall w;
+  w.floor = "f0";
+  for (int i = 0; i <= 4000; ++i) w.points.push_back(Vec2(8.0 * i / 4000.0, 0.0));
+  g.walls.push_back(w);
+  auto segs = FloorWallSegments(g, "f0");
+  ASSERT_TRUE(segs.ok()) << segs.status().message();
+  auto plain = FloorWallSegments(TwoRooms(), "f0");
+  ASSERT_TRUE(plain.ok());
+  EXPECT_NEAR(TotalLength(*segs), TotalLength(*plain), 1e-9);
 }
 
 }  // namespace
