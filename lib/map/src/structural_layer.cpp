@@ -6,6 +6,7 @@
 
 #include "sketchnav/core/internal/option_format.hpp"
 #include "sketchnav/core/numeric.hpp"
+#include "sketchnav/map/dynamic_update.hpp"
 
 namespace sketchnav::map {
 namespace {
@@ -115,6 +116,54 @@ void OpenPortal(const core::Vec2& w0, const core::Vec2& w1, double width_m, int 
         break;
       }
     }
+  }
+}
+
+// Clips segment a -> b to the box [lo, hi] (Liang-Barsky); false when it misses the box.
+bool ClipToBox(const core::Vec2& lo, const core::Vec2& hi, core::Vec2* a, core::Vec2* b) {
+  const core::Vec2 d = *b - *a;
+  double t0 = 0.0;
+  double t1 = 1.0;
+  for (int axis = 0; axis < 2; ++axis) {
+    const double p = d[axis];
+    const double q_lo = (*a)[axis] - lo[axis];
+    const double q_hi = hi[axis] - (*a)[axis];
+    if (p == 0.0) {
+      if (q_lo < 0.0 || q_hi < 0.0) return false;
+      continue;
+    }
+    const double t_lo = -q_lo / p;
+    const double t_hi = q_hi / p;
+    t0 = std::max(t0, std::min(t_lo, t_hi));
+    t1 = std::min(t1, std::max(t_lo, t_hi));
+    if (t0 > t1) return false;
+  }
+  const core::Vec2 start = *a + t0 * d;
+  *b = *a + t1 * d;
+  *a = start;
+  return true;
+}
+
+// Makes every cell that the wall segment w0 -> w1 (world frame) passes through lethal.
+void MarkWall(const core::Vec2& w0, const core::Vec2& w1, float lethal, std::vector<Cell>* cells,
+              StructuralLayer* layer) {
+  const GridGeometry& g = layer->cost.geometry();
+  // Clipped to the grid shrunk by a thousandth of a cell, so the walk's ends are grid cells and
+  // its length is bounded by the grid.
+  const double inset = 1e-3 * g.resolution_m;
+  const core::Vec2 lo = g.origin_m + core::Vec2::Constant(inset);
+  const core::Vec2 hi = g.origin_m +
+                        core::Vec2(static_cast<double>(g.width), static_cast<double>(g.height)) *
+                            g.resolution_m -
+                        core::Vec2::Constant(inset);
+  if (!w0.allFinite() || !w1.allFinite()) return;
+  core::Vec2 a = w0;
+  core::Vec2 b = w1;
+  if (!ClipToBox(lo, hi, &a, &b)) return;
+  TraverseCells(g, a, b, cells);
+  for (const Cell& c : *cells) {
+    layer->cost.at(c) = lethal;
+    layer->region.at(c) = -1;
   }
 }
 
@@ -280,6 +329,17 @@ core::Result<StructuralLayer> BuildStructuralLayer(const graph::RegionGraph& gra
     }
     const double width = p.width_m > 0.0 ? p.width_m : (w1 - w0).norm();
     OpenPortal(w0, w1, width, graph.RegionIndex(p.a), graph.RegionIndex(p.b), options, &layer);
+  }
+  if (options.walls_lethal) {
+    std::vector<Cell> cells;
+    const float lethal = static_cast<float>(options.c_lethal);
+    for (const graph::Wall& w : graph.walls) {
+      if (w.floor != floor) continue;
+      for (std::size_t i = 0; i + 1 < w.points.size(); ++i) {
+        MarkWall(T_world_sketch * w.points[i], T_world_sketch * w.points[i + 1], lethal, &cells,
+                 &layer);
+      }
+    }
   }
   return layer;
 }

@@ -157,6 +157,47 @@ TEST(StructuralLayerTest, TwoRoomsJoinedOnlyThroughTheDoor) {
   EXPECT_EQ(Flood(closed, in_a, 254.0f).at(in_b), 0);
 }
 
+// The graph's wall lines are lethal where they cross a region (a jamb that the simplified polygon
+// cut off) and leave the rest alike; a zero-length wall is a point obstacle; walls_lethal = false
+// leaves them out; lines far outside the grid change nothing.
+TEST(StructuralLayerTest, WallLinesAreLethal) {
+  graph::RegionGraph g = TwoRooms();
+  const auto plain = BuildStructuralLayer(g, "f0", core::Pose2::Identity(), {});
+  ASSERT_TRUE(plain.ok());
+  g.walls.push_back({"f0", {Vec2(3.5, 0.0), Vec2(3.5, 1.2)}});  // a jamb inside room A
+  g.walls.push_back({"f0", {Vec2(6.0, 3.0), Vec2(6.0, 3.0)}});  // a table leg in room B
+  g.walls.push_back({"f0", {Vec2(-1e6, -1e6), Vec2(-1e6 + 1.0, -1e6)}});
+  g.walls.push_back({"f1", {Vec2(2.0, 0.0), Vec2(2.0, 4.0)}});  // another floor's
+  const auto r = BuildStructuralLayer(g, "f0", core::Pose2::Identity(), {});
+  ASSERT_TRUE(r.ok()) << r.status().message();
+  const GridGeometry& geo = r->cost.geometry();
+  int changed = 0;
+  for (int y = 0; y < geo.height; ++y) {
+    for (int x = 0; x < geo.width; ++x) {
+      const Vec2 c = geo.CellCenter({x, y});
+      const double half = 0.5 * geo.resolution_m + 1e-9;
+      const bool jamb = std::abs(c.x() - 3.5) <= half && c.y() <= 1.2 + half;
+      const bool leg = (c - Vec2(6.0, 3.0)).cwiseAbs().maxCoeff() <= half;
+      if (r->cost.at(x, y) != plain->cost.at(x, y)) {
+        ++changed;
+        EXPECT_TRUE(jamb || leg) << x << "," << y;
+        EXPECT_EQ(r->cost.at(x, y), 254.0f);
+        EXPECT_EQ(r->region.at(x, y), -1);
+      }
+    }
+  }
+  EXPECT_GE(changed, 24 + 1);  // the jamb's cells in room A (y 0..1.2) and the leg's
+  EXPECT_EQ(r->cost.at(geo.WorldToCell({3.5, 0.6})), 254.0f);
+  EXPECT_EQ(r->cost.at(geo.WorldToCell({6.0, 3.0})), 254.0f);
+  EXPECT_EQ(r->cost.at(geo.WorldToCell({2.0, 2.0})), 0.0f);
+
+  StructuralLayerOptions off;
+  off.walls_lethal = false;
+  const auto without = BuildStructuralLayer(g, "f0", core::Pose2::Identity(), off);
+  ASSERT_TRUE(without.ok());
+  EXPECT_EQ(without->cost.data(), plain->cost.data());
+}
+
 // Any finite wall thickness and portal width is valid: beyond the grid they change nothing, and
 // the portal sampling stays within the grid (before, 1e9 overflowed the sample counts).
 TEST(StructuralLayerTest, HugeWallThicknessAndPortalWidthActLikeTheGridSize) {

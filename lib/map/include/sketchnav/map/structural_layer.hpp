@@ -4,7 +4,7 @@
 /// rasterised into a world-frame cost grid. Cells inside a region get that region kind's cost;
 /// cells outside every region (walls, outside the building, holes such as pillars) are lethal;
 /// each horizontal portal's opening is carved through the wall gap between its two regions, so a
-/// path can pass from one to the other only there. Deterministic: polygons are filled by a
+/// path can pass from one to the other only there; the graph's wall lines are lethal too. Deterministic: polygons are filled by a
 /// scanline over their edges (even-odd rule, holes included) at cell centres.
 
 #include <array>
@@ -39,6 +39,11 @@ struct StructuralLayerOptions {
   /// Widest wall gap a portal bridges, metres: from the portal segment the opening is carved
   /// across at most this far on each side, stopping where a region begins. > 0. Default 0.5 m.
   double max_wall_thickness_m = 0.5;
+  /// The graph's wall polylines of the floor are lethal: every cell a wall segment passes
+  /// through (after the portals are opened). A raster plan's walls trace its obstacles to
+  /// within a pixel, while its region polygons are simplified; with this the layer follows the
+  /// drawing, not the simplification. Default true.
+  bool walls_lethal = true;
   /// Largest grid, in cells, that BuildStructuralLayer makes; in [1, 2^31 - 1]. A floor whose
   /// extent needs more is refused (BadInput naming the grid), not allocated: a graph drawn in
   /// millimetres, or one stray far-away vertex, would otherwise ask for tens of gigabytes
@@ -66,7 +71,8 @@ struct StructuralLayer {
 /// to a multiple of resolution_m. Portals: every non-vertical portal listed on `floor` (or whose
 /// two regions are on it) opens a band of width width_m centred on the segment's midpoint along
 /// p0 -> p1; across it, the non-region cells from the segment up to the first region cell (at most
-/// max_wall_thickness_m) on each side get portal_cost.
+/// max_wall_thickness_m) on each side get portal_cost. Then, with walls_lethal, every cell that
+/// a segment of the floor's `walls` polylines passes through is lethal and in no region.
 ///
 /// Errors (BadInput): invalid options; unknown floor; a floor without regions.
 core::Result<StructuralLayer> BuildStructuralLayer(const graph::RegionGraph& graph,
