@@ -813,12 +813,16 @@ Result<SketchResult> RasterToGraph(const std::string& path, const RasterOptions&
 
   if (options.export_walls) {
     std::vector<std::vector<cv::Point>> contours;
-    cv::findContours(seg.walls, contours, cv::RETR_LIST, cv::CHAIN_APPROX_SIMPLE);
-    const double eps_px = std::max(options.simplify_tolerance_m / res, 0.5);
+    // The outlines of everything a vehicle cannot pass, through the centres of its boundary
+    // pixels and simplified by half a pixel: within one pixel of the plan's obstacle edges,
+    // which is what the planning layers and clearances are measured against.
+    cv::findContours(seg.obstacles, contours, cv::RETR_LIST, cv::CHAIN_APPROX_SIMPLE);
     for (const auto& contour : contours) {
       std::vector<cv::Point> simple;
-      cv::approxPolyDP(contour, simple, eps_px, true);
-      if (simple.size() < 2) continue;
+      cv::approxPolyDP(contour, simple, 0.5, true);
+      if (simple.empty()) continue;
+      // A one-pixel obstacle (a table leg) is the zero-length segment at its centre.
+      if (simple.size() == 1) simple.push_back(simple.front());
       graph::Wall wall;
       wall.floor = floor.id;
       for (const cv::Point& p : simple) wall.points.push_back(frame.PixelToMetres(p.x, p.y));

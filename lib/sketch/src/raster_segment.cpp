@@ -27,6 +27,10 @@ constexpr double kMaxWallThicknessM = 1.0;
 // seen.
 constexpr double kMaxOccupiedDepthM = 0.25;
 
+// Letters of a label on a drawn plan served as an occupancy grid are at least this tall (m);
+// lower rows of short pieces (a broken wall, chair legs) are not text.
+constexpr double kMinGridLetterHeightM = 0.15;
+
 // Calls fn(row, c0, c1) for every horizontal run [c0, c1) of nonzero pixels of `mask` (CV_8U).
 template <typename Fn>
 void ForEachRowRun(const cv::Mat& mask, Fn&& fn) {
@@ -434,6 +438,95 @@ struct Basins {
   }
 };
 
+// Text: which of `boxes` are letter-sized (longer side below `letter_px`, height at least
+// `min_height_px`) with another such box beside it on the same line (a gap at most the taller one's
+// height, overlapping in y by at least half the shorter one's height).
+std::vector<bool> TextBoxes(const std::vector<cv::Rect>& boxes, double letter_px,
+                            int min_height_px) {
+  std::vector<bool> text(boxes.size(), false);
+  std::vector<size_t> letters;
+  for (size_t i = 0; i < boxes.size(); ++i) {
+    if (std::max(boxes[i].width, boxes[i].height) < letter_px &&
+        boxes[i].height >= min_height_px) {
+      letters.push_back(i);
+    }
+  }
+  std::sort(letters.begin(), letters.end(), [&](size_t a, size_t b) {
+    return std::make_pair(boxes[a].x, a) < std::make_pair(boxes[b].x, b);
+  });
+  for (size_t u = 0; u < letters.size(); ++u) {
+    const cv::Rect& a = boxes[letters[u]];
+    for (size_t v = u + 1; v < letters.size(); ++v) {
+      const cv::Rect& b = boxes[letters[v]];
+      const int gap_max = std::max(a.height, b.height);
+      if (b.x > a.x + a.width + gap_max) break;
+      const int overlap = std::min(a.y + a.height, b.y + b.height) - std::max(a.y, b.y);
+      if (2 * overlap >= std::min(a.height, b.height)) text[letters[u]] = text[letters[v]] = true;
+    }
+  }
+  return text;
+}
+
+// The obstacles of an occupancy grid (Segmentation::obstacles) among its occupied cells `seen`
+// (CV_8U 0/255): every 8-connected piece but text (TextBoxes, letters below `letter_px` and at
+// least `min_letter_px` tall) and but thin curved lines (the door swings of a drawing served as a
+// grid): what an opening by `line_px` + 1 takes from a piece larger than `max_speck_px` pixels
+// is left out where it is a line at least `min_length_px` long that is not a wall stroke
+// (RestoreWallStrokes with `min_length_px`, `min_run_px`). Specks stay: a table leg is a few
+// cells.
+cv::Mat GridObstacles(const cv::Mat& seen, int line_px, double letter_px, int min_letter_px,
+                      std::int64_t max_speck_px, int min_length_px, int min_run_px) {
+  cv::Mat labels;
+  cv::Mat stats;
+  cv::Mat centroids;
+  const int n = cv::connectedComponentsWithStats(seen, labels, stats, centroids, 8, CV_32S);
+  std::vector<cv::Rect> boxes;
+  for (int k = 1; k < n; ++k) {
+    boxes.emplace_back(stats.at<int>(k, cv::CC_STAT_LEFT), stats.at<int>(k, cv::CC_STAT_TOP),
+                       stats.at<int>(k, cv::CC_STAT_WIDTH), stats.at<int>(k, cv::CC_STAT_HEIGHT));
+  }
+  const std::vector<bool> text = TextBoxes(boxes, letter_px, min_letter_px);
+  // 0: text, 1: a speck, 2: any other piece.
+  std::vector<uint8_t> kind(static_cast<size_t>(n), 0);
+  for (int k = 1; k < n; ++k) {
+    if (text[static_cast<size_t>(k - 1)]) continue;
+    kind[static_cast<size_t>(k)] = stats.at<int>(k, cv::CC_STAT_AREA) <= max_speck_px ? 1 : 2;
+  }
+  cv::Mat pieces(seen.size(), CV_8U, cv::Scalar(0));
+  cv::Mat specks(seen.size(), CV_8U, cv::Scalar(0));
+  for (int r = 0; r < seen.rows; ++r) {
+    const int* l = labels.ptr<int>(r);
+    uint8_t* p = pieces.ptr<uint8_t>(r);
+    uint8_t* sp = specks.ptr<uint8_t>(r);
+    for (int c = 0; c < seen.cols; ++c) {
+      const uint8_t k = kind[static_cast<size_t>(l[c])];
+      p[c] = k == 2 ? 255 : 0;
+      sp[c] = k == 1 ? 255 : 0;
+    }
+  }
+  if (line_px >= 1) {
+    const cv::Mat before = pieces.clone();
+    Open(pieces, line_px + 1);
+    RestoreWallStrokes(before, min_length_px, min_run_px, pieces);
+    // What else the opening took goes only where it is a line of some length: the thin fringes
+    // and spurs of a blob come back.
+    const cv::Mat removed = before & ~pieces;
+    const int m = cv::connectedComponentsWithStats(removed, labels, stats, centroids, 8, CV_32S);
+    std::vector<uint8_t> back(static_cast<size_t>(m), 0);
+    for (int k = 1; k < m; ++k) {
+      const int extent =
+          std::max(stats.at<int>(k, cv::CC_STAT_WIDTH), stats.at<int>(k, cv::CC_STAT_HEIGHT));
+      back[static_cast<size_t>(k)] = extent < min_length_px ? 255 : 0;
+    }
+    for (int r = 0; r < seen.rows; ++r) {
+      const int* l = labels.ptr<int>(r);
+      uint8_t* p = pieces.ptr<uint8_t>(r);
+      for (int c = 0; c < seen.cols; ++c) p[c] |= back[static_cast<size_t>(l[c])];
+    }
+  }
+  return pieces | specks;
+}
+
 // Floods `domain` (CV_8U 0/255) from its clearance maxima at `res` metres per pixel (steps 6 and
 // 7 of SegmentPlan): `labels` (CV_32S) gets 1-based basin ids numbered by first pixel in
 // row-major order, 0 outside the domain. `bias_px` is added to every clearance in the door test
@@ -681,8 +774,14 @@ Segmentation SegmentPlan(const cv::Mat& classes, const cv::Mat& lean_free, doubl
     ink |= cleared;
   }
   // 2. Specks and text: small ink components (small area and small extent) are dropped.
+  // In an occupancy grid every occupied cell is something the laser hit: the obstacles are made
+  // from them below, whatever the segmentation makes of them.
+  const cv::Mat seen = drawing ? cv::Mat() : ink.clone();
   SetSmallComponents(ink, ceil_px(o.min_door_width_m), 8, false, ceil_area_px(o.max_speck_area_m2),
                      ink, 0);
+  // Text in an occupancy grid (a drawing served with a map_server YAML) is kMinGridLetterHeightM
+  // tall and more.
+  const int min_letter_px = drawing ? 0 : std::max(4, ceil_px(kMinGridLetterHeightM));
 
   // 2b. Enclosed pockets of non-ink narrower than the narrowest door both ways (4-connected: the
   //     cells between hatch lines inside a wall's outline, counters of letters) are not space:
@@ -770,6 +869,7 @@ Segmentation SegmentPlan(const cv::Mat& classes, const cv::Mat& lean_free, doubl
   //    letter-sized pieces are text, never pillars or walls.
   cv::Mat clutter(rows, cols, CV_8U, cv::Scalar(0));
   cv::Mat pillars(rows, cols, CV_8U, cv::Scalar(0));
+  cv::Mat furniture(rows, cols, CV_8U, cv::Scalar(0));
   {
     std::vector<std::vector<cv::Point>> contours;
     std::vector<cv::Vec4i> hierarchy;
@@ -795,25 +895,11 @@ Segmentation SegmentPlan(const cv::Mat& classes, const cv::Mat& lean_free, doubl
       if (extent > (closed ? 4.0 : 1.0) * max_clutter_px) continue;
       pieces.push_back({i, box});
     }
-    // Text: a letter-sized piece with another one beside it on the same line.
-    std::vector<size_t> letters;
-    for (size_t i = 0; i < pieces.size(); ++i) {
-      if (std::max(pieces[i].box.width, pieces[i].box.height) < letter_px) letters.push_back(i);
-    }
-    std::sort(letters.begin(), letters.end(), [&](size_t a, size_t b) {
-      return std::make_pair(pieces[a].box.x, pieces[a].contour) <
-             std::make_pair(pieces[b].box.x, pieces[b].contour);
-    });
-    for (size_t u = 0; u < letters.size(); ++u) {
-      Piece& a = pieces[letters[u]];
-      for (size_t v = u + 1; v < letters.size(); ++v) {
-        Piece& b = pieces[letters[v]];
-        const int gap_max = std::max(a.box.height, b.box.height);
-        if (b.box.x > a.box.x + a.box.width + gap_max) break;
-        const int overlap =
-            std::min(a.box.y + a.box.height, b.box.y + b.box.height) - std::max(a.box.y, b.box.y);
-        if (2 * overlap >= std::min(a.box.height, b.box.height)) a.text = b.text = true;
-      }
+    {
+      std::vector<cv::Rect> boxes;
+      for (const Piece& piece : pieces) boxes.push_back(piece.box);
+      const std::vector<bool> text = TextBoxes(boxes, letter_px, min_letter_px);
+      for (size_t i = 0; i < pieces.size(); ++i) pieces[i].text = text[i];
     }
     for (const Piece& piece : pieces) {
       const std::vector<cv::Point>& contour = contours[piece.contour];
@@ -846,6 +932,8 @@ Segmentation SegmentPlan(const cv::Mat& classes, const cv::Mat& lean_free, doubl
           (extent > max_clutter_px || elongation >= o.min_wall_elongation)) {
         continue;
       }
+      // Solid furniture is an obstacle; text and drawings made of lines are not.
+      if (!piece.text && !word && solid_drawn) furniture(box) |= piece_ink;
       // Beyond clutter size only the drawing's own ink is cleared, not what it encloses.
       clutter(box) |= extent > max_clutter_px ? piece_ink : fill_roi;
       if (!piece.text && !word && extent <= max_pillar_px && elongation <= 2.6) {
@@ -857,6 +945,10 @@ Segmentation SegmentPlan(const cv::Mat& classes, const cv::Mat& lean_free, doubl
   }
   ink.setTo(0, clutter);
   seg.walls = ink;
+  seg.obstacles = drawing ? (ink | pillars | furniture)
+                          : GridObstacles(seen, line_px, o.min_door_width_m / res, min_letter_px,
+                                          ceil_area_px(o.max_speck_area_m2),
+                                          std::max(3, ceil_px(0.25)), std::max(3, ceil_px(0.25)));
 
   // 5. The free space to segment: neither ink nor unknown (clutter counts as free).
   cv::Mat domain = ~(ink | unknown);

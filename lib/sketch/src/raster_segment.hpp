@@ -27,6 +27,11 @@ struct Segmentation {
   int region_count = 0;
   /// CV_8U 0/255: the cleaned wall ink (after specks, thin drawing lines and clutter are removed).
   cv::Mat walls;
+  /// CV_8U 0/255: what a vehicle cannot pass. In a drawing: the walls, pillars and solid furniture
+  /// (clutter drawn solid that is not text), not text, door swings or other thin lines. In an
+  /// occupancy grid: every occupied cell the laser saw (specks and clutter included), less the
+  /// occupied cells read as unknown (deep inside an all-black export).
+  cv::Mat obstacles;
   /// Estimated main wall thickness, pixels (median of the ink's local stroke width).
   int wall_thickness_px = 0;
   /// CV_8U 0/255: the building's footprint (RasterOptions::max_facade_gap_m) less the free pieces

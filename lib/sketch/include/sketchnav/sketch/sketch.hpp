@@ -107,7 +107,11 @@ struct RasterOptions {
   /// rule for drawings (their outside is the paper around the building). SketchStats' coverage
   /// figures count the free space inside. Default 3.0.
   double max_facade_gap_m = 3.0;
-  /// Also export the outlines of the walls as graph walls (simplified polylines).
+  /// Also export the outlines of what a vehicle cannot pass (in a drawing the walls, pillars and
+  /// solid furniture, not text or thin lines; in an occupancy grid every occupied cell) as graph
+  /// walls: closed polylines through the centres
+  /// of the boundary pixels, simplified by half a pixel, so within one pixel of the plan. The
+  /// planning layers treat them as lethal and measure clearances against them.
   bool export_walls = true;
 
   /// Error naming the field, value and rule, or ok.
