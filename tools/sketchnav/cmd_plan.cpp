@@ -350,6 +350,7 @@ core::Status Run(const PlanArgs& args) {
   Json legs = Json::array();
   std::vector<plan::TrajectorySample> profile;
   std::vector<std::string> profile_floor;
+  std::vector<bool> profile_vertical;
   double t0 = 0.0;
   std::string termination_summary;
   int iterations = 0;
@@ -430,11 +431,24 @@ core::Status Run(const PlanArgs& args) {
       x.t_s += t0;
       profile.push_back(x);
       profile_floor.push_back(leg.floor);
+      profile_vertical.push_back(leg.kind != plan::RouteLeg::Kind::kGuide);
     }
     t0 += traj.total_duration();
     legs.push_back(lj);
   }
   const plan::TrajectoryStats stats = plan::SummariseSamples(profile);
+  // The clearance to the drawing itself (FloorMap::wall_clearance; between floors the horizontal
+  // one), beside the planning grid's.
+  std::vector<double> wall_clearance(profile.size());
+  double min_wall_clearance = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < profile.size(); ++i) {
+    const plan::FloorMap& m = map_of(profile_floor[i]);
+    const core::Vec3& p = profile[i].p_m;
+    wall_clearance[i] = profile_vertical[i]
+                            ? plan::ExactPlanarClearance(*m.walls, m.floor_obstacles, p.head<2>())
+                            : m.wall_clearance(p).distance_m;
+    min_wall_clearance = std::min(min_wall_clearance, wall_clearance[i]);
+  }
 
   Json j;
   j["format"] = "sketchnav.plan";
@@ -471,19 +485,22 @@ core::Status Run(const PlanArgs& args) {
                 {"length_m", R6(route.length_m)}};
   j["legs"] = legs;
   Json rows = Json::array();
-  for (const plan::TrajectorySample& s : profile) {
+  for (std::size_t i = 0; i < profile.size(); ++i) {
+    const plan::TrajectorySample& s = profile[i];
     rows.push_back(Json::array({R6(s.t_s), R6(s.p_m.x()), R6(s.p_m.y()), R6(s.p_m.z()),
-                                R6(s.speed_mps), R6(s.accel_mps2), Num6(s.clearance_m)}));
+                                R6(s.speed_mps), R6(s.accel_mps2), Num6(s.clearance_m),
+                                Num6(wall_clearance[i])}));
   }
   j["profile"] = {{"dt_s", R6(args.dt_s)},
                   {"columns", {"t_s", "x_m", "y_m", "z_m", "speed_mps", "accel_mps2",
-                               "clearance_m"}},
+                               "clearance_m", "wall_clearance_m"}},
                   {"samples", rows}};
   j["summary"] = {{"length_m", R6(stats.length_m)},
                   {"duration_s", R6(stats.duration_s)},
                   {"max_speed_mps", R6(stats.max_speed_mps)},
                   {"max_accel_mps2", R6(stats.max_accel_mps2)},
                   {"min_clearance_m", Num6(stats.min_clearance_m)},
+                  {"min_wall_clearance_m", Num6(min_wall_clearance)},
                   {"optimizer_iterations", iterations}};
 
   core::OutputSet outputs;
@@ -545,6 +562,10 @@ core::Status Run(const PlanArgs& args) {
               core::FormatFixed(stats.duration_s, 2).c_str(),
               core::FormatFixed(stats.max_speed_mps, 2).c_str(),
               core::FormatFixed(stats.min_clearance_m, 2).c_str());
+  if (std::isfinite(min_wall_clearance)) {
+    std::printf("min clearance to the drawn walls: %s m\n",
+                core::FormatFixed(min_wall_clearance, 2).c_str());
+  }
   std::printf("optimiser: %s\n", termination_summary.c_str());
   std::string wrote;
   for (const std::string& p : written) wrote += (wrote.empty() ? "" : ", ") + p;
