@@ -7,5 +7,5 @@ add_dependencies(cli_sketch2graph_test sketchnav)
 sketchnav_add_test(cli_align_test SOURCES align_test.cpp LIBS sketchnav::align sketchnav::graph)
 add_dependencies(cli_align_test sketchnav)
 # sketchnav plan (issue 4).
-sketchnav_add_test(cli_plan_test SOURCES plan_test.cpp LIBS sketchnav::core)
+sketchnav_add_test(cli_plan_test SOURCES plan_test.cpp plan_clearance_test.cpp LIBS sketchnav::core)
 add_dependencies(cli_plan_test sketchnav)

@@ -131,7 +131,7 @@ Json MatrixJson(const Eigen::Matrix4d& m) {
 // metres), then moved by the rigid part [R^T | -R^T t / s]. se2 and xyz-yaw have s = 1.
 struct Placement {
   core::Pose3 T_world_sketch = core::Pose3::Identity();  ///< the rigid part
-  double sketch_scale = 1.0;                              ///< 1 / s, applied to the graph first
+  double sketch_scale = 1.0;                             ///< 1 / s, applied to the graph first
   std::string file;
   std::string sha256;
 
@@ -148,9 +148,9 @@ core::Result<Placement> ReadPlacement(const std::string& path, const std::string
   SKETCHNAV_ASSIGN_OR_RETURN(const std::string bytes, core::ReadFile(path));
   SKETCHNAV_ASSIGN_OR_RETURN(const align::AlignmentRecord record, align::ReadAlignmentFile(path));
   if (record.graph.sha256 != graph_sha256) {
-    return core::BadInput(path + ": aligned to another graph (" + record.graph.file +
-                          ", sha256 " + record.graph.sha256.substr(0, 12) + "...), not " +
-                          graph_path + " (sha256 " + graph_sha256.substr(0, 12) + "...)");
+    return core::BadInput(path + ": aligned to another graph (" + record.graph.file + ", sha256 " +
+                          record.graph.sha256.substr(0, 12) + "...), not " + graph_path +
+                          " (sha256 " + graph_sha256.substr(0, 12) + "...)");
   }
   const align::AlignmentEstimate& best = record.result.best;
   // ReadAlignmentFile checks scale > 0; the scaled sketch's translation is t / s.
@@ -262,7 +262,8 @@ core::Status Run(const PlanArgs& args) {
   }
   sketch::RenderOptions render;
   render.pixels_per_metre = args.scale;
-  if (core::Status s = render.Validate(); !s.ok()) return core::UsageError("--scale: " + s.message());
+  if (core::Status s = render.Validate(); !s.ok())
+    return core::UsageError("--scale: " + s.message());
   plan::StaticMapOptions map_options;
   map_options.structural.resolution_m = args.resolution_m;
   map_options.structural.max_cells = args.max_cells;
@@ -289,9 +290,8 @@ core::Status Run(const PlanArgs& args) {
     SKETCHNAV_ASSIGN_OR_RETURN(placement, ReadPlacement(args.align, args.graph, graph_sha256));
   }
   // The graph in world metres (only a sim2 placement changes it), placed by the rigid part.
-  const graph::RegionGraph g = placement.sketch_scale == 1.0
-                                   ? g_file
-                                   : graph::ScaledGraph(g_file, placement.sketch_scale);
+  const graph::RegionGraph g =
+      placement.sketch_scale == 1.0 ? g_file : graph::ScaledGraph(g_file, placement.sketch_scale);
   std::vector<plan::StaticObstacle> obstacles;
   if (!args.obstacles.empty()) {
     SKETCHNAV_ASSIGN_OR_RETURN(obstacles, plan::ReadObstaclesFile(args.obstacles, g));
@@ -363,16 +363,16 @@ core::Status Run(const PlanArgs& args) {
       plan::BoundaryState head, tail;
       head.p_m = leg.from_m;
       tail.p_m = leg.to_m;
-      SKETCHNAV_ASSIGN_OR_RETURN(const plan::ForwardRisk risk,
-                                 plan::ForwardCost(m.c_dyn, leg.guide.guide_m,
-                                                   leg.guide.guide_m.front(), velocity));
+      SKETCHNAV_ASSIGN_OR_RETURN(
+          const plan::ForwardRisk risk,
+          plan::ForwardCost(m.c_dyn, leg.guide.guide_m, leg.guide.guide_m.front(), velocity));
       SKETCHNAV_ASSIGN_OR_RETURN(
           const plan::TrajectoryResult tr,
           plan::PlanTrajectory(leg.guide.guide_m, m.flight_z_m, head, tail, m.field, nominal,
                                risk.c_front, trajectory_options));
       if (!tr.accepted()) {
-        return core::Infeasible("floor " + leg.floor + ": the optimised trajectory was rejected: " +
-                                tr.safety.message);
+        return core::Infeasible("floor " + leg.floor +
+                                ": the optimised trajectory was rejected: " + tr.safety.message);
       }
       traj = tr.trajectory();
       field = m.field;
@@ -383,8 +383,8 @@ core::Status Run(const PlanArgs& args) {
       lj["guide"] = guide;
       Json crossings = Json::array();
       for (std::size_t i = 0; i < leg.guide.crossing_ids.size(); ++i) {
-        crossings.push_back({{"portal", leg.guide.crossing_ids[i]},
-                             {"point", P2(leg.guide.crossings_m[i])}});
+        crossings.push_back(
+            {{"portal", leg.guide.crossing_ids[i]}, {"point", P2(leg.guide.crossings_m[i])}});
       }
       lj["crossings"] = crossings;
       lj["guide_length_m"] = R6(leg.guide.length_m);
@@ -405,14 +405,13 @@ core::Status Run(const PlanArgs& args) {
                       {"min_clearance_m", Num6(tr.safety.min_clearance_m)},
                       {"forward_risk", Num6(risk.c_front)}};
       iterations += o.iterations;
-      termination_summary += (termination_summary.empty() ? "" : ", ") +
-                             std::string(plan::ToString(o.termination)) + " after " +
-                             std::to_string(o.iterations) + " iterations" +
-                             (o.time_scaled ? ", time x " + core::FormatFixed(o.time_scale, 3)
-                                            : std::string());
+      termination_summary +=
+          (termination_summary.empty() ? "" : ", ") + std::string(plan::ToString(o.termination)) +
+          " after " + std::to_string(o.iterations) + " iterations" +
+          (o.time_scaled ? ", time x " + core::FormatFixed(o.time_scale, 3) : std::string());
     } else {
-      traj = plan::RestToRestTrajectory(leg.from_m, leg.to_m, nominal.v_max_mps,
-                                        nominal.a_max_mps2);
+      traj =
+          plan::RestToRestTrajectory(leg.from_m, leg.to_m, nominal.v_max_mps, nominal.a_max_mps2);
       const plan::FloorMap& m = map_of(leg.floor);
       // Between floors only the horizontal clearance of the stairwell means something.
       field = plan::MakeExtrudedDistanceField(m.distance_m, -1e9, 1e9);
@@ -472,10 +471,9 @@ core::Status Run(const PlanArgs& args) {
   // The route aims at the task point unless --goal entrance; SelectGoal's entrance (when the start
   // is outside the region) is then the door the guide enters by.
   const Vec2 goal_point = route.legs.back().guide.guide_m.back();
-  const std::string goal_kind =
-      route.goal.kind == plan::GoalKind::kEntrance && args.goal == "task"
-          ? "task"
-          : std::string(plan::ToString(route.goal.kind));
+  const std::string goal_kind = route.goal.kind == plan::GoalKind::kEntrance && args.goal == "task"
+                                    ? "task"
+                                    : std::string(plan::ToString(route.goal.kind));
   Json goal = {{"kind", goal_kind}, {"point", P2(goal_point)}};
   if (!route.goal.portal_id.empty()) goal["entrance"] = route.goal.portal_id;
   j["route"] = {{"start_region", route.start_region},
@@ -487,14 +485,15 @@ core::Status Run(const PlanArgs& args) {
   Json rows = Json::array();
   for (std::size_t i = 0; i < profile.size(); ++i) {
     const plan::TrajectorySample& s = profile[i];
-    rows.push_back(Json::array({R6(s.t_s), R6(s.p_m.x()), R6(s.p_m.y()), R6(s.p_m.z()),
-                                R6(s.speed_mps), R6(s.accel_mps2), Num6(s.clearance_m),
-                                Num6(wall_clearance[i])}));
+    rows.push_back(
+        Json::array({R6(s.t_s), R6(s.p_m.x()), R6(s.p_m.y()), R6(s.p_m.z()), R6(s.speed_mps),
+                     R6(s.accel_mps2), Num6(s.clearance_m), Num6(wall_clearance[i])}));
   }
-  j["profile"] = {{"dt_s", R6(args.dt_s)},
-                  {"columns", {"t_s", "x_m", "y_m", "z_m", "speed_mps", "accel_mps2",
-                               "clearance_m", "wall_clearance_m"}},
-                  {"samples", rows}};
+  j["profile"] = {
+      {"dt_s", R6(args.dt_s)},
+      {"columns",
+       {"t_s", "x_m", "y_m", "z_m", "speed_mps", "accel_mps2", "clearance_m", "wall_clearance_m"}},
+      {"samples", rows}};
   j["summary"] = {{"length_m", R6(stats.length_m)},
                   {"duration_s", R6(stats.duration_s)},
                   {"max_speed_mps", R6(stats.max_speed_mps)},
@@ -529,7 +528,8 @@ core::Status Run(const PlanArgs& args) {
     overlay_of(route.legs.back().floor).goals.push_back(route.legs.back().guide.guide_m.back());
     for (std::size_t i = 0; i < profile.size(); ++i) {
       sketch::PlanFloorOverlay& o = overlay_of(profile_floor[i]);
-      if (i > 0 && profile_floor[i - 1] != profile_floor[i]) o.breaks.push_back(o.trajectory.size());
+      if (i > 0 && profile_floor[i - 1] != profile_floor[i])
+        o.breaks.push_back(o.trajectory.size());
       o.trajectory.push_back(profile[i].p_m.head<2>());
       o.speeds_mps.push_back(profile[i].speed_mps);
     }
@@ -552,11 +552,10 @@ core::Status Run(const PlanArgs& args) {
     path += (i ? " -> " : "") + route.regions[i];
   }
   std::printf("route: %s (%zu legs)\n", path.c_str(), route.legs.size());
-  std::printf("goal: %s of %s at (%s, %s)%s\n", goal_kind.c_str(), args.to.c_str(),
-              core::FormatFixed(goal_point.x(), 2).c_str(),
-              core::FormatFixed(goal_point.y(), 2).c_str(),
-              route.goal.portal_id.empty() ? ""
-                                           : (", entering through " + route.goal.portal_id).c_str());
+  std::printf(
+      "goal: %s of %s at (%s, %s)%s\n", goal_kind.c_str(), args.to.c_str(),
+      core::FormatFixed(goal_point.x(), 2).c_str(), core::FormatFixed(goal_point.y(), 2).c_str(),
+      route.goal.portal_id.empty() ? "" : (", entering through " + route.goal.portal_id).c_str());
   std::printf("length %s m, duration %s s, max speed %s m/s, min clearance %s m\n",
               core::FormatFixed(stats.length_m, 2).c_str(),
               core::FormatFixed(stats.duration_s, 2).c_str(),
@@ -585,14 +584,15 @@ void RegisterPlan(CLI::App& app, Outcome& outcome) {
   cmd->add_option("--from", args->from, "Start x,y[,floor] in metres (default floor: the first)")
       ->required();
   cmd->add_option("--to", args->to, "Goal region id (e.g. r4)")->required();
-  cmd->add_option("--obstacles", args->obstacles,
-                  "Extra obstacles, YAML (formats/obstacles.md)");
-  cmd->add_option("--align", args->align,
-                  "Alignment file (formats/alignment.md): plan in its world (cloud) frame, "
-                  "T_world_sketch = T_sketch_cloud^-1; --from, obstacles and outputs in that frame");
+  cmd->add_option("--obstacles", args->obstacles, "Extra obstacles, YAML (formats/obstacles.md)");
+  cmd->add_option(
+      "--align", args->align,
+      "Alignment file (formats/alignment.md): plan in its world (cloud) frame, "
+      "T_world_sketch = T_sketch_cloud^-1; --from, obstacles and outputs in that frame");
   cmd->add_option("-o,--output", args->output, "Plan to write (JSON, formats/plan.md)")->required();
   cmd->add_option("--png", args->png, "Picture of the plan to write (.png)");
-  cmd->add_option("--goal", args->goal, "Aim at the region's task point or its entrance: task | entrance (default task)");
+  cmd->add_option("--goal", args->goal,
+                  "Aim at the region's task point or its entrance: task | entrance (default task)");
   cmd->add_option("--dt", args->dt_s, "Time step of the velocity profile, s (default 0.1)");
   cmd->add_option("--v-max", args->v_max_mps, "Speed limit, m/s (default 1.5)");
   cmd->add_option("--a-max", args->a_max_mps2, "Acceleration limit, m/s^2 (default 2)");

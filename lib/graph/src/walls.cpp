@@ -170,13 +170,12 @@ double WallSegmentIndex::Distance(const Vec2& p) const {
   };
   // Rings of buckets at Chebyshev distance r from p's bucket, clipped to the buckets in use:
   // after ring r every segment not yet seen lies in buckets at least r * bucket_m from p.
-  const std::int64_t first = std::max({std::int64_t{0}, min_key_.first - k.first,
-                                       k.first - max_key_.first, min_key_.second - k.second,
-                                       k.second - max_key_.second});
-  const std::int64_t last = std::max({std::abs(min_key_.first - k.first),
-                                      std::abs(max_key_.first - k.first),
-                                      std::abs(min_key_.second - k.second),
-                                      std::abs(max_key_.second - k.second)});
+  const std::int64_t first =
+      std::max({std::int64_t{0}, min_key_.first - k.first, k.first - max_key_.first,
+                min_key_.second - k.second, k.second - max_key_.second});
+  const std::int64_t last =
+      std::max({std::abs(min_key_.first - k.first), std::abs(max_key_.first - k.first),
+                std::abs(min_key_.second - k.second), std::abs(max_key_.second - k.second)});
   for (std::int64_t r = first; r <= last; ++r) {
     if (r > 0 && best <= static_cast<double>(r - 1) * bucket_m_) break;
     if (lookups > budget) {

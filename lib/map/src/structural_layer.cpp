@@ -152,10 +152,10 @@ void MarkWall(const core::Vec2& w0, const core::Vec2& w1, float lethal, std::vec
   // its length is bounded by the grid.
   const double inset = 1e-3 * g.resolution_m;
   const core::Vec2 lo = g.origin_m + core::Vec2::Constant(inset);
-  const core::Vec2 hi = g.origin_m +
-                        core::Vec2(static_cast<double>(g.width), static_cast<double>(g.height)) *
-                            g.resolution_m -
-                        core::Vec2::Constant(inset);
+  const core::Vec2 hi =
+      g.origin_m +
+      core::Vec2(static_cast<double>(g.width), static_cast<double>(g.height)) * g.resolution_m -
+      core::Vec2::Constant(inset);
   if (!w0.allFinite() || !w1.allFinite()) return;
   core::Vec2 a = w0;
   core::Vec2 b = w1;
@@ -229,8 +229,8 @@ core::Status StructuralLayerOptions::Validate() const {
         FieldMessage("max_wall_thickness_m", max_wall_thickness_m, "must be > 0 and finite"));
   }
   if (max_cells < 1 || max_cells > std::numeric_limits<std::int32_t>::max()) {
-    return core::BadInput(FieldMessage("max_cells", static_cast<double>(max_cells),
-                                       "must be in [1, 2^31 - 1]"));
+    return core::BadInput(
+        FieldMessage("max_cells", static_cast<double>(max_cells), "must be in [1, 2^31 - 1]"));
   }
   return core::Status::Ok();
 }
@@ -296,9 +296,9 @@ core::Result<StructuralLayer> BuildStructuralLayer(const graph::RegionGraph& gra
   const double wy = plan.wy;
   if (!(wx * wy <= static_cast<double>(options.max_cells))) {
     return core::BadInput("floor '" + floor + "': grid of " + core::internal::Num(wx) + " x " +
-                          core::internal::Num(wy) + " cells at resolution_m = " +
-                          core::internal::Num(res) + " exceeds max_cells = " +
-                          std::to_string(options.max_cells) +
+                          core::internal::Num(wy) +
+                          " cells at resolution_m = " + core::internal::Num(res) +
+                          " exceeds max_cells = " + std::to_string(options.max_cells) +
                           " (is the graph in metres? else coarsen the resolution)");
   }
   g.width = std::max(1, static_cast<int>(wx));

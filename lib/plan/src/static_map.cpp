@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <utility>
 
 #include "sketchnav/core/format.hpp"
@@ -205,7 +206,41 @@ core::Result<FloorMap> BuildFloorMap(const graph::RegionGraph& graph, const std:
   m.distance_m = std::make_shared<const map::Grid2D<float>>(
       LethalDistance(m.occupied, options.structural.c_lethal));
   m.field = MakeExtrudedDistanceField(m.distance_m, m.floor_z_m, m.ceiling_z_m);
+
+  auto index = std::make_shared<graph::WallSegmentIndex>();
+  for (const graph::Wall& w : graph.walls) {
+    if (w.floor != floor) continue;
+    for (std::size_t i = 0; i + 1 < w.points.size(); ++i) {
+      index->Add({planar * w.points[i], planar * w.points[i + 1]});
+    }
+  }
+  m.walls = index;
+  for (const StaticObstacle& o : obstacles) {
+    if (o.floor == floor) m.floor_obstacles.push_back(o);
+  }
+  m.wall_clearance = [walls = m.walls, obstacles = m.floor_obstacles, z0 = m.floor_z_m,
+                      z1 = m.ceiling_z_m](const core::Vec3& p) {
+    DistanceSample s;
+    s.distance_m =
+        std::min({ExactPlanarClearance(*walls, obstacles, p.head<2>()), p.z() - z0, z1 - p.z()});
+    if (!p.allFinite()) s.distance_m = std::numeric_limits<double>::quiet_NaN();
+    return s;
+  };
   return m;
+}
+
+double ExactPlanarClearance(const graph::WallSegmentIndex& walls,
+                            const std::vector<StaticObstacle>& obstacles, const core::Vec2& p) {
+  double d = walls.Distance(p);
+  for (const StaticObstacle& o : obstacles) {
+    if (o.shape == StaticObstacle::Shape::kBox) {
+      const core::Vec2 out = (o.min_m - p).cwiseMax(p - o.max_m).cwiseMax(0.0);
+      d = std::min(d, out.norm());
+    } else {
+      d = std::min(d, std::max(0.0, (p - o.center_m).norm() - o.radius_m));
+    }
+  }
+  return d;
 }
 
 }  // namespace sketchnav::plan

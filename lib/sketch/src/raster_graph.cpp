@@ -814,12 +814,13 @@ Result<SketchResult> RasterToGraph(const std::string& path, const RasterOptions&
   if (options.export_walls) {
     std::vector<std::vector<cv::Point>> contours;
     // The outlines of everything a vehicle cannot pass, through the centres of its boundary
-    // pixels and simplified by half a pixel: within one pixel of the plan's obstacle edges,
-    // which is what the planning layers and clearances are measured against.
+    // pixels (at most 0.71 px from the pixels' edges and corners) and simplified by a quarter
+    // pixel: within one pixel of the plan's obstacles, which is what the planning layers and
+    // clearances are measured against.
     cv::findContours(seg.obstacles, contours, cv::RETR_LIST, cv::CHAIN_APPROX_SIMPLE);
     for (const auto& contour : contours) {
       std::vector<cv::Point> simple;
-      cv::approxPolyDP(contour, simple, 0.5, true);
+      cv::approxPolyDP(contour, simple, 0.25, true);
       if (simple.empty()) continue;
       // A one-pixel obstacle (a table leg) is the zero-length segment at its centre.
       if (simple.size() == 1) simple.push_back(simple.front());

@@ -191,8 +191,7 @@ void RemoveSmallComponents(cv::Mat& mask, int64_t max_area_px, int max_extent_px
 // one pixel per step along a line, whatever its direction), or whose pixels lie, at least 90 %
 // of them, on horizontal or vertical runs of at least `min_run_px` (walls and their jogs; a
 // swing arc has long runs only near its two ends, and its leaf is a quarter of the symbol).
-void RestoreWallStrokes(const cv::Mat& before, int min_length_px, int min_run_px,
-                        cv::Mat& opened) {
+void RestoreWallStrokes(const cv::Mat& before, int min_length_px, int min_run_px, cv::Mat& opened) {
   const cv::Mat removed = before & ~opened;
   cv::Mat lab;
   cv::Mat stats;
@@ -202,7 +201,8 @@ void RestoreWallStrokes(const cv::Mat& before, int min_length_px, int min_run_px
   // Pixels of each piece on long runs.
   cv::Mat on_run(removed.size(), CV_8U, cv::Scalar(0));
   ForEachRowRun(removed, [&](int r, int c0, int c1) {
-    if (c1 - c0 >= min_run_px) std::fill(on_run.ptr<uint8_t>(r) + c0, on_run.ptr<uint8_t>(r) + c1, 1);
+    if (c1 - c0 >= min_run_px)
+      std::fill(on_run.ptr<uint8_t>(r) + c0, on_run.ptr<uint8_t>(r) + c1, 1);
   });
   ForEachColumnRun(removed, [&](int c, int r0, int r1) {
     if (r1 - r0 >= min_run_px) {
@@ -270,12 +270,12 @@ void TakeComponent(cv::Mat& mask, int seed, int connectivity, std::vector<int>* 
 // Calls fn(pixel indices, bounding box) for every connected component (4- or 8-connected) of the
 // nonzero pixels of `mask` (CV_8U, continuous) whose bounding box is narrower than `max_px` both
 // ways and whose area is below `max_area_px` (see SetSmallComponents).
-// SetSmallComponents: sets `value` in `target` (CV_8U, continuous, same size as `mask`) on every connected component
-// (4- or 8-connected) of the nonzero pixels of `mask` whose bounding box is narrower than
-// `max_px` both ways and whose area is below `max_area_px`; with `skip_border`, components
-// touching the image border are left. Only pixels whose horizontal and vertical runs in `mask`
-// are both shorter than `max_px` can lie in such a component, so the search visits those alone:
-// two linear scans plus the candidates (much cheaper than labelling every component).
+// SetSmallComponents: sets `value` in `target` (CV_8U, continuous, same size as `mask`) on every
+// connected component (4- or 8-connected) of the nonzero pixels of `mask` whose bounding box is
+// narrower than `max_px` both ways and whose area is below `max_area_px`; with `skip_border`,
+// components touching the image border are left. Only pixels whose horizontal and vertical runs in
+// `mask` are both shorter than `max_px` can lie in such a component, so the search visits those
+// alone: two linear scans plus the candidates (much cheaper than labelling every component).
 template <typename Fn>
 void ForSmallComponents(const cv::Mat& mask, int max_px, int connectivity, bool skip_border,
                         int64_t max_area_px, Fn&& fn) {
@@ -446,8 +446,7 @@ std::vector<bool> TextBoxes(const std::vector<cv::Rect>& boxes, double letter_px
   std::vector<bool> text(boxes.size(), false);
   std::vector<size_t> letters;
   for (size_t i = 0; i < boxes.size(); ++i) {
-    if (std::max(boxes[i].width, boxes[i].height) < letter_px &&
-        boxes[i].height >= min_height_px) {
+    if (std::max(boxes[i].width, boxes[i].height) < letter_px && boxes[i].height >= min_height_px) {
       letters.push_back(i);
     }
   }
@@ -735,8 +734,8 @@ cv::Mat BuildingFootprint(const cv::Mat& occupied, double gap_px) {
   return outside(cv::Rect(1, 1, cols, rows)) != 128;
 }
 
-Segmentation SegmentPlan(const cv::Mat& classes, const cv::Mat& lean_free, double res,
-                         bool drawing, const RasterOptions& o) {
+Segmentation SegmentPlan(const cv::Mat& classes, const cv::Mat& lean_free, double res, bool drawing,
+                         const RasterOptions& o) {
   SKETCHNAV_CHECK(classes.type() == CV_8U && res > 0.0);
   const int rows = classes.rows;
   const int cols = classes.cols;
@@ -918,9 +917,9 @@ Segmentation SegmentPlan(const cv::Mat& classes, const cv::Mat& lean_free, doubl
       const cv::Mat piece_ink = ink(box) & fill_roi;
       const bool solid_drawn =
           4 * cv::countNonZero(drawn(box) & piece_ink) >= 3 * cv::countNonZero(piece_ink);
-      // A word (drawings only) whose letters touch is one piece, elongated like a wall, but its ink fills less
-      // than half of its smallest enclosing rectangle, which is narrower than a letter is tall
-      // (a piece of wall, even a diagonal one, fills its rectangle).
+      // A word (drawings only) whose letters touch is one piece, elongated like a wall, but its ink
+      // fills less than half of its smallest enclosing rectangle, which is narrower than a letter
+      // is tall (a piece of wall, even a diagonal one, fills its rectangle).
       bool word = false;
       if (drawing && !piece.text && extent <= max_clutter_px) {
         const cv::RotatedRect rect = cv::minAreaRect(contour);

@@ -198,7 +198,6 @@ TEST(WallsTest, InvalidOptionsAreReported) {
   EXPECT_EQ(segs.status().message(), "portal_tolerance_m = -1: must be > 0 and finite");
 }
 
-
 // Distances and box queries of the bucket index equal brute force over the same segments: short
 // walls, long ones, a site-wide line kept outside the buckets, zero-length point obstacles, and
 // query points inside, between and far outside the buckets.

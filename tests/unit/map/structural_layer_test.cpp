@@ -96,11 +96,11 @@ TEST(StructuralLayerTest, GridAboveMaxCellsIsRefusedBeforeAllocating) {
   auto r = BuildStructuralLayer(g, "f0", core::Pose2::Identity(), o);
   ASSERT_FALSE(r.ok());
   EXPECT_EQ(r.status().code(), core::ErrorCode::kBadInput);
-  EXPECT_EQ(r.status().message(),
-            "floor 'f0': grid of " + std::to_string(fits->cost.width()) + " x " +
-                std::to_string(fits->cost.height()) + " cells at resolution_m = 0.05 exceeds " +
-                "max_cells = " + std::to_string(cells - 1) +
-                " (is the graph in metres? else coarsen the resolution)");
+  EXPECT_EQ(r.status().message(), "floor 'f0': grid of " + std::to_string(fits->cost.width()) +
+                                      " x " + std::to_string(fits->cost.height()) +
+                                      " cells at resolution_m = 0.05 exceeds " +
+                                      "max_cells = " + std::to_string(cells - 1) +
+                                      " (is the graph in metres? else coarsen the resolution)");
 }
 
 TEST(StructuralLayerTest, UnknownOrEmptyFloorIsBadInput) {

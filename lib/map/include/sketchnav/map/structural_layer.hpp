@@ -4,8 +4,9 @@
 /// rasterised into a world-frame cost grid. Cells inside a region get that region kind's cost;
 /// cells outside every region (walls, outside the building, holes such as pillars) are lethal;
 /// each horizontal portal's opening is carved through the wall gap between its two regions, so a
-/// path can pass from one to the other only there; the graph's wall lines are lethal too. Deterministic: polygons are filled by a
-/// scanline over their edges (even-odd rule, holes included) at cell centres.
+/// path can pass from one to the other only there; the graph's wall lines are lethal too.
+/// Deterministic: polygons are filled by a scanline over their edges (even-odd rule, holes
+/// included) at cell centres.
 
 #include <array>
 #include <cstdint>

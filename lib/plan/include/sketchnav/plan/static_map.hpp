@@ -4,8 +4,9 @@
 /// the region graph (docs/method.md sec. 1) with optional extra obstacles burnt in, the inflation
 /// of every lethal cell as the dynamic layer's C_base (sec. 2; no trend: one time step), the
 /// planning cost C_plan (sec. 4), and the distance field for the optimiser and the safety check
-/// (the 2D distance to the nearest wall or obstacle, extruded between floor and ceiling). Also the
-/// strict reader of the obstacles file (formats/obstacles.md). Deterministic.
+/// (the 2D distance to the nearest wall or obstacle, extruded between floor and ceiling), and the
+/// exact clearance to the graph's drawn walls that plans report beside it. Also the strict reader of the obstacles file
+/// (formats/obstacles.md). Deterministic.
 
 #include <memory>
 #include <string>
@@ -14,6 +15,7 @@
 #include "sketchnav/core/geometry.hpp"
 #include "sketchnav/core/status.hpp"
 #include "sketchnav/graph/region_graph.hpp"
+#include "sketchnav/graph/walls.hpp"
 #include "sketchnav/map/grid2d.hpp"
 #include "sketchnav/map/inflation.hpp"
 #include "sketchnav/map/plan_cost.hpp"
@@ -42,7 +44,7 @@ struct StaticObstacle {
 /// or unknown floor, min >= max, radius <= 0 are BadInput naming the file and the key's path
 /// (`o.yaml: obstacles[1].circle.radius: -0.5 must be > 0`).
 core::Result<std::vector<StaticObstacle>> ReadObstaclesFile(const std::string& path,
-                                                           const graph::RegionGraph& graph);
+                                                            const graph::RegionGraph& graph);
 
 /// Parameters of BuildFloorMap.
 struct StaticMapOptions {
@@ -83,6 +85,16 @@ struct FloorMap {
   std::shared_ptr<const map::Grid2D<float>> distance_m;
   /// MakeExtrudedDistanceField(distance_m, floor_z_m, ceiling_z_m).
   DistanceField field;
+  /// The floor's wall lines of the graph (a raster plan's obstacle outlines, within a pixel of
+  /// its occupied pixels; a DXF's wall lines), world frame; empty when the graph has none.
+  std::shared_ptr<const graph::WallSegmentIndex> walls;
+  /// BuildFloorMap's obstacles on this floor.
+  std::vector<StaticObstacle> floor_obstacles;
+  /// The clearance to the drawing: min(distance to `walls` and `floor_obstacles`, z - floor_z_m,
+  /// ceiling_z_m - z), exact (off the grid, so true to the drawing at any resolution), +infinity
+  /// in the plane with neither; 0 inside an obstacle. The gradient is zero: the optimiser uses
+  /// `field`, whose lethal cells include the walls' cells and everything outside the regions.
+  DistanceField wall_clearance;
   /// Indices into BuildFloorMap's `obstacles` of those on this floor that cover no cell centre of
   /// the map (they lie outside it, or between cell centres): they change nothing, which is most
   /// often a mistake in the obstacles file (a wrong frame or floor), so callers report them.
@@ -104,6 +116,11 @@ core::Result<FloorMap> BuildFloorMap(const graph::RegionGraph& graph, const std:
                                      const std::vector<StaticObstacle>& obstacles,
                                      const core::Pose3& T_world_sketch,
                                      const StaticMapOptions& options);
+
+/// The exact 2D clearance of FloorMap::clearance at `p` (world, metres): the distance to the
+/// nearest of `walls` and `obstacles` (0 inside a box or disc); +infinity with neither.
+double ExactPlanarClearance(const graph::WallSegmentIndex& walls,
+                            const std::vector<StaticObstacle>& obstacles, const core::Vec2& p);
 
 /// The planar part of a level transform: x, y and yaw of T (its z is the height offset).
 /// BadInput when T is not finite or not a rotation about z (tilt above 1e-9 rad), naming the

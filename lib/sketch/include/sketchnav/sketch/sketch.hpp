@@ -36,7 +36,8 @@ struct RasterOptions {
   /// Plain images: grey level (0-255) at or above which a pixel is free (near-white).
   int free_min = 200;
   /// Plain images: grey levels in [unknown_min, unknown_max] are unknown (SLAM maps draw unknown
-  /// space mid grey, typically 205). Unknown is never free. Set unknown_min > unknown_max to disable.
+  /// space mid grey, typically 205). Unknown is never free. Set unknown_min > unknown_max to
+  /// disable.
   int unknown_min = 180;
   int unknown_max = 230;
   /// Plain images: grey level below which a pixel is occupied (wall ink).
@@ -110,7 +111,7 @@ struct RasterOptions {
   /// Also export the outlines of what a vehicle cannot pass (in a drawing the walls, pillars and
   /// solid furniture, not text or thin lines; in an occupancy grid every occupied cell) as graph
   /// walls: closed polylines through the centres
-  /// of the boundary pixels, simplified by half a pixel, so within one pixel of the plan. The
+  /// of the boundary pixels, simplified by a quarter pixel, so within one pixel of the plan. The
   /// planning layers treat them as lethal and measure clearances against them.
   bool export_walls = true;
 
@@ -225,7 +226,7 @@ struct DxfOptions {
 
 /// Counters of one conversion (the library keeps no clock: tools time the call).
 struct SketchStats {
-  int width_px = 0;      ///< Raster input size.
+  int width_px = 0;  ///< Raster input size.
   int height_px = 0;
   int64_t entities = 0;  ///< DXF entities read (after block expansion).
   /// Raster inputs: the free space inside the building's footprint (RasterOptions::
