@@ -3,6 +3,7 @@
 // jambs), with table legs of one pixel and a cabinet, sketch2graph then plan through two doors;
 // every profile sample's clearance is compared with its distance to the nearest occupied pixel,
 // computed here from the pixels themselves.
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include <Eigen/Core>
@@ -50,7 +51,8 @@ struct Map {
   int at(int r, int c) const { return cell[static_cast<std::size_t>(r) * kCols + c]; }
 };
 
-Map MakeMap() {
+// `door_leg`: also a one-pixel obstacle in the middle of the second door.
+Map MakeMap(bool door_leg = false) {
   Map m;
   m.cell.resize(static_cast<std::size_t>(kRows) * kCols);
   for (int r = 0; r < kRows; ++r) {
@@ -72,6 +74,7 @@ Map MakeMap() {
                                      Eigen::Vector2d(5.2, 5.6), Eigen::Vector2d(6.8, 5.6)}) {
     set(leg);
   }
+  if (door_leg) set({5.95, 2.07});
   for (double x = 10.6; x <= 11.2; x += 0.02) {
     for (double y = 5.0; y <= 5.4; y += 0.02) set({x, y});
   }
@@ -167,6 +170,23 @@ TEST_F(PlanClearance, ReportedClearancesAreTrueToTheOccupiedPixels) {
   EXPECT_EQ(plan["summary"]["min_wall_clearance_m"].get<double>(), wall_min);
   // The trajectory keeps the emergency clearance (0.15 m) from the pixels, less one cell.
   EXPECT_GE(true_min, 0.15 - kRes);
+}
+
+// An obstacle in a doorway is kept (the map shows it) and said: one warning naming the portal.
+TEST_F(PlanClearance, ObstacleInADoorwayIsWarnedAbout) {
+  Write("rotated.pgm", Pgm(MakeMap(true)));
+  Write("rotated.yaml",
+        "image: rotated.pgm\nresolution: 0.05\norigin: [0.0, 0.0, 0.0]\nnegate: 0\n"
+        "occupied_thresh: 0.65\nfree_thresh: 0.196\n");
+  const RunResult s = Run({"sketch2graph", "rotated.yaml", "-o", "g.json"});
+  ASSERT_EQ(s.exit_code, 0) << s.err;
+  EXPECT_THAT(s.err, ::testing::MatchesRegex(
+                         ".*warning: 1 of [0-9]+ portals have occupied pixels across their "
+                         "opening \\(d[0-9]+\\): plans treat them as obstacles.*"));
+  Write("rotated.pgm", Pgm(MakeMap(false)));
+  const RunResult without = Run({"sketch2graph", "rotated.yaml", "-o", "g2.json"});
+  ASSERT_EQ(without.exit_code, 0) << without.err;
+  EXPECT_EQ(without.err.find("across their opening"), std::string::npos) << without.err;
 }
 
 }  // namespace

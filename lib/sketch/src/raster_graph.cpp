@@ -17,6 +17,7 @@
 #include "sketchnav/core/check.hpp"
 #include "sketchnav/graph/naming.hpp"
 #include "sketchnav/graph/validate.hpp"
+#include "sketchnav/graph/walls.hpp"
 #include "sketchnav/sketch/classify.hpp"
 #include "sketchnav/sketch/sketch.hpp"
 
@@ -522,6 +523,46 @@ PortalPlacement PlacePortals(const SourceFrame& frame, const std::vector<PortalC
   return out;
 }
 
+// Distance between segments [a, b] and [c, d]: 0 when they cross.
+double SegmentDistance(const Vec2& a, const Vec2& b, const Vec2& c, const Vec2& d) {
+  auto cross = [](const Vec2& o, const Vec2& p, const Vec2& q) {
+    return (p - o).x() * (q - o).y() - (p - o).y() * (q - o).x();
+  };
+  if ((cross(c, d, a) > 0) != (cross(c, d, b) > 0) &&
+      (cross(a, b, c) > 0) != (cross(a, b, d) > 0)) {
+    return 0.0;
+  }
+  return std::min({core::PointSegmentDistance(a, c, d), core::PointSegmentDistance(b, c, d),
+                   core::PointSegmentDistance(c, a, b), core::PointSegmentDistance(d, a, b)});
+}
+
+// Ids of the portals whose opening (the middle 80 % of the segment) passes within `tol` of a wall
+// line: obstacles across a doorway (a chair, a door half closed, noise) that plans treat as
+// obstacles.
+std::vector<std::string> PortalsAcrossWalls(const graph::RegionGraph& g, double tol) {
+  graph::WallSegmentIndex index;
+  for (const graph::Wall& w : g.walls) {
+    for (size_t i = 0; i + 1 < w.points.size(); ++i) index.Add({w.points[i], w.points[i + 1]});
+  }
+  std::vector<std::string> out;
+  for (const graph::Portal& p : g.portals) {
+    if (graph::IsVertical(p.kind)) continue;
+    const Vec2 a = p.p0 + 0.1 * (p.p1 - p.p0);
+    const Vec2 b = p.p0 + 0.9 * (p.p1 - p.p0);
+    core::Box2 box;
+    box.Extend(a);
+    box.Extend(b);
+    for (const int i : index.Near(box.Inflated(tol))) {
+      const graph::WallSegment& s = index.segments()[static_cast<size_t>(i)];
+      if (SegmentDistance(a, b, s.a, s.b) <= tol) {
+        out.push_back(p.id);
+        break;
+      }
+    }
+  }
+  return out;
+}
+
 }  // namespace
 
 Result<SketchResult> RasterToGraph(const std::string& path, const RasterOptions& options) {
@@ -837,6 +878,15 @@ Result<SketchResult> RasterToGraph(const std::string& path, const RasterOptions&
   std::vector<Vec2> task_before;
   for (const graph::Region& r : g.regions) task_before.push_back(r.task_point);
   graph::AssignStableIds(g);
+  if (const std::vector<std::string> blocked = PortalsAcrossWalls(g, 0.5 * res); !blocked.empty()) {
+    std::string ids;
+    for (size_t i = 0; i < blocked.size() && i < 8; ++i) ids += (i ? ", " : "") + blocked[i];
+    if (blocked.size() > 8) ids += ", ...";
+    result.warnings.push_back(std::to_string(blocked.size()) + " of " +
+                              std::to_string(g.portals.size()) +
+                              " portals have occupied pixels across their opening (" + ids +
+                              "): plans treat them as obstacles and may not pass there");
+  }
   std::vector<int> new_index(g.regions.size(), -1);
   for (size_t old = 0; old < task_before.size(); ++old) {
     for (size_t now = 0; now < g.regions.size(); ++now) {
