@@ -18,6 +18,7 @@
 #include "sketchnav/core/format.hpp"
 #include "sketchnav/core/json_util.hpp"
 #include "sketchnav/graph/validate.hpp"
+#include "sketchnav/plan/mission.hpp"
 #include "sketchnav/plan/multi_floor.hpp"
 #include "sketchnav/plan/pipeline.hpp"
 #include "sketchnav/plan/static_map.hpp"
@@ -318,64 +319,37 @@ core::Status Run(const PlanArgs& args) {
     }
     maps.push_back(std::move(m));
   }
-  plan::RouteOptions route_options;
-  route_options.aim = args.goal == "task" ? plan::RouteGoal::kTask : plan::RouteGoal::kEntrance;
-  core::Result<plan::RoutePlan> route_r =
-      plan::PlanRoute(g, maps, from.p, start_floor, args.to, route_options);
-  if (!route_r.ok()) {
-    const std::string m = route_r.status().message();
+  plan::MissionOptions mission_options;
+  mission_options.route.aim =
+      args.goal == "task" ? plan::RouteGoal::kTask : plan::RouteGoal::kEntrance;
+  mission_options.velocity = velocity;
+  mission_options.trajectory.optimizer.max_iterations = args.max_iterations;
+  mission_options.sample = sample_options;
+  core::Result<plan::MissionPlan> mission_r =
+      plan::PlanMission(g, maps, from.p, start_floor, args.to, mission_options);
+  if (!mission_r.ok()) {
+    const std::string m = mission_r.status().message();
     return core::BadInput((m.rfind("region", 0) == 0 ? "--to: " : "--from: ") + m);
   }
-  const plan::RoutePlan& route = *route_r;
-  if (route.termination == plan::RouteTermination::kStartBlocked) {
-    return core::BadInput("--from: " + route.message);
-  }
-  if (!route.found()) {
-    return core::Infeasible("cannot reach " + args.to + ": " + route.message);
+  const plan::MissionPlan& mission = *mission_r;
+  const plan::RoutePlan& route = mission.route;
+  switch (mission.termination) {
+    case plan::MissionTermination::kPlanned:
+      break;
+    case plan::MissionTermination::kStartBlocked:
+      return core::BadInput("--from: " + mission.message);
+    case plan::MissionTermination::kNoRoute:
+      return core::Infeasible("cannot reach " + args.to + ": " + mission.message);
+    case plan::MissionTermination::kTrajectoryRejected:
+      return core::Infeasible(mission.message);
   }
 
-  // Trajectories: one optimised MINCO per guide leg (rest to rest), a rest-to-rest vertical piece
-  // per floor change.
-  const plan::VelocityLimits nominal = plan::AdaptLimits(0.0, velocity);
-  plan::TrajectoryOptions trajectory_options;
-  trajectory_options.optimizer.max_iterations = args.max_iterations;
-  trajectory_options.safety.velocity = velocity;
-  auto map_of = [&maps](const std::string& floor) -> const plan::FloorMap& {
-    for (const plan::FloorMap& m : maps) {
-      if (m.floor == floor) return m;
-    }
-    SKETCHNAV_CHECK(false);
-    return maps.front();
-  };
   Json legs = Json::array();
-  std::vector<plan::TrajectorySample> profile;
-  std::vector<std::string> profile_floor;
-  std::vector<bool> profile_vertical;
-  double t0 = 0.0;
   std::string termination_summary;
-  int iterations = 0;
-  for (const plan::RouteLeg& leg : route.legs) {
+  for (const plan::FlownLeg& flown : mission.legs) {
+    const plan::RouteLeg& leg = flown.route;
     Json lj;
-    plan::MincoS3 traj;
-    plan::DistanceField field;
     if (leg.kind == plan::RouteLeg::Kind::kGuide) {
-      const plan::FloorMap& m = map_of(leg.floor);
-      plan::BoundaryState head, tail;
-      head.p_m = leg.from_m;
-      tail.p_m = leg.to_m;
-      SKETCHNAV_ASSIGN_OR_RETURN(
-          const plan::ForwardRisk risk,
-          plan::ForwardCost(m.c_dyn, leg.guide.guide_m, leg.guide.guide_m.front(), velocity));
-      SKETCHNAV_ASSIGN_OR_RETURN(
-          const plan::TrajectoryResult tr,
-          plan::PlanTrajectory(leg.guide.guide_m, m.flight_z_m, head, tail, m.field, nominal,
-                               risk.c_front, trajectory_options));
-      if (!tr.accepted()) {
-        return core::Infeasible("floor " + leg.floor +
-                                ": the optimised trajectory was rejected: " + tr.safety.message);
-      }
-      traj = tr.trajectory();
-      field = m.field;
       lj["kind"] = "guide";
       lj["floor"] = leg.floor;
       Json guide = Json::array();
@@ -391,7 +365,7 @@ core::Status Run(const PlanArgs& args) {
       lj["astar"] = {{"cells", leg.guide.cells.size()},
                      {"expansions", leg.guide.expansions},
                      {"cost", R6(leg.guide.astar_cost)}};
-      const plan::OptimizerResult& o = tr.optimizer;
+      const plan::OptimizerResult& o = flown.optimizer;
       lj["optimizer"] = {{"termination", plan::ToString(o.termination)},
                          {"iterations", o.iterations},
                          {"evaluations", o.evaluations},
@@ -401,20 +375,14 @@ core::Status Run(const PlanArgs& args) {
                          {"time_scale", R6(o.time_scale)},
                          {"peak_speed_before_mps", R6(o.peaks_before.speed_mps)},
                          {"peak_accel_before_mps2", R6(o.peaks_before.accel_mps2)}};
-      lj["safety"] = {{"verdict", plan::ToString(tr.safety.verdict)},
-                      {"min_clearance_m", Num6(tr.safety.min_clearance_m)},
-                      {"forward_risk", Num6(risk.c_front)}};
-      iterations += o.iterations;
+      lj["safety"] = {{"verdict", plan::ToString(flown.safety.verdict)},
+                      {"min_clearance_m", Num6(flown.safety.min_clearance_m)},
+                      {"forward_risk", Num6(flown.forward_risk)}};
       termination_summary +=
           (termination_summary.empty() ? "" : ", ") + std::string(plan::ToString(o.termination)) +
           " after " + std::to_string(o.iterations) + " iterations" +
           (o.time_scaled ? ", time x " + core::FormatFixed(o.time_scale, 3) : std::string());
     } else {
-      traj =
-          plan::RestToRestTrajectory(leg.from_m, leg.to_m, nominal.v_max_mps, nominal.a_max_mps2);
-      const plan::FloorMap& m = map_of(leg.floor);
-      // Between floors only the horizontal clearance of the stairwell means something.
-      field = plan::MakeExtrudedDistanceField(m.distance_m, -1e9, 1e9);
       lj["kind"] = "vertical";
       lj["floor"] = leg.floor;
       lj["to_floor"] = leg.to_floor;
@@ -422,32 +390,15 @@ core::Status Run(const PlanArgs& args) {
     }
     lj["from"] = P3(leg.from_m);
     lj["to"] = P3(leg.to_m);
-    lj["trajectory"] = TrajectoryJson(traj, t0);
-    SKETCHNAV_ASSIGN_OR_RETURN(std::vector<plan::TrajectorySample> s,
-                               plan::SampleTrajectory(traj, field, sample_options));
-    for (std::size_t i = profile.empty() ? 0 : 1; i < s.size(); ++i) {
-      plan::TrajectorySample x = s[i];
-      x.t_s += t0;
-      profile.push_back(x);
-      profile_floor.push_back(leg.floor);
-      profile_vertical.push_back(leg.kind != plan::RouteLeg::Kind::kGuide);
-    }
-    t0 += traj.total_duration();
+    lj["trajectory"] = TrajectoryJson(flown.trajectory, flown.start_time_s);
     legs.push_back(lj);
   }
-  const plan::TrajectoryStats stats = plan::SummariseSamples(profile);
-  // The clearance to the drawing itself (FloorMap::wall_clearance; between floors the horizontal
-  // one), beside the planning grid's.
-  std::vector<double> wall_clearance(profile.size());
-  double min_wall_clearance = std::numeric_limits<double>::infinity();
-  for (std::size_t i = 0; i < profile.size(); ++i) {
-    const plan::FloorMap& m = map_of(profile_floor[i]);
-    const core::Vec3& p = profile[i].p_m;
-    wall_clearance[i] = profile_vertical[i]
-                            ? plan::ExactPlanarClearance(*m.walls, m.floor_obstacles, p.head<2>())
-                            : m.wall_clearance(p).distance_m;
-    min_wall_clearance = std::min(min_wall_clearance, wall_clearance[i]);
-  }
+  const std::vector<plan::TrajectorySample>& profile = mission.profile;
+  const std::vector<std::string>& profile_floor = mission.profile_floor;
+  const std::vector<double>& wall_clearance = mission.wall_clearance_m;
+  const plan::TrajectoryStats& stats = mission.stats;
+  const double min_wall_clearance = mission.min_wall_clearance_m;
+  const int iterations = mission.optimizer_iterations;
 
   Json j;
   j["format"] = "sketchnav.plan";
