@@ -43,6 +43,7 @@ add_subdirectory(lib/map)
 add_subdirectory(lib/plan)
 add_subdirectory(lib/agent)
 add_subdirectory(lib/sketch)
+add_subdirectory(lib/viz)
 add_subdirectory(lib/fixtures)
 add_subdirectory(tools/sketchnav)
 

@@ -7,6 +7,7 @@ sketchnav_add_module(sketch
     src/labels.cpp
     src/repair.cpp
     # raster pipeline
+    src/plan_image.cpp
     src/raster_graph.cpp
     src/raster_input.cpp
     src/raster_options.cpp
@@ -17,19 +18,14 @@ sketchnav_add_module(sketch
     src/dxf_read.cpp
     src/dxf_to_graph.cpp
     src/dxf_units.cpp
-    # rendering
-    src/render.cpp
-    src/mat_image.cpp
-    src/overlay.cpp
-    src/plan_render.cpp
     # synthetic plans and scoring
     src/dxf_writer.cpp
     src/score.cpp
     src/synth.cpp
     src/synth_render.cpp
     src/synth_walls.cpp
-  PUBLIC_DEPS sketchnav::graph
-  PRIVATE_DEPS sketchnav::io opencv_core opencv_imgproc sketchnav_dxflib CGAL::CGAL)
+  PUBLIC_DEPS sketchnav::graph sketchnav::io
+  PRIVATE_DEPS opencv_core opencv_imgproc sketchnav_dxflib CGAL::CGAL)
 # dxf pipeline: CGAL's arrangement DCEL downcasts its own base classes, which UBSan's vptr check
 # reports as a false positive.
 if(SKETCHNAV_SANITIZE)

@@ -6,7 +6,8 @@ add_executable(sketchnav
   cmd_render.cpp
   cmd_align.cpp
   cmd_plan.cpp)
-target_link_libraries(sketchnav PRIVATE sketchnav::sketch sketchnav::graph CLI11::CLI11)
+target_link_libraries(sketchnav PRIVATE sketchnav::sketch sketchnav::viz sketchnav::graph
+                                        CLI11::CLI11)
 target_link_libraries(sketchnav PRIVATE sketchnav::plan)
 target_link_libraries(sketchnav PRIVATE sketchnav::align sketchnav::sim)
 target_compile_definitions(sketchnav PRIVATE SKETCHNAV_VERSION="${PROJECT_VERSION}")

@@ -20,7 +20,7 @@
 #include "sketchnav/core/format.hpp"
 #include "sketchnav/graph/validate.hpp"
 #include "sketchnav/graph/walls.hpp"
-#include "sketchnav/sketch/overlay.hpp"
+#include "sketchnav/viz/overlay.hpp"
 
 namespace sketchnav::tools {
 namespace {
@@ -188,10 +188,10 @@ core::Status RunAlign(const AlignArgs& args) {
       for (const Eigen::Vector3d& p : in_sketch.points) xy.push_back(p.head<2>());
       for (bool f : flags) inliers += f ? 1 : 0;
       overlay_points = flags.size();
-      sketch::OverlayOptions overlay;
+      viz::OverlayOptions overlay;
       overlay.render.floor = floor_id;
       SKETCHNAV_ASSIGN_OR_RETURN(std::string png,
-                                 sketch::RenderAlignmentOverlayPng(g, xy, flags, overlay));
+                                 viz::RenderAlignmentOverlayPng(g, xy, flags, overlay));
       outputs.Add(args.overlay, std::move(png));
     }
     if (!args.changes.empty()) {

@@ -22,7 +22,7 @@
 #include "sketchnav/plan/pipeline.hpp"
 #include "sketchnav/plan/static_map.hpp"
 #include "sketchnav/plan/velocity.hpp"
-#include "sketchnav/sketch/plan_render.hpp"
+#include "sketchnav/viz/plan_render.hpp"
 
 namespace sketchnav::tools {
 namespace {
@@ -260,7 +260,7 @@ core::Status Run(const PlanArgs& args) {
     return core::UsageError("--max-iterations " + std::to_string(args.max_iterations) +
                             ": must be >= 1");
   }
-  sketch::RenderOptions render;
+  viz::RenderOptions render;
   render.pixels_per_metre = args.scale;
   if (core::Status s = render.Validate(); !s.ok()) return core::UsageError("--scale: " + s.message());
   plan::StaticMapOptions map_options;
@@ -489,10 +489,10 @@ core::Status Run(const PlanArgs& args) {
   core::OutputSet outputs;
   outputs.Add(args.output, core::DumpJson(j));
   if (!args.png.empty()) {
-    sketch::PlanPicture pic;
+    viz::PlanPicture pic;
     pic.speed_scale_mps = args.v_max_mps;
-    auto overlay_of = [&pic](const std::string& floor) -> sketch::PlanFloorOverlay& {
-      for (sketch::PlanFloorOverlay& o : pic.floors) {
+    auto overlay_of = [&pic](const std::string& floor) -> viz::PlanFloorOverlay& {
+      for (viz::PlanFloorOverlay& o : pic.floors) {
         if (o.floor == floor) return o;
       }
       pic.floors.push_back({});
@@ -500,7 +500,7 @@ core::Status Run(const PlanArgs& args) {
       return pic.floors.back();
     };
     for (const plan::RouteLeg& leg : route.legs) {
-      sketch::PlanFloorOverlay& o = overlay_of(leg.floor);
+      viz::PlanFloorOverlay& o = overlay_of(leg.floor);
       if (leg.kind == plan::RouteLeg::Kind::kGuide) {
         o.guides.push_back(leg.guide.guide_m);
       } else {
@@ -511,20 +511,20 @@ core::Status Run(const PlanArgs& args) {
     overlay_of(start_floor).starts.push_back(from.p);
     overlay_of(route.legs.back().floor).goals.push_back(route.legs.back().guide.guide_m.back());
     for (std::size_t i = 0; i < profile.size(); ++i) {
-      sketch::PlanFloorOverlay& o = overlay_of(profile_floor[i]);
+      viz::PlanFloorOverlay& o = overlay_of(profile_floor[i]);
       if (i > 0 && profile_floor[i - 1] != profile_floor[i]) o.breaks.push_back(o.trajectory.size());
       o.trajectory.push_back(profile[i].p_m.head<2>());
       o.speeds_mps.push_back(profile[i].speed_mps);
     }
     for (const plan::StaticObstacle& ob : obstacles) {
-      for (sketch::PlanFloorOverlay& o : pic.floors) {
+      for (viz::PlanFloorOverlay& o : pic.floors) {
         if (o.floor == ob.floor) o.obstacles.push_back(ObstacleRing(ob));
       }
     }
     // The picture in the plan's frame: the graph placed like the maps.
     SKETCHNAV_ASSIGN_OR_RETURN(const graph::RegionGraph g_world,
                                plan::GraphInWorld(g, placement.T_world_sketch));
-    SKETCHNAV_ASSIGN_OR_RETURN(std::string png, sketch::RenderPlanPng(g_world, pic, render));
+    SKETCHNAV_ASSIGN_OR_RETURN(std::string png, viz::RenderPlanPng(g_world, pic, render));
     outputs.Add(args.png, std::move(png));
   }
   const std::vector<std::string> written = outputs.Paths();

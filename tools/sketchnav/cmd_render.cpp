@@ -7,7 +7,7 @@
 #include "commands.hpp"
 #include "sketchnav/core/file_io.hpp"
 #include "sketchnav/graph/io.hpp"
-#include "sketchnav/sketch/render.hpp"
+#include "sketchnav/viz/render.hpp"
 
 namespace sketchnav::tools {
 namespace {
@@ -17,7 +17,7 @@ struct RenderArgs {
   std::string output;
   bool no_names = false;
   bool no_widths = false;
-  sketch::RenderOptions options;
+  viz::RenderOptions options;
 };
 
 // Width and height from a PNG's IHDR (bytes 16..23, big-endian), for the summary line.
@@ -45,13 +45,13 @@ core::Status Run(RenderArgs args) {
     return core::UsageError(std::string(scale ? "--scale" : "--margin") + ": " + opt.message());
   }
   SKETCHNAV_ASSIGN_OR_RETURN(const graph::RegionGraph g, graph::ReadGraphFile(args.graph));
-  const core::Status renderable = sketch::CheckRenderable(g, args.options);
+  const core::Status renderable = viz::CheckRenderable(g, args.options);
   if (!renderable.ok()) return renderable.WithFile(args.graph);
   std::string bytes;
   if (ext == "png") {
-    SKETCHNAV_ASSIGN_OR_RETURN(bytes, sketch::RenderGraphPng(g, args.options));
+    SKETCHNAV_ASSIGN_OR_RETURN(bytes, viz::RenderGraphPng(g, args.options));
   } else {
-    bytes = sketch::RenderGraphSvg(g, args.options);
+    bytes = viz::RenderGraphSvg(g, args.options);
   }
   SKETCHNAV_RETURN_IF_ERROR(core::WriteFileAtomic(args.output, bytes));
   const std::string floor = args.options.floor.empty() ? g.floors.front().id : args.options.floor;

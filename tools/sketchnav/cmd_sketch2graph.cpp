@@ -20,8 +20,8 @@
 #include "sketchnav/graph/validate.hpp"
 #include "sketchnav/sketch/dxf_layers.hpp"
 #include "sketchnav/sketch/labels.hpp"
-#include "sketchnav/sketch/render.hpp"
 #include "sketchnav/sketch/sketch.hpp"
+#include "sketchnav/viz/render.hpp"
 
 namespace sketchnav::tools {
 namespace {
@@ -258,12 +258,12 @@ core::Status Run(Sketch2GraphArgs args) {
       std::string png;
       if (raster) {
         SKETCHNAV_ASSIGN_OR_RETURN(
-            png, sketch::RenderPreviewPng(merged, sketch::RemapLabels(part.labels, mapping),
-                                          args.inputs[i]));
+            png, viz::RenderPreviewPng(merged, sketch::RemapLabels(part.labels, mapping),
+                                       args.inputs[i]));
       } else {
-        sketch::RenderOptions render;
+        viz::RenderOptions render;
         render.floor = floor.id;
-        SKETCHNAV_ASSIGN_OR_RETURN(png, sketch::RenderGraphPng(merged, render));
+        SKETCHNAV_ASSIGN_OR_RETURN(png, viz::RenderGraphPng(merged, render));
       }
       outputs.Add(PerFloorPath(args.preview, floor.id, several), std::move(png));
     }

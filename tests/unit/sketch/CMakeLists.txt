@@ -5,9 +5,6 @@ sketchnav_add_test(sketch_dxf_test SOURCES dxf_pipeline_test.cpp dxf_read_test.c
   dxf_real_test.cpp repair_test.cpp LIBS sketchnav::sketch)
 # repair_test includes the private header repair.hpp
 target_include_directories(sketch_dxf_test PRIVATE ${PROJECT_SOURCE_DIR}/lib/sketch/src)
-# rendering (PNG / SVG / preview)
-sketchnav_add_test(sketch_render_test SOURCES render_test.cpp
-  LIBS sketchnav::sketch opencv_core opencv_imgcodecs)
 # synthetic plans and scoring
 sketchnav_add_test(sketch_synth_test SOURCES synth_test.cpp score_test.cpp LIBS sketchnav::sketch)
 sketchnav_add_test(sketch_quality_test SOURCES segmentation_quality_test.cpp LIBS sketchnav::sketch)
@@ -15,9 +12,6 @@ sketchnav_add_test(sketch_quality_test SOURCES segmentation_quality_test.cpp LIB
 sketchnav_add_test(sketch_raster_test SOURCES raster_input_test.cpp raster_graph_test.cpp
   LIBS sketchnav::sketch sketchnav::io opencv_core opencv_imgproc opencv_imgcodecs)
 target_include_directories(sketch_raster_test PRIVATE ${PROJECT_SOURCE_DIR}/lib/sketch/src)
-# alignment overlay (points on the floor picture)
-sketchnav_add_test(sketch_overlay_test SOURCES overlay_test.cpp
-  LIBS sketchnav::sketch opencv_core opencv_imgcodecs)
 # property test: generated and perturbed raster plans all give valid graphs
 sketchnav_add_test(sketch_raster_property_test SOURCES raster_property_test.cpp
   LIBS sketchnav::fixtures)

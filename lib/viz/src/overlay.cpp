@@ -1,4 +1,4 @@
-#include "sketchnav/sketch/overlay.hpp"
+#include "sketchnav/viz/overlay.hpp"
 
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
@@ -7,7 +7,7 @@
 
 #include "mat_image.hpp"
 
-namespace sketchnav::sketch {
+namespace sketchnav::viz {
 
 using core::Result;
 using core::Status;
@@ -75,4 +75,4 @@ Result<std::string> RenderAlignmentOverlayPng(const graph::RegionGraph& graph,
   }
 }
 
-}  // namespace sketchnav::sketch
+}  // namespace sketchnav::viz

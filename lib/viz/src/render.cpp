@@ -1,5 +1,5 @@
 #include "sketchnav/core/format.hpp"
-#include "sketchnav/sketch/render.hpp"
+#include "sketchnav/viz/render.hpp"
 
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
@@ -10,9 +10,9 @@
 #include <sstream>
 
 #include "mat_image.hpp"
-#include "raster_input.hpp"
+#include "sketchnav/sketch/plan_image.hpp"
 
-namespace sketchnav::sketch {
+namespace sketchnav::viz {
 
 using core::BadInput;
 using core::Result;
@@ -301,7 +301,8 @@ Result<std::string> RenderGraphPng(const RegionGraph& graph, const RenderOptions
   return EncodeMatPng(img);
 }
 
-Result<std::string> RenderPreviewPng(const RegionGraph& graph, const LabelImage& labels,
+Result<std::string> RenderPreviewPng(const RegionGraph& graph,
+                                     const sketch::LabelImage& labels,
                                      const std::string& plan_path) {
   if (labels.width <= 0 || labels.height <= 0 ||
       labels.pixels.size() != static_cast<size_t>(labels.width) * labels.height) {
@@ -329,18 +330,20 @@ Result<std::string> RenderPreviewPng(const RegionGraph& graph, const LabelImage&
     return BadInput("preview: floor " + floor->id + " has no raster frame (kind " + frame.kind +
                     ", resolution_m " + core::FormatNumber(frame.resolution_m) + ")");
   }
-  RasterOptions load;
+  sketch::RasterOptions load;
   load.resolution_m = frame.resolution_m;
-  SKETCHNAV_ASSIGN_OR_RETURN(const raster::RasterInput in, raster::LoadRasterInput(plan_path, load));
-  if (in.grey.cols != labels.width || in.grey.rows != labels.height) {
-    return BadInput("preview: plan is " + std::to_string(in.grey.cols) + " x " +
-                    std::to_string(in.grey.rows) + " px but the labels are " +
+  SKETCHNAV_ASSIGN_OR_RETURN(const io::Image plan, sketch::LoadPlanGrey(plan_path, load));
+  if (plan.width != labels.width || plan.height != labels.height) {
+    return BadInput("preview: plan is " + std::to_string(plan.width) + " x " +
+                    std::to_string(plan.height) + " px but the labels are " +
                     std::to_string(labels.width) + " x " + std::to_string(labels.height) + " px")
         .WithFile(plan_path);
   }
   try {
+    const cv::Mat grey(plan.height, plan.width, CV_8U,
+                       const_cast<uint8_t*>(plan.samples8.data()));
     cv::Mat img;
-    cv::cvtColor(in.grey, img, cv::COLOR_GRAY2BGR);
+    cv::cvtColor(grey, img, cv::COLOR_GRAY2BGR);
     std::vector<cv::Vec3b> tint(graph.regions.size() + 1);
     for (size_t i = 0; i < graph.regions.size(); ++i) {
       const cv::Scalar c = Bgr(RegionColour(i));
@@ -468,4 +471,4 @@ std::string RenderGraphSvg(const RegionGraph& graph, const RenderOptions& option
   return out.str();
 }
 
-}  // namespace sketchnav::sketch
+}  // namespace sketchnav::viz

@@ -1,4 +1,4 @@
-#include "sketchnav/sketch/plan_render.hpp"
+#include "sketchnav/viz/plan_render.hpp"
 
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
@@ -9,7 +9,7 @@
 #include "mat_image.hpp"
 #include "sketchnav/core/format.hpp"
 
-namespace sketchnav::sketch {
+namespace sketchnav::viz {
 namespace {
 
 constexpr int kShift = 4;  // OpenCV fixed-point drawing: coordinates x 2^kShift
@@ -158,4 +158,4 @@ core::Result<std::string> RenderPlanPng(const graph::RegionGraph& graph, const P
   }
 }
 
-}  // namespace sketchnav::sketch
+}  // namespace sketchnav::viz

@@ -1,7 +1,7 @@
 #pragma once
 /// @file
-/// cv::Mat <-> io::Image, and the PNG encoding of the pictures lib/sketch draws with OpenCV
-/// (private to lib/sketch). OpenCV stores colour as BGR(A), io::Image as RGB(A).
+/// cv::Mat <-> io::Image, and the PNG encoding of the pictures lib/viz draws with OpenCV
+/// (private to lib/viz). OpenCV stores colour as BGR(A), io::Image as RGB(A).
 
 #include <opencv2/core.hpp>
 #include <string>
@@ -9,9 +9,9 @@
 #include "sketchnav/core/status.hpp"
 #include "sketchnav/graph/region_graph.hpp"
 #include "sketchnav/io/image.hpp"
-#include "sketchnav/sketch/render.hpp"
+#include "sketchnav/viz/render.hpp"
 
-namespace sketchnav::sketch {
+namespace sketchnav::viz {
 
 /// Copies a CV_8UC1, CV_8UC3 (BGR), CV_8UC4 (BGRA) or CV_16UC1 matrix into an io::Image (grey,
 /// RGB, RGBA). Precondition (checked): one of those types, not empty.
@@ -25,4 +25,4 @@ core::Result<std::string> EncodeMatPng(const cv::Mat& mat,
 /// overlay and plan pictures draw on it. Errors: those of RenderGraphPng.
 core::Result<cv::Mat> RenderGraphMat(const graph::RegionGraph& graph, const RenderOptions& options);
 
-}  // namespace sketchnav::sketch
+}  // namespace sketchnav::viz

@@ -2,7 +2,7 @@
 
 #include <cstring>
 
-namespace sketchnav::sketch {
+namespace sketchnav::viz {
 
 io::Image ImageFromMat(const cv::Mat& mat) {
   const int type = mat.type();
@@ -43,4 +43,4 @@ core::Result<std::string> EncodeMatPng(const cv::Mat& mat, io::PngEffort effort)
   return io::EncodePng(ImageFromMat(mat), effort);
 }
 
-}  // namespace sketchnav::sketch
+}  // namespace sketchnav::viz

@@ -1,4 +1,4 @@
-#include "sketchnav/sketch/overlay.hpp"
+#include "sketchnav/viz/overlay.hpp"
 
 #include <gtest/gtest.h>
 
@@ -7,7 +7,7 @@
 
 #include "unit/graph/test_graphs.hpp"
 
-namespace sketchnav::sketch {
+namespace sketchnav::viz {
 namespace {
 
 using graph::testing::MakeFloor;
@@ -67,4 +67,4 @@ TEST(OverlayTest, UnknownFloorIsRenderersError) {
 }
 
 }  // namespace
-}  // namespace sketchnav::sketch
+}  // namespace sketchnav::viz

@@ -11,9 +11,9 @@
 #include "sketchnav/core/geometry.hpp"
 #include "sketchnav/core/status.hpp"
 #include "sketchnav/graph/region_graph.hpp"
-#include "sketchnav/sketch/render.hpp"
+#include "sketchnav/viz/render.hpp"
 
-namespace sketchnav::sketch {
+namespace sketchnav::viz {
 
 /// How RenderAlignmentOverlayPng draws.
 struct OverlayOptions {
@@ -37,4 +37,4 @@ core::Result<std::string> RenderAlignmentOverlayPng(const graph::RegionGraph& gr
                                                     const std::vector<bool>& inlier,
                                                     const OverlayOptions& options);
 
-}  // namespace sketchnav::sketch
+}  // namespace sketchnav::viz

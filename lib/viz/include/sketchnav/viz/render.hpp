@@ -11,7 +11,7 @@
 #include "sketchnav/graph/region_graph.hpp"
 #include "sketchnav/sketch/sketch.hpp"
 
-namespace sketchnav::sketch {
+namespace sketchnav::viz {
 
 /// How RenderGraphPng / RenderGraphSvg draw one floor.
 struct RenderOptions {
@@ -50,7 +50,8 @@ core::Result<std::string> RenderGraphPng(const graph::RegionGraph& graph,
 /// labelled region. Errors: unreadable plan, plan size differing from `labels`, a label beyond the
 /// region count, a floor without a raster frame.
 core::Result<std::string> RenderPreviewPng(const graph::RegionGraph& graph,
-                                           const LabelImage& labels, const std::string& plan_path);
+                                           const sketch::LabelImage& labels,
+                                           const std::string& plan_path);
 
 /// Ok if RenderGraphPng / RenderGraphSvg can draw `options.floor` of `graph`; otherwise the error
 /// RenderGraphPng would return (invalid options, unknown or empty floor, image too large).
@@ -80,4 +81,4 @@ core::Result<FloorPixelFrame> FloorFrame(const graph::RegionGraph& graph,
 /// its message: call CheckRenderable first to report the error properly.
 std::string RenderGraphSvg(const graph::RegionGraph& graph, const RenderOptions& options);
 
-}  // namespace sketchnav::sketch
+}  // namespace sketchnav::viz

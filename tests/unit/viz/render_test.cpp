@@ -1,4 +1,4 @@
-#include "sketchnav/sketch/render.hpp"
+#include "sketchnav/viz/render.hpp"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -12,7 +12,7 @@
 #include "../graph/test_graphs.hpp"
 #include "sketchnav/core/file_io.hpp"
 
-namespace sketchnav::sketch {
+namespace sketchnav::viz {
 namespace {
 
 using graph::testing::MakeFloor;
@@ -148,7 +148,7 @@ TEST(RenderPreviewPngTest, TintsLabelledPixelsOfThePlan) {
   f.resolution_m = 0.05;
   f.width_px = 160;
   f.height_px = 160;
-  LabelImage labels;
+  sketch::LabelImage labels;
   labels.width = 160;
   labels.height = 160;
   labels.pixels.assign(160 * 160, 0);
@@ -174,7 +174,7 @@ TEST(RenderPreviewPngTest, TintsLabelledPixelsOfThePlan) {
   EXPECT_EQ(img.at<cv::Vec3b>(155, 155), tinted(RegionColour(3)));
   EXPECT_EQ(img.at<cv::Vec3b>(0, 0), cv::Vec3b(200, 200, 200)) << "unlabelled pixel keeps the plan";
 
-  LabelImage small = labels;
+  sketch::LabelImage small = labels;
   small.width = 80;
   small.pixels.resize(80 * 160);
   const core::Result<std::string> bad = RenderPreviewPng(g, small, plan);
@@ -187,4 +187,4 @@ TEST(RenderPreviewPngTest, TintsLabelledPixelsOfThePlan) {
 }
 
 }  // namespace
-}  // namespace sketchnav::sketch
+}  // namespace sketchnav::viz

@@ -13,9 +13,9 @@
 #include "sketchnav/core/geometry.hpp"
 #include "sketchnav/core/status.hpp"
 #include "sketchnav/graph/region_graph.hpp"
-#include "sketchnav/sketch/render.hpp"
+#include "sketchnav/viz/render.hpp"
 
-namespace sketchnav::sketch {
+namespace sketchnav::viz {
 
 /// What to draw on one floor, graph frame, metres.
 struct PlanFloorOverlay {
@@ -49,4 +49,4 @@ struct PlanPicture {
 core::Result<std::string> RenderPlanPng(const graph::RegionGraph& graph, const PlanPicture& picture,
                                         const RenderOptions& options);
 
-}  // namespace sketchnav::sketch
+}  // namespace sketchnav::viz
