@@ -18,12 +18,6 @@ sketchnav_add_module(sketch
     src/dxf_read.cpp
     src/dxf_to_graph.cpp
     src/dxf_units.cpp
-    # synthetic plans and scoring
-    src/dxf_writer.cpp
-    src/score.cpp
-    src/synth.cpp
-    src/synth_render.cpp
-    src/synth_walls.cpp
   PUBLIC_DEPS sketchnav::graph sketchnav::io
   PRIVATE_DEPS opencv_core opencv_imgproc sketchnav_dxflib CGAL::CGAL)
 # dxf pipeline: CGAL's arrangement DCEL downcasts its own base classes, which UBSan's vptr check

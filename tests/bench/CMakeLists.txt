@@ -5,12 +5,13 @@
 
 # RasterToGraph speed on 1000 x 1000 and 4000 x 4000 px plans, one core, peak memory.
 add_executable(sketch_bench sketch_bench.cpp)
-target_link_libraries(sketch_bench PRIVATE sketchnav::sketch benchmark::benchmark opencv_core)
+target_link_libraries(sketch_bench PRIVATE sketchnav::sketch sketchnav::fixtures benchmark::benchmark
+                                           opencv_core)
 sketchnav_set_warnings(sketch_bench)
 
 # Room-segmentation quality table over the labelled synthetic test set.
 add_executable(sketch_quality quality_table.cpp)
-target_link_libraries(sketch_quality PRIVATE sketchnav::sketch opencv_core)
+target_link_libraries(sketch_quality PRIVATE sketchnav::sketch sketchnav::fixtures opencv_core)
 sketchnav_set_warnings(sketch_quality)
 
 # A* planner speed (lib/plan).
@@ -46,7 +47,8 @@ endif()
 
 # Alignment accuracy / speed / ambiguity table over simulated scans of the samples (issue 3).
 add_executable(align_quality align_quality.cpp)
-target_link_libraries(align_quality PRIVATE sketchnav::align sketchnav::sim sketchnav::sketch)
+target_link_libraries(align_quality PRIVATE sketchnav::align sketchnav::sim sketchnav::sketch
+                                            sketchnav::fixtures)
 target_compile_definitions(align_quality PRIVATE SKETCHNAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 sketchnav_set_warnings(align_quality)
 

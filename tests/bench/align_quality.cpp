@@ -69,10 +69,10 @@ bool Success(double t, double yaw) { return t < 0.10 && yaw < 1.0 * kPi / 180.0;
 
 // The large floor's plan and scan for scripts/bench.sh (see the usage above).
 int WriteLarge(const std::string& dir) {
-  const sketch::SynthBuilding b = testing::LargeOffice(16, 55);
+  const fixtures::SynthBuilding b = testing::LargeOffice(16, 55);
   const testing::LargeFloorScan scan = testing::ScanFromCorridor(b, 9, 0.37, 0.4);
   for (const auto& [name, bytes] : std::vector<std::pair<std::string, std::string>>{
-           {"large.dxf", sketch::WriteBuildingDxf(b)},
+           {"large.dxf", fixtures::WriteBuildingDxf(b)},
            {"large-scan.pcd",
             align::EncodeCloud(scan.cloud, align::CloudEncoding::kPcdBinaryCompressed)}}) {
     const core::Status st = core::WriteFileAtomic(dir + "/" + name, bytes);

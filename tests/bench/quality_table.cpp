@@ -28,9 +28,9 @@
 #include <opencv2/core.hpp>
 
 #include "sketchnav/core/rng.hpp"
-#include "sketchnav/sketch/score.hpp"
+#include "sketchnav/fixtures/score.hpp"
+#include "sketchnav/fixtures/synth.hpp"
 #include "sketchnav/sketch/sketch.hpp"
-#include "sketchnav/sketch/synth.hpp"
 
 namespace {
 
@@ -39,16 +39,16 @@ using namespace sketchnav;  // NOLINT: a benchmark program
 /// One case run: the generated plan written to `dir`, RasterToGraph on it (the drawing's own
 /// resolution for plain images; a SLAM map's YAML gives its own), and the conversion's time.
 struct CaseRun {
-  sketch::SynthCaseOutput gen;
+  fixtures::SynthCaseOutput gen;
   core::Result<sketch::SketchResult> result = core::InternalError("not run");
   double ms = 0.0;
   double target = 0.95;  ///< The case's quality target (0.90 with clutter).
 };
 
 /// Runs `c`; false (with the error printed) when the plan cannot be written.
-bool RunCase(const sketch::SynthCase& c, const std::string& dir, CaseRun& run) {
-  run.gen = sketch::RenderCase(c);
-  const core::Result<std::string> path = sketch::WriteCasePlan(c, run.gen.render, dir);
+bool RunCase(const fixtures::SynthCase& c, const std::string& dir, CaseRun& run) {
+  run.gen = fixtures::RenderCase(c);
+  const core::Result<std::string> path = fixtures::WriteCasePlan(c, run.gen.render, dir);
   if (!path.ok()) {
     std::fprintf(stderr, "sketch_quality: %s\n", path.status().ToString().c_str());
     return false;
@@ -68,7 +68,7 @@ int DefaultTable(const std::string& dir) {
   std::printf("|---|---|---|---|---|---|---|---|---|---|---|\n");
   double sum_r[2] = {0, 0}, sum_p[2] = {0, 0};
   int count[2] = {0, 0}, met_count = 0, total = 0;
-  for (const sketch::SynthCase& c : sketch::QualityTestSet()) {
+  for (const fixtures::SynthCase& c : fixtures::QualityTestSet()) {
     CaseRun run;
     if (!RunCase(c, dir, run)) return 1;
     const auto& [gen, r, ms, target] = run;
@@ -80,7 +80,7 @@ int DefaultTable(const std::string& dir) {
                   r.status().ToString().c_str(), target, target);
       continue;
     }
-    const sketch::SegmentationScore s = sketch::ScoreSegmentation(gen.render.labels, r->labels);
+    const fixtures::SegmentationScore s = fixtures::ScoreSegmentation(gen.render.labels, r->labels);
     const bool met = s.recall >= target && s.precision >= target;
     met_count += met;
     sum_r[c.clutter] += s.recall;
@@ -103,7 +103,7 @@ int DefaultTable(const std::string& dir) {
 
 // One random case of the wide set, with its drawing kind and a one-line parameter summary.
 struct WideCase {
-  sketch::SynthCase c;
+  fixtures::SynthCase c;
   std::string kind;  // "thin", "thick", "hatched", "slam"
   std::string params;
 };
@@ -113,11 +113,11 @@ double Round(double v, double step) { return std::round(v / step) * step; }
 WideCase MakeWideCase(uint64_t seed, int index) {
   core::Rng rng(seed, static_cast<uint64_t>(index) + 1);
   WideCase w;
-  sketch::SynthCase& c = w.c;
-  static const sketch::SynthLayout kLayouts[] = {
-      sketch::SynthLayout::kOfficeCorridor, sketch::SynthLayout::kOpenHall,
-      sketch::SynthLayout::kLShaped,        sketch::SynthLayout::kHallWithSideRooms,
-      sketch::SynthLayout::kStairwellOffices, sketch::SynthLayout::kNonConvex};
+  fixtures::SynthCase& c = w.c;
+  static const fixtures::SynthLayout kLayouts[] = {
+      fixtures::SynthLayout::kOfficeCorridor, fixtures::SynthLayout::kOpenHall,
+      fixtures::SynthLayout::kLShaped,        fixtures::SynthLayout::kHallWithSideRooms,
+      fixtures::SynthLayout::kStairwellOffices, fixtures::SynthLayout::kNonConvex};
   c.params.layout = kLayouts[rng.UniformInt(0, 5)];
   c.seed = rng.NextU64() % 1000000;
   c.resolution_m = Round(rng.Uniform(0.02, 0.08), 0.005);
@@ -141,7 +141,7 @@ WideCase MakeWideCase(uint64_t seed, int index) {
     std::snprintf(buf, sizeof(buf),
                   "%s seed %llu, %.3f m/px, wall %.2f m, doors %.2f-%.2f m, furniture %s, "
                   "wall_px %d, gaps %.2f/m, speckle %.4f, misaligned %.2f, pockets %d",
-                  sketch::ToString(c.params.layout), static_cast<unsigned long long>(c.seed),
+                  fixtures::ToString(c.params.layout), static_cast<unsigned long long>(c.seed),
                   c.resolution_m, t, c.params.door_width_min_m, c.params.door_width_max_m,
                   c.clutter ? "on" : "off", c.slam_style.wall_px, c.slam_style.gaps_per_m,
                   c.slam_style.speckle, c.slam_style.misaligned_faces,
@@ -168,7 +168,7 @@ WideCase MakeWideCase(uint64_t seed, int index) {
     std::snprintf(buf, sizeof(buf),
                   "%s seed %llu, %.3f m/px, wall %.2f m (%.1f px)%s, doors %.2f-%.2f m, "
                   "furniture %s, background %d",
-                  sketch::ToString(c.params.layout), static_cast<unsigned long long>(c.seed),
+                  fixtures::ToString(c.params.layout), static_cast<unsigned long long>(c.seed),
                   c.resolution_m, t, t / c.resolution_m, style.c_str(),
                   c.params.door_width_min_m, c.params.door_width_max_m, c.clutter ? "on" : "off",
                   c.arch.background);
@@ -189,12 +189,12 @@ struct KindScore {
   int right = 0;    // of those, with the right kind
 };
 
-KindScore ScoreKinds(const sketch::SynthCaseOutput& gen, const graph::RegionGraph& g) {
+KindScore ScoreKinds(const fixtures::SynthCaseOutput& gen, const graph::RegionGraph& g) {
   KindScore k;
   const double res = gen.render.resolution_m;
   const int h = gen.render.image.height;
   const graph::SourceFrame& frame = g.floors.front().frame;
-  for (const sketch::SynthDoor& d : gen.building.doors) {
+  for (const fixtures::SynthDoor& d : gen.building.doors) {
     if (d.space_a < 0 || d.space_b < 0) continue;
     ++k.truth;
     const core::Vec2 mid = 0.5 * (d.p0 + d.p1);
@@ -233,7 +233,7 @@ int WideTable(const std::string& dir, int n, uint64_t seed) {
   std::printf("|---|---|---|---|---|---|---|---|---|---|---|\n");
   for (int i = 0; i < n; ++i) {
     const WideCase w = MakeWideCase(seed, i);
-    const sketch::SynthCase& c = w.c;
+    const fixtures::SynthCase& c = w.c;
     CaseRun run;
     if (!RunCase(c, dir, run)) return 1;
     const auto& [gen, r, ms, target] = run;
@@ -250,7 +250,7 @@ int WideTable(const std::string& dir, int n, uint64_t seed) {
       failing.push_back(c.name + " (error): " + w.params);
       continue;
     }
-    const sketch::SegmentationScore s = sketch::ScoreSegmentation(gen.render.labels, r->labels);
+    const fixtures::SegmentationScore s = fixtures::ScoreSegmentation(gen.render.labels, r->labels);
     const bool met = s.recall >= target && s.precision >= target;
     const KindScore k = ScoreKinds(gen, r->graph);
     acc.r += s.recall;

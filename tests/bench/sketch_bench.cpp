@@ -20,9 +20,9 @@
 #include <opencv2/core.hpp>
 
 #include "sketchnav/core/file_io.hpp"
-#include "sketchnav/sketch/score.hpp"
+#include "sketchnav/fixtures/score.hpp"
+#include "sketchnav/fixtures/synth.hpp"
 #include "sketchnav/sketch/sketch.hpp"
-#include "sketchnav/sketch/synth.hpp"
 
 namespace {
 
@@ -33,18 +33,18 @@ std::string g_plans_dir;
 // An office building of `wings` corridor wings with `rooms` offices per side, on a square canvas
 // of `size` pixels; the resolution makes the building fill about 90 % of the canvas.
 struct PlanSpec {
-  sketch::SynthBuilding building;
-  sketch::ArchStyle style;
+  fixtures::SynthBuilding building;
+  fixtures::ArchStyle style;
   double resolution_m = 0.05;
 };
 
 PlanSpec MakeSpec(int size) {
-  sketch::SynthParams p;
-  p.layout = sketch::SynthLayout::kOfficeCorridor;
+  fixtures::SynthParams p;
+  p.layout = fixtures::SynthLayout::kOfficeCorridor;
   p.wings = size >= 4000 ? 12 : 3;
   p.rooms_per_side = size >= 4000 ? 28 : 7;
   PlanSpec spec;
-  spec.building = sketch::GenerateBuilding(p, 4242);
+  spec.building = fixtures::GenerateBuilding(p, 4242);
   const core::Box2 box = core::BoundingBox(spec.building.footprint);
   const double extent = std::max(box.max.x() - box.min.x(), box.max.y() - box.min.y()) + 0.5;
   spec.resolution_m = std::ceil(extent / (0.9 * size) * 1000.0) / 1000.0;
@@ -81,9 +81,9 @@ void BM_RasterToGraph(benchmark::State& state) {
   state.counters["peak_rss_MB"] = PeakRssMb();
   state.counters["regions"] = regions;
   state.counters["resolution_cm"] = spec.resolution_m * 100.0;
-  const sketch::SynthRender gt = sketch::RenderArchitectural(spec.building, spec.resolution_m, spec.style);
+  const fixtures::SynthRender gt = fixtures::RenderArchitectural(spec.building, spec.resolution_m, spec.style);
   state.counters["gt_rooms"] = static_cast<double>(spec.building.spaces.size());
-  const sketch::SegmentationScore s = sketch::ScoreSegmentation(gt.labels, labels);
+  const fixtures::SegmentationScore s = fixtures::ScoreSegmentation(gt.labels, labels);
   state.counters["recall"] = s.recall;
   state.counters["precision"] = s.precision;
 }
@@ -93,9 +93,9 @@ BENCHMARK(BM_RasterToGraph)->Arg(4000)->Unit(benchmark::kMillisecond)->Iteration
 int WritePlans(const std::string& dir) {
   for (int size : {1000, 4000}) {
     const PlanSpec spec = MakeSpec(size);
-    const sketch::SynthRender r =
-        sketch::RenderArchitectural(spec.building, spec.resolution_m, spec.style);
-    core::Result<std::string> png = sketch::EncodeGreyImage(r.image, "png");
+    const fixtures::SynthRender r =
+        fixtures::RenderArchitectural(spec.building, spec.resolution_m, spec.style);
+    core::Result<std::string> png = fixtures::EncodeGreyImage(r.image, "png");
     if (!png.ok()) {
       std::fprintf(stderr, "sketch_bench: %s\n", png.status().ToString().c_str());
       return 1;

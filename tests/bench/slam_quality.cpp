@@ -56,7 +56,7 @@ int main(int argc, char** argv) {
   std::map<std::string, Mean> means;
   std::vector<std::string> notes;
   for (const fixtures::SlamCase& c : fixtures::SlamTestSet(small)) {
-    const sketch::SynthBuilding building = sketch::GenerateBuilding(c.params, c.seed);
+    const fixtures::SynthBuilding building = fixtures::GenerateBuilding(c.params, c.seed);
     const core::Result<fixtures::SlamMap> map = fixtures::SimulateSlamMap(building, c.sim, c.seed);
     if (!map.ok()) {
       std::fprintf(stderr, "slam_quality: %s: %s\n", c.name.c_str(),

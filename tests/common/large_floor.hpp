@@ -10,33 +10,33 @@
 
 #include "sketchnav/align/cloud.hpp"
 #include "sketchnav/core/geometry.hpp"
+#include "sketchnav/fixtures/synth.hpp"
 #include "sketchnav/graph/region_graph.hpp"
 #include "sketchnav/sim/lidar.hpp"
-#include "sketchnav/sketch/synth.hpp"
 
 namespace sketchnav::testing {
 
 /// An office floor of `wings` corridor wings with `rooms_per_side` offices (3 to 6 m wide) on each
-/// side, joined by a spine corridor (sketch::GenerateBuilding, layout office_corridor, 0.15 m
+/// side, joined by a spine corridor (fixtures::GenerateBuilding, layout office_corridor, 0.15 m
 /// walls, seed 17). 16 wings of 55 rooms: about 250 m x 200 m, 1800 offices.
-inline sketch::SynthBuilding LargeOffice(int wings, int rooms_per_side) {
-  sketch::SynthParams p;
-  p.layout = sketch::SynthLayout::kOfficeCorridor;
+inline fixtures::SynthBuilding LargeOffice(int wings, int rooms_per_side) {
+  fixtures::SynthParams p;
+  p.layout = fixtures::SynthLayout::kOfficeCorridor;
   p.wings = wings;
   p.rooms_per_side = rooms_per_side;
   p.wall_thickness_m = 0.15;
-  return sketch::GenerateBuilding(p, 17);
+  return fixtures::GenerateBuilding(p, 17);
 }
 
-/// The building's wall faces (sketch::BuildingWallFaces: what a range sensor sees) as the walls
+/// The building's wall faces (fixtures::BuildingWallFaces: what a range sensor sees) as the walls
 /// of floor f0 of a region graph without regions: all that align needs of a sketch.
-inline graph::RegionGraph WallGraph(const sketch::SynthBuilding& b) {
+inline graph::RegionGraph WallGraph(const fixtures::SynthBuilding& b) {
   graph::RegionGraph g;
   graph::Floor f;
   f.id = "f0";
   f.name = "ground";
   g.floors.push_back(f);
-  for (const graph::WallSegment& s : sketch::BuildingWallFaces(b)) {
+  for (const graph::WallSegment& s : fixtures::BuildingWallFaces(b)) {
     g.walls.push_back({"f0", {s.a, s.b}});
   }
   return g;
@@ -52,11 +52,11 @@ struct LargeFloorScan {
 /// the corridor of wing `wing` (its centre line, at x = `x_share` of the corridor's length),
 /// heading `yaw_rad`. A corridor shows 30 m of doors each way: a pattern no other place of the
 /// floor repeats (room widths are random), unlike the inside of one office.
-inline LargeFloorScan ScanFromCorridor(const sketch::SynthBuilding& b, int wing, double x_share,
+inline LargeFloorScan ScanFromCorridor(const fixtures::SynthBuilding& b, int wing, double x_share,
                                        double yaw_rad) {
   const std::string name = "Corridor " + std::to_string(wing + 1);
-  const sketch::SynthSpace* corridor = nullptr;
-  for (const sketch::SynthSpace& s : b.spaces) {
+  const fixtures::SynthSpace* corridor = nullptr;
+  for (const fixtures::SynthSpace& s : b.spaces) {
     if (s.name == name) corridor = &s;
   }
   LargeFloorScan scan;
@@ -65,7 +65,7 @@ inline LargeFloorScan ScanFromCorridor(const sketch::SynthBuilding& b, int wing,
   const core::Vec2 at(box.min.x() + x_share * (box.max.x() - box.min.x()),
                       0.5 * (box.min.y() + box.max.y()));
   sim::World world;
-  world.walls = sketch::BuildingWallFaces(b);
+  world.walls = fixtures::BuildingWallFaces(b);
   world.floor_z_m = -1.5;
   world.ceiling_z_m = 1.5;
   sim::LidarOptions lidar;

@@ -10,6 +10,8 @@ target_link_libraries(sketchnav PRIVATE sketchnav::sketch sketchnav::viz sketchn
                                         CLI11::CLI11)
 target_link_libraries(sketchnav PRIVATE sketchnav::plan)
 target_link_libraries(sketchnav PRIVATE sketchnav::align sketchnav::sim)
+# `sketchnav samples` only: the synthetic building generator.
+target_link_libraries(sketchnav PRIVATE sketchnav::fixtures)
 target_compile_definitions(sketchnav PRIVATE SKETCHNAV_VERSION="${PROJECT_VERSION}")
 sketchnav_set_warnings(sketchnav)
 sketchnav_set_lean_linking(sketchnav)

@@ -23,4 +23,4 @@ sketchnav_add_test(align_refine_test SOURCES refine_test.cpp LIBS sketchnav::ali
 # A 250 m x 200 m synthetic office floor aligned from no guess with default options (issue 17).
 sketchnav_add_test(align_large_floor_test
   SOURCES large_floor_test.cpp
-  LIBS sketchnav::align sketchnav::graph sketchnav::sim sketchnav::sketch)
+  LIBS sketchnav::align sketchnav::graph sketchnav::sim sketchnav::fixtures)

@@ -19,7 +19,7 @@ constexpr double kDeg = 3.14159265358979323846 / 180.0;
 // residuals are exact point-to-wall distances, so the floor's size changes what the search must
 // find, not how exactly the pose is fitted.
 TEST(LargeFloorTest, OfficeFloorOf250By200MetresAlignsFromNoGuessWithDefaultOptions) {
-  const sketch::SynthBuilding b = testing::LargeOffice(16, 55);
+  const fixtures::SynthBuilding b = testing::LargeOffice(16, 55);
   const core::Box2 box = core::BoundingBox(b.footprint);
   ASSERT_GT(box.max.x() - box.min.x(), 240.0);
   ASSERT_GT(box.max.y() - box.min.y(), 190.0);

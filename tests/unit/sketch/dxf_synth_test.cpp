@@ -10,12 +10,25 @@
 #include <fstream>
 #include <string>
 
+#include "sketchnav/fixtures/synth.hpp"
 #include "sketchnav/graph/validate.hpp"
 #include "sketchnav/sketch/sketch.hpp"
-#include "sketchnav/sketch/synth.hpp"
 
 namespace sketchnav::sketch {
 namespace {
+
+using fixtures::DxfWriteOptions;
+using fixtures::GenerateBuilding;
+using fixtures::NarrowRoomBuilding;
+using fixtures::SixRoomsBuilding;
+using fixtures::SynthBuilding;
+using fixtures::SynthDoor;
+using fixtures::SynthLayout;
+using fixtures::SynthParams;
+using fixtures::SynthSpace;
+using fixtures::ToString;
+using fixtures::TwoFloorsBuilding;
+using fixtures::WriteBuildingDxf;
 
 namespace fs = std::filesystem;
 

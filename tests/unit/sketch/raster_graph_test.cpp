@@ -9,12 +9,18 @@
 #include <string>
 #include <vector>
 
+#include "sketchnav/fixtures/synth.hpp"
 #include "sketchnav/graph/validate.hpp"
 #include "sketchnav/sketch/sketch.hpp"
-#include "sketchnav/sketch/synth.hpp"
 
 namespace sketchnav::sketch {
 namespace {
+
+using fixtures::QualityTestSet;
+using fixtures::RenderCase;
+using fixtures::SynthCase;
+using fixtures::SynthCaseOutput;
+using fixtures::WriteCasePlan;
 
 namespace fs = std::filesystem;
 

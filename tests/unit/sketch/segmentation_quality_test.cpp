@@ -11,12 +11,21 @@
 #include <filesystem>
 #include <string>
 
-#include "sketchnav/sketch/score.hpp"
+#include "sketchnav/fixtures/score.hpp"
+#include "sketchnav/fixtures/synth.hpp"
 #include "sketchnav/sketch/sketch.hpp"
-#include "sketchnav/sketch/synth.hpp"
 
 namespace sketchnav::sketch {
 namespace {
+
+using fixtures::QualityTestSet;
+using fixtures::RenderCase;
+using fixtures::ScoreSegmentation;
+using fixtures::SegmentationScore;
+using fixtures::SynthCase;
+using fixtures::SynthCaseOutput;
+using fixtures::SynthDoor;
+using fixtures::WriteCasePlan;
 
 class SegmentationQuality : public ::testing::TestWithParam<int> {};
 
