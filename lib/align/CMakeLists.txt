@@ -1,4 +1,4 @@
-# PCL stays in the .cpp files of this module (cloud reading, ICP, clustering): never in a public
+# PCL stays in the .cpp files of this module (k-d trees, ICP, clustering): never in a public
 # header, and in as few translation units as possible (its headers are slow to compile).
 sketchnav_add_module(align
   SOURCES
@@ -12,8 +12,7 @@ sketchnav_add_module(align
     src/alignment_io.cpp
     src/changes.cpp
     src/locate.cpp
-    src/cloud_io.cpp
-  PUBLIC_DEPS sketchnav::core sketchnav::graph
+  PUBLIC_DEPS sketchnav::core sketchnav::graph sketchnav::io
   PRIVATE_DEPS pcl_common ${SKETCHNAV_LZ4_LIBRARY} Ceres::ceres)
 target_include_directories(sketchnav_align SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
 target_compile_definitions(sketchnav_align PRIVATE ${PCL_DEFINITIONS})

@@ -74,7 +74,7 @@ int WriteLarge(const std::string& dir) {
   for (const auto& [name, bytes] : std::vector<std::pair<std::string, std::string>>{
            {"large.dxf", fixtures::WriteBuildingDxf(b)},
            {"large-scan.pcd",
-            align::EncodeCloud(scan.cloud, align::CloudEncoding::kPcdBinaryCompressed)}}) {
+            io::EncodeCloud(scan.cloud, io::CloudEncoding::kPcdBinaryCompressed)}}) {
     const core::Status st = core::WriteFileAtomic(dir + "/" + name, bytes);
     if (!st.ok()) {
       std::fprintf(stderr, "align_quality: %s\n", st.ToString().c_str());

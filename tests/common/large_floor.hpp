@@ -8,10 +8,10 @@
 #include <string>
 #include <vector>
 
-#include "sketchnav/align/cloud.hpp"
 #include "sketchnav/core/geometry.hpp"
 #include "sketchnav/fixtures/synth.hpp"
 #include "sketchnav/graph/region_graph.hpp"
+#include "sketchnav/io/cloud.hpp"
 #include "sketchnav/sim/lidar.hpp"
 
 namespace sketchnav::testing {
@@ -44,7 +44,7 @@ inline graph::RegionGraph WallGraph(const fixtures::SynthBuilding& b) {
 
 /// A scan of `b` with its true pose.
 struct LargeFloorScan {
-  align::Cloud cloud;             ///< Sensor frame (z = 0: the scan plane).
+  io::Cloud cloud;                ///< Sensor frame (z = 0: the scan plane).
   core::Pose2 T_building_sensor;  ///< Ground truth (building = sketch frame).
 };
 

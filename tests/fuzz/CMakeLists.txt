@@ -30,6 +30,6 @@ sketchnav_add_fuzz_target(config_yaml LIBS sketchnav::graph sketchnav::sketch)
 sketchnav_add_fuzz_target(alignment LIBS sketchnav::align)
 sketchnav_add_fuzz_target(align LIBS sketchnav::align sketchnav::graph sketchnav::sim
   DEFINES SKETCHNAV_FUZZ_ALIGN_GRAPH="${PROJECT_SOURCE_DIR}/tests/data/agent/six-rooms.graph.json")
-sketchnav_add_fuzz_target(cloud LIBS sketchnav::align)
+sketchnav_add_fuzz_target(cloud LIBS sketchnav::io sketchnav::graph)
 sketchnav_add_fuzz_target(sketch LIBS sketchnav::sketch)
 sketchnav_add_fuzz_target(image LIBS sketchnav::io sketchnav::graph)

@@ -6,16 +6,16 @@
 #include <string>
 
 #include "fuzz_util.hpp"
-#include "sketchnav/align/cloud.hpp"
+#include "sketchnav/io/cloud.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   using namespace sketchnav;
   if (size == 0) return 0;
   static const char* const kNames[4] = {"fuzz.pcd", "fuzz.ply", "fuzz.xyz", "fuzz.csv"};
-  align::CloudReadOptions options;
+  io::CloudReadOptions options;
   options.max_points = 1'000'000;  // keeps a run's memory small; the limit itself is exercised
-  core::Result<align::LoadedCloud> cloud =
-      align::ParseCloud(fuzz::Bytes(data + 1, size - 1), kNames[data[0] % 4], options);
+  core::Result<io::LoadedCloud> cloud =
+      io::ParseCloud(fuzz::Bytes(data + 1, size - 1), kNames[data[0] % 4], options);
   if (!cloud.ok()) return 0;
   for (const Eigen::Vector3d& p : cloud->cloud.points) {
     fuzz::Expect(p.allFinite(), "a cloud read holds finite points only");

@@ -14,12 +14,12 @@
 #include "sketchnav/align/align.hpp"
 #include "sketchnav/align/alignment_io.hpp"
 #include "sketchnav/align/changes.hpp"
-#include "sketchnav/align/cloud.hpp"
 #include "sketchnav/align/locate.hpp"
 #include "sketchnav/core/file_io.hpp"
 #include "sketchnav/core/format.hpp"
 #include "sketchnav/graph/validate.hpp"
 #include "sketchnav/graph/walls.hpp"
+#include "sketchnav/io/cloud.hpp"
 #include "sketchnav/viz/overlay.hpp"
 
 namespace sketchnav::tools {
@@ -154,7 +154,7 @@ core::Status RunAlign(const AlignArgs& args) {
     return core::BadInput("--floor " + floor_id + ": no such floor in " + args.graph +
                           "; floors are " + FloorList(g));
   }
-  SKETCHNAV_ASSIGN_OR_RETURN(const align::LoadedCloud loaded, align::ReadCloud(args.cloud));
+  SKETCHNAV_ASSIGN_OR_RETURN(const io::LoadedCloud loaded, io::ReadCloud(args.cloud));
   core::Result<align::AlignmentResult> aligned = align::Align(g, floor_id, loaded.cloud, options);
   if (!aligned.ok()) return aligned.status().WithFile(args.cloud);
 

@@ -7,10 +7,10 @@
 #include <vector>
 
 #include "commands.hpp"
-#include "sketchnav/align/cloud.hpp"
 #include "sketchnav/core/file_io.hpp"
 #include "sketchnav/core/format.hpp"
 #include "sketchnav/fixtures/synth.hpp"
+#include "sketchnav/io/cloud.hpp"
 #include "sketchnav/sim/lidar.hpp"
 
 namespace sketchnav::tools {
@@ -67,10 +67,10 @@ core::Status AddSixRoomsScan(core::OutputSet& out, const std::string& dir,
   const core::Pose3 T_world_sensor{
       Eigen::Vector3d(kScanX, kScanY, 0.0),
       Eigen::Quaterniond(Eigen::AngleAxisd(kScanYaw, Eigen::Vector3d::UnitZ()))};
-  align::Cloud cloud;
+  io::Cloud cloud;
   cloud.points = sensor.Cast(T_world_sensor).points_sensor;
   out.Add(Join(dir, "scan.pcd"),
-          align::EncodeCloud(cloud, align::CloudEncoding::kPcdBinaryCompressed));
+          io::EncodeCloud(cloud, io::CloudEncoding::kPcdBinaryCompressed));
 
   // r2 (space 1) -> door r2-r3 -> r3 (space 2), 0.1 s apart at 1 m/s, in the scan's frame.
   const fixtures::SynthDoor* door = nullptr;

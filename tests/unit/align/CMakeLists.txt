@@ -7,15 +7,6 @@ sketchnav_add_test(align_outputs_test
   SOURCES alignment_io_test.cpp locate_test.cpp changes_test.cpp
   LIBS sketchnav::align sketchnav::graph)
 
-# Cloud readers / writers. pcl_io (PCL's own PCD writer and reader, the independent cross-check)
-# is linked into this test only; the library never uses it.
-find_library(SKETCHNAV_PCL_IO_LIBRARY NAMES pcl_io REQUIRED)
-sketchnav_add_test(align_cloud_io_test
-  SOURCES cloud_io_test.cpp
-  LIBS sketchnav::align sketchnav::core ${SKETCHNAV_PCL_IO_LIBRARY} pcl_common)
-target_include_directories(align_cloud_io_test SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
-target_compile_definitions(align_cloud_io_test PRIVATE ${PCL_DEFINITIONS})
-
 # Per-hypothesis refinement: Ceres residuals (Jacobian vs finite differences), se2 / sim2 /
 # xyz-yaw known answers, ICP's field-backed nearest-point search (alignspd).
 sketchnav_add_test(align_refine_test SOURCES refine_test.cpp LIBS sketchnav::align sketchnav::graph)

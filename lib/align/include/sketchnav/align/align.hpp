@@ -16,13 +16,16 @@
 #include <string>
 #include <vector>
 
-#include "sketchnav/align/cloud.hpp"
 #include "sketchnav/core/geometry.hpp"
 #include "sketchnav/core/status.hpp"
 #include "sketchnav/graph/region_graph.hpp"
 #include "sketchnav/graph/walls.hpp"
+#include "sketchnav/io/cloud.hpp"
 
 namespace sketchnav::align {
+
+/// The points the alignment takes, metres: read from a file by io::ReadCloud, or from a sensor.
+using io::Cloud;
 
 /// Degrees of freedom of the refinement.
 enum class AlignMode {

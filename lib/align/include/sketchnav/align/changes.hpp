@@ -19,12 +19,12 @@
 #include <vector>
 
 #include "sketchnav/align/alignment_io.hpp"
-#include "sketchnav/align/cloud.hpp"
 #include "sketchnav/core/geometry.hpp"
 #include "sketchnav/core/json_util.hpp"
 #include "sketchnav/core/status.hpp"
 #include "sketchnav/graph/region_graph.hpp"
 #include "sketchnav/graph/walls.hpp"
+#include "sketchnav/io/cloud.hpp"
 
 namespace sketchnav::align {
 

@@ -18,11 +18,11 @@
 #include <vector>
 
 #include "sketchnav/align/align.hpp"
-#include "sketchnav/align/cloud.hpp"
 #include "sketchnav/core/geometry.hpp"
 #include "sketchnav/core/status.hpp"
 #include "sketchnav/graph/region_graph.hpp"
 #include "sketchnav/graph/walls.hpp"
+#include "sketchnav/io/cloud.hpp"
 
 namespace sketchnav::align {
 

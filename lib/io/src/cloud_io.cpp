@@ -15,10 +15,10 @@
 #include <utility>
 #include <vector>
 
-#include "sketchnav/align/cloud.hpp"
 #include "sketchnav/core/file_io.hpp"
+#include "sketchnav/io/cloud.hpp"
 
-namespace sketchnav::align {
+namespace sketchnav::io {
 namespace {
 
 using core::BadInput;
@@ -1003,4 +1003,4 @@ std::string EncodeCloud(const Cloud& cloud, CloudEncoding encoding) {
   return out;
 }
 
-}  // namespace sketchnav::align
+}  // namespace sketchnav::io

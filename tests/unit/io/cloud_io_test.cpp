@@ -1,4 +1,4 @@
-// Point cloud readers and writers (lib/align/src/cloud_io.cpp): round trips of every encoding,
+// Point cloud readers and writers (lib/io/src/cloud_io.cpp): round trips of every encoding,
 // hand-made files of the other layouts, malformed files with their exact messages, and
 // cross-checks against PCL's own PCD writer and reader (pcl_io, linked into this test only).
 
@@ -17,10 +17,10 @@
 #include <vector>
 
 #include "common/temp_dir.hpp"
-#include "sketchnav/align/cloud.hpp"
 #include "sketchnav/core/rng.hpp"
+#include "sketchnav/io/cloud.hpp"
 
-namespace sketchnav::align {
+namespace sketchnav::io {
 namespace {
 
 using sketchnav::testing::TempDir;
@@ -536,4 +536,4 @@ TEST(CloudIo, PclReadsWhatWeWrote) {
 }
 
 }  // namespace
-}  // namespace sketchnav::align
+}  // namespace sketchnav::io

@@ -12,7 +12,7 @@
 
 #include "sketchnav/core/status.hpp"
 
-namespace sketchnav::align {
+namespace sketchnav::io {
 
 /// A set of 3D points, metres, in the frame of its source (sensor or map).
 struct Cloud {
@@ -64,4 +64,4 @@ enum class CloudEncoding {
 /// gives the same bytes.
 std::string EncodeCloud(const Cloud& cloud, CloudEncoding encoding);
 
-}  // namespace sketchnav::align
+}  // namespace sketchnav::io
