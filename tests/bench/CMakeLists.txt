@@ -42,6 +42,8 @@ endif()
 if(TARGET sketchnav_align)
   add_executable(align_bench align_bench.cpp)
   target_link_libraries(align_bench PRIVATE sketchnav::align sketchnav::graph benchmark::benchmark)
+  # The stages one by one: the private header stages.hpp of lib/align/src.
+  target_include_directories(align_bench PRIVATE ${PROJECT_SOURCE_DIR}/lib/align/src)
   sketchnav_set_warnings(align_bench)
 endif()
 
@@ -49,6 +51,7 @@ endif()
 add_executable(align_quality align_quality.cpp)
 target_link_libraries(align_quality PRIVATE sketchnav::align sketchnav::sim sketchnav::sketch
                                             sketchnav::fixtures)
+target_include_directories(align_quality PRIVATE ${PROJECT_SOURCE_DIR}/lib/align/src)
 target_compile_definitions(align_quality PRIVATE SKETCHNAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 sketchnav_set_warnings(align_quality)
 

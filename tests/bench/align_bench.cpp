@@ -11,8 +11,8 @@
 #include <cstdlib>
 #include <vector>
 
+#include "stages.hpp"
 #include "sketchnav/align/align.hpp"
-#include "sketchnav/align/stages.hpp"
 #include "sketchnav/core/rng.hpp"
 #include "sketchnav/graph/walls.hpp"
 

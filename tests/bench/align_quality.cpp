@@ -19,8 +19,8 @@
 
 #include "../common/large_floor.hpp"
 #include "bench_util.hpp"
+#include "stages.hpp"
 #include "sketchnav/align/align.hpp"
-#include "sketchnav/align/stages.hpp"
 #include "sketchnav/core/file_io.hpp"
 #include "sketchnav/core/geometry.hpp"
 #include "sketchnav/core/rng.hpp"

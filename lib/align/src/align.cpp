@@ -7,8 +7,8 @@
 #include <cmath>
 #include <tuple>
 
-#include "sketchnav/align/stages.hpp"
 #include "sketchnav/core/format.hpp"
+#include "stages.hpp"
 #include "stages_internal.hpp"
 
 namespace sketchnav::align {

@@ -9,8 +9,8 @@
 #include <string>
 #include <tuple>
 
-#include "sketchnav/align/stages.hpp"
 #include "sketchnav/core/format.hpp"
+#include "stages.hpp"
 #include "stages_internal.hpp"
 
 namespace sketchnav::align {

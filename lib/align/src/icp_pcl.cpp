@@ -16,8 +16,8 @@
 #include <utility>
 #include <vector>
 
-#include "sketchnav/align/stages.hpp"
 #include "sketchnav/core/check.hpp"
+#include "stages.hpp"
 #include "stages_internal.hpp"
 
 namespace sketchnav::align {

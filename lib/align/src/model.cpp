@@ -14,8 +14,8 @@
 #include <emmintrin.h>
 #endif
 
-#include "sketchnav/align/stages.hpp"
 #include "sketchnav/core/format.hpp"
+#include "stages.hpp"
 #include "stages_internal.hpp"
 
 namespace sketchnav::align {

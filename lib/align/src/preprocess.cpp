@@ -8,8 +8,8 @@
 #include <limits>
 #include <utility>
 
-#include "sketchnav/align/stages.hpp"
 #include "sketchnav/core/format.hpp"
+#include "stages.hpp"
 #include "stages_internal.hpp"
 
 namespace sketchnav::align {

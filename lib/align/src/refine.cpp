@@ -10,7 +10,7 @@
 #include <utility>
 #include <vector>
 
-#include "sketchnav/align/stages.hpp"
+#include "stages.hpp"
 #include "stages_internal.hpp"
 
 namespace sketchnav::align {

@@ -4,7 +4,7 @@
 #include <memory>
 #include <vector>
 
-#include "sketchnav/align/stages.hpp"
+#include "stages.hpp"
 
 namespace sketchnav::align::internal {
 

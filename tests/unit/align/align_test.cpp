@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "sketchnav/align/stages.hpp"
+#include "stages.hpp"
 #include "sketchnav/core/format.hpp"
 #include "sketchnav/core/rng.hpp"
 #include "sketchnav/graph/walls.hpp"

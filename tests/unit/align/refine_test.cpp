@@ -9,8 +9,8 @@
 #include <string>
 #include <vector>
 
+#include "stages.hpp"
 #include "sketchnav/align/align.hpp"
-#include "sketchnav/align/stages.hpp"
 #include "sketchnav/core/rng.hpp"
 #include "sketchnav/graph/walls.hpp"
 #include "unit/graph/test_graphs.hpp"

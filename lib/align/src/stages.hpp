@@ -1,7 +1,8 @@
 #pragma once
 /// @file
-/// The stages of Align, exposed one by one so that benchmarks can compare them side by side
-/// (plain PCL ICP from identity, ICP from the global search, ICP + Ceres). Align() is
+/// The stages of Align, one by one, for lib/align's sources, its tests and the benchmarks that
+/// compare them side by side (plain PCL ICP from identity, ICP from the global search, ICP +
+/// Ceres). Private: not installed, not part of the API (that is align.hpp). Align() is
 /// PreprocessCloud -> BuildWallModel -> GlobalSearch (or options.init) -> RunIcp -> RefineCeres ->
 /// scoring. Every stage is deterministic (single thread, ties broken by index); no PCL or Ceres
 /// type appears here.
