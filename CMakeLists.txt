@@ -31,6 +31,7 @@ if(SKETCHNAV_BUILD_FUZZERS AND NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
 endif()
 
 list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
+include(GNUInstallDirs)
 include(CompilerOptions)
 include(dependencies)
 
@@ -58,5 +59,5 @@ if(SKETCHNAV_BUILD_FUZZERS)
   add_subdirectory(tests/fuzz)
 endif()
 
-include(GNUInstallDirs)
 install(TARGETS sketchnav RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+include(cmake/install.cmake)

@@ -29,15 +29,24 @@ function(sketchnav_set_warnings target)
 endfunction()
 
 # Declares a library module: lib/<name>/ becomes target sketchnav_<name>, alias sketchnav::<name>.
+# `cmake --install` puts its library and lib/<name>/include/ under the prefix and exports it as
+# sketchnav::<name> (sketchnavConfig.cmake), unless NO_INSTALL (test fixtures).
 function(sketchnav_add_module name)
-  cmake_parse_arguments(ARG "" "" "SOURCES;PUBLIC_DEPS;PRIVATE_DEPS" ${ARGN})
+  cmake_parse_arguments(ARG "NO_INSTALL" "" "SOURCES;PUBLIC_DEPS;PRIVATE_DEPS" ${ARGN})
   add_library(sketchnav_${name} ${ARG_SOURCES})
   add_library(sketchnav::${name} ALIAS sketchnav_${name})
+  set_target_properties(sketchnav_${name} PROPERTIES EXPORT_NAME ${name})
   target_include_directories(sketchnav_${name} PUBLIC
-    $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
+    $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
   target_link_libraries(sketchnav_${name} PUBLIC ${ARG_PUBLIC_DEPS} PRIVATE ${ARG_PRIVATE_DEPS})
   target_compile_features(sketchnav_${name} PUBLIC cxx_std_17)
   sketchnav_set_warnings(sketchnav_${name})
+  if(NOT ARG_NO_INSTALL)
+    install(TARGETS sketchnav_${name} EXPORT sketchnavTargets
+            ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+    install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+  endif()
 endfunction()
 
 # Link options of an executable, for a short start: only the shared libraries it uses become

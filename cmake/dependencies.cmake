@@ -31,6 +31,8 @@ find_library(SKETCHNAV_LZ4_LIBRARY NAMES lz4 REQUIRED)
 find_path(DXFLIB_INCLUDE_DIR dxflib/dl_dxf.h REQUIRED)
 find_library(DXFLIB_LIBRARY NAMES dxflib REQUIRED)
 add_library(sketchnav_dxflib INTERFACE)
+# Exported with the modules (lib/sketch links it), as sketchnav::dxflib.
+set_target_properties(sketchnav_dxflib PROPERTIES EXPORT_NAME dxflib)
 target_include_directories(sketchnav_dxflib SYSTEM INTERFACE ${DXFLIB_INCLUDE_DIR})
 target_link_libraries(sketchnav_dxflib INTERFACE ${DXFLIB_LIBRARY})
 

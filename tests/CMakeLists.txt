@@ -18,6 +18,8 @@ endfunction()
 
 add_subdirectory(unit)
 add_subdirectory(cli)
+# The installed package: find_package(sketchnav) from a consumer project.
+add_subdirectory(install)
 # The fuzz targets, as replay tests over their corpora (tests/fuzz/README.md).
 if(NOT SKETCHNAV_BUILD_FUZZERS)
   add_subdirectory(fuzz)
