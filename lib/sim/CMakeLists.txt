@@ -1,4 +1,4 @@
-# The simulator (DESIGN.md "sim/"): so far the LiDAR ray caster.
+# The simulator: so far the simulated world and the LiDAR ray caster.
 sketchnav_add_module(sim
   SOURCES src/lidar.cpp
   PUBLIC_DEPS sketchnav::core sketchnav::graph Eigen3::Eigen)

@@ -5,8 +5,8 @@
 
 # RasterToGraph speed on 1000 x 1000 and 4000 x 4000 px plans, one core, peak memory.
 add_executable(sketch_bench sketch_bench.cpp)
-target_link_libraries(sketch_bench PRIVATE sketchnav::sketch sketchnav::fixtures benchmark::benchmark
-                                           opencv_core)
+target_link_libraries(sketch_bench PRIVATE sketchnav::sketch sketchnav::fixtures
+                                           benchmark::benchmark opencv_core)
 sketchnav_set_warnings(sketch_bench)
 
 # Room-segmentation quality table over the labelled synthetic test set.

@@ -81,7 +81,8 @@ void BM_RasterToGraph(benchmark::State& state) {
   state.counters["peak_rss_MB"] = PeakRssMb();
   state.counters["regions"] = regions;
   state.counters["resolution_cm"] = spec.resolution_m * 100.0;
-  const fixtures::SynthRender gt = fixtures::RenderArchitectural(spec.building, spec.resolution_m, spec.style);
+  const fixtures::SynthRender gt =
+      fixtures::RenderArchitectural(spec.building, spec.resolution_m, spec.style);
   state.counters["gt_rooms"] = static_cast<double>(spec.building.spaces.size());
   const fixtures::SegmentationScore s = fixtures::ScoreSegmentation(gt.labels, labels);
   state.counters["recall"] = s.recall;

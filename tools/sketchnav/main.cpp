@@ -1,4 +1,4 @@
-// sketchnav: one binary, one subcommand per pipeline step (DESIGN.md, "Pipeline").
+// sketchnav: one binary, one subcommand per pipeline step (docs/architecture.md).
 #include <cstdio>
 #include <exception>
 #include <string>

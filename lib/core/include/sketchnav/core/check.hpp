@@ -1,8 +1,8 @@
 #pragma once
 /// @file
-/// Always-on invariant checks (tier 2 of STYLE.md): a failed check is a bug in sketchnav, never a
-/// reaction to bad input. It prints the condition, file and line to stderr and aborts, in every
-/// build type.
+/// Always-on invariant checks (tier 2 of docs/architecture.md, "Errors"): a failed check is a bug
+/// in sketchnav, never a reaction to bad input. It prints the condition, file and line to stderr
+/// and aborts, in every build type.
 
 namespace sketchnav::core::internal {
 /// Prints "sketchnav: internal error: file:line: check failed: cond (msg)" and aborts.

@@ -1,6 +1,7 @@
 #pragma once
 /// @file
-/// Errors of bad external input (tier 1 of STYLE.md): `Status` and `Result<T>`.
+/// Errors of bad external input (tier 1 of docs/architecture.md, "Errors"): `Status` and
+/// `Result<T>`.
 ///
 /// A Status carries a code (which maps onto the tools' exit codes), a message that names the thing,
 /// its value and the violated rule, and where known the file and the position in it. Library code

@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// The topological region graph of a building (DESIGN.md, "Data model"): floors, regions with
+/// The topological region graph of a building (formats/region_graph.md): floors, regions with
 /// polygons, portals (doors, openings, stairs, elevators) between them, and walls.
 ///
 /// Coordinates are metres in the graph frame (REP 103, z up). For a raster plan the frame's origin
