@@ -14,13 +14,13 @@
 #include "sketchnav/align/align.hpp"
 #include "sketchnav/align/alignment_io.hpp"
 #include "sketchnav/align/changes.hpp"
-#include "sketchnav/align/cloud.hpp"
 #include "sketchnav/align/locate.hpp"
 #include "sketchnav/core/file_io.hpp"
 #include "sketchnav/core/format.hpp"
 #include "sketchnav/graph/validate.hpp"
 #include "sketchnav/graph/walls.hpp"
-#include "sketchnav/sketch/overlay.hpp"
+#include "sketchnav/io/cloud.hpp"
+#include "sketchnav/viz/overlay.hpp"
 
 namespace sketchnav::tools {
 namespace {
@@ -154,7 +154,7 @@ core::Status RunAlign(const AlignArgs& args) {
     return core::BadInput("--floor " + floor_id + ": no such floor in " + args.graph +
                           "; floors are " + FloorList(g));
   }
-  SKETCHNAV_ASSIGN_OR_RETURN(const align::LoadedCloud loaded, align::ReadCloud(args.cloud));
+  SKETCHNAV_ASSIGN_OR_RETURN(const io::LoadedCloud loaded, io::ReadCloud(args.cloud));
   core::Result<align::AlignmentResult> aligned = align::Align(g, floor_id, loaded.cloud, options);
   if (!aligned.ok()) return aligned.status().WithFile(args.cloud);
 
@@ -188,10 +188,10 @@ core::Status RunAlign(const AlignArgs& args) {
       for (const Eigen::Vector3d& p : in_sketch.points) xy.push_back(p.head<2>());
       for (bool f : flags) inliers += f ? 1 : 0;
       overlay_points = flags.size();
-      sketch::OverlayOptions overlay;
+      viz::OverlayOptions overlay;
       overlay.render.floor = floor_id;
       SKETCHNAV_ASSIGN_OR_RETURN(std::string png,
-                                 sketch::RenderAlignmentOverlayPng(g, xy, flags, overlay));
+                                 viz::RenderAlignmentOverlayPng(g, xy, flags, overlay));
       outputs.Add(args.overlay, std::move(png));
     }
     if (!args.changes.empty()) {

@@ -1,7 +1,8 @@
 #pragma once
 /// @file
-/// The stages of Align, exposed one by one so that benchmarks can compare them side by side
-/// (plain PCL ICP from identity, ICP from the global search, ICP + Ceres). Align() is
+/// The stages of Align, one by one, for lib/align's sources, its tests and the benchmarks that
+/// compare them side by side (plain PCL ICP from identity, ICP from the global search, ICP +
+/// Ceres). Private: not installed, not part of the API (that is align.hpp). Align() is
 /// PreprocessCloud -> BuildWallModel -> GlobalSearch (or options.init) -> RunIcp -> RefineCeres ->
 /// scoring. Every stage is deterministic (single thread, ties broken by index); no PCL or Ceres
 /// type appears here.
@@ -18,11 +19,11 @@
 #include <vector>
 
 #include "sketchnav/align/align.hpp"
-#include "sketchnav/align/cloud.hpp"
 #include "sketchnav/core/geometry.hpp"
 #include "sketchnav/core/status.hpp"
 #include "sketchnav/graph/region_graph.hpp"
 #include "sketchnav/graph/walls.hpp"
+#include "sketchnav/io/cloud.hpp"
 
 namespace sketchnav::align {
 
