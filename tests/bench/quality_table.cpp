@@ -14,6 +14,12 @@
 //                                               kind x clutter, the maps below target with their
 //                                               parameters, and the accuracy of the portal kinds
 //                                               (door / opening) against the generator's truth.
+//   sketch_quality TMP_DIR --offices            the office-floor set (OfficeFloorTestSet): long
+//                                               corridors lined with small offices, suites and
+//                                               halls joined by wide openings, clean black-and-
+//                                               white maps at 2-10 cm/px, unfurnished and
+//                                               furnished, two SLAM maps; recall, precision and
+//                                               mean IoU per map and per group, with the targets.
 // TMP_DIR is a folder for the generated plans.
 
 #include <algorithm>
@@ -294,10 +300,64 @@ int WideTable(const std::string& dir, int n, uint64_t seed) {
   return 0;
 }
 
+// The office-floor set (OfficeFloorTestSet): one row per map with the mean IoU, then the means
+// per group (black-and-white maps unfurnished / furnished, SLAM maps) against the targets.
+int OfficeTable(const std::string& dir) {
+  std::printf("| map | drawing | furnished | size (px) | resolution (cm/px) | GT rooms | regions | "
+              "recall | precision | mean IoU | time (ms) |\n");
+  std::printf("|---|---|---|---|---|---|---|---|---|---|---|\n");
+  struct Acc {
+    double r = 0, p = 0, iou = 0, ms = 0;
+    int count = 0, rooms = 0, regions = 0, errors = 0;
+  };
+  std::map<int, Acc> groups;  // 0 unfurnished, 1 furnished, 2 SLAM maps
+  for (const sketch::SynthCase& c : sketch::OfficeFloorTestSet()) {
+    CaseRun run;
+    if (!RunCase(c, dir, run)) return 1;
+    const auto& [gen, r, ms, target] = run;
+    (void)target;
+    Acc& acc = groups[c.slam ? 2 : (c.clutter ? 1 : 0)];
+    if (!r.ok()) {
+      ++acc.errors;
+      std::printf("| %s | %s | %s | %dx%d | %.0f | %zu | error: %s | | | | |\n", c.name.c_str(),
+                  c.slam ? "SLAM map" : "black and white", c.clutter ? "yes" : "no",
+                  gen.render.image.width, gen.render.image.height, 100.0 * c.resolution_m,
+                  gen.building.spaces.size(), r.status().ToString().c_str());
+      continue;
+    }
+    const sketch::SegmentationScore s = sketch::ScoreSegmentation(gen.render.labels, r->labels);
+    acc.r += s.recall;
+    acc.p += s.precision;
+    acc.iou += s.mean_iou;
+    acc.ms += ms;
+    acc.rooms += s.gt_rooms;
+    acc.regions += s.predicted_regions;
+    ++acc.count;
+    std::printf("| %s | %s | %s | %dx%d | %.0f | %d | %d | %.3f | %.3f | %.3f | %.0f |\n",
+                c.name.c_str(), c.slam ? "SLAM map" : "black and white", c.clutter ? "yes" : "no",
+                gen.render.image.width, gen.render.image.height, 100.0 * c.resolution_m,
+                s.gt_rooms, s.predicted_regions, s.recall, s.precision, s.mean_iou, ms);
+    std::fflush(stdout);
+  }
+  const char* names[3] = {"black and white, unfurnished", "black and white, furnished",
+                          "SLAM maps"};
+  const char* targets[3] = {"0.97 / 0.97 / 0.90", "0.90 / 0.96 / 0.85", "-"};
+  std::printf("\n| maps | count | GT rooms | regions | mean recall | mean precision | mean IoU | "
+              "target (recall / precision / IoU) | mean time (ms) |\n");
+  std::printf("|---|---|---|---|---|---|---|---|---|\n");
+  for (const auto& [k, a] : groups) {
+    const int n = std::max(1, a.count);
+    std::printf("| %s | %d%s | %d | %d | %.3f | %.3f | %.3f | %s | %.0f |\n", names[k], a.count,
+                a.errors ? " (+ errors)" : "", a.rooms, a.regions, a.r / n, a.p / n, a.iou / n,
+                targets[k], a.ms / n);
+  }
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
-  const char* usage = "usage: sketch_quality TMP_DIR [--wide N [--seed S]]\n";
+  const char* usage = "usage: sketch_quality TMP_DIR [--wide N [--seed S] | --offices]\n";
   if (argc < 2) {
     std::fprintf(stderr, "%s", usage);
     return 2;
@@ -305,6 +365,7 @@ int main(int argc, char** argv) {
   cv::setNumThreads(1);
   const std::string dir = argv[1];
   int wide = 0;
+  bool offices = false;
   uint64_t seed = 1;
   for (int i = 2; i < argc; ++i) {
     const std::string a = argv[i];
@@ -317,6 +378,8 @@ int main(int argc, char** argv) {
         return 2;
       }
       wide = static_cast<int>(v);
+    } else if (a == "--offices") {
+      offices = true;
     } else if (a == "--seed" && i + 1 < argc) {
       const unsigned long long v = std::strtoull(argv[++i], &end, 10);
       if (*end != '\0') {
@@ -330,5 +393,6 @@ int main(int argc, char** argv) {
       return 2;
     }
   }
+  if (offices) return OfficeTable(dir);
   return wide > 0 ? WideTable(dir, wide, seed) : DefaultTable(dir);
 }

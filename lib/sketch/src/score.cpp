@@ -68,14 +68,26 @@ SegmentationScore ScoreSegmentation(const LabelImage& ground_truth, const LabelI
     }
   }
 
+  // Best intersection over union per room (areas over the pixels the ground truth labels).
+  std::vector<double> gt_iou(65536, 0.0);
+  for (const PairCount& c : counts) {
+    if (c.pred == 0) continue;
+    const double iou = static_cast<double>(c.count) /
+                       static_cast<double>(gt_area[c.gt] + pred_area[c.pred] - c.count);
+    gt_iou[c.gt] = std::max(gt_iou[c.gt], iou);
+  }
+
   SegmentationScore score;
   double recall_sum = 0.0;
+  double iou_sum = 0.0;
   double precision_sum = 0.0;
   for (int label = 1; label < 65536; ++label) {
     if (gt_area[label] > 0) {
       const double r = static_cast<double>(gt_best[label]) / static_cast<double>(gt_area[label]);
       score.room_recall.push_back(r);
       recall_sum += r;
+      score.room_iou.push_back(gt_iou[label]);
+      iou_sum += gt_iou[label];
       ++score.gt_rooms;
     }
     if (pred_area[label] > 0) {
@@ -86,7 +98,10 @@ SegmentationScore ScoreSegmentation(const LabelImage& ground_truth, const LabelI
       ++score.predicted_regions;
     }
   }
-  if (score.gt_rooms > 0) score.recall = recall_sum / score.gt_rooms;
+  if (score.gt_rooms > 0) {
+    score.recall = recall_sum / score.gt_rooms;
+    score.mean_iou = iou_sum / score.gt_rooms;
+  }
   if (score.predicted_regions > 0) score.precision = precision_sum / score.predicted_regions;
   return score;
 }

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstdio>
 #include <map>
+#include <numeric>
 #include <string>
 #include <utility>
 #include <vector>
@@ -612,6 +613,100 @@ void AddFurniture(SynthBuilding& b, double fill, core::Rng& rng) {
   }
 }
 
+// Furniture as people put it: shelves, cabinets and desks against the walls (touching them; a
+// chair in front of most desks), and in larger spaces a free-standing table with chairs. The
+// space in front of every door or passage of the space stays clear.
+void AddWallFurniture(SynthBuilding& b, double fill, core::Rng& rng) {
+  for (int s = 0; s < static_cast<int>(b.spaces.size()); ++s) {
+    const SynthSpace& space = b.spaces[s];
+    if (space.kind != RegionKind::kRoom && space.kind != RegionKind::kHall) continue;
+    const double area = std::abs(core::SignedArea(space.outline));
+    const double target = fill * area;
+    double covered = 0.0;
+    const core::Box2 box = core::BoundingBox(space.outline);
+    const core::Ring inner = OffsetOrthogonalRing(space.outline, 0.01);
+    auto fits = [&](const Vec2& c, const Vec2& h, double gap, const SynthFurniture* beside) {
+      if (!RectInsideRing(inner, c, h)) return false;
+      for (const SynthDoor& d : b.doors) {
+        if (d.space_a != s && d.space_b != s) continue;
+        if (RectPointDistance(c, h, 0.5 * (d.p0 + d.p1)) < 0.5 * d.width_m + 0.8) return false;
+      }
+      for (const SynthFurniture& f : b.furniture) {
+        if (&f == beside) continue;
+        if (RectsOverlap(c, h, f.centre, f.half_extent_m, gap)) return false;
+      }
+      return true;
+    };
+    for (int attempt = 0; attempt < 120 && covered < target; ++attempt) {
+      const int type = static_cast<int>(rng.UniformInt(0, 3));
+      if (type == 3) {
+        // A free-standing table with a chair on each long side.
+        if (std::min(box.max.x() - box.min.x(), box.max.y() - box.min.y()) < 4.5) continue;
+        Vec2 h(RoundTo(rng.Uniform(0.6, 1.0), 0.05), RoundTo(rng.Uniform(0.4, 0.6), 0.05));
+        if (rng.Bernoulli(0.5)) h = Vec2(h.y(), h.x());
+        const double m = 1.3;
+        const double x0 = box.min.x() + m + h.x(), x1 = box.max.x() - m - h.x();
+        const double y0 = box.min.y() + m + h.y(), y1 = box.max.y() - m - h.y();
+        if (x1 <= x0 || y1 <= y0) continue;
+        const Vec2 c(RoundTo(rng.Uniform(x0, x1), 0.05), RoundTo(rng.Uniform(y0, y1), 0.05));
+        if (!fits(c, h, 0.9, nullptr)) continue;
+        b.furniture.push_back({c, h, s});
+        covered += 4.0 * h.x() * h.y();
+        const bool along_x = h.x() >= h.y();
+        for (const double side : {-1.0, 1.0}) {
+          const Vec2 off = along_x ? Vec2(0.0, side * (h.y() + 0.35)) : Vec2(side * (h.x() + 0.35), 0.0);
+          b.furniture.push_back({c + off, Vec2(0.22, 0.22), s});
+          covered += 4.0 * 0.22 * 0.22;
+        }
+        continue;
+      }
+      // Against a wall: depth (across the wall) and half length (along it).
+      double depth = 0.0, length = 0.0;
+      if (type == 0) {
+        depth = rng.Uniform(0.3, 0.45);  // shelf
+        length = rng.Uniform(0.8, 2.0);
+      } else if (type == 1) {
+        depth = rng.Uniform(0.4, 0.5);  // cabinet
+        length = rng.Uniform(0.4, 0.8);
+      } else {
+        depth = rng.Uniform(0.6, 0.8);  // desk
+        length = rng.Uniform(1.2, 1.6);
+      }
+      depth = RoundTo(depth, 0.05);
+      length = RoundTo(length, 0.05);
+      const int wall = static_cast<int>(rng.UniformInt(0, 3));  // 0 west, 1 east, 2 south, 3 north
+      const bool vertical_wall = wall <= 1;
+      const Vec2 h = vertical_wall ? Vec2(0.5 * depth, 0.5 * length) : Vec2(0.5 * length, 0.5 * depth);
+      Vec2 c;
+      if (vertical_wall) {
+        const double y0 = box.min.y() + h.y(), y1 = box.max.y() - h.y();
+        if (y1 <= y0) continue;
+        c = Vec2(wall == 0 ? box.min.x() + h.x() : box.max.x() - h.x(), rng.Uniform(y0, y1));
+      } else {
+        const double x0 = box.min.x() + h.x(), x1 = box.max.x() - h.x();
+        if (x1 <= x0) continue;
+        c = Vec2(rng.Uniform(x0, x1), wall == 2 ? box.min.y() + h.y() : box.max.y() - h.y());
+      }
+      c = vertical_wall ? Vec2(c.x(), RoundTo(c.y(), 0.05)) : Vec2(RoundTo(c.x(), 0.05), c.y());
+      if (!fits(c, h, 0.5, nullptr)) continue;
+      b.furniture.push_back({c, h, s});
+      covered += 4.0 * h.x() * h.y();
+      if (type == 2 && rng.Bernoulli(0.8)) {
+        // The desk's chair, 0.15 m in front of it.
+        const Vec2 into = wall == 0 ? Vec2(1, 0) : wall == 1 ? Vec2(-1, 0) : wall == 2 ? Vec2(0, 1)
+                                                                                     : Vec2(0, -1);
+        const double reach = (vertical_wall ? h.x() : h.y()) + 0.15 + 0.22;
+        const Vec2 chair = c + reach * into;
+        const Vec2 ch(0.22, 0.22);
+        if (fits(chair, ch, 0.1, &b.furniture.back())) {
+          b.furniture.push_back({chair, ch, s});
+          covered += 4.0 * ch.x() * ch.y();
+        }
+      }
+    }
+  }
+}
+
 // Splits `length` into pieces in [lo, hi] (the last may be up to hi): a random partition.
 std::vector<double> Partition(double length, double lo, double hi, core::Rng& rng) {
   std::vector<double> out;
@@ -653,7 +748,11 @@ void Finish(SynthBuilding& b, const std::vector<SharedWall>& walls, const SynthP
             core::Rng& rng) {
   AddWindows(b, walls, rng);
   FinishBuilding(b);  // label points avoid pillars
-  if (p.furniture) AddFurniture(b, p.furniture_fill, rng);
+  if (p.furniture && p.wall_furniture) {
+    AddWallFurniture(b, p.furniture_fill, rng);
+  } else if (p.furniture) {
+    AddFurniture(b, p.furniture_fill, rng);
+  }
 }
 
 // Doors between every pair of neighbouring spaces (a spanning tree from space 0, plus extras),
@@ -955,6 +1054,188 @@ SynthBuilding NonConvex(const SynthParams& p, uint64_t seed) {
   return ConnectAndFinish(std::move(b), plan, p, 0.25, 0.5, 1, rng);
 }
 
+// An axis-aligned rectangle of a plan owned by one space.
+struct OwnedRect {
+  double x0, y0, x1, y1;
+  int owner;
+};
+
+// The grid plan of non-overlapping owned rectangles (cells outside every rectangle: -1).
+GridPlan PlanFromRects(const std::vector<OwnedRect>& rects) {
+  std::vector<double> xs, ys;
+  for (const OwnedRect& r : rects) {
+    xs.insert(xs.end(), {r.x0, r.x1});
+    ys.insert(ys.end(), {r.y0, r.y1});
+  }
+  GridPlan plan;
+  plan.xs = Breakpoints(xs);
+  plan.ys = Breakpoints(ys);
+  plan.owner.assign(static_cast<size_t>(plan.nx()) * plan.ny(), -1);
+  for (int j = 0; j < plan.ny(); ++j) {
+    const double cy = 0.5 * (plan.ys[j] + plan.ys[j + 1]);
+    for (int i = 0; i < plan.nx(); ++i) {
+      const double cx = 0.5 * (plan.xs[i] + plan.xs[i + 1]);
+      for (const OwnedRect& r : rects) {
+        if (cx > r.x0 && cx < r.x1 && cy > r.y0 && cy < r.y1) {
+          plan.owner[static_cast<size_t>(j) * plan.nx() + i] = r.owner;
+          break;
+        }
+      }
+    }
+  }
+  return plan;
+}
+
+// The longest wall shared by spaces a and c, or null.
+const SharedWall* LongestWall(const std::vector<SharedWall>& walls, int a, int c) {
+  const SharedWall* best = nullptr;
+  for (const SharedWall& w : walls) {
+    if (!((w.a == a && w.b == c) || (w.a == c && w.b == a))) continue;
+    if (best == nullptr || w.Length() > best->Length()) best = &w;
+  }
+  return best;
+}
+
+SynthBuilding OfficeFloor(const SynthParams& p, uint64_t seed) {
+  core::Rng rng(seed, 7);
+  const double t = RandomThickness(p, rng);
+  const double cw = RoundTo(rng.Uniform(1.4, 2.5), 0.05);
+  const int shape = static_cast<int>(rng.UniformInt(0, 3));  // straight, L, T, U
+  const int n = p.rooms_per_side > 0 ? p.rooms_per_side : static_cast<int>(rng.UniformInt(6, 10));
+  std::vector<double> bottom;
+  for (int i = 0; i < n; ++i) bottom.push_back(RoundTo(rng.Uniform(p.room_min_m, p.room_max_m), 0.05));
+  double length = 0.0;
+  for (double w : bottom) length += w;
+  const double db = RoundTo(rng.Uniform(3.5, 5.5), 0.05);
+  const double dt = RoundTo(rng.Uniform(3.5, 5.5), 0.05);
+  const double yc0 = db, yc1 = db + cw;
+
+  std::vector<OwnedRect> rects;
+  std::vector<SpaceSpec> specs{{"Corridor", RegionKind::kCorridor}};
+  rects.push_back({0.0, yc0, length, yc1, 0});
+  // Rooms of one row: [a, b] along the row at [c0, c1] across it, partitioned (or `widths`).
+  std::vector<std::vector<int>> rows;  // the room ids of each row, in order along it
+  auto add_row = [&](bool along_x, double a, double bb, double c0, double c1,
+                     std::vector<double> widths) {
+    if (bb - a < 1e-6) return;
+    if (widths.empty()) widths = Partition(bb - a, p.room_min_m, p.room_max_m, rng);
+    std::vector<int> ids;
+    double s = a;
+    for (const double w : widths) {
+      const int id = static_cast<int>(specs.size());
+      specs.push_back({"Office " + std::to_string(id), RegionKind::kRoom});
+      rects.push_back(along_x ? OwnedRect{s, c0, s + w, c1, id} : OwnedRect{c0, s, c1, s + w, id});
+      ids.push_back(id);
+      s += w;
+    }
+    rows.push_back(ids);
+  };
+  add_row(true, 0.0, length, 0.0, yc0, bottom);
+  // Vertical wings off the top of the corridor: corridor at [xv, xv + cw], rooms either side.
+  std::vector<std::pair<double, double>> taken;  // x ranges of the top row the wings occupy
+  std::vector<double> wing_x;
+  if (shape == 1) wing_x = {length - cw};
+  if (shape == 2) wing_x = {RoundTo(rng.Uniform(0.35 * length, 0.65 * length - cw), 0.05)};
+  if (shape == 3) wing_x = {0.0, length - cw};
+  for (const double xv : wing_x) {
+    const double lv = RoundTo(rng.Uniform(10.0, 18.0), 0.05);
+    double dl = RoundTo(rng.Uniform(3.5, 5.5), 0.05);
+    double dr = RoundTo(rng.Uniform(3.5, 5.5), 0.05);
+    // A strip of the top row too narrow for an office goes to the wing's rooms.
+    if (xv - dl > 0.0 && xv - dl < p.room_min_m) dl = xv;
+    if (xv + cw + dr < length && length - (xv + cw + dr) < p.room_min_m) dr = length - xv - cw;
+    rects.push_back({xv, yc1, xv + cw, yc1 + lv, 0});
+    add_row(false, yc1, yc1 + lv, xv - dl, xv, {});
+    add_row(false, yc1, yc1 + lv, xv + cw, xv + cw + dr, {});
+    taken.push_back({xv - dl, xv + cw + dr});
+  }
+  std::sort(taken.begin(), taken.end());
+  double free_from = 0.0;
+  for (const auto& [a, bb] : taken) {
+    add_row(true, free_from, std::max(free_from, a), yc1, yc1 + dt, {});
+    free_from = std::max(free_from, bb);
+  }
+  add_row(true, free_from, length, yc1, yc1 + dt, {});
+
+  // A lab or hall: two or three neighbouring offices of the bottom row made one space.
+  std::vector<int> owner_of(specs.size());
+  std::iota(owner_of.begin(), owner_of.end(), 0);
+  if (rng.Bernoulli(0.8) && n >= 5) {
+    const int k = static_cast<int>(rng.UniformInt(2, 3));
+    const int first = static_cast<int>(rng.UniformInt(0, n - k));
+    const int hall = rows[0][static_cast<size_t>(first)];
+    for (int i = 1; i < k; ++i) owner_of[static_cast<size_t>(rows[0][static_cast<size_t>(first + i)])] = hall;
+    rows[0].erase(rows[0].begin() + first + 1, rows[0].begin() + first + k);
+  }
+  // Renumber the spaces that remain (the merged offices' rectangles go to the hall).
+  std::vector<int> new_id(specs.size(), -1);
+  std::vector<SpaceSpec> kept;
+  for (size_t i = 0; i < specs.size(); ++i) {
+    if (owner_of[i] != static_cast<int>(i)) continue;
+    new_id[i] = static_cast<int>(kept.size());
+    kept.push_back(specs[i]);
+  }
+  for (OwnedRect& r : rects) r.owner = new_id[static_cast<size_t>(owner_of[static_cast<size_t>(r.owner)])];
+  for (auto& row : rows) {
+    for (int& id : row) id = new_id[static_cast<size_t>(id)];
+  }
+  int office = 1;
+  for (size_t i = 1; i < kept.size(); ++i) kept[i].name = "Office " + std::to_string(office++);
+  const GridPlan plan = PlanFromRects(rects);
+  SynthBuilding b = BuildFromGrid(plan, kept, t, "office_floor");
+  for (SynthSpace& s : b.spaces) {
+    if (s.kind != RegionKind::kRoom) continue;
+    const double area = std::abs(core::SignedArea(s.outline));
+    if (area >= 80.0) {
+      s.kind = RegionKind::kHall;
+      s.name = "Hall";
+    } else if (area >= 25.0) {
+      s.name = "Lab";
+    }
+  }
+  const std::vector<SharedWall> walls = SharedWalls(plan);
+  DoorRules rules = RulesFrom(p);
+  rules.passage_min_m = 1.5;
+  rules.passage_max_m = 3.0;
+  rules.extra_door_probability = 0.1;
+  // Suites: neighbours of a row joined by a wide opening; the inner room of half of them has no
+  // door of its own. Spaces joined to a large neighbour (a lab, a hall) always are.
+  std::vector<bool> no_corridor_door(b.spaces.size(), false);
+  auto is_large = [&](int id) {
+    return b.spaces[static_cast<size_t>(id)].name == "Lab" ||
+           b.spaces[static_cast<size_t>(id)].kind == RegionKind::kHall;
+  };
+  for (const auto& row : rows) {
+    for (size_t i = 0; i + 1 < row.size(); ++i) {
+      const int a = row[i], c = row[i + 1];
+      const bool large = is_large(a) || is_large(c);
+      if (!large && !rng.Bernoulli(0.3)) continue;
+      const SharedWall* w = LongestWall(walls, a, c);
+      if (w == nullptr) continue;
+      const double room = w->Length() - t - 2.0 * 0.3;
+      const double width = std::min(RoundTo(rng.Uniform(rules.passage_min_m, rules.passage_max_m), 0.05),
+                                    RoundTo(room - 0.025, 0.05));
+      if (width < rules.passage_min_m) continue;
+      if (!PlaceDoor(b, *w, width, true, 0.3, rng)) continue;
+      if (!large && rng.Bernoulli(0.5)) no_corridor_door[static_cast<size_t>(c)] = true;
+    }
+  }
+  // A door from every other space to the corridor (doors no wider than the corridor less 0.2 m).
+  for (size_t s = 1; s < b.spaces.size(); ++s) {
+    if (no_corridor_door[s]) continue;
+    const SharedWall* w = LongestWall(walls, 0, static_cast<int>(s));
+    if (w == nullptr) continue;
+    const double width = std::min(DoorWidth(rules, false, rng), RoundTo(cw - 0.2, 0.05));
+    if (!PlaceDoor(b, *w, width, false, rules.margin_m, rng)) {
+      PlaceDoor(b, *w, rules.width_min_m, false, 0.15, rng);
+    }
+  }
+  ConnectAll(b, walls, 0, rules, rng);
+  if (p.entrance) AddEntrance(b, walls, 0, rules, rng);
+  Finish(b, walls, p, rng);
+  return b;
+}
+
 // Fixed buildings: hand-placed doors on the grid's shared walls.
 void DoorOn(SynthBuilding& b, const std::vector<SharedWall>& walls, int a, int c, double at_m,
             double width_m, bool passage, bool hinge_at_p1 = false) {
@@ -987,6 +1268,7 @@ const char* ToString(SynthLayout layout) {
     case SynthLayout::kHallWithSideRooms: return "hall_side_rooms";
     case SynthLayout::kStairwellOffices: return "stairwell_offices";
     case SynthLayout::kNonConvex: return "non_convex";
+    case SynthLayout::kOfficeFloor: return "office_floor";
   }
   return "?";
 }
@@ -1076,6 +1358,7 @@ SynthBuilding GenerateBuilding(const SynthParams& params, uint64_t seed) {
     case SynthLayout::kHallWithSideRooms: return HallWithSideRooms(params, seed);
     case SynthLayout::kLShaped: return LShaped(params, seed);
     case SynthLayout::kNonConvex: return NonConvex(params, seed);
+    case SynthLayout::kOfficeFloor: return OfficeFloor(params, seed);
   }
   SKETCHNAV_CHECK_MSG(false, "unknown SynthLayout");
   return {};
@@ -1199,6 +1482,56 @@ std::vector<SynthCase> QualityTestSet() {
   add("slam_non_convex_clutter", SynthLayout::kNonConvex, 204, true, true);
   add("slam_offices_clutter", SynthLayout::kOfficeCorridor, 205, true, true);
   add("slam_side_rooms_clutter", SynthLayout::kHallWithSideRooms, 206, true, true);
+  return set;
+}
+
+std::vector<SynthCase> OfficeFloorTestSet() {
+  std::vector<SynthCase> set;
+  auto add = [&](const std::string& name, uint64_t seed, double resolution_m, bool furnished,
+                 bool slam) {
+    SynthCase c;
+    c.name = name;
+    c.params.layout = SynthLayout::kOfficeFloor;
+    c.params.door_width_min_m = 0.8;
+    c.params.door_width_max_m = 1.2;
+    c.params.room_min_m = 2.5;
+    c.params.room_max_m = 4.0;
+    c.params.furniture = furnished;
+    c.params.wall_furniture = true;
+    c.params.furniture_fill = 0.15;
+    c.seed = seed;
+    c.slam = slam;
+    c.clutter = furnished;
+    c.resolution_m = resolution_m;
+    c.arch.door_arcs = false;
+    c.arch.text = false;
+    c.arch.dimensions = false;
+    c.arch.windows = false;
+    c.arch.stair_treads = false;
+    c.arch.furniture = furnished;
+    c.arch.furniture_filled = true;
+    c.arch.margin_m = 1.0;
+    c.slam_style.furniture = furnished;
+    c.slam_style.unexplored_pockets = 0;
+    set.push_back(c);
+    return &set.back();
+  };
+  add("floor_a", 301, 0.05, false, false);
+  add("floor_b", 302, 0.05, false, false);
+  add("floor_c", 303, 0.05, false, false);
+  add("floor_d_2cm", 304, 0.02, false, false);
+  add("floor_e_3cm", 305, 0.03, false, false);
+  add("floor_f_8cm", 306, 0.08, false, false);
+  add("floor_g_10cm", 307, 0.10, false, false);
+  add("floor_h_thin", 308, 0.05, false, false)->params.wall_thickness_m = 0.1;
+  add("furnished_a", 311, 0.05, true, false);
+  add("furnished_b", 312, 0.05, true, false);
+  add("furnished_c", 313, 0.05, true, false);
+  add("furnished_d_3cm", 314, 0.03, true, false);
+  add("furnished_e_8cm", 315, 0.08, true, false);
+  add("furnished_f_10cm", 316, 0.10, true, false);
+  add("slam_floor", 321, 0.05, false, true);
+  add("slam_furnished", 322, 0.05, true, true);
   return set;
 }
 

@@ -344,7 +344,14 @@ SynthRender RenderArchitectural(const SynthBuilding& b, double resolution_m,
     }
   }
   if (style.furniture) {
-    for (const SynthFurniture& f : b.furniture) FurnitureOutline(img, c, f);
+    for (const SynthFurniture& f : b.furniture) {
+      if (style.furniture_filled) {
+        FillRing<uint8_t>(img, c, BoxRing(f.centre - f.half_extent_m, f.centre + f.half_extent_m),
+                          0);
+      } else {
+        FurnitureOutline(img, c, f);
+      }
+    }
   }
   if (style.text) {
     for (const SynthSpace& s : b.spaces) {

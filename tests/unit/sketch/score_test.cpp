@@ -23,6 +23,7 @@ TEST(ScoreSegmentation, PerfectSegmentationWithOtherLabelsScoresOne) {
   const SegmentationScore s = ScoreSegmentation(gt, pred);
   EXPECT_DOUBLE_EQ(s.recall, 1.0);
   EXPECT_DOUBLE_EQ(s.precision, 1.0);
+  EXPECT_DOUBLE_EQ(s.mean_iou, 1.0);
   EXPECT_EQ(s.gt_rooms, 2);
   EXPECT_EQ(s.predicted_regions, 2);
 }
@@ -35,6 +36,7 @@ TEST(ScoreSegmentation, UnderSegmentationKeepsRecallAndHalvesPrecision) {
   const SegmentationScore s = ScoreSegmentation(gt, pred);
   EXPECT_DOUBLE_EQ(s.recall, 1.0);
   EXPECT_DOUBLE_EQ(s.precision, 0.5);
+  EXPECT_DOUBLE_EQ(s.mean_iou, 0.5);  // each room is half of the region
   EXPECT_EQ(s.gt_rooms, 2);
   EXPECT_EQ(s.predicted_regions, 1);
 }
@@ -84,6 +86,11 @@ TEST(ScoreSegmentation, MixedKnownAnswer) {
   EXPECT_NEAR(s.room_recall[1], 2.0 / 3.0, 1e-12);
   ASSERT_EQ(s.region_precision.size(), 2u);
   EXPECT_NEAR(s.region_precision[1], 2.0 / 3.0, 1e-12);
+  //   IoU:       room 1 best 5 / (6 + 5 - 5), room 2 best 2 / (3 + 3 - 2) -> (5/6 + 1/2) / 2
+  ASSERT_EQ(s.room_iou.size(), 2u);
+  EXPECT_NEAR(s.room_iou[0], 5.0 / 6.0, 1e-12);
+  EXPECT_NEAR(s.room_iou[1], 0.5, 1e-12);
+  EXPECT_NEAR(s.mean_iou, 2.0 / 3.0, 1e-12);
 }
 
 TEST(ScoreSegmentation, EmptyPredictionScoresZero) {

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -24,7 +25,8 @@ using core::Vec2;
 
 const SynthLayout kLayouts[] = {SynthLayout::kOfficeCorridor,    SynthLayout::kOpenHall,
                                 SynthLayout::kLShaped,           SynthLayout::kHallWithSideRooms,
-                                SynthLayout::kStairwellOffices,  SynthLayout::kNonConvex};
+                                SynthLayout::kStairwellOffices,  SynthLayout::kNonConvex,
+                                SynthLayout::kOfficeFloor};
 
 using sketchnav::testing::TempDir;
 
@@ -91,6 +93,7 @@ TEST(GenerateBuilding, EveryLayoutIsConsistent) {
       SynthParams p;
       p.layout = layout;
       p.furniture = seed % 2 == 0;
+      p.wall_furniture = seed % 4 == 0;
       const SynthBuilding b = GenerateBuilding(p, seed);
       ASSERT_GE(b.spaces.size(), 3u);
       // Centre rings tile the footprint.
@@ -122,6 +125,45 @@ TEST(GenerateBuilding, EveryLayoutIsConsistent) {
         EXPECT_TRUE(core::RingContains(b.spaces[f.space].outline, f.centre));
       }
     }
+  }
+}
+
+// The office-floor set: one corridor lined with many offices, doors to it at least 0.2 m
+// narrower than the corridor, wide openings (1.5-3 m) between rooms, and in the furnished maps
+// furniture against the walls.
+TEST(OfficeFloorTestSet, CorridorsLinedWithOfficesAndWideOpenings) {
+  const std::vector<SynthCase> set = OfficeFloorTestSet();
+  ASSERT_GE(set.size(), 12u);
+  for (const SynthCase& c : set) {
+    SCOPED_TRACE(c.name);
+    const SynthBuilding b = GenerateBuilding(c.params, c.seed);
+    ASSERT_EQ(b.spaces[0].kind, graph::RegionKind::kCorridor);
+    EXPECT_GE(b.spaces.size(), 15u);
+    const core::Box2 corridor = core::BoundingBox(b.spaces[0].outline);
+    const double corridor_width =
+        std::min(corridor.max.x() - corridor.min.x(), corridor.max.y() - corridor.min.y());
+    int wide = 0;
+    for (const SynthDoor& d : b.doors) {
+      if (d.space_a == 0 || d.space_b == 0) {
+        EXPECT_LE(d.width_m, corridor_width - 0.2 + 1e-9);
+      } else if (d.space_a > 0 && d.space_b > 0 && d.passage) {
+        EXPECT_GE(d.width_m, 1.5 - 1e-9);
+        EXPECT_LE(d.width_m, 3.0 + 1e-9);
+        ++wide;
+      }
+    }
+    EXPECT_GE(wide, 1);
+    if (!c.params.furniture) continue;
+    int against = 0;
+    for (const SynthFurniture& f : b.furniture) {
+      const core::Box2 room = core::BoundingBox(b.spaces[f.space].outline);
+      const Vec2 lo = f.centre - f.half_extent_m, hi = f.centre + f.half_extent_m;
+      if (std::abs(lo.x() - room.min.x()) < 1e-6 || std::abs(hi.x() - room.max.x()) < 1e-6 ||
+          std::abs(lo.y() - room.min.y()) < 1e-6 || std::abs(hi.y() - room.max.y()) < 1e-6) {
+        ++against;
+      }
+    }
+    EXPECT_GE(against, 10);
   }
 }
 

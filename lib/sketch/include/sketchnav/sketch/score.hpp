@@ -1,7 +1,8 @@
 #pragma once
 /// @file
 /// Room-segmentation score of Bormann et al., "Room Segmentation: Survey, Implementation, and
-/// Analysis", ICRA 2016: per-room recall and per-region precision from pixel overlaps.
+/// Analysis", ICRA 2016: per-room recall and per-region precision from pixel overlaps, and the
+/// rooms' intersection over union.
 
 #include <cstdint>
 #include <vector>
@@ -18,12 +19,17 @@ struct SegmentationScore {
   /// Mean over predicted regions of the share of the region's area inside the ground-truth room it
   /// overlaps most (0 if there are no predicted regions).
   double precision = 0.0;
+  /// Mean over ground-truth rooms of the intersection over union with the predicted region that
+  /// overlaps it best, both areas counted where the ground truth != 0 (0 if there are no rooms).
+  double mean_iou = 0.0;
   /// Ground-truth rooms (distinct labels != 0 with at least one pixel).
   int gt_rooms = 0;
   /// Predicted regions (distinct labels != 0 with at least one pixel where the ground truth != 0).
   int predicted_regions = 0;
   /// Per ground-truth room, by ascending label: its recall.
   std::vector<double> room_recall;
+  /// Per ground-truth room, by ascending label: its best intersection over union.
+  std::vector<double> room_iou;
   /// Per predicted region, by ascending label: its precision.
   std::vector<double> region_precision;
 };

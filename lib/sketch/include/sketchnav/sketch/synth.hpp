@@ -107,6 +107,10 @@ enum class SynthLayout {
   kHallWithSideRooms,  ///< A hall with rooms on two sides, some joined by passages.
   kStairwellOffices,   ///< Offices along a corridor plus a stairwell (two-floor ready).
   kNonConvex,          ///< U- and L-shaped rooms around a small core.
+  /// An office floor as real buildings have them: a corridor network (straight, L, T or U,
+  /// 1.4-2.5 m wide, one space) lined on both sides with small offices behind doors, suites of
+  /// rooms joined by wide openings, a hall or lab joined to its neighbours by wide openings.
+  kOfficeFloor,
 };
 
 /// "office_corridor", "open_hall", ... (the names used by tests and benchmarks).
@@ -124,6 +128,9 @@ struct SynthParams {
   bool furniture = false;
   /// Share of a space's free area that furniture covers, in [0, 0.3].
   double furniture_fill = 0.08;
+  /// Furniture stands against the walls, touching them (shelves, desks with a chair, cabinets),
+  /// besides free-standing tables; false: everything keeps 5 cm or more from the walls.
+  bool wall_furniture = false;
   /// Scale of the building: room widths are drawn from [room_min_m, room_max_m].
   double room_min_m = 3.0;
   double room_max_m = 6.0;
@@ -182,6 +189,9 @@ struct ArchStyle {
   bool dimensions = true;        ///< Dimension lines outside the footprint.
   bool windows = true;           ///< Windows in outer walls (three thin lines across the wall).
   bool furniture = true;         ///< Furniture outlines (1 px rectangles), if the building has any.
+  /// Furniture drawn as filled solids (the obstacles of a black-and-white building map) instead
+  /// of outlines.
+  bool furniture_filled = false;
   bool stair_treads = true;      ///< Tread lines in stairwells.
   /// Grey level outside the building (255 = white paper; e.g. 235 for a tinted background).
   int background = 255;
@@ -250,6 +260,14 @@ struct SynthCase {
 /// L-shaped and non-convex rooms, pillars, stairwells, both drawing kinds, with and without
 /// furniture clutter). Fixed seeds: the same list every time.
 std::vector<SynthCase> QualityTestSet();
+
+/// The labelled office-floor set: clean black-and-white maps (solid walls, doors as gaps, no
+/// symbols or text, like the building maps of Bormann et al. 2016) of `kOfficeFloor` buildings -
+/// long corridors lined with small offices whose doors are nearly as wide as the corridor,
+/// suites and halls joined by 1.5-3 m openings, corridor junctions - at 2-10 cm/px, unfurnished
+/// and furnished (filled blobs against the walls, chairs, tables; the ground truth keeps the
+/// furniture's pixels in their room), plus two of them as SLAM maps. Fixed seeds.
+std::vector<SynthCase> OfficeFloorTestSet();
 
 /// A generated case: the building and its rendering.
 struct SynthCaseOutput {
