@@ -35,6 +35,8 @@ core::Status RasterOptions::Validate() const {
                 {"max_corridor_width_m", max_corridor_width_m},
                 {"min_hall_area_m2", min_hall_area_m2},
                 {"door_narrowing_ratio", door_narrowing_ratio},
+                {"max_opening_width_m", max_opening_width_m},
+                {"max_jamb_depth_m", max_jamb_depth_m},
                 {"max_clutter_size_m", max_clutter_size_m},
                 {"min_wall_elongation", min_wall_elongation},
                 {"max_pillar_size_m", max_pillar_size_m},
@@ -84,6 +86,10 @@ core::Status RasterOptions::Validate() const {
   if (!(door_narrowing_ratio > 0.0 && door_narrowing_ratio <= 1.0)) {
     return Bad("door_narrowing_ratio", door_narrowing_ratio, "must be in (0, 1]");
   }
+  if (max_opening_width_m < 0.0) {
+    return Bad("max_opening_width_m", max_opening_width_m, "must be >= 0");
+  }
+  if (max_jamb_depth_m < 0.0) return Bad("max_jamb_depth_m", max_jamb_depth_m, "must be >= 0");
   if (!(max_clutter_size_m > 0.0)) {
     return Bad("max_clutter_size_m", max_clutter_size_m, "must be > 0");
   }

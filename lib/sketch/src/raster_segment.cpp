@@ -407,14 +407,17 @@ void EnvelopeRow(const double* f, float* out, int n, int* v, double* z) {
   }
 }
 
-// Union-find over basin ids, with the peak clearance of each set.
+// Union-find over basin ids, with the peak clearance of each set and, per root, the roots it
+// is kept apart from by a gap in a wall (decided once, where the two first meet).
 struct Basins {
   std::vector<int> parent;
   std::vector<float> peak;
+  std::vector<std::vector<int>> wall_gaps;
 
   int Add(float p) {
     parent.push_back(static_cast<int>(parent.size()));
     peak.push_back(p);
+    wall_gaps.emplace_back();
     return parent.back();
   }
   int Find(int x) {
@@ -424,15 +427,131 @@ struct Basins {
     }
     return x;
   }
-  // Joins b into a (roots); the lower id stays the root for determinism.
+  bool WallGap(int a, int b) const {
+    const std::vector<int>& g = wall_gaps[static_cast<size_t>(a)];
+    return std::find(g.begin(), g.end(), b) != g.end();
+  }
+  void AddWallGap(int a, int b) {
+    wall_gaps[static_cast<size_t>(a)].push_back(b);
+    wall_gaps[static_cast<size_t>(b)].push_back(a);
+  }
+  // Joins b into a (roots); the lower id stays the root for determinism. The wall gaps of b
+  // become the root's.
   int Union(int a, int b) {
     if (b < a) std::swap(a, b);
     parent[static_cast<size_t>(b)] = a;
     peak[static_cast<size_t>(a)] =
         std::max(peak[static_cast<size_t>(a)], peak[static_cast<size_t>(b)]);
+    std::vector<int> moved;
+    moved.swap(wall_gaps[static_cast<size_t>(b)]);
+    std::vector<int>& mine = wall_gaps[static_cast<size_t>(a)];
+    for (const int q : moved) {
+      std::vector<int>& theirs = wall_gaps[static_cast<size_t>(q)];
+      theirs.erase(std::remove(theirs.begin(), theirs.end(), b), theirs.end());
+      if (q == a) continue;
+      if (std::find(mine.begin(), mine.end(), q) == mine.end()) {
+        mine.push_back(q);
+        theirs.push_back(a);
+      }
+    }
+    mine.erase(std::remove(mine.begin(), mine.end(), b), mine.end());
     return a;
   }
 };
+
+// Whether the free pixels of the padded clearance grid `lv` (quarter pixels, 0 = not free; rows
+// x `cols`, every border pixel 0) meet at pixel `p` through a gap in a wall, the way a door or
+// an opening cuts a wall between two spaces:
+// - the shortest chord through p (32 directions) is at most `max_chord_px` long;
+// - at both of its ends the obstacle is a wall's end: across the chord, at one and at three
+//   pixels deep, at most `max_jamb_px` thick and as thick at both depths (give or take two
+//   pixels), with free space beyond it on both sides of the
+//   wall for at least `side_px`, and the wall goes on along the chord's line for one and a half
+//   times that thickness (a chord that crosses a wall end at a slant, between staggered doors
+//   across a corridor, leaves it sooner);
+// - on both sides of the wall the space is wider than the gap: a line parallel to the chord,
+//   `side_px` beyond the jambs, runs free for 10 % and a pixel more than the chord (where a
+//   corridor joins another, the mouth is as wide as the corridor).
+// Along a corridor, in a room narrowed by furniture or at a stub of wall, one end at least is a
+// long wall or a deep block.
+bool GapInWall(const uint16_t* lv, int rows, int cols, int p, double max_chord_px,
+               double max_jamb_px, double side_px) {
+  constexpr int kDirections = 32;
+  const double pr = p / cols;
+  const double pc = p % cols;
+  auto free_at = [&](double r, double c) {
+    const int ri = static_cast<int>(std::lround(r));
+    const int ci = static_cast<int>(std::lround(c));
+    if (ri < 0 || ci < 0 || ri >= rows || ci >= cols) return false;
+    return lv[static_cast<size_t>(ri) * static_cast<size_t>(cols) + static_cast<size_t>(ci)] > 0;
+  };
+  // Distance from (r, c) along (dr, dc), in half-pixel steps, to the first position whose pixel
+  // is (`want_free`) or is not free; `limit` + 1 when there is none within `limit`.
+  auto run = [&](double r, double c, double dr, double dc, bool want_free, double limit) {
+    for (double s = 0.5; s <= limit; s += 0.5) {
+      if (free_at(r + s * dr, c + s * dc) == want_free) return s;
+    }
+    return limit + 1.0;
+  };
+  double chord = std::numeric_limits<double>::infinity();
+  double chord_plus = 0.0;
+  int chord_k = 0;
+  for (int k = 0; k < kDirections; ++k) {
+    const double a = M_PI * k / kDirections;
+    const double dr = std::sin(a), dc = std::cos(a);
+    const double plus = run(pr, pc, dr, dc, false, max_chord_px + 1.0);
+    if (plus >= chord) continue;
+    const double minus = run(pr, pc, -dr, -dc, false, max_chord_px + 1.0);
+    if (plus + minus < chord) {
+      chord = plus + minus;
+      chord_plus = plus;
+      chord_k = k;
+    }
+  }
+  if (chord > max_chord_px) return false;
+  const double a = M_PI * chord_k / kDirections;
+  const double ur = std::sin(a), uc = std::cos(a);  // along the chord
+  const double nr = uc, nc = -ur;                   // across it
+  // How far the jambs reach from the chord's line on either side of the wall.
+  double reach[2] = {0.0, 0.0};
+  for (const double e : {chord_plus, -(chord - chord_plus)}) {
+    const double sign = e > 0.0 ? 1.0 : -1.0;
+    double thickness = 0.0;
+    double first = -1.0;
+    for (const double depth : {1.0, 3.0}) {
+      const double r = pr + (e + sign * (depth - 0.5)) * ur;
+      const double c = pc + (e + sign * (depth - 0.5)) * uc;
+      if (free_at(r, c)) return false;  // a thin wall across the chord, or a small blob
+      const double fwd = run(r, c, nr, nc, true, max_jamb_px + 1.0);
+      const double back = run(r, c, -nr, -nc, true, max_jamb_px + 1.0);
+      thickness = std::max(thickness, fwd + back - 1.0);
+      // A wall's end is as thick deeper in; a corner cut at a slant (of furniture, of a block
+      // of unknown space) grows thicker.
+      if (first < 0.0) first = thickness;
+      if (thickness > max_jamb_px || thickness > first + 2.0) return false;
+      // Free space beyond the jamb on both sides of the wall, not a pocket in it.
+      if (run(r + fwd * nr, c + fwd * nc, nr, nc, false, side_px) <= side_px ||
+          run(r - back * nr, c - back * nc, -nr, -nc, false, side_px) <= side_px) {
+        return false;
+      }
+      reach[0] = std::max(reach[0], fwd);
+      reach[1] = std::max(reach[1], back);
+    }
+    const double along = run(pr + e * ur, pc + e * uc, sign * ur, sign * uc, true,
+                             1.5 * thickness + 1.0) - 0.5;
+    if (along < 1.5 * thickness) return false;
+  }
+  for (int side = 0; side < 2; ++side) {
+    const double sign = side == 0 ? 1.0 : -1.0;
+    const double r = pr + sign * (reach[side] + side_px) * nr;
+    const double c = pc + sign * (reach[side] + side_px) * nc;
+    if (!free_at(r, c)) return false;
+    const double need = 1.1 * chord + 1.0;
+    const double plus = run(r, c, ur, uc, false, need);
+    if (plus + run(r, c, -ur, -uc, false, need) < need) return false;
+  }
+  return true;
+}
 
 // Floods `domain` (CV_8U 0/255) from its clearance maxima at `res` metres per pixel (steps 6 and
 // 7 of SegmentPlan): `labels` (CV_32S) gets 1-based basin ids numbered by first pixel in
@@ -492,6 +611,17 @@ int FloodDomain(const cv::Mat& domain, double res, double bias_px, const RasterO
     // Clear width of a passage whose centre has clearance L quarter pixels: about 2 L / 4 - 1 px.
     const double max_door_px = o.max_door_width_m / res + 0.5;
     const float ratio = static_cast<float>(o.door_narrowing_ratio);
+    // Gaps in walls: openings up to max_opening_width_m between jambs up to max_jamb_depth_m
+    // deep (a coarse grid thickens walls by up to a cell on each side), with free space at least
+    // 0.3 m beyond them, that narrow by at least half a pixel from both basins.
+    // Lengths are capped at the image's size, where longer ones change nothing.
+    const double side_px = static_cast<double>(rows + cols);
+    const bool wall_gaps = o.max_jamb_depth_m > 0.0;
+    const double max_opening_px =
+        std::min(side_px, std::max(o.max_opening_width_m, o.max_door_width_m) / res + 0.5);
+    const double max_jamb_px = std::min(side_px, o.max_jamb_depth_m / res + 1.0 + 4.0 * bias_px);
+    const double beyond_px = std::min(side_px, std::max(2.0, 0.3 / res));
+    constexpr float kMinGapDropPx = 0.5f;
     const int offsets[4] = {-pcols, -1, 1, pcols};
     auto assign = [&](int p) {
       const float d = lv[p] / kLevelsPerPx + static_cast<float>(bias_px);
@@ -513,10 +643,20 @@ int FloodDomain(const cv::Mat& domain, double res, double bias_px, const RasterO
           if (lab[static_cast<size_t>(q)] < 0) continue;
           const int root = basins.Find(lab[static_cast<size_t>(q)]);
           if (root == mine) continue;
-          // A door: the passage is narrow and narrower than both basins.
-          const bool door = 2.0 * d - 1.0 <= max_door_px &&
-                            d <= ratio * std::min(basins.peak[static_cast<size_t>(mine)],
-                                                  basins.peak[static_cast<size_t>(root)]);
+          // A door: the passage is narrow and narrower than both basins; or a gap in a wall
+          // that narrows from both, decided where the two basins first meet (their saddle).
+          const float lower_peak = std::min(basins.peak[static_cast<size_t>(mine)],
+                                            basins.peak[static_cast<size_t>(root)]);
+          bool door = 2.0 * d - 1.0 <= max_door_px && d <= ratio * lower_peak;
+          if (!door && wall_gaps && 2.0 * d - 1.0 <= max_opening_px &&
+              d + kMinGapDropPx <= lower_peak) {
+            door = basins.WallGap(mine, root);
+            if (!door &&
+                GapInWall(lv, rows + 2, pcols, p, max_opening_px, max_jamb_px, beyond_px)) {
+              basins.AddWallGap(mine, root);
+              door = true;
+            }
+          }
           if (!door) mine = basins.Union(mine, root);
         }
       }

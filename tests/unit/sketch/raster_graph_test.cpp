@@ -317,6 +317,52 @@ TEST_F(RasterGraphTest, WideOpeningIsNotADoor) {
   EXPECT_TRUE(r->graph.portals.empty());
 }
 
+// A 2.6 m opening in the 4.6 m wall between the two rooms narrows the free space hardly at all,
+// but it is a gap in a wall: both ends are wall ends with free space on both sides of the wall.
+// Without the wall-gap rule (max_jamb_depth_m = 0) the rooms are one region.
+TEST_F(RasterGraphTest, GapInAWallSeparatesRoomsThatBarelyNarrow) {
+  cv::Mat img = TwoRooms(4);
+  cv::rectangle(img, cv::Rect(98, 20, 4, 52), cv::Scalar(255), cv::FILLED);  // rows 20..71
+  RasterOptions o;
+  o.resolution_m = kRes;
+  const std::string path = Save("gap.png", img);
+  auto r = RasterToGraph(path, o);
+  ASSERT_TRUE(r.ok()) << r.status().ToString();
+  ASSERT_EQ(r->graph.regions.size(), 2u);
+  ASSERT_EQ(r->graph.portals.size(), 1u);
+  EXPECT_EQ(graph::ToString(r->graph.portals[0].kind), std::string("opening"));
+  EXPECT_NEAR(r->graph.portals[0].width_m, 2.6, 2 * kRes);
+  o.max_jamb_depth_m = 0.0;
+  r = RasterToGraph(path, o);
+  ASSERT_TRUE(r.ok()) << r.status().ToString();
+  EXPECT_EQ(r->graph.regions.size(), 1u);
+}
+
+// A T of 1.4 m corridors with two offices off the stem, their 1.2 m doors nearly as wide as the
+// corridor: each office is a region, and the corridor stays one region where the stem meets the
+// bar (its mouth is a gap in the bar's wall, but the stem beyond it is no wider).
+TEST_F(RasterGraphTest, OfficesSplitFromANarrowCorridorAndItsJunctionDoesNot) {
+  cv::Mat img(260, 260, CV_8U, cv::Scalar(255));
+  cv::rectangle(img, cv::Rect(10, 10, 240, 240), cv::Scalar(0), cv::FILLED);
+  cv::rectangle(img, cv::Rect(14, 14, 232, 28), cv::Scalar(255), cv::FILLED);   // the bar
+  cv::rectangle(img, cv::Rect(116, 42, 28, 204), cv::Scalar(255), cv::FILLED);  // the stem
+  cv::rectangle(img, cv::Rect(30, 46, 82, 120), cv::Scalar(255), cv::FILLED);   // west office
+  cv::rectangle(img, cv::Rect(148, 90, 82, 120), cv::Scalar(255), cv::FILLED);  // east office
+  cv::rectangle(img, cv::Rect(112, 100, 4, 24), cv::Scalar(255), cv::FILLED);   // west door
+  cv::rectangle(img, cv::Rect(144, 150, 4, 24), cv::Scalar(255), cv::FILLED);   // east door
+  RasterOptions o;
+  o.resolution_m = kRes;
+  auto r = RasterToGraph(Save("tee.png", img), o);
+  ASSERT_TRUE(r.ok()) << r.status().ToString();
+  EXPECT_EQ(r->graph.regions.size(), 3u);
+  EXPECT_EQ(r->graph.portals.size(), 2u);
+  const int corridor = RegionAtPixel(*r, 130, 28);
+  EXPECT_GE(corridor, 0);
+  EXPECT_EQ(RegionAtPixel(*r, 130, 200), corridor);
+  EXPECT_NE(RegionAtPixel(*r, 70, 100), corridor);
+  EXPECT_NE(RegionAtPixel(*r, 190, 150), corridor);
+}
+
 TEST_F(RasterGraphTest, Deterministic) {
   cv::Mat img = TwoRooms(3);
   cv::rectangle(img, cv::Rect(30, 30, 10, 20), cv::Scalar(0), cv::FILLED);

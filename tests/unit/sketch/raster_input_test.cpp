@@ -1,5 +1,7 @@
 // Raster input: headers read without decoding, map_server YAML, pixel classes, bad input.
 #include <gtest/gtest.h>
+
+#include <cmath>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
@@ -64,6 +66,12 @@ TEST(RasterOptions, InvalidFieldsAreNamed) {
   o = RasterOptions();
   o.door_narrowing_ratio = 1.5;
   EXPECT_EQ(o.Validate().message(), "RasterOptions.door_narrowing_ratio = 1.5: must be in (0, 1]");
+  o = RasterOptions();
+  o.max_opening_width_m = -1.0;
+  EXPECT_EQ(o.Validate().message(), "RasterOptions.max_opening_width_m = -1: must be >= 0");
+  o = RasterOptions();
+  o.max_jamb_depth_m = std::nan("");
+  EXPECT_EQ(o.Validate().message(), "RasterOptions.max_jamb_depth_m = nan: must be a finite number");
   o = RasterOptions();
   o.free_min = 300;
   EXPECT_EQ(o.Validate().message(), "RasterOptions.free_min = 300: must be a grey level in [0, 255]");

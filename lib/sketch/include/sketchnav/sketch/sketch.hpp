@@ -73,6 +73,19 @@ struct RasterOptions {
   /// clearances (distance to the nearest wall): a door narrows between rooms. In (0, 1]; lower
   /// splits less (raise it for rooms barely wider than their doors). Default 0.8.
   double door_narrowing_ratio = 0.8;
+  /// Gaps in walls also separate two spaces, however little the passage narrows (a door nearly
+  /// as wide as its corridor, a wide opening between two rooms): where the two spaces' flood
+  /// basins meet, the shortest chord across the passage is at most this wide (m, >= 0; at least
+  /// `max_door_width_m` is used) and both of its ends are wall ends - the obstacle there at most
+  /// `max_jamb_depth_m` thick across the chord, with free space beyond it on both sides of the
+  /// wall - and the passage is half a pixel narrower than both spaces. Along a corridor, at a
+  /// stub of wall or between furniture, one end is a long wall or a deep block. Openings wider
+  /// than `max_door_width_m` become portals of kind `opening`. Default 3.0.
+  double max_opening_width_m = 3.0;
+  /// The depth of a door jamb (a wall's thickness at its end, m, >= 0) up to which a passage's
+  /// end is a wall end for `max_opening_width_m`; 0 = no gaps in walls beyond the narrowing test
+  /// (`door_narrowing_ratio`). Default 0.6.
+  double max_jamb_depth_m = 0.6;
   /// Occupied blobs not joined to the wall network, at most this long (m, bounding box side, > 0)
   /// and not wall-like, are furniture, pillars or clutter: the segmentation ignores them and their
   /// area belongs to the room around them. Default 2.5.
