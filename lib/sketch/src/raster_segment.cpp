@@ -407,16 +407,19 @@ void EnvelopeRow(const double* f, float* out, int n, int* v, double* z) {
   }
 }
 
-// Union-find over basin ids, with the peak clearance of each set and, per root, the roots it
-// is kept apart from by a gap in a wall (decided once, where the two first meet).
+// Union-find over basin ids, with the peak clearance of each set, whether it reaches the image
+// border (the outside of a drawing) and, per root, the roots it is kept apart from by a gap in a
+// wall (decided once, where the two first meet).
 struct Basins {
   std::vector<int> parent;
   std::vector<float> peak;
+  std::vector<uint8_t> outside;
   std::vector<std::vector<int>> wall_gaps;
 
   int Add(float p) {
     parent.push_back(static_cast<int>(parent.size()));
     peak.push_back(p);
+    outside.push_back(0);
     wall_gaps.emplace_back();
     return parent.back();
   }
@@ -442,6 +445,7 @@ struct Basins {
     parent[static_cast<size_t>(b)] = a;
     peak[static_cast<size_t>(a)] =
         std::max(peak[static_cast<size_t>(a)], peak[static_cast<size_t>(b)]);
+    outside[static_cast<size_t>(a)] |= outside[static_cast<size_t>(b)];
     std::vector<int> moved;
     moved.swap(wall_gaps[static_cast<size_t>(b)]);
     std::vector<int>& mine = wall_gaps[static_cast<size_t>(a)];
@@ -634,31 +638,39 @@ int FloodDomain(const cv::Mat& domain, double res, double bias_px, const RasterO
           mine = lab[static_cast<size_t>(q)];
         }
       }
-      if (mine < 0) {
-        mine = basins.Add(d);
-      } else {
-        mine = basins.Find(mine);
-        for (const int off : offsets) {
-          const int q = p + off;
-          if (lab[static_cast<size_t>(q)] < 0) continue;
-          const int root = basins.Find(lab[static_cast<size_t>(q)]);
-          if (root == mine) continue;
-          // A door: the passage is narrow and narrower than both basins; or a gap in a wall
-          // that narrows from both, decided where the two basins first meet (their saddle).
-          const float lower_peak = std::min(basins.peak[static_cast<size_t>(mine)],
-                                            basins.peak[static_cast<size_t>(root)]);
-          bool door = 2.0 * d - 1.0 <= max_door_px && d <= ratio * lower_peak;
-          if (!door && wall_gaps && 2.0 * d - 1.0 <= max_opening_px &&
-              d + kMinGapDropPx <= lower_peak) {
-            door = basins.WallGap(mine, root);
-            if (!door &&
-                GapInWall(lv, rows + 2, pcols, p, max_opening_px, max_jamb_px, beyond_px)) {
-              basins.AddWallGap(mine, root);
-              door = true;
-            }
-          }
-          if (!door) mine = basins.Union(mine, root);
+      mine = mine < 0 ? basins.Add(d) : basins.Find(mine);
+      // The image border is (within half a pixel) the nearest obstacle of a pixel of the outside.
+      const int pr = p / pcols;
+      const int pc = p % pcols;
+      const int border = std::min(std::min(pr, rows + 1 - pr), std::min(pc, cols + 1 - pc));
+      if (border * kLevelsPerPx <= lv[p] + 2) basins.outside[static_cast<size_t>(mine)] = 1;
+      for (const int off : offsets) {
+        const int q = p + off;
+        if (lab[static_cast<size_t>(q)] < 0) continue;
+        const int root = basins.Find(lab[static_cast<size_t>(q)]);
+        if (root == mine) continue;
+        // A door: the passage is narrow and narrower than both basins; or a gap in a wall
+        // that narrows from both, decided where the two basins first meet (their saddle).
+        const float lower_peak = std::min(basins.peak[static_cast<size_t>(mine)],
+                                          basins.peak[static_cast<size_t>(root)]);
+        bool door = 2.0 * d - 1.0 <= max_door_px && d <= ratio * lower_peak;
+        // A space never joins the outside through a door-wide passage that narrows from it
+        // (an entrance at the end of a corridor nearly as wide as the door).
+        if (!door && 2.0 * d - 1.0 <= max_door_px && d + kMinGapDropPx <= lower_peak &&
+            (basins.outside[static_cast<size_t>(mine)] ||
+             basins.outside[static_cast<size_t>(root)])) {
+          door = true;
         }
+        if (!door && wall_gaps && 2.0 * d - 1.0 <= max_opening_px &&
+            d + kMinGapDropPx <= lower_peak) {
+          door = basins.WallGap(mine, root);
+          if (!door &&
+              GapInWall(lv, rows + 2, pcols, p, max_opening_px, max_jamb_px, beyond_px)) {
+            basins.AddWallGap(mine, root);
+            door = true;
+          }
+        }
+        if (!door) mine = basins.Union(mine, root);
       }
       lab[static_cast<size_t>(p)] = mine;
     };
@@ -721,6 +733,73 @@ int FloodDomain(const cv::Mat& domain, double res, double bias_px, const RasterO
       }
     }
     return n;
+  }
+}
+
+// Furniture against a wall (a desk, a shelf, a cabinet drawn solid or seen by the laser): the
+// parts of the ink (`walls`, CV_8U 0/255) thicker than a wall - kept by an opening by a square
+// two pixels wider than `wall_px` - less the wall behind them (opened pixels of a horizontal or
+// vertical run of ink between two pixels of thin wall), whose pieces are at most `max_extent_px`
+// long and touch the pixels of exactly one region in `labels` (CV_32S): their pixels take that
+// region's label, so the room's area includes the furniture standing in it, as for free-standing
+// furniture. A piece that touches two regions (a thick piece of wall between rooms, furniture
+// against a slanted wall whose strip behind it was not told apart) is left as it is.
+void LabelWallFurniture(const cv::Mat& walls, int wall_px, int max_extent_px, cv::Mat& labels) {
+  const int rows = walls.rows;
+  const int cols = walls.cols;
+  const int k = std::max(3, wall_px + 2);
+  cv::Mat thick = walls.clone();
+  Open(thick, k);
+  if (cv::countNonZero(thick) == 0) return;
+  const cv::Mat thin = walls & ~thick;
+  // The wall behind a piece: opened pixels of an ink run that has thin wall at both ends.
+  cv::Mat behind(rows, cols, CV_8U, cv::Scalar(0));
+  ForEachRowRun(walls, [&](int r, int c0, int c1) {
+    const uint8_t* t = thin.ptr<uint8_t>(r);
+    if (!t[c0] || !t[c1 - 1]) return;
+    const uint8_t* o = thick.ptr<uint8_t>(r);
+    uint8_t* b = behind.ptr<uint8_t>(r);
+    for (int c = c0; c < c1; ++c) b[c] = o[c];
+  });
+  ForEachColumnRun(walls, [&](int c, int r0, int r1) {
+    if (!thin.ptr<uint8_t>(r0)[c] || !thin.ptr<uint8_t>(r1 - 1)[c]) return;
+    for (int r = r0; r < r1; ++r) behind.ptr<uint8_t>(r)[c] |= thick.ptr<uint8_t>(r)[c];
+  });
+  thick &= ~behind;
+  cv::Mat lab;
+  cv::Mat stats;
+  cv::Mat centroids;
+  const int n = cv::connectedComponentsWithStats(thick, lab, stats, centroids, 8, CV_32S);
+  if (n <= 1) return;
+  // The one region each piece touches (0: none yet, -1: more than one).
+  std::vector<int> region(static_cast<size_t>(n), 0);
+  for (int r = 0; r < rows; ++r) {
+    const int* l = lab.ptr<int>(r);
+    for (int c = 0; c < cols; ++c) {
+      const int piece = l[c];
+      if (piece == 0) continue;
+      int& mine = region[static_cast<size_t>(piece)];
+      const int nb[4][2] = {{r - 1, c}, {r + 1, c}, {r, c - 1}, {r, c + 1}};
+      for (const auto& q : nb) {
+        if (q[0] < 0 || q[1] < 0 || q[0] >= rows || q[1] >= cols) continue;
+        const int other = labels.ptr<int>(q[0])[q[1]];
+        if (other <= 0 || other == mine || mine < 0) continue;
+        mine = mine == 0 ? other : -1;
+      }
+    }
+  }
+  for (int i = 1; i < n; ++i) {
+    const bool small = stats.at<int>(i, cv::CC_STAT_WIDTH) <= max_extent_px &&
+                       stats.at<int>(i, cv::CC_STAT_HEIGHT) <= max_extent_px;
+    if (!small) region[static_cast<size_t>(i)] = 0;
+  }
+  for (int r = 0; r < rows; ++r) {
+    const int* l = lab.ptr<int>(r);
+    int* out = labels.ptr<int>(r);
+    for (int c = 0; c < cols; ++c) {
+      const int into = region[static_cast<size_t>(l[c])];
+      if (l[c] != 0 && into > 0) out[c] = into;
+    }
   }
 }
 
@@ -1186,6 +1265,11 @@ Segmentation SegmentPlan(const cv::Mat& classes, const cv::Mat& lean_free, doubl
     lp[i] = new_of_root[static_cast<size_t>(root)];
   }
   seg.region_count = count;
+  // 10. Furniture against the walls belongs to the room it stands in.
+  if (count > 0) {
+    LabelWallFurniture(seg.walls, seg.wall_thickness_px, ceil_px(o.max_clutter_size_m),
+                       seg.labels);
+  }
   return seg;
 }
 

@@ -53,10 +53,15 @@ cv::Mat BuildingFootprint(const cv::Mat& occupied, double gap_px);
 /// free-standing clutter filled, then the free space is flooded from its distance-transform maxima
 /// in decreasing clearance (a max-tree), keeping two basins apart where they meet through a
 /// passage that is at most `max_door_width_m` wide and narrower than both by
-/// `door_narrowing_ratio` (a door). In an occupancy grid, free space outside the building's
-/// footprint is not flooded (BuildingFootprint of the non-free cells over `max_facade_gap_m`), and
-/// occupied cells far from free space are unknown. Pieces below `min_region_area_m2` merge into the
-/// neighbour they share most boundary with; pieces touching the image border are outside.
+/// `door_narrowing_ratio` (a door), through a gap in a wall up to `max_opening_width_m` wide
+/// (both ends wall ends at most `max_jamb_depth_m` thick, the spaces on both sides wider), or
+/// through a door-wide passage to the outside (the basin that reaches the image border) that
+/// narrows at all. In an occupancy grid, free space outside the building's footprint is not
+/// flooded (BuildingFootprint of the non-free cells over `max_facade_gap_m`), and occupied cells
+/// far from free space are unknown. Pieces below `min_region_area_m2` merge into the neighbour
+/// they share most boundary with; pieces touching the image border are outside. Furniture against
+/// the walls (ink thicker than the walls, less the wall behind it, at most `max_clutter_size_m`
+/// long, touching one region) takes its region's label; `walls` keeps it.
 /// Deterministic; O(pixels) apart from the counting sort over clearance levels.
 Segmentation SegmentPlan(const cv::Mat& classes, const cv::Mat& lean_free, double resolution_m,
                          bool drawing, const RasterOptions& options);

@@ -88,7 +88,9 @@ struct RasterOptions {
   double max_jamb_depth_m = 0.6;
   /// Occupied blobs not joined to the wall network, at most this long (m, bounding box side, > 0)
   /// and not wall-like, are furniture, pillars or clutter: the segmentation ignores them and their
-  /// area belongs to the room around them. Default 2.5.
+  /// area belongs to the room around them. Furniture against a wall (ink thicker than the walls,
+  /// less the wall behind it, at most this long, touching one region) stays in the walls but its
+  /// pixels take that region's label. Default 2.5.
   double max_clutter_size_m = 2.5;
   /// A free-standing blob at least this elongated (bounding-box diagonal^2 / filled area, >= 2) is
   /// a piece of wall, not clutter. Default 4.
