@@ -42,6 +42,9 @@ ldd "$SKETCHNAV" | wc -l > "$TMP/process_libs.txt"
 echo "== segmentation quality on the synthetic test set"
 mkdir -p "$TMP/quality"
 "$BIN/sketch_quality" "$TMP/quality" | tee "$TMP/quality.md"
+echo "== segmentation quality on office floors"
+mkdir -p "$TMP/offices"
+"$BIN/sketch_quality" "$TMP/offices" --offices | tee "$TMP/offices.md"
 
 echo "== RasterToGraph on simulated SLAM maps (three export styles)"
 SLAM_MD=""
@@ -250,8 +253,28 @@ w("lines are one pixel wide at any resolution and walls one pixel thicker than t
 w("straight strokes; the wall thickness is measured on strokes only, so SLAM furniture does not")
 w("inflate it. On a wider random set (`sketch_quality DIR --wide 120 [--seed S]`: every layout,")
 w("walls 0.05-0.5 m thin / thick / hatched, doors 0.6-1.8 m, 2-8 cm/px, SLAM noise, furniture)")
-w("8 (seed 1) and 5 (seed 2) of 120 maps are below target: noisy 1-3 px SLAM walls at coarse")
+w("6 (seed 1) and 4 (seed 2) of 120 maps are below target: noisy 1-3 px SLAM walls at coarse")
 w("resolution, thick-walled stairwells (treads kept as wall) and walls as thin as their swings.")
+w("")
+w("## Room segmentation on office floors (issue 17)")
+w("")
+w("`sketch_quality DIR --offices`: the labelled office-floor set (`OfficeFloorTestSet()` in")
+w("lib/sketch/include/sketchnav/sketch/synth.hpp), clean black-and-white building maps like those")
+w("of Bormann et al. 2016: corridor networks (straight, L, T, U; 1.4-2.5 m wide) lined with small")
+w("offices (2.5-4 m) behind 0.8-1.2 m doors at most 0.2 m narrower than the corridor, suites and")
+w("labs or halls joined by 1.5-3 m openings, at 2-10 cm/px; furnished versions with shelves, desks")
+w("and cabinets against the walls, chairs and tables as filled blobs (15 % of the floor; the ground")
+w("truth keeps their pixels in the room, so recall, precision and IoU are scored over the rooms'")
+w("whole area); two of the floors as SLAM maps. Mean IoU = mean over rooms of the intersection over")
+w("union with the best region. Targets (means): 0.97 / 0.97 / 0.90 unfurnished, 0.90 / 0.96 / 0.85")
+w("furnished; the best published method (Voronoi) reaches 0.95 / 0.96 / 0.89 and 0.87 / 0.96 / 0.81")
+w("on the real maps of that paper.")
+w("")
+with open(os.path.join(tmp, "offices.md")) as f:
+    lines.extend(f.read().rstrip("\n").split("\n"))
+w("")
+w("The regression test (OfficeFloorQuality in tests/unit/sketch/segmentation_quality_test.cpp)")
+w("holds the targets on eight of the maps.")
 slam_md = os.environ.get("SLAM_MD", "")
 if slam_md:
     w("")

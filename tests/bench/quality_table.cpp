@@ -303,8 +303,9 @@ int WideTable(const std::string& dir, int n, uint64_t seed) {
 // The office-floor set (OfficeFloorTestSet): one row per map with the mean IoU, then the means
 // per group (black-and-white maps unfurnished / furnished, SLAM maps) against the targets.
 int OfficeTable(const std::string& dir) {
-  std::printf("| map | drawing | furnished | size (px) | resolution (cm/px) | GT rooms | regions | "
-              "recall | precision | mean IoU | time (ms) |\n");
+  std::printf(
+      "| map | drawing | furnished | size (px) | resolution (cm/px) | GT rooms | regions | "
+      "recall | precision | mean IoU | time (ms) |\n");
   std::printf("|---|---|---|---|---|---|---|---|---|---|---|\n");
   struct Acc {
     double r = 0, p = 0, iou = 0, ms = 0;
@@ -335,15 +336,16 @@ int OfficeTable(const std::string& dir) {
     ++acc.count;
     std::printf("| %s | %s | %s | %dx%d | %.0f | %d | %d | %.3f | %.3f | %.3f | %.0f |\n",
                 c.name.c_str(), c.slam ? "SLAM map" : "black and white", c.clutter ? "yes" : "no",
-                gen.render.image.width, gen.render.image.height, 100.0 * c.resolution_m,
-                s.gt_rooms, s.predicted_regions, s.recall, s.precision, s.mean_iou, ms);
+                gen.render.image.width, gen.render.image.height, 100.0 * c.resolution_m, s.gt_rooms,
+                s.predicted_regions, s.recall, s.precision, s.mean_iou, ms);
     std::fflush(stdout);
   }
   const char* names[3] = {"black and white, unfurnished", "black and white, furnished",
                           "SLAM maps"};
   const char* targets[3] = {"0.97 / 0.97 / 0.90", "0.90 / 0.96 / 0.85", "-"};
-  std::printf("\n| maps | count | GT rooms | regions | mean recall | mean precision | mean IoU | "
-              "target (recall / precision / IoU) | mean time (ms) |\n");
+  std::printf(
+      "\n| maps | count | GT rooms | regions | mean recall | mean precision | mean IoU | "
+      "target (recall / precision / IoU) | mean time (ms) |\n");
   std::printf("|---|---|---|---|---|---|---|---|---|\n");
   for (const auto& [k, a] : groups) {
     const int n = std::max(1, a.count);

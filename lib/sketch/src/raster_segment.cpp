@@ -541,8 +541,8 @@ bool GapInWall(const uint16_t* lv, int rows, int cols, int p, double max_chord_p
       reach[0] = std::max(reach[0], fwd);
       reach[1] = std::max(reach[1], back);
     }
-    const double along = run(pr + e * ur, pc + e * uc, sign * ur, sign * uc, true,
-                             1.5 * thickness + 1.0) - 0.5;
+    const double along =
+        run(pr + e * ur, pc + e * uc, sign * ur, sign * uc, true, 1.5 * thickness + 1.0) - 0.5;
     if (along < 1.5 * thickness) return false;
   }
   for (int side = 0; side < 2; ++side) {
@@ -664,8 +664,7 @@ int FloodDomain(const cv::Mat& domain, double res, double bias_px, const RasterO
         if (!door && wall_gaps && 2.0 * d - 1.0 <= max_opening_px &&
             d + kMinGapDropPx <= lower_peak) {
           door = basins.WallGap(mine, root);
-          if (!door &&
-              GapInWall(lv, rows + 2, pcols, p, max_opening_px, max_jamb_px, beyond_px)) {
+          if (!door && GapInWall(lv, rows + 2, pcols, p, max_opening_px, max_jamb_px, beyond_px)) {
             basins.AddWallGap(mine, root);
             door = true;
           }
@@ -1267,8 +1266,7 @@ Segmentation SegmentPlan(const cv::Mat& classes, const cv::Mat& lean_free, doubl
   seg.region_count = count;
   // 10. Furniture against the walls belongs to the room it stands in.
   if (count > 0) {
-    LabelWallFurniture(seg.walls, seg.wall_thickness_px, ceil_px(o.max_clutter_size_m),
-                       seg.labels);
+    LabelWallFurniture(seg.walls, seg.wall_thickness_px, ceil_px(o.max_clutter_size_m), seg.labels);
   }
   return seg;
 }

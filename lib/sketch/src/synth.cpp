@@ -654,7 +654,8 @@ void AddWallFurniture(SynthBuilding& b, double fill, core::Rng& rng) {
         covered += 4.0 * h.x() * h.y();
         const bool along_x = h.x() >= h.y();
         for (const double side : {-1.0, 1.0}) {
-          const Vec2 off = along_x ? Vec2(0.0, side * (h.y() + 0.35)) : Vec2(side * (h.x() + 0.35), 0.0);
+          const Vec2 off =
+              along_x ? Vec2(0.0, side * (h.y() + 0.35)) : Vec2(side * (h.x() + 0.35), 0.0);
           b.furniture.push_back({c + off, Vec2(0.22, 0.22), s});
           covered += 4.0 * 0.22 * 0.22;
         }
@@ -676,7 +677,8 @@ void AddWallFurniture(SynthBuilding& b, double fill, core::Rng& rng) {
       length = RoundTo(length, 0.05);
       const int wall = static_cast<int>(rng.UniformInt(0, 3));  // 0 west, 1 east, 2 south, 3 north
       const bool vertical_wall = wall <= 1;
-      const Vec2 h = vertical_wall ? Vec2(0.5 * depth, 0.5 * length) : Vec2(0.5 * length, 0.5 * depth);
+      const Vec2 h =
+          vertical_wall ? Vec2(0.5 * depth, 0.5 * length) : Vec2(0.5 * length, 0.5 * depth);
       Vec2 c;
       if (vertical_wall) {
         const double y0 = box.min.y() + h.y(), y1 = box.max.y() - h.y();
@@ -693,8 +695,10 @@ void AddWallFurniture(SynthBuilding& b, double fill, core::Rng& rng) {
       covered += 4.0 * h.x() * h.y();
       if (type == 2 && rng.Bernoulli(0.8)) {
         // The desk's chair, 0.15 m in front of it.
-        const Vec2 into = wall == 0 ? Vec2(1, 0) : wall == 1 ? Vec2(-1, 0) : wall == 2 ? Vec2(0, 1)
-                                                                                     : Vec2(0, -1);
+        const Vec2 into = wall == 0   ? Vec2(1, 0)
+                          : wall == 1 ? Vec2(-1, 0)
+                          : wall == 2 ? Vec2(0, 1)
+                                      : Vec2(0, -1);
         const double reach = (vertical_wall ? h.x() : h.y()) + 0.15 + 0.22;
         const Vec2 chair = c + reach * into;
         const Vec2 ch(0.22, 0.22);
@@ -1103,7 +1107,9 @@ SynthBuilding OfficeFloor(const SynthParams& p, uint64_t seed) {
   const int shape = static_cast<int>(rng.UniformInt(0, 3));  // straight, L, T, U
   const int n = p.rooms_per_side > 0 ? p.rooms_per_side : static_cast<int>(rng.UniformInt(6, 10));
   std::vector<double> bottom;
-  for (int i = 0; i < n; ++i) bottom.push_back(RoundTo(rng.Uniform(p.room_min_m, p.room_max_m), 0.05));
+  for (int i = 0; i < n; ++i) {
+    bottom.push_back(RoundTo(rng.Uniform(p.room_min_m, p.room_max_m), 0.05));
+  }
   double length = 0.0;
   for (double w : bottom) length += w;
   const double db = RoundTo(rng.Uniform(3.5, 5.5), 0.05);
@@ -1164,7 +1170,9 @@ SynthBuilding OfficeFloor(const SynthParams& p, uint64_t seed) {
     const int k = static_cast<int>(rng.UniformInt(2, 3));
     const int first = static_cast<int>(rng.UniformInt(0, n - k));
     const int hall = rows[0][static_cast<size_t>(first)];
-    for (int i = 1; i < k; ++i) owner_of[static_cast<size_t>(rows[0][static_cast<size_t>(first + i)])] = hall;
+    for (int i = 1; i < k; ++i) {
+      owner_of[static_cast<size_t>(rows[0][static_cast<size_t>(first + i)])] = hall;
+    }
     rows[0].erase(rows[0].begin() + first + 1, rows[0].begin() + first + k);
   }
   // Renumber the spaces that remain (the merged offices' rectangles go to the hall).
@@ -1175,7 +1183,9 @@ SynthBuilding OfficeFloor(const SynthParams& p, uint64_t seed) {
     new_id[i] = static_cast<int>(kept.size());
     kept.push_back(specs[i]);
   }
-  for (OwnedRect& r : rects) r.owner = new_id[static_cast<size_t>(owner_of[static_cast<size_t>(r.owner)])];
+  for (OwnedRect& r : rects) {
+    r.owner = new_id[static_cast<size_t>(owner_of[static_cast<size_t>(r.owner)])];
+  }
   for (auto& row : rows) {
     for (int& id : row) id = new_id[static_cast<size_t>(id)];
   }
@@ -1213,8 +1223,9 @@ SynthBuilding OfficeFloor(const SynthParams& p, uint64_t seed) {
       const SharedWall* w = LongestWall(walls, a, c);
       if (w == nullptr) continue;
       const double room = w->Length() - t - 2.0 * 0.3;
-      const double width = std::min(RoundTo(rng.Uniform(rules.passage_min_m, rules.passage_max_m), 0.05),
-                                    RoundTo(room - 0.025, 0.05));
+      const double width =
+          std::min(RoundTo(rng.Uniform(rules.passage_min_m, rules.passage_max_m), 0.05),
+                   RoundTo(room - 0.025, 0.05));
       if (width < rules.passage_min_m) continue;
       if (!PlaceDoor(b, *w, width, true, 0.3, rng)) continue;
       if (!large && rng.Bernoulli(0.5)) no_corridor_door[static_cast<size_t>(c)] = true;

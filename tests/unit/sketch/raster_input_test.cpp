@@ -1,10 +1,9 @@
 // Raster input: headers read without decoding, map_server YAML, pixel classes, bad input.
 #include <gtest/gtest.h>
-
-#include <cmath>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include <cmath>
 #include <cstdint>
 #include <filesystem>
 #include <fstream>
@@ -71,7 +70,8 @@ TEST(RasterOptions, InvalidFieldsAreNamed) {
   EXPECT_EQ(o.Validate().message(), "RasterOptions.max_opening_width_m = -1: must be >= 0");
   o = RasterOptions();
   o.max_jamb_depth_m = std::nan("");
-  EXPECT_EQ(o.Validate().message(), "RasterOptions.max_jamb_depth_m = nan: must be a finite number");
+  EXPECT_EQ(o.Validate().message(),
+            "RasterOptions.max_jamb_depth_m = nan: must be a finite number");
   o = RasterOptions();
   o.free_min = 300;
   EXPECT_EQ(o.Validate().message(), "RasterOptions.free_min = 300: must be a grey level in [0, 255]");

@@ -23,9 +23,9 @@ namespace {
 
 using core::Vec2;
 
-const SynthLayout kLayouts[] = {SynthLayout::kOfficeCorridor,    SynthLayout::kOpenHall,
-                                SynthLayout::kLShaped,           SynthLayout::kHallWithSideRooms,
-                                SynthLayout::kStairwellOffices,  SynthLayout::kNonConvex,
+const SynthLayout kLayouts[] = {SynthLayout::kOfficeCorridor,   SynthLayout::kOpenHall,
+                                SynthLayout::kLShaped,          SynthLayout::kHallWithSideRooms,
+                                SynthLayout::kStairwellOffices, SynthLayout::kNonConvex,
                                 SynthLayout::kOfficeFloor};
 
 using sketchnav::testing::TempDir;
