@@ -469,10 +469,9 @@ struct Basins {
 // - the shortest chord through p (32 directions) is at most `max_chord_px` long;
 // - at both of its ends the obstacle is a wall's end: across the chord, at one and at three
 //   pixels deep, at most `max_jamb_px` thick and as thick at both depths (give or take two
-//   pixels), with free space beyond it on both sides of the
-//   wall for at least `side_px`, and the wall goes on along the chord's line for one and a half
-//   times that thickness (a chord that crosses a wall end at a slant, between staggered doors
-//   across a corridor, leaves it sooner);
+//   pixels), with free space beyond it on both sides of the wall for at least `side_px`, and the
+//   wall goes on along the chord's line for one and a half times that thickness (a chord that
+//   crosses a wall end at a slant, between staggered doors across a corridor, leaves it sooner);
 // - on both sides of the wall the space is wider than the gap: a line parallel to the chord,
 //   `side_px` beyond the jambs, runs free for 10 % and a pixel more than the chord (where a
 //   corridor joins another, the mouth is as wide as the corridor).
