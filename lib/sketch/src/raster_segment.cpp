@@ -411,14 +411,20 @@ void EnvelopeRow(const double* f, float* out, int n, int* v, double* z) {
   }
 }
 
-// Union-find over basin ids, with the peak clearance of each set.
+// Union-find over basin ids, with the peak clearance of each set, whether it reaches the image
+// border (the outside of a drawing) and, per root, the roots it is kept apart from by a gap in a
+// wall (decided once, where the two first meet).
 struct Basins {
   std::vector<int> parent;
   std::vector<float> peak;
+  std::vector<uint8_t> outside;
+  std::vector<std::vector<int>> wall_gaps;
 
   int Add(float p) {
     parent.push_back(static_cast<int>(parent.size()));
     peak.push_back(p);
+    outside.push_back(0);
+    wall_gaps.emplace_back();
     return parent.back();
   }
   int Find(int x) {
@@ -428,12 +434,35 @@ struct Basins {
     }
     return x;
   }
-  // Joins b into a (roots); the lower id stays the root for determinism.
+  bool WallGap(int a, int b) const {
+    const std::vector<int>& g = wall_gaps[static_cast<size_t>(a)];
+    return std::find(g.begin(), g.end(), b) != g.end();
+  }
+  void AddWallGap(int a, int b) {
+    wall_gaps[static_cast<size_t>(a)].push_back(b);
+    wall_gaps[static_cast<size_t>(b)].push_back(a);
+  }
+  // Joins b into a (roots); the lower id stays the root for determinism. The wall gaps of b
+  // become the root's.
   int Union(int a, int b) {
     if (b < a) std::swap(a, b);
     parent[static_cast<size_t>(b)] = a;
     peak[static_cast<size_t>(a)] =
         std::max(peak[static_cast<size_t>(a)], peak[static_cast<size_t>(b)]);
+    outside[static_cast<size_t>(a)] |= outside[static_cast<size_t>(b)];
+    std::vector<int> moved;
+    moved.swap(wall_gaps[static_cast<size_t>(b)]);
+    std::vector<int>& mine = wall_gaps[static_cast<size_t>(a)];
+    for (const int q : moved) {
+      std::vector<int>& theirs = wall_gaps[static_cast<size_t>(q)];
+      theirs.erase(std::remove(theirs.begin(), theirs.end(), b), theirs.end());
+      if (q == a) continue;
+      if (std::find(mine.begin(), mine.end(), q) == mine.end()) {
+        mine.push_back(q);
+        theirs.push_back(a);
+      }
+    }
+    mine.erase(std::remove(mine.begin(), mine.end(), b), mine.end());
     return a;
   }
 };
@@ -526,6 +555,99 @@ cv::Mat GridObstacles(const cv::Mat& seen, int line_px, double letter_px, int mi
   return pieces | specks;
 }
 
+// Whether the free pixels of the padded clearance grid `lv` (quarter pixels, 0 = not free; rows
+// x `cols`, every border pixel 0) meet at pixel `p` through a gap in a wall, the way a door or
+// an opening cuts a wall between two spaces:
+// - the shortest chord through p (32 directions) is at most `max_chord_px` long;
+// - at both of its ends the obstacle is a wall's end: across the chord, at one and at three
+//   pixels deep, at most `max_jamb_px` thick and as thick at both depths (give or take two
+//   pixels), with free space beyond it on both sides of the wall for at least `side_px`, and the
+//   wall goes on along the chord's line for one and a half times that thickness (a chord that
+//   crosses a wall end at a slant, between staggered doors across a corridor, leaves it sooner);
+// - on both sides of the wall the space is wider than the gap: a line parallel to the chord,
+//   `side_px` beyond the jambs, runs free for 10 % and a pixel more than the chord (where a
+//   corridor joins another, the mouth is as wide as the corridor).
+// Along a corridor, in a room narrowed by furniture or at a stub of wall, one end at least is a
+// long wall or a deep block.
+bool GapInWall(const uint16_t* lv, int rows, int cols, int p, double max_chord_px,
+               double max_jamb_px, double side_px) {
+  constexpr int kDirections = 32;
+  const double pr = p / cols;
+  const double pc = p % cols;
+  auto free_at = [&](double r, double c) {
+    const int ri = static_cast<int>(std::lround(r));
+    const int ci = static_cast<int>(std::lround(c));
+    if (ri < 0 || ci < 0 || ri >= rows || ci >= cols) return false;
+    return lv[static_cast<size_t>(ri) * static_cast<size_t>(cols) + static_cast<size_t>(ci)] > 0;
+  };
+  // Distance from (r, c) along (dr, dc), in half-pixel steps, to the first position whose pixel
+  // is (`want_free`) or is not free; `limit` + 1 when there is none within `limit`.
+  auto run = [&](double r, double c, double dr, double dc, bool want_free, double limit) {
+    for (double s = 0.5; s <= limit; s += 0.5) {
+      if (free_at(r + s * dr, c + s * dc) == want_free) return s;
+    }
+    return limit + 1.0;
+  };
+  double chord = std::numeric_limits<double>::infinity();
+  double chord_plus = 0.0;
+  int chord_k = 0;
+  for (int k = 0; k < kDirections; ++k) {
+    const double a = M_PI * k / kDirections;
+    const double dr = std::sin(a), dc = std::cos(a);
+    const double plus = run(pr, pc, dr, dc, false, max_chord_px + 1.0);
+    if (plus >= chord) continue;
+    const double minus = run(pr, pc, -dr, -dc, false, max_chord_px + 1.0);
+    if (plus + minus < chord) {
+      chord = plus + minus;
+      chord_plus = plus;
+      chord_k = k;
+    }
+  }
+  if (chord > max_chord_px) return false;
+  const double a = M_PI * chord_k / kDirections;
+  const double ur = std::sin(a), uc = std::cos(a);  // along the chord
+  const double nr = uc, nc = -ur;                   // across it
+  // How far the jambs reach from the chord's line on either side of the wall.
+  double reach[2] = {0.0, 0.0};
+  for (const double e : {chord_plus, -(chord - chord_plus)}) {
+    const double sign = e > 0.0 ? 1.0 : -1.0;
+    double thickness = 0.0;
+    double first = -1.0;
+    for (const double depth : {1.0, 3.0}) {
+      const double r = pr + (e + sign * (depth - 0.5)) * ur;
+      const double c = pc + (e + sign * (depth - 0.5)) * uc;
+      if (free_at(r, c)) return false;  // a thin wall across the chord, or a small blob
+      const double fwd = run(r, c, nr, nc, true, max_jamb_px + 1.0);
+      const double back = run(r, c, -nr, -nc, true, max_jamb_px + 1.0);
+      thickness = std::max(thickness, fwd + back - 1.0);
+      // A wall's end is as thick deeper in; a corner cut at a slant (of furniture, of a block
+      // of unknown space) grows thicker.
+      if (first < 0.0) first = thickness;
+      if (thickness > max_jamb_px || thickness > first + 2.0) return false;
+      // Free space beyond the jamb on both sides of the wall, not a pocket in it.
+      if (run(r + fwd * nr, c + fwd * nc, nr, nc, false, side_px) <= side_px ||
+          run(r - back * nr, c - back * nc, -nr, -nc, false, side_px) <= side_px) {
+        return false;
+      }
+      reach[0] = std::max(reach[0], fwd);
+      reach[1] = std::max(reach[1], back);
+    }
+    const double along =
+        run(pr + e * ur, pc + e * uc, sign * ur, sign * uc, true, 1.5 * thickness + 1.0) - 0.5;
+    if (along < 1.5 * thickness) return false;
+  }
+  for (int side = 0; side < 2; ++side) {
+    const double sign = side == 0 ? 1.0 : -1.0;
+    const double r = pr + sign * (reach[side] + side_px) * nr;
+    const double c = pc + sign * (reach[side] + side_px) * nc;
+    if (!free_at(r, c)) return false;
+    const double need = 1.1 * chord + 1.0;
+    const double plus = run(r, c, ur, uc, false, need);
+    if (plus + run(r, c, -ur, -uc, false, need) < need) return false;
+  }
+  return true;
+}
+
 // Floods `domain` (CV_8U 0/255) from its clearance maxima at `res` metres per pixel (steps 6 and
 // 7 of SegmentPlan): `labels` (CV_32S) gets 1-based basin ids numbered by first pixel in
 // row-major order, 0 outside the domain. `bias_px` is added to every clearance in the door test
@@ -584,6 +706,17 @@ int FloodDomain(const cv::Mat& domain, double res, double bias_px, const RasterO
     // Clear width of a passage whose centre has clearance L quarter pixels: about 2 L / 4 - 1 px.
     const double max_door_px = o.max_door_width_m / res + 0.5;
     const float ratio = static_cast<float>(o.door_narrowing_ratio);
+    // Gaps in walls: openings up to max_opening_width_m between jambs up to max_jamb_depth_m
+    // deep (a coarse grid thickens walls by up to a cell on each side), with free space at least
+    // 0.3 m beyond them, that narrow by at least half a pixel from both basins.
+    // Lengths are capped at the image's size, where longer ones change nothing.
+    const double side_px = static_cast<double>(rows + cols);
+    const bool wall_gaps = o.max_jamb_depth_m > 0.0;
+    const double max_opening_px =
+        std::min(side_px, std::max(o.max_opening_width_m, o.max_door_width_m) / res + 0.5);
+    const double max_jamb_px = std::min(side_px, o.max_jamb_depth_m / res + 1.0 + 4.0 * bias_px);
+    const double beyond_px = std::min(side_px, std::max(2.0, 0.3 / res));
+    constexpr float kMinGapDropPx = 0.5f;
     const int offsets[4] = {-pcols, -1, 1, pcols};
     auto assign = [&](int p) {
       const float d = lv[p] / kLevelsPerPx + static_cast<float>(bias_px);
@@ -596,21 +729,38 @@ int FloodDomain(const cv::Mat& domain, double res, double bias_px, const RasterO
           mine = lab[static_cast<size_t>(q)];
         }
       }
-      if (mine < 0) {
-        mine = basins.Add(d);
-      } else {
-        mine = basins.Find(mine);
-        for (const int off : offsets) {
-          const int q = p + off;
-          if (lab[static_cast<size_t>(q)] < 0) continue;
-          const int root = basins.Find(lab[static_cast<size_t>(q)]);
-          if (root == mine) continue;
-          // A door: the passage is narrow and narrower than both basins.
-          const bool door = 2.0 * d - 1.0 <= max_door_px &&
-                            d <= ratio * std::min(basins.peak[static_cast<size_t>(mine)],
-                                                  basins.peak[static_cast<size_t>(root)]);
-          if (!door) mine = basins.Union(mine, root);
+      mine = mine < 0 ? basins.Add(d) : basins.Find(mine);
+      // The image border is (within half a pixel) the nearest obstacle of a pixel of the outside.
+      const int pr = p / pcols;
+      const int pc = p % pcols;
+      const int border = std::min(std::min(pr, rows + 1 - pr), std::min(pc, cols + 1 - pc));
+      if (border * kLevelsPerPx <= lv[p] + 2) basins.outside[static_cast<size_t>(mine)] = 1;
+      for (const int off : offsets) {
+        const int q = p + off;
+        if (lab[static_cast<size_t>(q)] < 0) continue;
+        const int root = basins.Find(lab[static_cast<size_t>(q)]);
+        if (root == mine) continue;
+        // A door: the passage is narrow and narrower than both basins; or a gap in a wall
+        // that narrows from both, decided where the two basins first meet (their saddle).
+        const float lower_peak = std::min(basins.peak[static_cast<size_t>(mine)],
+                                          basins.peak[static_cast<size_t>(root)]);
+        bool door = 2.0 * d - 1.0 <= max_door_px && d <= ratio * lower_peak;
+        // A space never joins the outside through a door-wide passage that narrows from it
+        // (an entrance at the end of a corridor nearly as wide as the door).
+        if (!door && 2.0 * d - 1.0 <= max_door_px && d + kMinGapDropPx <= lower_peak &&
+            (basins.outside[static_cast<size_t>(mine)] ||
+             basins.outside[static_cast<size_t>(root)])) {
+          door = true;
         }
+        if (!door && wall_gaps && 2.0 * d - 1.0 <= max_opening_px &&
+            d + kMinGapDropPx <= lower_peak) {
+          door = basins.WallGap(mine, root);
+          if (!door && GapInWall(lv, rows + 2, pcols, p, max_opening_px, max_jamb_px, beyond_px)) {
+            basins.AddWallGap(mine, root);
+            door = true;
+          }
+        }
+        if (!door) mine = basins.Union(mine, root);
       }
       lab[static_cast<size_t>(p)] = mine;
     };
@@ -673,6 +823,73 @@ int FloodDomain(const cv::Mat& domain, double res, double bias_px, const RasterO
       }
     }
     return n;
+  }
+}
+
+// Furniture against a wall (a desk, a shelf, a cabinet drawn solid or seen by the laser): the
+// parts of the ink (`walls`, CV_8U 0/255) thicker than a wall - kept by an opening by a square
+// two pixels wider than `wall_px` - less the wall behind them (opened pixels of a horizontal or
+// vertical run of ink between two pixels of thin wall), whose pieces are at most `max_extent_px`
+// long and touch the pixels of exactly one region in `labels` (CV_32S): their pixels take that
+// region's label, so the room's area includes the furniture standing in it, as for free-standing
+// furniture. A piece that touches two regions (a thick piece of wall between rooms, furniture
+// against a slanted wall whose strip behind it was not told apart) is left as it is.
+void LabelWallFurniture(const cv::Mat& walls, int wall_px, int max_extent_px, cv::Mat& labels) {
+  const int rows = walls.rows;
+  const int cols = walls.cols;
+  const int k = std::max(3, wall_px + 2);
+  cv::Mat thick = walls.clone();
+  Open(thick, k);
+  if (cv::countNonZero(thick) == 0) return;
+  const cv::Mat thin = walls & ~thick;
+  // The wall behind a piece: opened pixels of an ink run that has thin wall at both ends.
+  cv::Mat behind(rows, cols, CV_8U, cv::Scalar(0));
+  ForEachRowRun(walls, [&](int r, int c0, int c1) {
+    const uint8_t* t = thin.ptr<uint8_t>(r);
+    if (!t[c0] || !t[c1 - 1]) return;
+    const uint8_t* o = thick.ptr<uint8_t>(r);
+    uint8_t* b = behind.ptr<uint8_t>(r);
+    for (int c = c0; c < c1; ++c) b[c] = o[c];
+  });
+  ForEachColumnRun(walls, [&](int c, int r0, int r1) {
+    if (!thin.ptr<uint8_t>(r0)[c] || !thin.ptr<uint8_t>(r1 - 1)[c]) return;
+    for (int r = r0; r < r1; ++r) behind.ptr<uint8_t>(r)[c] |= thick.ptr<uint8_t>(r)[c];
+  });
+  thick &= ~behind;
+  cv::Mat lab;
+  cv::Mat stats;
+  cv::Mat centroids;
+  const int n = cv::connectedComponentsWithStats(thick, lab, stats, centroids, 8, CV_32S);
+  if (n <= 1) return;
+  // The one region each piece touches (0: none yet, -1: more than one).
+  std::vector<int> region(static_cast<size_t>(n), 0);
+  for (int r = 0; r < rows; ++r) {
+    const int* l = lab.ptr<int>(r);
+    for (int c = 0; c < cols; ++c) {
+      const int piece = l[c];
+      if (piece == 0) continue;
+      int& mine = region[static_cast<size_t>(piece)];
+      const int nb[4][2] = {{r - 1, c}, {r + 1, c}, {r, c - 1}, {r, c + 1}};
+      for (const auto& q : nb) {
+        if (q[0] < 0 || q[1] < 0 || q[0] >= rows || q[1] >= cols) continue;
+        const int other = labels.ptr<int>(q[0])[q[1]];
+        if (other <= 0 || other == mine || mine < 0) continue;
+        mine = mine == 0 ? other : -1;
+      }
+    }
+  }
+  for (int i = 1; i < n; ++i) {
+    const bool small = stats.at<int>(i, cv::CC_STAT_WIDTH) <= max_extent_px &&
+                       stats.at<int>(i, cv::CC_STAT_HEIGHT) <= max_extent_px;
+    if (!small) region[static_cast<size_t>(i)] = 0;
+  }
+  for (int r = 0; r < rows; ++r) {
+    const int* l = lab.ptr<int>(r);
+    int* out = labels.ptr<int>(r);
+    for (int c = 0; c < cols; ++c) {
+      const int into = region[static_cast<size_t>(l[c])];
+      if (l[c] != 0 && into > 0) out[c] = into;
+    }
   }
 }
 
@@ -1137,6 +1354,10 @@ Segmentation SegmentPlan(const cv::Mat& classes, const cv::Mat& lean_free, doubl
     lp[i] = new_of_root[static_cast<size_t>(root)];
   }
   seg.region_count = count;
+  // 10. Furniture against the walls belongs to the room it stands in.
+  if (count > 0) {
+    LabelWallFurniture(seg.walls, seg.wall_thickness_px, ceil_px(o.max_clutter_size_m), seg.labels);
+  }
   return seg;
 }
 
