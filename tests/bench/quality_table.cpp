@@ -312,7 +312,7 @@ int OfficeTable(const std::string& dir) {
     int count = 0, rooms = 0, regions = 0, errors = 0;
   };
   std::map<int, Acc> groups;  // 0 unfurnished, 1 furnished, 2 SLAM maps
-  for (const sketch::SynthCase& c : sketch::OfficeFloorTestSet()) {
+  for (const fixtures::SynthCase& c : fixtures::OfficeFloorTestSet()) {
     CaseRun run;
     if (!RunCase(c, dir, run)) return 1;
     const auto& [gen, r, ms, target] = run;
@@ -326,7 +326,7 @@ int OfficeTable(const std::string& dir) {
                   gen.building.spaces.size(), r.status().ToString().c_str());
       continue;
     }
-    const sketch::SegmentationScore s = sketch::ScoreSegmentation(gen.render.labels, r->labels);
+    const fixtures::SegmentationScore s = fixtures::ScoreSegmentation(gen.render.labels, r->labels);
     acc.r += s.recall;
     acc.p += s.precision;
     acc.iou += s.mean_iou;

@@ -20,6 +20,7 @@
 namespace sketchnav::sketch {
 namespace {
 
+using fixtures::OfficeFloorTestSet;
 using fixtures::QualityTestSet;
 using fixtures::RenderCase;
 using fixtures::ScoreSegmentation;
