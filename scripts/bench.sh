@@ -54,6 +54,14 @@ if [[ -x "$BIN/slam_quality" ]]; then
   SLAM_MD="$TMP/slam.md"
 fi
 
+echo "== plan clearances against the pixels of simulated SLAM maps"
+CLEARANCE_MD=""
+if [[ -x "$BIN/plan_clearance" ]]; then
+  mkdir -p "$TMP/clearance"
+  "$BIN/plan_clearance" "$TMP/clearance" | tee "$TMP/clearance.md"
+  CLEARANCE_MD="$TMP/clearance.md"
+fi
+
 echo "== raster property: generated and perturbed plans through RasterToGraph"
 PROPERTY_MD=""
 if [[ -x "$BIN/raster_property" ]]; then
@@ -160,7 +168,7 @@ NPROC=$(nproc)
 DATE=$(date -u +%F)
 COMMIT=$(git -C "$ROOT" rev-parse --short HEAD 2>/dev/null || echo unknown)
 
-SLAM_MD="$SLAM_MD" PROPERTY_MD="$PROPERTY_MD" ALIGN_MD="$ALIGN_MD" CHANGES_MD="$CHANGES_MD" LARGE_MD="$LARGE_MD" "$PY" - "$TMP" "$OUT" "$CPU" "$NPROC" "$DATE" "$COMMIT" "${others[@]}" <<'EOF'
+SLAM_MD="$SLAM_MD" CLEARANCE_MD="$CLEARANCE_MD" PROPERTY_MD="$PROPERTY_MD" ALIGN_MD="$ALIGN_MD" CHANGES_MD="$CHANGES_MD" LARGE_MD="$LARGE_MD" "$PY" - "$TMP" "$OUT" "$CPU" "$NPROC" "$DATE" "$COMMIT" "${others[@]}" <<'EOF'
 import json, os, sys
 tmp, out, cpu, nproc, date, commit = sys.argv[1:7]
 others = sys.argv[7:]
@@ -294,6 +302,23 @@ if slam_md:
     w("connected = the region graph is connected through its portals.")
     w("")
     with open(slam_md) as f:
+        lines.extend(f.read().rstrip("\n").split("\n"))
+clearance_md = os.environ.get("CLEARANCE_MD", "")
+if clearance_md:
+    w("")
+    w("## Plan clearances against the map's pixels (issue 17)")
+    w("")
+    w("`plan_clearance` (tests/bench/plan_clearance.cpp): each building of `SlamTestSet()` mapped")
+    w("as above, exported as trinary PGM + YAML, converted by RasterToGraph and flown by")
+    w("plan::PlanMission (what `sketchnav plan` runs) from the largest region's task point to up to")
+    w("six other regions. For every profile sample, the distance to the nearest occupied pixel of")
+    w("the exported map (its square) is measured on the pixels and compared with the two clearances")
+    w("the plan reports: the planning grid's field (`clearance_m`) and the exact distance to the")
+    w("graph's walls (`wall_clearance_m`), both capped by floor and ceiling. \"above it\" is how much")
+    w("a reported clearance exceeds the truth (at most one pixel is the target), \"below it\" how")
+    w("much the truth exceeds the wall clearance (walls lie inside the obstacle pixels: <= 0).")
+    w("")
+    with open(clearance_md) as f:
         lines.extend(f.read().rstrip("\n").split("\n"))
 property_md = os.environ.get("PROPERTY_MD", "")
 if property_md:

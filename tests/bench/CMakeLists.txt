@@ -67,6 +67,11 @@ add_executable(slam_quality slam_quality.cpp)
 target_link_libraries(slam_quality PRIVATE sketchnav::fixtures opencv_core)
 sketchnav_set_warnings(slam_quality)
 
+# Plans on simulated SLAM maps: their reported clearances against the maps' occupied pixels.
+add_executable(plan_clearance plan_clearance.cpp)
+target_link_libraries(plan_clearance PRIVATE sketchnav::fixtures sketchnav::plan)
+sketchnav_set_warnings(plan_clearance)
+
 # The raster property test at scale: thousands of generated and perturbed plans through
 # RasterToGraph; invalid graphs, the repair net's actions by kind, refusals, time.
 add_executable(raster_property raster_property.cpp)

@@ -31,6 +31,10 @@ constexpr double kMaxOccupiedDepthM = 0.25;
 // lower rows of short pieces (a broken wall, chair legs) are not text.
 constexpr double kMinGridLetterHeightM = 0.15;
 
+// An occupancy grid without unknown cells whose occupied cells are less than this share of the
+// picture is a drawing served with a map_server YAML.
+constexpr double kMaxDrawnInkShare = 0.25;
+
 // Calls fn(row, c0, c1) for every horizontal run [c0, c1) of nonzero pixels of `mask` (CV_8U).
 template <typename Fn>
 void ForEachRowRun(const cv::Mat& mask, Fn&& fn) {
@@ -499,9 +503,9 @@ std::vector<bool> TextBoxes(const std::vector<cv::Rect>& boxes, double letter_px
 // (CV_8U 0/255): every 8-connected piece but text (TextBoxes, letters below `letter_px` and at
 // least `min_letter_px` tall) and but thin curved lines (the door swings of a drawing served as a
 // grid): what an opening by `line_px` + 1 takes from a piece larger than `max_speck_px` pixels
-// is left out where it is a line at least `min_length_px` long that is not a wall stroke
-// (RestoreWallStrokes with `min_length_px`, `min_run_px`). Specks stay: a table leg is a few
-// cells.
+// is left out where it is a line at least `min_length_px` long, not a wall stroke
+// (RestoreWallStrokes with `min_length_px`, `min_run_px`) and not a fringe along what stays.
+// Specks stay: a table leg is a few cells.
 cv::Mat GridObstacles(const cv::Mat& seen, int line_px, double letter_px, int min_letter_px,
                       std::int64_t max_speck_px, int min_length_px, int min_run_px) {
   cv::Mat labels;
@@ -536,15 +540,28 @@ cv::Mat GridObstacles(const cv::Mat& seen, int line_px, double letter_px, int mi
     const cv::Mat before = pieces.clone();
     Open(pieces, line_px + 1);
     RestoreWallStrokes(before, min_length_px, min_run_px, pieces);
-    // What else the opening took goes only where it is a line of some length: the thin fringes
-    // and spurs of a blob come back.
+    // What else the opening took goes only where it is a line of some length that runs free of
+    // what stays: short spurs come back, and so do the thin fringes along a wall's face (most of
+    // their pixels touch the wall), while a door swing touches the wall only at its ends.
     const cv::Mat removed = before & ~pieces;
+    cv::Mat near_kept;
+    cv::dilate(pieces, near_kept, cv::getStructuringElement(cv::MORPH_RECT, cv::Size(3, 3)));
     const int m = cv::connectedComponentsWithStats(removed, labels, stats, centroids, 8, CV_32S);
+    std::vector<int> touching(static_cast<size_t>(m), 0);
+    for (int r = 0; r < seen.rows; ++r) {
+      const int* l = labels.ptr<int>(r);
+      const uint8_t* nk = near_kept.ptr<uint8_t>(r);
+      for (int c = 0; c < seen.cols; ++c) {
+        if (l[c] > 0 && nk[c]) ++touching[static_cast<size_t>(l[c])];
+      }
+    }
     std::vector<uint8_t> back(static_cast<size_t>(m), 0);
     for (int k = 1; k < m; ++k) {
       const int extent =
           std::max(stats.at<int>(k, cv::CC_STAT_WIDTH), stats.at<int>(k, cv::CC_STAT_HEIGHT));
-      back[static_cast<size_t>(k)] = extent < min_length_px ? 255 : 0;
+      const bool fringe =
+          2 * touching[static_cast<size_t>(k)] >= stats.at<int>(k, cv::CC_STAT_AREA);
+      back[static_cast<size_t>(k)] = extent < min_length_px || fringe ? 255 : 0;
     }
     for (int r = 0; r < seen.rows; ++r) {
       const int* l = labels.ptr<int>(r);
@@ -990,9 +1007,14 @@ Segmentation SegmentPlan(const cv::Mat& classes, const cv::Mat& lean_free, doubl
     ink |= cleared;
   }
   // 2. Specks and text: small ink components (small area and small extent) are dropped.
-  // In an occupancy grid every occupied cell is something the laser hit: the obstacles are made
-  // from them below, whatever the segmentation makes of them.
+  // In an occupancy grid every occupied cell is something the laser hit: an obstacle, whatever
+  // the segmentation makes of it (a speck is a table leg, a dashed run a wall). A grid without
+  // unknown cells whose ink is a small share of the picture is a drawing served with a YAML
+  // (white paper around the building; a SLAM export has unknown space, or paints it black):
+  // its text, door swings and other thin curved lines are not obstacles.
   const cv::Mat seen = drawing ? cv::Mat() : ink.clone();
+  const bool drawn_grid = !drawing && cv::countNonZero(unknown) == 0 &&
+                          cv::countNonZero(ink) < kMaxDrawnInkShare * rows * cols;
   SetSmallComponents(ink, ceil_px(o.min_door_width_m), 8, false, ceil_area_px(o.max_speck_area_m2),
                      ink, 0);
   // Text in an occupancy grid (a drawing served with a map_server YAML) is kMinGridLetterHeightM
@@ -1161,10 +1183,15 @@ Segmentation SegmentPlan(const cv::Mat& classes, const cv::Mat& lean_free, doubl
   }
   ink.setTo(0, clutter);
   seg.walls = ink;
-  seg.obstacles = drawing ? (ink | pillars | furniture)
-                          : GridObstacles(seen, line_px, o.min_door_width_m / res, min_letter_px,
-                                          ceil_area_px(o.max_speck_area_m2),
-                                          std::max(3, ceil_px(0.25)), std::max(3, ceil_px(0.25)));
+  if (drawing) {
+    seg.obstacles = ink | pillars | furniture;
+  } else if (drawn_grid) {
+    seg.obstacles = GridObstacles(seen, line_px, o.min_door_width_m / res, min_letter_px,
+                                  ceil_area_px(o.max_speck_area_m2), std::max(3, ceil_px(0.25)),
+                                  std::max(3, ceil_px(0.25)));
+  } else {
+    seg.obstacles = seen;
+  }
 
   // 5. The free space to segment: neither ink nor unknown (clutter counts as free).
   cv::Mat domain = ~(ink | unknown);
