@@ -30,20 +30,17 @@ using fixtures::SynthCaseOutput;
 using fixtures::SynthDoor;
 using fixtures::WriteCasePlan;
 
-class SegmentationQuality : public ::testing::TestWithParam<int> {};
-
-TEST_P(SegmentationQuality, MeetsTarget) {
-  const SynthCase c = QualityTestSet()[static_cast<size_t>(GetParam())];
-  SCOPED_TRACE(c.name);
-  const std::filesystem::path dir = std::filesystem::temp_directory_path() /
-                                    ("sketchnav_quality_" + c.name + "_" +
-                                     std::to_string(::getpid()));
+// Renders case `c`, writes it as `sketch2graph` reads it, converts it with RasterToGraph (the
+// case's resolution for drawings; a SLAM map's YAML carries its own) and scores the labels.
+void ConvertAndScore(const SynthCase& c, SegmentationScore* score) {
+  const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() /
+      ("sketchnav_quality_" + c.name + "_" + std::to_string(::getpid()));
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
   const SynthCaseOutput gen = RenderCase(c);
   const core::Result<std::string> path = WriteCasePlan(c, gen.render, dir.string());
   ASSERT_TRUE(path.ok()) << path.status().ToString();
-
   RasterOptions options;
   if (!c.slam) options.resolution_m = c.resolution_m;
   const core::Result<SketchResult> result = RasterToGraph(*path, options);
@@ -51,8 +48,16 @@ TEST_P(SegmentationQuality, MeetsTarget) {
   ASSERT_TRUE(result.ok()) << result.status().ToString();
   ASSERT_EQ(result->labels.width, gen.render.labels.width);
   ASSERT_EQ(result->labels.height, gen.render.labels.height);
+  *score = ScoreSegmentation(gen.render.labels, result->labels);
+}
 
-  const SegmentationScore s = ScoreSegmentation(gen.render.labels, result->labels);
+class SegmentationQuality : public ::testing::TestWithParam<int> {};
+
+TEST_P(SegmentationQuality, MeetsTarget) {
+  const SynthCase c = QualityTestSet()[static_cast<size_t>(GetParam())];
+  SCOPED_TRACE(c.name);
+  SegmentationScore s;
+  ASSERT_NO_FATAL_FAILURE(ConvertAndScore(c, &s));
   const double target = c.clutter ? 0.90 : 0.95;
   std::printf("quality %-26s rooms %2d regions %2d recall %.3f precision %.3f (target %.2f)\n",
               c.name.c_str(), s.gt_rooms, s.predicted_regions, s.recall, s.precision, target);
@@ -85,8 +90,8 @@ TEST(PortalKinds, MatchTheGeneratorsTruth) {
     if (c.slam) {
       for (const graph::Portal& p : g.portals) {
         ++grid_portals;
-        const bool door = p.width_m <= options.grid_door_max_width_m &&
-                          p.width_m <= options.max_door_width_m;
+        const bool door =
+            p.width_m <= options.grid_door_max_width_m && p.width_m <= options.max_door_width_m;
         EXPECT_EQ(std::string(graph::ToString(p.kind)), door ? "door" : "opening")
             << p.id << " " << p.width_m;
       }
@@ -98,14 +103,13 @@ TEST(PortalKinds, MatchTheGeneratorsTruth) {
       ++truth;
       passages += d.passage ? 1 : 0;
       const core::Vec2 mid = 0.5 * (d.p0 + d.p1);
-      const core::Vec2 mid_px((mid.x() - gen.render.origin_m.x()) / res - 0.5,
-                              gen.render.image.height - (mid.y() - gen.render.origin_m.y()) / res -
-                                  0.5);
+      const core::Vec2 mid_px(
+          (mid.x() - gen.render.origin_m.x()) / res - 0.5,
+          gen.render.image.height - (mid.y() - gen.render.origin_m.y()) / res - 0.5);
       const graph::Portal* best = nullptr;
       double best_dist = (0.5 * d.width_m + 0.3) / res;
       for (const graph::Portal& p : g.portals) {
-        const double dist =
-            (g.floors[0].frame.MetresToPixel(p.Midpoint()) - mid_px).norm();
+        const double dist = (g.floors[0].frame.MetresToPixel(p.Midpoint()) - mid_px).norm();
         if (dist <= best_dist) {
           best_dist = dist;
           best = &p;
@@ -113,15 +117,16 @@ TEST(PortalKinds, MatchTheGeneratorsTruth) {
       }
       if (best == nullptr) continue;
       ++matched;
-      const graph::PortalKind want = d.passage ? graph::PortalKind::kOpening
-                                               : graph::PortalKind::kDoor;
+      const graph::PortalKind want =
+          d.passage ? graph::PortalKind::kOpening : graph::PortalKind::kDoor;
       right += best->kind == want ? 1 : 0;
     }
   }
   std::filesystem::remove_all(dir);
-  std::printf("portal kinds: drawings %d of %d matched right, %d of %d doors found (%d passages); "
-              "%d grid portals\n",
-              right, matched, matched, truth, passages, grid_portals);
+  std::printf(
+      "portal kinds: drawings %d of %d matched right, %d of %d doors found (%d passages); "
+      "%d grid portals\n",
+      right, matched, matched, truth, passages, grid_portals);
   ASSERT_GT(passages, 0);  // the set has both kinds
   ASSERT_GT(grid_portals, 0);
   EXPECT_GE(20 * matched, 19 * truth);
@@ -145,20 +150,8 @@ TEST_P(OfficeFloorQuality, MeetsTarget) {
       std::find_if(set.begin(), set.end(), [](const SynthCase& c) { return c.name == GetParam(); });
   ASSERT_NE(it, set.end());
   const SynthCase& c = *it;
-  const std::filesystem::path dir =
-      std::filesystem::temp_directory_path() /
-      ("sketchnav_office_quality_" + c.name + "_" + std::to_string(::getpid()));
-  std::filesystem::remove_all(dir);
-  std::filesystem::create_directories(dir);
-  const SynthCaseOutput gen = RenderCase(c);
-  const core::Result<std::string> path = WriteCasePlan(c, gen.render, dir.string());
-  ASSERT_TRUE(path.ok()) << path.status().ToString();
-  RasterOptions options;
-  if (!c.slam) options.resolution_m = c.resolution_m;
-  const core::Result<SketchResult> result = RasterToGraph(*path, options);
-  std::filesystem::remove_all(dir);
-  ASSERT_TRUE(result.ok()) << result.status().ToString();
-  const SegmentationScore s = ScoreSegmentation(gen.render.labels, result->labels);
+  SegmentationScore s;
+  ASSERT_NO_FATAL_FAILURE(ConvertAndScore(c, &s));
   std::printf("office %-18s rooms %2d regions %2d recall %.3f precision %.3f IoU %.3f\n",
               c.name.c_str(), s.gt_rooms, s.predicted_regions, s.recall, s.precision, s.mean_iou);
   EXPECT_GE(s.recall, c.clutter ? 0.90 : 0.97);
@@ -171,12 +164,11 @@ INSTANTIATE_TEST_SUITE_P(OfficeFloorSet, OfficeFloorQuality, ::testing::ValuesIn
                            return std::string(param_info.param);
                          });
 
-INSTANTIATE_TEST_SUITE_P(
-    SyntheticSet, SegmentationQuality,
-    ::testing::Range(0, static_cast<int>(QualityTestSet().size())),
-    [](const ::testing::TestParamInfo<int>& param_info) {
-      return QualityTestSet()[static_cast<size_t>(param_info.param)].name;
-    });
+INSTANTIATE_TEST_SUITE_P(SyntheticSet, SegmentationQuality,
+                         ::testing::Range(0, static_cast<int>(QualityTestSet().size())),
+                         [](const ::testing::TestParamInfo<int>& param_info) {
+                           return QualityTestSet()[static_cast<size_t>(param_info.param)].name;
+                         });
 
 }  // namespace
 }  // namespace sketchnav::sketch
