@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <map>
+#include <numeric>
 #include <opencv2/imgproc.hpp>
 #include <optional>
 #include <string>
@@ -563,6 +564,283 @@ std::vector<std::string> PortalsAcrossWalls(const graph::RegionGraph& g, double 
   return out;
 }
 
+// One opening between two regions of a label image: its segments across, as in PortalCandidate
+// (pixel-centre coordinates, col/row), and its length in pixel edges.
+struct LabelOpening {
+  int a = 0;  // smaller label
+  int b = 0;  // larger label
+  Vec2 snap0, snap1;
+  Vec2 fit0, fit1;
+  int edges = 0;
+};
+
+// Every opening between two regions of `labels` (CV_32S, 0 = none), by label pair and then by
+// first edge: the pixel edges between 4-neighbours of two labels, grouped into openings
+// (ClusterOpenings), each with the segment fitted to it (FitOpening) and that segment moved to
+// the opening's narrowest cross-section within `max_snap_px` (SnapToNarrowest).
+std::vector<LabelOpening> FindOpenings(const cv::Mat& labels, int max_snap_px) {
+  std::vector<EdgePoint> edges;
+  for (int r = 0; r < labels.rows; ++r) {
+    const int* l = labels.ptr<int>(r);
+    const int* below = r + 1 < labels.rows ? labels.ptr<int>(r + 1) : nullptr;
+    for (int c = 0; c < labels.cols; ++c) {
+      const int k = l[c];
+      if (k == 0) continue;
+      if (c + 1 < labels.cols && l[c + 1] != 0 && l[c + 1] != k) {
+        edges.push_back({std::min(k, l[c + 1]), std::max(k, l[c + 1]), 2 * r, 2 * c + 1});
+      }
+      if (below && below[c] != 0 && below[c] != k) {
+        edges.push_back({std::min(k, below[c]), std::max(k, below[c]), 2 * r + 1, 2 * c});
+      }
+    }
+  }
+  std::sort(edges.begin(), edges.end());
+  std::vector<LabelOpening> out;
+  for (size_t i = 0; i < edges.size();) {
+    size_t j = i;
+    while (j < edges.size() && edges[j].a == edges[i].a && edges[j].b == edges[i].b) ++j;
+    for (const std::vector<Vec2>& opening : ClusterOpenings(edges, i, j)) {
+      std::vector<Vec2> along;
+      along.reserve(opening.size());
+      for (const Vec2& p : opening) {
+        // A vertical edge (between horizontal neighbours) has a fractional column.
+        const bool vertical = std::abs(p.x() - std::round(p.x())) > 0.25;
+        along.push_back(vertical ? Vec2(0.0, 1.0) : Vec2(1.0, 0.0));
+      }
+      LabelOpening o;
+      o.a = edges[i].a;
+      o.b = edges[i].b;
+      o.edges = static_cast<int>(opening.size());
+      std::tie(o.fit0, o.fit1) = FitOpening(opening, along);
+      o.snap0 = o.fit0;
+      o.snap1 = o.fit1;
+      SnapToNarrowest(labels, o.a, o.b, max_snap_px, &o.snap0, &o.snap1);
+      out.push_back(o);
+    }
+    i = j;
+  }
+  return out;
+}
+
+// Union-find over labels; the lowest label of a set is its root (deterministic).
+struct LabelSets {
+  std::vector<int> parent;
+
+  explicit LabelSets(int n) : parent(static_cast<size_t>(n) + 1) {
+    std::iota(parent.begin(), parent.end(), 0);
+  }
+  int Find(int x) {
+    while (parent[static_cast<size_t>(x)] != x) {
+      parent[static_cast<size_t>(x)] = parent[static_cast<size_t>(parent[static_cast<size_t>(x)])];
+      x = parent[static_cast<size_t>(x)];
+    }
+    return x;
+  }
+  bool Unite(int a, int b) {
+    a = Find(a);
+    b = Find(b);
+    if (a == b) return false;
+    parent[static_cast<size_t>(std::max(a, b))] = std::min(a, b);
+    return true;
+  }
+};
+
+// What JoinFans did: regions merged into a neighbour, regions dropped.
+struct FanJoin {
+  int merged = 0;
+  int dropped = 0;
+};
+
+// Laser fans: the wedges of free space a laser sees through a gap (a door ajar, a window, a
+// crack between furniture) become regions of their own that only an opening narrower than
+// `min_door_width_m` joins to the rest, so no portal reaches them. Regions joined by door-wide
+// openings (`openings`, of `seg.labels`) form groups; every group but the largest (by area)
+// whose regions are all at most `max_fan_width_m` wide at their widest (twice the largest
+// distance from a pixel to the region's edge, plus one pixel) goes with the region beyond its
+// longest opening to another group: the fan stays with the room it opens from, and the graph
+// stays connected. Repeated until no such group is left (each round joins every such group to
+// another, so few rounds). A group left with no opening to another group and narrower than
+// `min_door_width_m` everywhere (a bundle of single rays, cut off by unknown cracks) is dropped.
+// Wider groups without a door-wide opening are kept: rooms the map shows no way into. The labels
+// are renumbered by first pixel in row-major order and `seg.region_count` updated.
+// O(pixels + openings) per round.
+FanJoin JoinFans(const std::vector<LabelOpening>& openings, double res, const RasterOptions& o,
+                 raster::Segmentation& seg) {
+  FanJoin out;
+  const int n = seg.region_count;
+  cv::Mat& labels = seg.labels;
+  const int rows = labels.rows;
+  const int cols = labels.cols;
+  if (n <= 1 || o.max_fan_width_m <= 0.0) return out;
+  SKETCHNAV_CHECK(labels.isContinuous());
+  int* lp = labels.ptr<int>(0);
+  const size_t npx = static_cast<size_t>(rows) * static_cast<size_t>(cols);
+  std::vector<int64_t> area(static_cast<size_t>(n) + 1, 0);
+  for (size_t i = 0; i < npx; ++i) ++area[static_cast<size_t>(lp[i])];
+  std::vector<uint8_t> door(openings.size(), 0);
+  for (size_t i = 0; i < openings.size(); ++i) {
+    door[i] = (openings[i].snap1 - openings[i].snap0).norm() * res >= o.min_door_width_m;
+  }
+  // Groups of the merged regions `regions` (door-wide openings join them) and their count.
+  LabelSets regions(n);
+  auto groups = [&]() {
+    LabelSets g = regions;
+    for (size_t i = 0; i < openings.size(); ++i) {
+      if (door[i]) g.Unite(openings[i].a, openings[i].b);
+    }
+    int count = 0;
+    for (int k = 1; k <= n; ++k) count += area[static_cast<size_t>(k)] > 0 && g.Find(k) == k;
+    return std::make_pair(g, count);
+  };
+  auto [first_groups, first_count] = groups();
+  if (first_count <= 1) return out;
+  // The largest group (by area; ties: the lowest label) is the building; fans join it or others.
+  int main_label = 0;
+  {
+    std::vector<int64_t> group_area(static_cast<size_t>(n) + 1, 0);
+    for (int k = 1; k <= n; ++k) {
+      group_area[static_cast<size_t>(first_groups.Find(k))] += area[static_cast<size_t>(k)];
+    }
+    for (int k = 1; k <= n; ++k) {
+      if (group_area[static_cast<size_t>(k)] > group_area[static_cast<size_t>(main_label)]) {
+        main_label = k;
+      }
+    }
+  }
+
+  // Widest point of each region, in pixels: the clearance to the region's edge (distance to the
+  // nearest pixel that is not inside the same region with all four neighbours), doubled, plus
+  // the edge pixel. One distance transform over the pixels of the regions outside the largest
+  // group (their bounding box).
+  std::vector<double> width_px(static_cast<size_t>(n) + 1, 0.0);
+  {
+    const int main_group = first_groups.Find(main_label);
+    int r0 = rows, r1 = -1, c0 = cols, c1 = -1;
+    for (int r = 0; r < rows; ++r) {
+      const int* l = labels.ptr<int>(r);
+      for (int c = 0; c < cols; ++c) {
+        if (l[c] == 0 || first_groups.Find(l[c]) == main_group) continue;
+        r0 = std::min(r0, r);
+        r1 = std::max(r1, r);
+        c0 = std::min(c0, c);
+        c1 = std::max(c1, c);
+      }
+    }
+    if (r1 < 0) return out;
+    const cv::Rect box(c0, r0, c1 - c0 + 1, r1 - r0 + 1);
+    cv::Mat inner(box.size(), CV_8U, cv::Scalar(0));
+    for (int r = r0; r <= r1; ++r) {
+      const int* l = labels.ptr<int>(r);
+      const int* up = r > 0 ? labels.ptr<int>(r - 1) : nullptr;
+      const int* down = r + 1 < rows ? labels.ptr<int>(r + 1) : nullptr;
+      uint8_t* m = inner.ptr<uint8_t>(r - r0);
+      for (int c = c0; c <= c1; ++c) {
+        const int k = l[c];
+        const bool inside = k != 0 && up && down && c > 0 && c + 1 < cols && up[c] == k &&
+                            down[c] == k && l[c - 1] == k && l[c + 1] == k;
+        m[c - c0] = inside ? 255 : 0;
+      }
+    }
+    const cv::Mat dt = raster::ExactDistance(inner);
+    for (int r = r0; r <= r1; ++r) {
+      const int* l = labels.ptr<int>(r);
+      const float* d = dt.ptr<float>(r - r0);
+      for (int c = c0; c <= c1; ++c) {
+        if (l[c] == 0) continue;
+        double& w = width_px[static_cast<size_t>(l[c])];
+        w = std::max(w, 2.0 * d[c - c0] + 1.0);
+      }
+    }
+  }
+  const double max_fan_px = o.max_fan_width_m / res;
+
+  // Per group: a region wider than a fan, a region at least door-wide, an opening to another
+  // group.
+  std::vector<uint8_t> wide(static_cast<size_t>(n) + 1, 0);
+  std::vector<uint8_t> door_wide(static_cast<size_t>(n) + 1, 0);
+  std::vector<uint8_t> open(static_cast<size_t>(n) + 1, 0);
+  auto describe = [&](LabelSets& g) {
+    std::fill(wide.begin(), wide.end(), 0);
+    std::fill(door_wide.begin(), door_wide.end(), 0);
+    std::fill(open.begin(), open.end(), 0);
+    for (int k = 1; k <= n; ++k) {
+      if (area[static_cast<size_t>(k)] == 0) continue;
+      const size_t root = static_cast<size_t>(g.Find(k));
+      wide[root] |= width_px[static_cast<size_t>(k)] > max_fan_px ? 1 : 0;
+      door_wide[root] |= width_px[static_cast<size_t>(k)] * res >= o.min_door_width_m ? 1 : 0;
+    }
+    for (const LabelOpening& op : openings) {
+      const int ga = g.Find(op.a);
+      const int gb = g.Find(op.b);
+      if (ga != gb) open[static_cast<size_t>(ga)] = open[static_cast<size_t>(gb)] = 1;
+    }
+  };
+
+  // Rounds: every fan group joins the group beyond its longest opening.
+  std::vector<int> best(static_cast<size_t>(n) + 1, -1);
+  while (true) {
+    auto [g, count] = groups();
+    if (count <= 1) break;
+    const int main_group = g.Find(main_label);
+    describe(g);
+    std::fill(best.begin(), best.end(), -1);
+    for (size_t i = 0; i < openings.size(); ++i) {
+      const int ga = g.Find(openings[i].a);
+      const int gb = g.Find(openings[i].b);
+      if (ga == gb) continue;
+      for (const int side : {ga, gb}) {
+        if (side == main_group || wide[static_cast<size_t>(side)]) continue;
+        int& b = best[static_cast<size_t>(side)];
+        if (b < 0 || openings[i].edges > openings[static_cast<size_t>(b)].edges) {
+          b = static_cast<int>(i);
+        }
+      }
+    }
+    bool any = false;
+    for (int k = 1; k <= n; ++k) {
+      const int b = best[static_cast<size_t>(k)];
+      if (b < 0) continue;
+      if (regions.Unite(openings[static_cast<size_t>(b)].a, openings[static_cast<size_t>(b)].b)) {
+        ++out.merged;
+        any = true;
+      }
+    }
+    if (!any) break;
+  }
+
+  // Fan groups with no opening to another group that are narrower than a door everywhere are
+  // single rays cut off by unknown, no room: they are dropped.
+  LabelSets fg = groups().first;
+  const int main_group = fg.Find(main_label);
+  describe(fg);
+  std::vector<uint8_t> gone(static_cast<size_t>(n) + 1, 0);
+  for (int k = 1; k <= n; ++k) {
+    const size_t root = static_cast<size_t>(fg.Find(k));
+    if (area[static_cast<size_t>(k)] == 0 || static_cast<int>(root) == main_group || wide[root]) {
+      continue;
+    }
+    if (open[root] || door_wide[root]) continue;
+    gone[static_cast<size_t>(k)] = 1;
+    ++out.dropped;
+  }
+  if (out.merged == 0 && out.dropped == 0) return out;
+  // Renumber: merged regions take one label, dropped ones 0.
+  std::vector<int> number(static_cast<size_t>(n) + 1, 0);
+  int count = 0;
+  for (size_t i = 0; i < npx; ++i) {
+    if (lp[i] == 0) continue;
+    if (gone[static_cast<size_t>(lp[i])]) {
+      lp[i] = 0;
+      continue;
+    }
+    int& id = number[static_cast<size_t>(regions.Find(lp[i]))];
+    if (id == 0) id = ++count;
+    lp[i] = id;
+  }
+  seg.region_count = count;
+  return out;
+}
+
 }  // namespace
 
 Result<SketchResult> RasterToGraph(const std::string& path, const RasterOptions& options) {
@@ -617,8 +895,18 @@ Result<SketchResult> RasterToGraph(const std::string& path, const RasterOptions&
   frame.origin = in.origin;
   frame.unit_scale_m = 1.0;
 
-  const int n = seg.region_count;
   MakeWellComposed(seg.labels);
+  // Portals move at most this far (pixels) to the narrowest cross-section of their opening,
+  // staying well within a wall's half thickness of the region boundaries.
+  const int max_snap_px =
+      std::max(1, raster::PixelCount(std::floor(0.1 / res + 1e-9), std::max(rows, cols) + 1));
+  std::vector<LabelOpening> openings = FindOpenings(seg.labels, max_snap_px);
+  const FanJoin fans = JoinFans(openings, res, options, seg);
+  if (fans.merged > 0 || fans.dropped > 0) {
+    MakeWellComposed(seg.labels);
+    openings = FindOpenings(seg.labels, max_snap_px);
+  }
+  const int n = seg.region_count;
   // Task points: the centre of the cell farthest from any cell not wholly inside one region
   // (walls, pillars, unknown, outside, other regions), on the segmentation grid; ties go to the
   // first cell in row-major order. Regions without a whole cell fall back to the polygon's pole
@@ -660,10 +948,8 @@ Result<SketchResult> RasterToGraph(const std::string& path, const RasterOptions&
   std::vector<RegionPixels> px(static_cast<size_t>(n) + 1);
   std::vector<cv::Point> lo(static_cast<size_t>(n) + 1, cv::Point(cols, rows));
   std::vector<cv::Point> hi(static_cast<size_t>(n) + 1, cv::Point(-1, -1));
-  std::vector<EdgePoint> edges;
   for (int r = 0; r < rows; ++r) {
     const int* l = seg.labels.ptr<int>(r);
-    const int* below = r + 1 < rows ? seg.labels.ptr<int>(r + 1) : nullptr;
     for (int c = 0; c < cols; ++c) {
       const int k = l[c];
       if (k == 0) continue;
@@ -673,12 +959,6 @@ Result<SketchResult> RasterToGraph(const std::string& path, const RasterOptions&
       lo[static_cast<size_t>(k)].y = std::min(lo[static_cast<size_t>(k)].y, r);
       hi[static_cast<size_t>(k)].x = std::max(hi[static_cast<size_t>(k)].x, c);
       hi[static_cast<size_t>(k)].y = std::max(hi[static_cast<size_t>(k)].y, r);
-      if (c + 1 < cols && l[c + 1] != 0 && l[c + 1] != k) {
-        edges.push_back({std::min(k, l[c + 1]), std::max(k, l[c + 1]), 2 * r, 2 * c + 1});
-      }
-      if (below && below[c] != 0 && below[c] != k) {
-        edges.push_back({std::min(k, below[c]), std::max(k, below[c]), 2 * r + 1, 2 * c});
-      }
     }
   }
 
@@ -769,38 +1049,20 @@ Result<SketchResult> RasterToGraph(const std::string& path, const RasterOptions&
   // cracks in a wall (broken SLAM walls), not doors. Each opening offers two segments: the one
   // moved to the narrowest cross-section of the opening (its jambs), and the fitted one on the
   // pixel boundary between the two regions.
-  std::sort(edges.begin(), edges.end());
-  // Portals move at most this far (pixels) to the narrowest cross-section of their opening,
-  // staying well within a wall's half thickness of the region boundaries.
-  const int max_snap_px =
-      std::max(1, raster::PixelCount(std::floor(0.1 / res + 1e-9), std::max(rows, cols) + 1));
   std::vector<PortalCandidate> candidates;
-  for (size_t i = 0; i < edges.size();) {
-    size_t j = i;
-    while (j < edges.size() && edges[j].a == edges[i].a && edges[j].b == edges[i].b) ++j;
-    const int ra = region_of[static_cast<size_t>(edges[i].a)];
-    const int rb = region_of[static_cast<size_t>(edges[i].b)];
-    if (ra >= 0 && rb >= 0) {
-      for (const std::vector<Vec2>& opening : ClusterOpenings(edges, i, j)) {
-        std::vector<Vec2> along;
-        along.reserve(opening.size());
-        for (const Vec2& p : opening) {
-          // A vertical edge (between horizontal neighbours) has a fractional column.
-          const bool vertical = std::abs(p.x() - std::round(p.x())) > 0.25;
-          along.push_back(vertical ? Vec2(0.0, 1.0) : Vec2(1.0, 0.0));
-        }
-        PortalCandidate c;
-        c.a = ra;
-        c.b = rb;
-        std::tie(c.fit0, c.fit1) = FitOpening(opening, along);
-        c.snap0 = c.fit0;
-        c.snap1 = c.fit1;
-        SnapToNarrowest(seg.labels, edges[i].a, edges[i].b, max_snap_px, &c.snap0, &c.snap1);
-        if ((c.snap1 - c.snap0).norm() * res < options.min_door_width_m) continue;
-        candidates.push_back(c);
-      }
-    }
-    i = j;
+  for (const LabelOpening& op : openings) {
+    const int ra = region_of[static_cast<size_t>(op.a)];
+    const int rb = region_of[static_cast<size_t>(op.b)];
+    if (ra < 0 || rb < 0) continue;
+    if ((op.snap1 - op.snap0).norm() * res < options.min_door_width_m) continue;
+    PortalCandidate c;
+    c.a = ra;
+    c.b = rb;
+    c.snap0 = op.snap0;
+    c.snap1 = op.snap1;
+    c.fit0 = op.fit0;
+    c.fit1 = op.fit1;
+    candidates.push_back(c);
   }
   const PortalPlacement placement =
       PlacePortals(frame, candidates, exact, graph::ValidationOptions{}.portal_tolerance_m, g);

@@ -42,7 +42,8 @@ core::Status RasterOptions::Validate() const {
                 {"max_pillar_size_m", max_pillar_size_m},
                 {"max_line_width_m", max_line_width_m},
                 {"segmentation_resolution_m", segmentation_resolution_m},
-                {"max_facade_gap_m", max_facade_gap_m}};
+                {"max_facade_gap_m", max_facade_gap_m},
+                {"max_fan_width_m", max_fan_width_m}};
   for (const auto& f : finite) {
     if (!std::isfinite(f.value)) return Bad(f.name, f.value, "must be a finite number");
   }
@@ -69,6 +70,7 @@ core::Status RasterOptions::Validate() const {
     return Bad("grid_door_max_width_m", grid_door_max_width_m, "must be > 0");
   }
   if (max_facade_gap_m < 0.0) return Bad("max_facade_gap_m", max_facade_gap_m, "must be >= 0");
+  if (max_fan_width_m < 0.0) return Bad("max_fan_width_m", max_fan_width_m, "must be >= 0");
   if (max_speck_area_m2 < 0.0) return Bad("max_speck_area_m2", max_speck_area_m2, "must be >= 0");
   if (min_region_area_m2 < 0.0) {
     return Bad("min_region_area_m2", min_region_area_m2, "must be >= 0");

@@ -312,6 +312,64 @@ TEST(RasterOptionsTest, GridDoorMaxWidthMustBePositive) {
             "RasterOptions.grid_door_max_width_m = nan: must be a finite number");
 }
 
+// An occupancy grid (unknown 205 around, 10 m x 10 m at 0.05 m/px): a 5 m room with 2 px walls,
+// a 0.3 m crack in its right wall, and beyond it a wedge of free space reaching into unknown,
+// from the crack's 0.3 m to `fan_end_px` wide 3.4 m out (the laser's view through the crack);
+// below the room, a 0.4 m x 4 m strip of free space that touches nothing (a bundle of rays).
+cv::Mat RoomWithFan(int fan_end_px) {
+  cv::Mat img(200, 200, CV_8U, cv::Scalar(205));
+  cv::rectangle(img, cv::Rect(18, 18, 104, 104), cv::Scalar(0), cv::FILLED);
+  cv::rectangle(img, cv::Rect(20, 20, 100, 100), cv::Scalar(254), cv::FILLED);
+  cv::rectangle(img, cv::Rect(120, 67, 2, 6), cv::Scalar(254), cv::FILLED);
+  const std::vector<cv::Point> wedge = {{122, 67},
+                                        {190, 70 - fan_end_px / 2},
+                                        {190, 70 + fan_end_px / 2},
+                                        {122, 72}};
+  cv::fillConvexPoly(img, wedge, cv::Scalar(254));
+  cv::rectangle(img, cv::Rect(30, 150, 80, 8), cv::Scalar(254), cv::FILLED);
+  return img;
+}
+
+TEST_F(RasterGraphTest, LaserFanStaysWithItsRoom) {
+  const std::string yaml = WriteText(
+      "fan.yaml", "image: fan.pgm\nresolution: 0.05\norigin: [0.0, 0.0, 0.0]\nnegate: 0\n"
+                  "occupied_thresh: 0.65\nfree_thresh: 0.196\n");
+  // A fan 1.5 m wide at its end: no portal crosses the crack, so it goes with the room; the
+  // strip of rays, narrower than a door and touching no region, is no region.
+  Save("fan.pgm", RoomWithFan(30));
+  auto r = RasterToGraph(yaml, RasterOptions());
+  ASSERT_TRUE(r.ok()) << r.status().ToString();
+  EXPECT_TRUE(graph::ValidateGraph(r->graph).ok());
+  ASSERT_EQ(r->graph.regions.size(), 1u);
+  EXPECT_TRUE(r->graph.portals.empty());
+  EXPECT_EQ(r->labels.at(70, 70), 1);   // the room
+  EXPECT_EQ(r->labels.at(170, 70), 1);  // the fan
+  EXPECT_EQ(r->labels.at(70, 153), 0);  // the strip
+  // Kept as segmented: the fan and the strip are regions of their own, unreachable.
+  RasterOptions keep;
+  keep.max_fan_width_m = 0.0;
+  r = RasterToGraph(yaml, keep);
+  ASSERT_TRUE(r.ok()) << r.status().ToString();
+  EXPECT_EQ(r->graph.regions.size(), 3u);
+  EXPECT_TRUE(r->graph.portals.empty());
+  // A wedge 4 m wide at its end is wider than a fan: a space of its own that the map shows no
+  // way into.
+  Save("fan.pgm", RoomWithFan(80));
+  r = RasterToGraph(yaml, RasterOptions());
+  ASSERT_TRUE(r.ok()) << r.status().ToString();
+  EXPECT_EQ(r->graph.regions.size(), 2u);
+  EXPECT_TRUE(r->graph.portals.empty());
+  EXPECT_NE(r->labels.at(70, 70), r->labels.at(170, 70));
+}
+
+TEST(RasterOptionsTest, MaxFanWidthMustBeNonNegative) {
+  RasterOptions o;
+  o.max_fan_width_m = -1.0;
+  EXPECT_EQ(o.Validate().message(), "RasterOptions.max_fan_width_m = -1: must be >= 0");
+  o.max_fan_width_m = std::nan("");
+  EXPECT_EQ(o.Validate().message(), "RasterOptions.max_fan_width_m = nan: must be a finite number");
+}
+
 TEST_F(RasterGraphTest, WideOpeningIsNotADoor) {
   cv::Mat img = TwoRooms(4);
   cv::rectangle(img, cv::Rect(98, 14, 4, 70), cv::Scalar(255), cv::FILLED);  // 3.5 m gap

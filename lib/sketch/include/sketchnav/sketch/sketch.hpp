@@ -123,6 +123,14 @@ struct RasterOptions {
   /// rule for drawings (their outside is the paper around the building). SketchStats' coverage
   /// figures count the free space inside. Default 3.0.
   double max_facade_gap_m = 3.0;
+  /// Laser fans: a group of regions that only openings narrower than `min_door_width_m` join
+  /// to the rest (wedges of free space seen through a door ajar, a window or a crack), whose
+  /// regions are at most this wide at their widest (m, >= 0), is merged into the region beyond
+  /// its longest opening, so the fan stays with the room it opens from; one that touches no
+  /// other region and is narrower than `min_door_width_m` everywhere (single rays cut off by
+  /// unknown) is dropped. Wider groups are rooms the map shows no way into and stay apart.
+  /// 0 = keep every region as segmented. Default 2.0.
+  double max_fan_width_m = 2.0;
   /// Also export the outlines of what a vehicle cannot pass (in a drawing the walls, pillars and
   /// solid furniture, not text or thin lines; in an occupancy grid every occupied cell) as graph
   /// walls: closed polylines through the centres
