@@ -715,11 +715,15 @@ FanJoin JoinFans(const std::vector<LabelOpening>& openings, double res, const Ra
   std::vector<double> width_px(static_cast<size_t>(n) + 1, 0.0);
   {
     const int main_group = first_groups.Find(main_label);
+    std::vector<uint8_t> in_main(static_cast<size_t>(n) + 1, 1);
+    for (int k = 1; k <= n; ++k) {
+      in_main[static_cast<size_t>(k)] = first_groups.Find(k) == main_group ? 1 : 0;
+    }
     int r0 = rows, r1 = -1, c0 = cols, c1 = -1;
     for (int r = 0; r < rows; ++r) {
       const int* l = labels.ptr<int>(r);
       for (int c = 0; c < cols; ++c) {
-        if (l[c] == 0 || first_groups.Find(l[c]) == main_group) continue;
+        if (in_main[static_cast<size_t>(l[c])]) continue;
         r0 = std::min(r0, r);
         r1 = std::max(r1, r);
         c0 = std::min(c0, c);
