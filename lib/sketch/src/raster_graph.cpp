@@ -1,4 +1,5 @@
-// RasterToGraph: load -> classify -> segment -> polygons, portals, task points, walls -> graph.
+// RasterToGraph: load -> classify -> segment -> laser fans joined -> polygons, portals, task
+// points, walls -> graph.
 
 #include <Eigen/Eigenvalues>
 #include <algorithm>
@@ -904,6 +905,8 @@ Result<SketchResult> RasterToGraph(const std::string& path, const RasterOptions&
   // staying well within a wall's half thickness of the region boundaries.
   const int max_snap_px =
       std::max(1, raster::PixelCount(std::floor(0.1 / res + 1e-9), std::max(rows, cols) + 1));
+  // Fans that no portal would reach join the region they open from; the openings are found
+  // again on the labels that result.
   std::vector<LabelOpening> openings = FindOpenings(seg.labels, max_snap_px);
   const FanJoin fans = JoinFans(openings, res, options, seg);
   if (fans.merged > 0 || fans.dropped > 0) {
