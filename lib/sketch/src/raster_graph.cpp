@@ -660,9 +660,10 @@ struct FanJoin {
 // distance from a pixel to the region's edge, plus one pixel) goes with the region beyond its
 // longest opening to another group: the fan stays with the room it opens from, and the graph
 // stays connected. Repeated until no such group is left (each round joins every such group to
-// another, so few rounds). A group left with no opening to another group and narrower than
-// `min_door_width_m` everywhere (a bundle of single rays, cut off by unknown cracks) is dropped.
-// Wider groups without a door-wide opening are kept: rooms the map shows no way into. The labels
+// another, so few rounds). A group left with no opening to another group that is narrower than
+// `min_door_width_m` everywhere (a bundle of single rays) or no larger than a square of
+// `max_fan_width_m` (a sliver of a fan), both cut off by unknown cracks, is dropped. Wider and
+// larger groups without a door-wide opening are kept: rooms the map shows no way into. The labels
 // are renumbered by first pixel in row-major order and `seg.region_count` updated.
 // O(pixels + openings) per round.
 FanJoin JoinFans(const std::vector<LabelOpening>& openings, double res, const RasterOptions& o,
@@ -760,19 +761,22 @@ FanJoin JoinFans(const std::vector<LabelOpening>& openings, double res, const Ra
   const double max_fan_px = o.max_fan_width_m / res;
 
   // Per group: a region wider than a fan, a region at least door-wide, an opening to another
-  // group.
+  // group; its area.
   std::vector<uint8_t> wide(static_cast<size_t>(n) + 1, 0);
+  std::vector<int64_t> group_px(static_cast<size_t>(n) + 1, 0);
   std::vector<uint8_t> door_wide(static_cast<size_t>(n) + 1, 0);
   std::vector<uint8_t> open(static_cast<size_t>(n) + 1, 0);
   auto describe = [&](LabelSets& g) {
     std::fill(wide.begin(), wide.end(), 0);
     std::fill(door_wide.begin(), door_wide.end(), 0);
+    std::fill(group_px.begin(), group_px.end(), 0);
     std::fill(open.begin(), open.end(), 0);
     for (int k = 1; k <= n; ++k) {
       if (area[static_cast<size_t>(k)] == 0) continue;
       const size_t root = static_cast<size_t>(g.Find(k));
       wide[root] |= width_px[static_cast<size_t>(k)] > max_fan_px ? 1 : 0;
       door_wide[root] |= width_px[static_cast<size_t>(k)] * res >= o.min_door_width_m ? 1 : 0;
+      group_px[root] += area[static_cast<size_t>(k)];
     }
     for (const LabelOpening& op : openings) {
       const int ga = g.Find(op.a);
@@ -813,18 +817,23 @@ FanJoin JoinFans(const std::vector<LabelOpening>& openings, double res, const Ra
     if (!any) break;
   }
 
-  // Fan groups with no opening to another group that are narrower than a door everywhere are
-  // single rays cut off by unknown, no room: they are dropped.
+  // Fan groups with no opening to another group that are narrower than a door everywhere (single
+  // rays cut off by unknown) or no larger than a square of max_fan_width_m (a sliver of a fan cut
+  // off by unknown cracks) are no room: they are dropped.
   LabelSets fg = groups().first;
   const int main_group = fg.Find(main_label);
   describe(fg);
+  const double max_sliver_px = max_fan_px * max_fan_px;
   std::vector<uint8_t> gone(static_cast<size_t>(n) + 1, 0);
   for (int k = 1; k <= n; ++k) {
     const size_t root = static_cast<size_t>(fg.Find(k));
     if (area[static_cast<size_t>(k)] == 0 || static_cast<int>(root) == main_group || wide[root]) {
       continue;
     }
-    if (open[root] || door_wide[root]) continue;
+    if (open[root] ||
+        (door_wide[root] && static_cast<double>(group_px[root]) > max_sliver_px)) {
+      continue;
+    }
     gone[static_cast<size_t>(k)] = 1;
     ++out.dropped;
   }

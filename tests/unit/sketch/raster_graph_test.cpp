@@ -315,7 +315,8 @@ TEST(RasterOptionsTest, GridDoorMaxWidthMustBePositive) {
 // An occupancy grid (unknown 205 around, 10 m x 10 m at 0.05 m/px): a 5 m room with 2 px walls,
 // a 0.3 m crack in its right wall, and beyond it a wedge of free space reaching into unknown,
 // from the crack's 0.3 m to `fan_end_px` wide 3.4 m out (the laser's view through the crack);
-// below the room, a 0.4 m x 4 m strip of free space that touches nothing (a bundle of rays).
+// below the room, a 0.4 m x 4 m strip of free space that touches nothing (a bundle of rays);
+// beside it a 1.2 m x 2.5 m patch and a 1.5 m x 4 m patch, both touching nothing.
 cv::Mat RoomWithFan(int fan_end_px) {
   cv::Mat img(200, 200, CV_8U, cv::Scalar(205));
   cv::rectangle(img, cv::Rect(18, 18, 104, 104), cv::Scalar(0), cv::FILLED);
@@ -327,6 +328,8 @@ cv::Mat RoomWithFan(int fan_end_px) {
                                         {122, 72}};
   cv::fillConvexPoly(img, wedge, cv::Scalar(254));
   cv::rectangle(img, cv::Rect(30, 150, 80, 8), cv::Scalar(254), cv::FILLED);
+  cv::rectangle(img, cv::Rect(140, 125, 50, 24), cv::Scalar(254), cv::FILLED);
+  cv::rectangle(img, cv::Rect(100, 165, 80, 30), cv::Scalar(254), cv::FILLED);
   return img;
 }
 
@@ -335,29 +338,32 @@ TEST_F(RasterGraphTest, LaserFanStaysWithItsRoom) {
       "fan.yaml", "image: fan.pgm\nresolution: 0.05\norigin: [0.0, 0.0, 0.0]\nnegate: 0\n"
                   "occupied_thresh: 0.65\nfree_thresh: 0.196\n");
   // A fan 1.5 m wide at its end: no portal crosses the crack, so it goes with the room; the
-  // strip of rays, narrower than a door and touching no region, is no region.
+  // strip of rays (narrower than a door) and the smaller patch (under 2 m x 2 m), touching no
+  // region, are no region; the larger patch is a space the map shows no way into.
   Save("fan.pgm", RoomWithFan(30));
   auto r = RasterToGraph(yaml, RasterOptions());
   ASSERT_TRUE(r.ok()) << r.status().ToString();
   EXPECT_TRUE(graph::ValidateGraph(r->graph).ok());
-  ASSERT_EQ(r->graph.regions.size(), 1u);
+  ASSERT_EQ(r->graph.regions.size(), 2u);
   EXPECT_TRUE(r->graph.portals.empty());
-  EXPECT_EQ(r->labels.at(70, 70), 1);   // the room
-  EXPECT_EQ(r->labels.at(170, 70), 1);  // the fan
-  EXPECT_EQ(r->labels.at(70, 153), 0);  // the strip
-  // Kept as segmented: the fan and the strip are regions of their own, unreachable.
+  EXPECT_EQ(r->labels.at(70, 70), 1);    // the room
+  EXPECT_EQ(r->labels.at(170, 70), 1);   // the fan
+  EXPECT_EQ(r->labels.at(70, 153), 0);   // the strip
+  EXPECT_EQ(r->labels.at(165, 137), 0);  // the smaller patch
+  EXPECT_EQ(r->labels.at(140, 180), 2);  // the larger patch
+  // Kept as segmented: the fan, the strip and the patches are regions of their own, unreachable.
   RasterOptions keep;
   keep.max_fan_width_m = 0.0;
   r = RasterToGraph(yaml, keep);
   ASSERT_TRUE(r.ok()) << r.status().ToString();
-  EXPECT_EQ(r->graph.regions.size(), 3u);
+  EXPECT_EQ(r->graph.regions.size(), 5u);
   EXPECT_TRUE(r->graph.portals.empty());
   // A wedge 4 m wide at its end is wider than a fan: a space of its own that the map shows no
   // way into.
   Save("fan.pgm", RoomWithFan(80));
   r = RasterToGraph(yaml, RasterOptions());
   ASSERT_TRUE(r.ok()) << r.status().ToString();
-  EXPECT_EQ(r->graph.regions.size(), 2u);
+  EXPECT_EQ(r->graph.regions.size(), 3u);
   EXPECT_TRUE(r->graph.portals.empty());
   EXPECT_NE(r->labels.at(70, 70), r->labels.at(170, 70));
 }

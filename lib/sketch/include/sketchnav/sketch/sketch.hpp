@@ -128,8 +128,9 @@ struct RasterOptions {
   /// regions are at most this wide at their widest (m, >= 0), is merged into the region beyond
   /// its longest opening, so the fan stays with the room it opens from; one that touches no
   /// other region and is narrower than `min_door_width_m` everywhere (single rays cut off by
-  /// unknown) is dropped. Wider groups are rooms the map shows no way into and stay apart.
-  /// 0 = keep every region as segmented. Default 2.0.
+  /// unknown) or no larger than a square of this side (a sliver of a fan) is dropped. Wider or
+  /// larger groups are rooms the map shows no way into and stay apart. 0 = keep every region as
+  /// segmented. Default 2.0.
   double max_fan_width_m = 2.0;
   /// Also export the outlines of what a vehicle cannot pass (in a drawing the walls, pillars and
   /// solid furniture, not text or thin lines; in an occupancy grid every occupied cell) as graph
