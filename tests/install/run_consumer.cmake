@@ -32,10 +32,12 @@ endforeach()
 file(WRITE ${WORK_DIR}/src/CMakeLists.txt "${block_cmake}")
 file(WRITE ${WORK_DIR}/src/route.cpp "${block_cpp}")
 
-set(configure ${CMAKE_COMMAND} -S ${WORK_DIR}/src -B ${WORK_DIR}/build
+# The build's flags (sanitizers) reach the consumer as a user's environment would give them:
+# CMake takes CXXFLAGS and LDFLAGS as its initial compile and link flags.
+set(configure ${CMAKE_COMMAND} -E env "CXXFLAGS=${CXX_FLAGS}" "LDFLAGS=${CXX_FLAGS}"
+    ${CMAKE_COMMAND} -S ${WORK_DIR}/src -B ${WORK_DIR}/build
     -DCMAKE_PREFIX_PATH=${prefix} -DCMAKE_CXX_COMPILER=${CXX_COMPILER}
-    -DCMAKE_BUILD_TYPE=${BUILD_TYPE} "-DCMAKE_CXX_FLAGS=${CXX_FLAGS}"
-    "-DCMAKE_EXE_LINKER_FLAGS=${CXX_FLAGS}")
+    -DCMAKE_BUILD_TYPE=${BUILD_TYPE})
 if(LAUNCHER)
   list(APPEND configure -DCMAKE_CXX_COMPILER_LAUNCHER=${LAUNCHER})
 endif()
