@@ -527,13 +527,7 @@ PortalPlacement PlacePortals(const SourceFrame& frame, const std::vector<PortalC
 
 // Distance between segments [a, b] and [c, d]: 0 when they cross.
 double SegmentDistance(const Vec2& a, const Vec2& b, const Vec2& c, const Vec2& d) {
-  auto cross = [](const Vec2& o, const Vec2& p, const Vec2& q) {
-    return (p - o).x() * (q - o).y() - (p - o).y() * (q - o).x();
-  };
-  if ((cross(c, d, a) > 0) != (cross(c, d, b) > 0) &&
-      (cross(a, b, c) > 0) != (cross(a, b, d) > 0)) {
-    return 0.0;
-  }
+  if (core::SegmentsIntersect(a, b, c, d)) return 0.0;
   return std::min({core::PointSegmentDistance(a, c, d), core::PointSegmentDistance(b, c, d),
                    core::PointSegmentDistance(c, a, b), core::PointSegmentDistance(d, a, b)});
 }
